@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.18)
+project(rockdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROCKDEM_WERROR "Treat warnings as errors (CI)" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(ROCKDEM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(toml11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(rapidcheck REQUIRED)
+# Debian's interpreter: the python3 first on PATH may lack numpy.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE ROCKDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT ROCKDEM_GIT)
+  set(ROCKDEM_GIT "unknown")
+endif()
+
+enable_testing()
+include(Catch)
+
+add_subdirectory(lib)
+add_subdirectory(tests)
+add_subdirectory(verification)
+add_subdirectory(cases)
+add_subdirectory(reports)

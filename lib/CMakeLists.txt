@@ -1,0 +1,21 @@
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+
+add_library(rockdem
+  src/case_file.cpp
+  src/clusters.cpp
+  src/contact_search.cpp
+  src/curve_analysis.cpp
+  src/output.cpp
+  src/run.cpp
+  src/sample.cpp
+  src/simulation.cpp
+  src/stability.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+target_include_directories(rockdem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
+                              PRIVATE toml11::toml11)
+target_compile_options(rockdem PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)
+
+add_executable(rockdem_cli cli/rockdem.cpp)
+set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
+target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11)

@@ -1,0 +1,103 @@
+// rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]`.
+// Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "rockdem/case_file.hpp"
+#include "rockdem/run.hpp"
+#include "rockdem/stability.hpp"
+#include "rockdem/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int bad_input(const std::string& msg) {
+  std::cerr << "rockdem: error: " << msg << "\n";
+  return 2;
+}
+
+// Checks of a case that need more than its own values: the time step against the bound.
+int check_case(const rockdem::CaseConfig& cfg, const std::string& path, bool allow_unstable) {
+  const double bound = rockdem::stable_time_step(cfg);
+  if (cfg.loading.dt > bound && !allow_unstable) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "%s: loading.time_step: %.4g s is above the stability bound %.4g s "
+                  "(Gershgorin, undamped leapfrog); use --allow-unstable to run anyway",
+                  path.c_str(), cfg.loading.dt, bound);
+    return bad_input(buf);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
+  app.set_version_flag("--version", rockdem::version());
+  app.require_subcommand(1);
+
+  std::string case_path, out_dir;
+  int threads = 1;
+  bool quiet = false, force = false, allow_unstable = false;
+  auto* run = app.add_subcommand("run", "run a case and write its run folder");
+  run->add_option("case", case_path, "case file (TOML)")->required();
+  run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
+  run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--quiet", quiet, "no progress on stderr");
+  run->add_flag("--force", force, "replace an existing, non-empty run folder");
+  run->add_flag("--allow-unstable", allow_unstable, "run a time step above the stability bound");
+
+  auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
+  check->add_option("case", case_path, "case file (TOML)")->required();
+  check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  rockdem::CaseConfig cfg;
+  try {
+    cfg = rockdem::read_case_file(case_path);
+  } catch (const rockdem::CaseError& e) {
+    return bad_input(e.what());
+  }
+  if (const int rc = check_case(cfg, case_path, allow_unstable)) return rc;
+  if (*check) {
+    std::cout << case_path << ": valid; " << cfg.total_steps() << " steps; stable time step bound "
+              << rockdem::stable_time_step(cfg) << " s\n";
+    return 0;
+  }
+
+  if (out_dir.empty()) out_dir = "runs/" + cfg.name;
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec)) {
+    if (!force) return bad_input(out_dir + ": run folder exists and is not empty (use --force to replace it)");
+    fs::remove_all(out_dir, ec);
+  }
+  fs::create_directories(out_dir, ec);
+  if (ec || access(out_dir.c_str(), W_OK) != 0)
+    return bad_input(out_dir + ": cannot create or write the run folder");
+
+  try {
+    rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO)};
+    const rockdem::RunResult r = rockdem::run_case(cfg, opt);
+    if (r.status != rockdem::RunStatus::completed) {
+      std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << out_dir << "\n";
+      return 3;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "rockdem: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,91 @@
+// case_config.hpp: every input of a run, with SI units, and the paper's ambiguities as enums.
+//
+// Values of the paper's Table 2 live in cases/*.toml; this header only names them.
+// Derived quantities (eqs. 15-17, I0) are computed here, in one place.
+#pragma once
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rockdem {
+
+// How element rotations enter the shear slip (MODEL.md, "eqs. 6, 9, 11").
+enum class RotationSlip {
+  contact_point,      // default: slip of the contact point, -r0 (dphi_i + dphi_j) x n, every pair
+  unbonded_only,      // "connected -> no rotation": bonds ignore rotations, contacts use contact_point
+  relative_rotation,  // eq. 6 literally: -r0 (dphi_j - dphi_i) x n, contacts only
+};
+// Which strain the headline numbers use (both are always recorded).
+enum class StrainDefinition { wall_gap, end_layers };
+// Which area divides the wall force for the headline numbers (both are always recorded).
+enum class StressArea { envelope, centres };
+
+const char* to_string(RotationSlip v);
+const char* to_string(StrainDefinition v);
+const char* to_string(StressArea v);
+
+struct Sample {
+  std::array<int, 3> grid{15, 15, 37};  // fcc sites per axis: grid points with even index sum
+  double weak_fraction = 0.0;           // fraction of bonds whose cohesion is c * U[0,1)
+  std::uint64_t weak_seed = 0;          // gsl_rng_mt19937 seed for the weak bonds
+};
+
+struct Material {
+  double r0 = 0.05;   // element radius, m
+  double m0 = 1.12;   // element mass, kg
+  double kn = 1e6;    // normal elastic constant, N/m
+  double ks = 1e6;    // shear elastic constant, N/m
+  double kr = 1e5;    // rotational elastic constant, N (paper: kr = 2 r0 ks)
+  double c = 127.0;   // cohesion, N
+  double mu = 0.6;    // coefficient of friction between elements
+  double hn = 0.2;    // normal damping factor, 0..1
+  double hs = 0.2;    // shear damping factor, 0..1
+  double hr = 0.2;    // rotational damping factor, 0..1
+
+  double I0() const { return 0.4 * m0 * r0 * r0; }                  // solid sphere, kg m^2
+  double an() const { return 2.0 * hn * std::sqrt(m0 * kn); }       // eq. (15), kg/s
+  double as() const { return 2.0 * hs * std::sqrt(m0 * ks); }       // eq. (16), kg/s
+  double b() const { return 2.0 * hr * std::sqrt(m0 * r0 * kr / 2.0); }  // eq. (17), kg m/s
+  // Stiffness of the rotational part of the slip: eq. (11)'s kr/r0 read as kr/(2 r0) (MODEL.md).
+  double ks_rot() const { return kr / (2.0 * r0); }                 // N/m
+};
+
+struct Walls {
+  double mu = 0.6;               // wall friction (paper: same as between elements)
+  double stiffness_factor = 1.0; // wall contact stiffness = factor * kn (normal), factor * ks (shear)
+};
+
+struct Loading {
+  double strain_rate = 1e-3;   // nominal rate of wall-gap closure / initial gap, 1/s
+  double final_strain = 0.010; // run ends when the nominal strain reaches this
+  double dt = 1e-4;            // time step, s
+};
+
+struct ModelOptions {
+  RotationSlip rotation_slip = RotationSlip::contact_point;
+  StrainDefinition strain_definition = StrainDefinition::wall_gap;
+  StressArea stress_area = StressArea::envelope;
+};
+
+struct OutputSpec {
+  int sample_every = 10;                 // steps between rows of stress_strain.csv
+  std::vector<double> snapshot_strains;  // nominal strains at which VTK snapshots are written
+};
+
+struct CaseConfig {
+  std::string name = "case";
+  Sample sample;
+  Material material;
+  Walls walls;
+  Loading loading;
+  ModelOptions model;
+  OutputSpec output;
+
+  long total_steps() const {
+    return std::lround(loading.final_strain / (loading.strain_rate * loading.dt));
+  }
+};
+
+}  // namespace rockdem

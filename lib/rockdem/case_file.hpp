@@ -1,0 +1,30 @@
+// case_file.hpp: reading, validating and writing case files (TOML).
+//
+// Every key is known: a typo is an error with a "did you mean" suggestion, as is a wrong
+// type, a missing required value or an unphysical one. Messages name the file, the line
+// and the key ("case.toml:12: material.ks: must be > 0 (got -1)").
+#pragma once
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "case_config.hpp"
+
+namespace rockdem {
+
+struct CaseError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Parse TOML text; `origin` names the file in messages. Throws CaseError.
+CaseConfig parse_case(const std::string& text, const std::string& origin);
+CaseConfig read_case_file(const std::string& path);
+
+// Problems of a config, each as "key: reason". Empty when valid. Does not check the
+// time step against the stability bound (see stability.hpp).
+std::vector<std::string> validation_errors(const CaseConfig& cfg);
+
+// TOML text that parses back to the same config.
+std::string case_to_toml(const CaseConfig& cfg);
+
+}  // namespace rockdem

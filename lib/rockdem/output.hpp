@@ -1,0 +1,43 @@
+// output.hpp: files of a run folder. Every file is written under a temporary name and
+// renamed into place when complete, so no reader ever sees a half-written file.
+#pragma once
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "simulation.hpp"
+
+namespace rockdem {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();  // an uncommitted file is removed
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  std::ostream& stream() { return out_; }
+  void commit();  // flush, close, rename into place; throws on any I/O error
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  bool done_ = false;
+};
+
+std::string format_double(double x);  // shortest text that reads back to the same double
+
+// One line "key=value; ..." naming the version, case, seed and every model option.
+std::string provenance_line(const CaseConfig& cfg);
+
+struct SnapshotRecord {
+  double time, strain;
+  std::string elements_file, cracks_file;
+};
+
+// elements_NNNN.vtu (points with per-element data), cracks_NNNN.vtu (broken bonds as lines),
+// pairs_NNNN.csv (fn and |fs| of every interacting pair).
+SnapshotRecord write_snapshot(const std::string& dir, int index, const Simulation& sim,
+                              const std::vector<long>& break_step);
+void write_pvd(const std::string& dir, const std::vector<SnapshotRecord>& snaps,
+               const CaseConfig& cfg);
+
+}  // namespace rockdem

@@ -1,0 +1,85 @@
+// simulation.hpp: the state of a run and the one step loop that advances it.
+//
+// Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md):
+//   1. every pair: pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment,
+//      new history; bonds that meet eq. (12) are flagged broken (in parallel, per pair);
+//   2. every element: wall_law() against both walls;
+//   3. every element gathers its pairs' forces and moments in ascending pair order (fixed,
+//      so results do not depend on the thread count), plus the walls: F_i, M_i (eqs. 18-19);
+//   4. v(t + dt/2) = v(t - dt/2) + dt F/m0,  u(t + dt) = u(t) + dt v(t + dt/2)   (eq. 1)
+//      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2);
+//   5. walls move at constant speed; the ledger and break events of the step are recorded;
+//   6. if any element moved more than half the skin since the last search, the contact
+//      candidates are searched again (cell list) and the gather lists rebuilt.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "case_config.hpp"
+#include "state.hpp"
+
+namespace rockdem {
+
+struct BreakEvent {
+  long step;
+  int pair, i, j;
+  double fn, fs, cohesion;  // trial forces that met eq. (12), N
+};
+
+struct Ledger {  // cumulative energies, J
+  double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
+};
+
+struct Reference {  // initial geometry the observables refer to
+  double gap0 = 0.0;                  // initial wall gap, m
+  double layers0 = 0.0;               // initial distance between end-layer mean centres, m
+  double area_envelope = 0.0;         // (Lx + 2 r0)(Ly + 2 r0), m^2
+  double area_centres = 0.0;          // Lx Ly between extreme centres, m^2
+  std::vector<int> top_layer, bottom_layer;
+};
+
+// Where a non-finite value first appeared.
+struct NonFinite {
+  bool found = false;
+  long step = 0;
+  int element = -1;
+  std::string quantity;
+};
+
+struct Simulation {
+  CaseConfig cfg;
+  Elements el;
+  Pairs pairs;
+  std::array<Wall, 2> walls;            // [0] bottom, [1] top
+  std::array<WallContacts, 2> wall_contacts;
+  Reference ref;
+  Ledger ledger;
+  long step = 0;
+  std::vector<BreakEvent> breaks;       // events of the last step
+  NonFinite non_finite;
+
+  // gather lists: entries of element e are gather_pair[gather_start[e] .. gather_start[e+1])
+  std::vector<int> gather_start, gather_pair;
+  std::vector<Vec3> u_at_search;        // positions at the last contact search
+  double skin = 0.0;                    // m
+  long searches = 0;
+
+  double time() const { return static_cast<double>(step) * cfg.loading.dt; }
+  double nominal_strain() const { return cfg.loading.strain_rate * time(); }
+};
+
+Simulation make_simulation(const CaseConfig& cfg);
+void advance(Simulation& sim);  // one step; sets sim.non_finite if anything became NaN/inf
+
+// Observables of the current state.
+struct Observation {
+  double strain_wall_gap, strain_end_layers;
+  double force_top, force_bottom;  // compressive force the walls exert, N
+  long intact_bonds, contacts;     // contacts: unbonded pairs (and broken bonds) overlapping now
+  double kinetic_translation, kinetic_rotation, elastic_stored;  // J
+  double max_rotation_deg;
+};
+Observation observe(const Simulation& sim);
+
+}  // namespace rockdem

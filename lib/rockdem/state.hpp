@@ -1,0 +1,64 @@
+// state.hpp: structure-of-arrays state of elements, pairs and walls.
+//
+// Elements carry the leapfrog state: positions u at t and t - dt (eq. 4-5 need both),
+// half-step velocities, the accumulated rotation vector phi (the paper's phi) at t and t - dt,
+// half-step angular velocities, and the gathered force and moment.
+// Pairs are i < j. The first `bonds_initial` pairs are the t = 0 bonds, in a fixed order that
+// never changes (a broken bond stays, flagged, and acts as a contact); pairs after them are
+// contacts found by the search between elements that were never bonded.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+namespace rockdem {
+
+using Vec3 = Eigen::Vector3d;
+
+struct Elements {
+  std::vector<Vec3> u, u_prev;      // position at t and t - dt, m
+  std::vector<Vec3> v;              // velocity at t - dt/2, m/s
+  std::vector<Vec3> phi, phi_prev;  // rotation vector at t and t - dt, rad
+  std::vector<Vec3> omega;          // angular velocity at t - dt/2, rad/s
+  std::vector<Vec3> force, moment;  // total force and moment at t, N and N m
+
+  std::size_t size() const { return u.size(); }
+  void resize(std::size_t n);
+};
+
+enum class PairState : std::uint8_t { bonded, broken, contact };
+
+struct Pairs {
+  std::vector<int> i, j;
+  std::vector<PairState> state;
+  std::vector<double> cohesion;  // c of the bond, N (0 for contacts)
+  std::vector<double> fn;        // normal force, compression positive, N
+  std::vector<Vec3> fs;          // shear force on i from j, N (history, in the tangent plane)
+  // per-step results of the pair law, gathered onto the elements
+  std::vector<Vec3> f_on_i;      // total force on i from j (elastic + viscous), N
+  std::vector<Vec3> m_on_ij;     // moment on i and on j (equal, eq. 19), N m
+  std::vector<double> viscous, friction, released;  // this step's ledger terms, J
+  std::size_t bonds_initial = 0;
+
+  std::size_t size() const { return i.size(); }
+  void resize(std::size_t n);
+};
+
+// One rigid wall per end: a plane normal to z at height z, moving at vz.
+struct Wall {
+  double z = 0.0;   // position, m
+  double vz = 0.0;  // velocity, m/s
+  double outward = 1.0;  // +1: top wall (spheres below it), -1: bottom wall
+};
+
+struct WallContacts {          // per element, one slot per wall
+  std::vector<Vec3> fs;        // shear force on the element from the wall, N
+  std::vector<double> fn;      // normal force, compression positive, N
+  std::vector<Vec3> f;         // total force on the element from the wall this step, N
+  std::vector<Vec3> m;         // moment on the element from the wall this step, N m
+  std::vector<double> viscous, friction;  // this step's ledger terms, J
+  void resize(std::size_t n);
+};
+
+}  // namespace rockdem

@@ -1,0 +1,29 @@
+// viscous_law.hpp: linear viscous forces of an interacting pair, eqs. (15)-(17), (20)-(21).
+//
+//   a_n = 2 hn sqrt(m0 kn)            (15)
+//   a_s = 2 hs sqrt(m0 ks)            (16)
+//   b   = 2 hr sqrt(m0 r0 kr / 2)     (17)
+//   force on i:  (a_n dn n + a_s ds + b dtheta) / dt     (20), with b dtheta read as
+//                (b / r0) * rotational slip (a force; with kr = 2 r0 ks, b / r0 = a_s when hr = hs)
+//   moment:      r0 n x (viscous shear force)             (21), i.e. eq. (19) applied to it
+// The increments are those of the last step, so the damping uses the backward-difference
+// velocity (u(t) - u(t - dt)) / dt and stays explicit (MODEL.md, "time integration").
+// Acts only while the pair interacts (intact bond, or overlapping contact).
+#pragma once
+#include "case_config.hpp"
+#include "state.hpp"
+
+namespace rockdem {
+
+struct ViscousForces {
+  Vec3 normal;  // on i, N
+  Vec3 shear;   // on i, N
+};
+
+inline ViscousForces viscous_forces(double dn, const Vec3& ds, const Vec3& ds_rot,
+                                    const Vec3& n, const Material& m, double dt) {
+  return {(m.an() * dn / dt) * n,                                  // eqs. (15), (20)
+          (m.as() * ds + (m.b() / m.r0) * ds_rot) / dt};          // eqs. (16), (17), (20)
+}
+
+}  // namespace rockdem

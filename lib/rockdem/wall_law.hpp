@@ -1,0 +1,52 @@
+// wall_law.hpp: contact of an element with a rigid, frictional end wall (MODEL.md, "walls").
+//
+// The paper says only that the walls are frictional with the elements' mu. We treat the
+// wall as a flat element: with e the unit normal from the sphere centre toward the wall,
+//   overlap  = r0 - (z_w - z) e_z                        (positive when pressed)
+//   fn       = kw overlap, kw = stiffness_factor * kn     (eq. 10 integrated from touching)
+//   slip     = -(du + r0 dphi x e)_t   (the wall's own motion is along e only)
+//   fs       = fs' + ksw slip, ksw = stiffness_factor * ks, Coulomb-limited by mu_w fn
+//   viscous  = eqs. (15), (16) with kw, ksw; moment r0 e x (total shear), eq. (19)
+// No overlap: no force and the shear history is cleared. The wall never pulls.
+#pragma once
+#include "case_config.hpp"
+#include "friction_law.hpp"
+#include "state.hpp"
+
+namespace rockdem {
+
+struct WallStep {
+  double fn;
+  Vec3 fs;
+  Vec3 force;    // on the element, N
+  Vec3 moment;   // on the element, N m
+  double viscous;   // J this step
+  double friction;  // J this step
+};
+
+// gap: distance from the element centre to the wall plane along e (> 0 while inside);
+// dgap: its change over the step; du, dphi: the element's increments over the step.
+inline WallStep wall_law(double gap, double dgap, const Vec3& e, const Vec3& du,
+                         const Vec3& dphi, const Vec3& fs_prev, const Material& m,
+                         const Walls& w, double dt) {
+  WallStep out{0.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0, 0.0};
+  const double overlap = m.r0 - gap;
+  if (overlap <= 0.0) return out;
+  const double kw = w.stiffness_factor * m.kn, ksw = w.stiffness_factor * m.ks;
+  Vec3 slip = -(du + m.r0 * dphi.cross(e));
+  slip -= slip.dot(e) * e;
+  out.fn = contact_normal_force(kw, overlap);
+  const Slip s = coulomb_slip(fs_prev + ksw * slip, out.fn, w.mu, ksw);
+  out.fs = s.fs;
+  const double an = 2.0 * m.hn * std::sqrt(m.m0 * kw), as = 2.0 * m.hs * std::sqrt(m.m0 * ksw);
+  // dgap > 0: the element moves away from the wall; the damper resists it (pulls toward it)
+  const Vec3 visc_n = (an * dgap / dt) * e, visc_s = (as / dt) * slip;
+  const Vec3 shear = out.fs + visc_s;
+  out.force = -out.fn * e + visc_n + shear;
+  out.moment = m.r0 * e.cross(shear);
+  out.friction = s.dissipated;
+  out.viscous = visc_n.dot(dgap * e) + visc_s.dot(slip);
+  return out;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,331 @@
+#include "rockdem/case_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+namespace rockdem {
+
+const char* to_string(RotationSlip v) {
+  switch (v) {
+    case RotationSlip::contact_point: return "contact_point";
+    case RotationSlip::unbonded_only: return "unbonded_only";
+    case RotationSlip::relative_rotation: return "relative_rotation";
+  }
+  return "?";
+}
+const char* to_string(StrainDefinition v) {
+  return v == StrainDefinition::wall_gap ? "wall_gap" : "end_layers";
+}
+const char* to_string(StressArea v) { return v == StressArea::envelope ? "envelope" : "centres"; }
+
+namespace {
+
+// The schema: section -> keys. Keys marked '?' are optional.
+const std::map<std::string, std::vector<std::string>>& schema() {
+  static const std::map<std::string, std::vector<std::string>> s = {
+      {"", {"name"}},
+      {"sample", {"grid", "radius", "mass", "weak_fraction?", "weak_seed?"}},
+      {"material", {"ks", "kn?", "kr?", "cohesion", "friction", "damping_normal",
+                    "damping_shear", "damping_rotation"}},
+      {"walls", {"friction", "stiffness_factor?"}},
+      {"loading", {"strain_rate", "final_strain", "time_step"}},
+      {"model", {"rotation_slip?", "strain_definition?", "stress_area?"}},
+      {"output", {"sample_every?", "snapshot_strains?"}},
+  };
+  return s;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t k = 0; k <= b.size(); ++k) row[k] = k;
+  for (std::size_t x = 1; x <= a.size(); ++x) {
+    std::size_t diag = row[0];
+    row[0] = x;
+    for (std::size_t y = 1; y <= b.size(); ++y) {
+      const std::size_t up = row[y];
+      row[y] = std::min({row[y] + 1, row[y - 1] + 1, diag + (a[x - 1] == b[y - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string strip(const std::string& key) {
+  return key.back() == '?' ? key.substr(0, key.size() - 1) : key;
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& choices) {
+  std::string best;
+  std::size_t best_d = 3;  // suggest only close matches
+  for (const auto& c : choices) {
+    const std::size_t d = edit_distance(word, strip(c));
+    if (d < best_d) best_d = d, best = strip(c);
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+std::string where(const toml::value& v, const std::string& origin) {
+  const auto loc = v.location();
+  if (loc.line() == 0) return origin;
+  return origin + ":" + std::to_string(loc.line());
+}
+
+struct Reader {
+  const toml::value& root;
+  std::string origin;
+
+  [[noreturn]] void fail(const toml::value& at, const std::string& key,
+                         const std::string& why) const {
+    throw CaseError(where(at, origin) + ": " + key + ": " + why);
+  }
+  const toml::value* find(const std::string& section, const std::string& key) const {
+    const toml::value* t = &root;
+    if (!section.empty()) {
+      if (!root.contains(section)) return nullptr;
+      t = &root.at(section);
+    }
+    return t->contains(key) ? &t->at(key) : nullptr;
+  }
+  std::string full(const std::string& section, const std::string& key) const {
+    return section.empty() ? key : section + "." + key;
+  }
+  const toml::value& need(const std::string& section, const std::string& key) const {
+    const toml::value* v = find(section, key);
+    if (!v) throw CaseError(origin + ": " + full(section, key) + ": required value is missing");
+    return *v;
+  }
+  double number(const toml::value& v, const std::string& k) const {
+    if (v.is_floating()) return v.as_floating();
+    if (v.is_integer()) return static_cast<double>(v.as_integer());
+    fail(v, k, "must be a number");
+  }
+  double real(const std::string& s, const std::string& k, const double* fallback = nullptr) const {
+    const toml::value* v = find(s, k);
+    if (!v && fallback) return *fallback;
+    return number(v ? *v : need(s, k), full(s, k));
+  }
+  long integer(const std::string& s, const std::string& k, long fallback) const {
+    const toml::value* v = find(s, k);
+    if (!v) return fallback;
+    if (!v->is_integer()) fail(*v, full(s, k), "must be an integer");
+    return static_cast<long>(v->as_integer());
+  }
+  std::string text(const std::string& s, const std::string& k, const std::string& fallback,
+                   const std::vector<std::string>& allowed) const {
+    const toml::value* v = find(s, k);
+    if (!v) return fallback;
+    if (!v->is_string()) fail(*v, full(s, k), "must be a string");
+    const std::string got = v->as_string().str;
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), got) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(*v, full(s, k), "unknown value '" + got + "'; one of: " + list +
+                               suggestion(got, allowed));
+    }
+    return got;
+  }
+};
+
+void check_keys(const toml::value& root, const std::string& origin) {
+  const auto& sch = schema();
+  std::vector<std::string> sections;
+  for (const auto& kv : sch)
+    if (!kv.first.empty()) sections.push_back(kv.first);
+  for (const auto& kv : root.as_table()) {
+    const std::string& key = kv.first;
+    const toml::value& val = kv.second;
+    if (sch.count(key) && !key.empty()) {
+      if (!val.is_table()) throw CaseError(where(val, origin) + ": " + key + ": must be a table [" + key + "]");
+      const auto& known = sch.at(key);
+      for (const auto& sub : val.as_table()) {
+        const bool ok = std::any_of(known.begin(), known.end(),
+                                    [&](const std::string& k) { return strip(k) == sub.first; });
+        if (!ok)
+          throw CaseError(where(sub.second, origin) + ": " + key + "." + sub.first +
+                          ": unknown key" + suggestion(sub.first, known));
+      }
+      continue;
+    }
+    const auto& top = sch.at("");
+    if (std::find(top.begin(), top.end(), key) != top.end()) continue;
+    std::vector<std::string> all = sections;
+    all.insert(all.end(), top.begin(), top.end());
+    throw CaseError(where(val, origin) + ": " + key + ": unknown key" + suggestion(key, all));
+  }
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& origin) {
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, origin);
+  } catch (const std::exception& e) {
+    throw CaseError(origin + ": not valid TOML: " + e.what());
+  }
+  check_keys(root, origin);
+  Reader r{root, origin};
+  CaseConfig c;
+  try {
+    const toml::value& name = r.need("", "name");
+    if (!name.is_string()) r.fail(name, "name", "must be a string");
+    c.name = name.as_string().str;
+
+    const toml::value& grid = r.need("sample", "grid");
+    if (!grid.is_array() || grid.as_array().size() != 3)
+      r.fail(grid, "sample.grid", "must be an array of three integers [nx, ny, nz]");
+    for (int a = 0; a < 3; ++a) {
+      const toml::value& g = grid.as_array()[a];
+      if (!g.is_integer()) r.fail(g, "sample.grid", "must be an array of three integers");
+      const auto gi = g.as_integer();
+      if (gi < 1 || gi > 100000) r.fail(g, "sample.grid", "each count must be in 1..100000");
+      c.sample.grid[a] = static_cast<int>(gi);
+    }
+    Material& m = c.material;
+    m.r0 = r.real("sample", "radius");
+    m.m0 = r.real("sample", "mass");
+    const double zero = 0.0;
+    c.sample.weak_fraction = r.real("sample", "weak_fraction", &zero);
+    const long seed = r.integer("sample", "weak_seed", 0);
+    if (seed < 0) r.fail(*r.find("sample", "weak_seed"), "sample.weak_seed", "must be >= 0");
+    c.sample.weak_seed = static_cast<std::uint64_t>(seed);
+
+    m.ks = r.real("material", "ks");
+    m.kn = r.real("material", "kn", &m.ks);                 // paper: kn = ks
+    const double kr_paper = 2.0 * m.r0 * m.ks;             // paper: kr = 2 r0 ks
+    m.kr = r.real("material", "kr", &kr_paper);
+    m.c = r.real("material", "cohesion");
+    m.mu = r.real("material", "friction");
+    m.hn = r.real("material", "damping_normal");
+    m.hs = r.real("material", "damping_shear");
+    m.hr = r.real("material", "damping_rotation");
+
+    c.walls.mu = r.real("walls", "friction");
+    const double one = 1.0;
+    c.walls.stiffness_factor = r.real("walls", "stiffness_factor", &one);
+
+    c.loading.strain_rate = r.real("loading", "strain_rate");
+    c.loading.final_strain = r.real("loading", "final_strain");
+    c.loading.dt = r.real("loading", "time_step");
+
+    const std::string rot = r.text("model", "rotation_slip", "contact_point",
+                                   {"contact_point", "unbonded_only", "relative_rotation"});
+    c.model.rotation_slip = rot == "contact_point"   ? RotationSlip::contact_point
+                            : rot == "unbonded_only" ? RotationSlip::unbonded_only
+                                                     : RotationSlip::relative_rotation;
+    c.model.strain_definition =
+        r.text("model", "strain_definition", "wall_gap", {"wall_gap", "end_layers"}) == "wall_gap"
+            ? StrainDefinition::wall_gap
+            : StrainDefinition::end_layers;
+    c.model.stress_area =
+        r.text("model", "stress_area", "envelope", {"envelope", "centres"}) == "envelope"
+            ? StressArea::envelope
+            : StressArea::centres;
+
+    const long every = r.integer("output", "sample_every", 10);
+    if (every < 1 || every > 1000000)
+      r.fail(*r.find("output", "sample_every"), "output.sample_every", "must be in 1..1000000");
+    c.output.sample_every = static_cast<int>(every);
+    if (const toml::value* snaps = r.find("output", "snapshot_strains")) {
+      if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_strains", "must be an array of numbers");
+      for (const auto& s : snaps->as_array()) c.output.snapshot_strains.push_back(r.number(s, "output.snapshot_strains"));
+    }
+  } catch (const toml::exception& e) {
+    throw CaseError(origin + ": " + e.what());
+  }
+
+  const auto errors = validation_errors(c);
+  if (!errors.empty()) {
+    // point at the line of the offending key where there is one
+    const std::string& first = errors.front();
+    const std::string key = first.substr(0, first.find(':'));
+    const auto dot = key.find('.');
+    const toml::value* v =
+        dot == std::string::npos ? r.find("", key) : r.find(key.substr(0, dot), key.substr(dot + 1));
+    throw CaseError((v ? where(*v, origin) : origin) + ": " + first);
+  }
+  return c;
+}
+
+CaseConfig read_case_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path + ": cannot open case file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_case(text.str(), path);
+}
+
+std::vector<std::string> validation_errors(const CaseConfig& c) {
+  std::vector<std::string> e;
+  auto fmt = [](double x) {
+    std::ostringstream s;
+    s << std::setprecision(6) << x;
+    return s.str();
+  };
+  auto positive = [&](const char* key, double x) {
+    if (!(x > 0.0) || !std::isfinite(x)) e.push_back(std::string(key) + ": must be > 0 (got " + fmt(x) + ")");
+  };
+  auto unit = [&](const char* key, double x) {
+    if (!(x >= 0.0 && x <= 1.0)) e.push_back(std::string(key) + ": must be in [0, 1] (got " + fmt(x) + ")");
+  };
+  const Material& m = c.material;
+  positive("sample.radius", m.r0);
+  positive("sample.mass", m.m0);
+  positive("material.ks", m.ks);
+  positive("material.kn", m.kn);
+  positive("material.kr", m.kr);
+  if (!(m.c >= 0.0) || !std::isfinite(m.c)) e.push_back("material.cohesion: must be >= 0 (got " + fmt(m.c) + ")");
+  if (!(m.mu >= 0.0) || !std::isfinite(m.mu)) e.push_back("material.friction: must be >= 0 (got " + fmt(m.mu) + ")");
+  unit("material.damping_normal", m.hn);
+  unit("material.damping_shear", m.hs);
+  unit("material.damping_rotation", m.hr);
+  unit("sample.weak_fraction", c.sample.weak_fraction);
+  if (!(c.walls.mu >= 0.0) || !std::isfinite(c.walls.mu)) e.push_back("walls.friction: must be >= 0 (got " + fmt(c.walls.mu) + ")");
+  positive("walls.stiffness_factor", c.walls.stiffness_factor);
+  positive("loading.strain_rate", c.loading.strain_rate);
+  positive("loading.final_strain", c.loading.final_strain);
+  if (c.loading.final_strain >= 0.5) e.push_back("loading.final_strain: must be < 0.5 (got " + fmt(c.loading.final_strain) + ")");
+  positive("loading.time_step", c.loading.dt);
+  const long cells = static_cast<long>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
+  if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
+  if (e.empty() && c.total_steps() < 1)
+    e.push_back("loading.final_strain: reached in less than one time step");
+  for (double s : c.output.snapshot_strains)
+    if (!(s >= 0.0 && s <= c.loading.final_strain))
+      e.push_back("output.snapshot_strains: " + fmt(s) + " is outside [0, final_strain]");
+  return e;
+}
+
+std::string case_to_toml(const CaseConfig& c) {
+  std::ostringstream o;
+  o << std::setprecision(17);
+  const Material& m = c.material;
+  std::string quoted;
+  for (char ch : c.name) quoted += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
+  o << "name = \"" << quoted << "\"\n\n[sample]\n";
+  o << "grid = [" << c.sample.grid[0] << ", " << c.sample.grid[1] << ", " << c.sample.grid[2] << "]\n";
+  o << "radius = " << m.r0 << "\nmass = " << m.m0 << "\nweak_fraction = " << c.sample.weak_fraction
+    << "\nweak_seed = " << c.sample.weak_seed << "\n\n[material]\n";
+  o << "ks = " << m.ks << "\nkn = " << m.kn << "\nkr = " << m.kr << "\ncohesion = " << m.c
+    << "\nfriction = " << m.mu << "\ndamping_normal = " << m.hn << "\ndamping_shear = " << m.hs
+    << "\ndamping_rotation = " << m.hr << "\n\n[walls]\n";
+  o << "friction = " << c.walls.mu << "\nstiffness_factor = " << c.walls.stiffness_factor << "\n\n[loading]\n";
+  o << "strain_rate = " << c.loading.strain_rate << "\nfinal_strain = " << c.loading.final_strain
+    << "\ntime_step = " << c.loading.dt << "\n\n[model]\n";
+  o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nstrain_definition = \""
+    << to_string(c.model.strain_definition) << "\"\nstress_area = \"" << to_string(c.model.stress_area)
+    << "\"\n\n[output]\nsample_every = " << c.output.sample_every << "\nsnapshot_strains = [";
+  for (std::size_t k = 0; k < c.output.snapshot_strains.size(); ++k)
+    o << (k ? ", " : "") << c.output.snapshot_strains[k];
+  o << "]\n";
+  return o.str();
+}
+
+}  // namespace rockdem

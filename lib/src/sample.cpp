@@ -1,0 +1,64 @@
+#include "rockdem/sample.hpp"
+
+#include <gsl/gsl_rng.h>
+
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+namespace rockdem {
+
+FccBlock fcc_block(const std::array<int, 3>& grid, double r0) {
+  FccBlock b;
+  const double h = r0 * std::sqrt(2.0);
+  const int nx = grid[0], ny = grid[1], nz = grid[2];
+  std::vector<int> index(static_cast<std::size_t>(nx) * ny * nz, -1);
+  auto at = [&](int a, int bb, int c) -> int& {
+    return index[(static_cast<std::size_t>(c) * ny + bb) * nx + a];
+  };
+  for (int c = 0; c < nz; ++c)
+    for (int bb = 0; bb < ny; ++bb)
+      for (int a = 0; a < nx; ++a)
+        if ((a + bb + c) % 2 == 0) {
+          at(a, bb, c) = static_cast<int>(b.positions.size());
+          b.positions.emplace_back(a * h, bb * h, c * h);
+        }
+  // the 12 fcc neighbours: two of the three indices change by +-1; keep those with j > i
+  static const int offsets[6][3] = {{1, 1, 0}, {1, -1, 0}, {1, 0, 1},
+                                    {1, 0, -1}, {0, 1, 1}, {0, 1, -1}};
+  for (int c = 0; c < nz; ++c)
+    for (int bb = 0; bb < ny; ++bb)
+      for (int a = 0; a < nx; ++a) {
+        const int i = at(a, bb, c);
+        if (i < 0) continue;
+        for (const auto& o : offsets)
+          for (int s : {1, -1}) {
+            const int a2 = a + s * o[0], b2 = bb + s * o[1], c2 = c + s * o[2];
+            if (a2 < 0 || b2 < 0 || c2 < 0 || a2 >= nx || b2 >= ny || c2 >= nz) continue;
+            const int j = at(a2, b2, c2);
+            if (j > i) b.bonds.emplace_back(i, j);
+          }
+      }
+  std::sort(b.bonds.begin(), b.bonds.end());
+  return b;
+}
+
+std::vector<double> bond_cohesions(std::size_t n_bonds, double c, double weak_fraction,
+                                   std::uint64_t seed) {
+  std::vector<double> cohesion(n_bonds, c);
+  const auto n_weak = static_cast<std::size_t>(std::llround(weak_fraction * n_bonds));
+  if (n_weak == 0) return cohesion;
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937),
+                                                         &gsl_rng_free);
+  gsl_rng_set(rng.get(), static_cast<unsigned long>(seed));
+  std::vector<std::size_t> order(n_bonds);
+  std::iota(order.begin(), order.end(), 0);
+  for (std::size_t k = 0; k < n_weak; ++k) {  // partial Fisher-Yates: the first n_weak
+    const std::size_t pick = k + gsl_rng_uniform_int(rng.get(), n_bonds - k);
+    std::swap(order[k], order[pick]);
+    cohesion[order[k]] = c * gsl_rng_uniform(rng.get());
+  }
+  return cohesion;
+}
+
+}  // namespace rockdem

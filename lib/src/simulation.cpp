@@ -1,0 +1,313 @@
+#include "rockdem/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "rockdem/contact_search.hpp"
+#include "rockdem/pair_law.hpp"
+#include "rockdem/sample.hpp"
+#include "rockdem/wall_law.hpp"
+
+namespace rockdem {
+
+void Elements::resize(std::size_t n) {
+  for (auto* a : {&u, &u_prev, &v, &phi, &phi_prev, &omega, &force, &moment})
+    a->assign(n, Vec3::Zero());
+}
+void Pairs::resize(std::size_t n) {
+  i.resize(n);
+  j.resize(n);
+  state.resize(n, PairState::contact);
+  cohesion.resize(n, 0.0);
+  fn.resize(n, 0.0);
+  fs.resize(n, Vec3::Zero());
+  f_on_i.resize(n, Vec3::Zero());
+  m_on_ij.resize(n, Vec3::Zero());
+  viscous.resize(n, 0.0);
+  friction.resize(n, 0.0);
+  released.resize(n, 0.0);
+}
+void WallContacts::resize(std::size_t n) {
+  fs.assign(n, Vec3::Zero());
+  fn.assign(n, 0.0);
+  f.assign(n, Vec3::Zero());
+  m.assign(n, Vec3::Zero());
+  viscous.assign(n, 0.0);
+  friction.assign(n, 0.0);
+}
+
+namespace {
+
+void rebuild_gather(Simulation& s) {
+  const std::size_t n = s.el.size();
+  s.gather_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
+    ++s.gather_start[s.pairs.i[p] + 1];
+    ++s.gather_start[s.pairs.j[p] + 1];
+  }
+  for (std::size_t e = 0; e < n; ++e) s.gather_start[e + 1] += s.gather_start[e];
+  s.gather_pair.assign(s.gather_start[n], 0);
+  std::vector<int> fill(s.gather_start.begin(), s.gather_start.end() - 1);
+  // entry p + 1 for the i side, -(p + 1) for the j side; ascending pair order per element
+  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
+    s.gather_pair[fill[s.pairs.i[p]]++] = static_cast<int>(p) + 1;
+    s.gather_pair[fill[s.pairs.j[p]]++] = -(static_cast<int>(p) + 1);
+  }
+}
+
+// Replace the contacts after the bonds by the candidates now within 2 r0 + skin,
+// keeping the history of contacts that persist.
+void search_contacts(Simulation& s) {
+  Pairs& P = s.pairs;
+  const std::size_t nb = P.bonds_initial;
+  const auto cand = pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.skin);
+  Pairs next;
+  next.bonds_initial = nb;
+  std::size_t keep = 0, old = nb;  // merge the sorted candidates with the old sorted contacts
+  std::vector<std::size_t> from;   // old index for each new contact, or SIZE_MAX
+  std::vector<std::pair<int, int>> fresh;
+  std::size_t b = 0;               // bonds are sorted too: skip candidates that are bonds
+  for (const auto& c : cand) {
+    while (b < nb && std::make_pair(P.i[b], P.j[b]) < c) ++b;
+    if (b < nb && P.i[b] == c.first && P.j[b] == c.second) continue;
+    while (old < P.size() && std::make_pair(P.i[old], P.j[old]) < c) ++old;
+    fresh.push_back(c);
+    from.push_back(old < P.size() && P.i[old] == c.first && P.j[old] == c.second ? old
+                                                                                 : SIZE_MAX);
+    ++keep;
+  }
+  const std::size_t n = nb + keep;
+  P.i.resize(nb);
+  P.j.resize(nb);
+  std::vector<double> fn(keep, 0.0);
+  std::vector<Vec3> fs(keep, Vec3::Zero());
+  for (std::size_t k = 0; k < keep; ++k)
+    if (from[k] != SIZE_MAX) {
+      fn[k] = P.fn[from[k]];
+      fs[k] = P.fs[from[k]];
+    }
+  P.resize(nb);
+  P.resize(n);
+  for (std::size_t k = 0; k < keep; ++k) {
+    P.i[nb + k] = fresh[k].first;
+    P.j[nb + k] = fresh[k].second;
+    P.state[nb + k] = PairState::contact;
+    P.cohesion[nb + k] = 0.0;
+    P.fn[nb + k] = fn[k];
+    P.fs[nb + k] = fs[k];
+  }
+  s.u_at_search = s.el.u;
+  ++s.searches;
+  rebuild_gather(s);
+}
+
+double max_displacement_since_search(const Simulation& s) {
+  double m2 = 0.0;
+  const long n = static_cast<long>(s.el.size());
+#pragma omp parallel for reduction(max : m2) schedule(static)
+  for (long e = 0; e < n; ++e) m2 = std::max(m2, (s.el.u[e] - s.u_at_search[e]).squaredNorm());
+  return std::sqrt(m2);
+}
+
+}  // namespace
+
+Simulation make_simulation(const CaseConfig& cfg) {
+  Simulation s;
+  s.cfg = cfg;
+  const Material& m = cfg.material;
+  FccBlock block = fcc_block(cfg.sample.grid, m.r0);
+  const std::size_t n = block.positions.size();
+  s.el.resize(n);
+  s.el.u = block.positions;
+  s.el.u_prev = block.positions;
+
+  const std::size_t nb = block.bonds.size();
+  s.pairs.resize(nb);
+  s.pairs.bonds_initial = nb;
+  const auto cohesion =
+      bond_cohesions(nb, m.c, cfg.sample.weak_fraction, cfg.sample.weak_seed);
+  for (std::size_t p = 0; p < nb; ++p) {
+    s.pairs.i[p] = block.bonds[p].first;
+    s.pairs.j[p] = block.bonds[p].second;
+    s.pairs.state[p] = PairState::bonded;
+    s.pairs.cohesion[p] = cohesion[p];
+  }
+
+  Vec3 lo = block.positions[0], hi = block.positions[0];
+  for (const Vec3& p : block.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double tol = 1e-9 * m.r0;
+  double ztop = 0.0, zbot = 0.0;
+  for (std::size_t e = 0; e < n; ++e) {
+    if (block.positions[e].z() > hi.z() - tol) s.ref.top_layer.push_back(static_cast<int>(e));
+    if (block.positions[e].z() < lo.z() + tol) s.ref.bottom_layer.push_back(static_cast<int>(e));
+  }
+  for (int e : s.ref.top_layer) ztop += block.positions[e].z();
+  for (int e : s.ref.bottom_layer) zbot += block.positions[e].z();
+  s.ref.layers0 = ztop / s.ref.top_layer.size() - zbot / s.ref.bottom_layer.size();
+  s.ref.gap0 = hi.z() - lo.z() + 2.0 * m.r0;
+  s.ref.area_envelope = (hi.x() - lo.x() + 2.0 * m.r0) * (hi.y() - lo.y() + 2.0 * m.r0);
+  s.ref.area_centres = (hi.x() - lo.x()) * (hi.y() - lo.y());
+
+  // walls touch the end spheres at t = 0 and close the gap at strain_rate * gap0
+  const double speed = 0.5 * cfg.loading.strain_rate * s.ref.gap0;
+  s.walls[0] = Wall{lo.z() - m.r0, +speed, -1.0};
+  s.walls[1] = Wall{hi.z() + m.r0, -speed, +1.0};
+  for (auto& wc : s.wall_contacts) wc.resize(n);
+
+  s.skin = 0.2 * m.r0;
+  search_contacts(s);
+  return s;
+}
+
+void advance(Simulation& s) {
+  const Material m = s.cfg.material;  // a local copy: its derived constants hoist out of loops
+  const RotationSlip reading = s.cfg.model.rotation_slip;
+  const double dt = s.cfg.loading.dt;
+  Elements& E = s.el;
+  Pairs& P = s.pairs;
+  const long np = static_cast<long>(P.size());
+  const long ne = static_cast<long>(E.size());
+  s.breaks.clear();
+
+  // 1. pairs; each thread keeps its own break events, merged in pair order below
+#pragma omp parallel
+  {
+    std::vector<BreakEvent> mine;
+#pragma omp for schedule(static) nowait
+    for (long p = 0; p < np; ++p) {
+      const int i = P.i[p], j = P.j[p];
+      const PairStep r = pair_law(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i],
+                                  E.phi[i] - E.phi_prev[i], E.phi[j] - E.phi_prev[j],
+                                  P.state[p], P.cohesion[p], P.fn[p], P.fs[p], m, reading, dt);
+      P.state[p] = r.state;
+      P.fn[p] = r.fn;
+      P.fs[p] = r.fs;
+      P.f_on_i[p] = r.f_on_i;
+      P.m_on_ij[p] = r.moment;
+      P.viscous[p] = r.viscous;
+      P.friction[p] = r.friction;
+      P.released[p] = r.released;
+      if (r.broke)
+        mine.push_back({s.step, static_cast<int>(p), i, j, r.break_fn, r.break_fs, P.cohesion[p]});
+    }
+    if (!mine.empty()) {
+#pragma omp critical
+      s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
+    }
+  }
+  std::sort(s.breaks.begin(), s.breaks.end(),
+            [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
+
+  // 2-4. walls, gather, integrate
+  const double dz0 = s.walls[0].vz * dt, dz1 = s.walls[1].vz * dt;
+  double wall_work = 0.0;
+  bool bad = false;
+#pragma omp parallel for reduction(|| : bad) schedule(static)
+  for (long e = 0; e < ne; ++e) {
+    const Vec3 du = E.u[e] - E.u_prev[e], dphi = E.phi[e] - E.phi_prev[e];
+    Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+    for (int w = 0; w < 2; ++w) {
+      const Wall& W = s.walls[w];
+      WallContacts& C = s.wall_contacts[w];
+      const double dzw = w == 0 ? dz0 : dz1;
+      const double gap = W.outward * (W.z - E.u[e].z());
+      const double dgap = W.outward * (dzw - du.z());
+      const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], m,
+                                  s.cfg.walls, dt);
+      C.fn[e] = r.fn;
+      C.fs[e] = r.fs;
+      C.f[e] = r.force;
+      C.m[e] = r.moment;
+      C.viscous[e] = r.viscous;
+      C.friction[e] = r.friction;
+      F += r.force;
+      M += r.moment;
+    }
+    for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
+      const int g = s.gather_pair[k];
+      const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
+      if (g > 0) F += P.f_on_i[p]; else F -= P.f_on_i[p];
+      M += P.m_on_ij[p];
+    }
+    E.force[e] = F;
+    E.moment[e] = M;
+    E.v[e] += (dt / m.m0) * F;                    // eq. (1), translation
+    E.omega[e] += (dt / m.I0()) * M;              // eq. (1), rotation
+    E.u_prev[e] = E.u[e];
+    E.u[e] += dt * E.v[e];
+    E.phi_prev[e] = E.phi[e];
+    E.phi[e] += dt * E.omega[e];
+    if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad = true;
+  }
+
+  // 5. walls, ledger
+  for (long e = 0; e < ne; ++e)  // fixed order: the same sum for any thread count
+    wall_work += s.wall_contacts[0].f[e].z() * dz0 + s.wall_contacts[1].f[e].z() * dz1;
+  s.ledger.wall_work += wall_work;
+  for (long p = 0; p < np; ++p) {
+    s.ledger.viscous += P.viscous[p];
+    s.ledger.friction += P.friction[p];
+    s.ledger.released += P.released[p];
+  }
+  for (const auto& C : s.wall_contacts)
+    for (long e = 0; e < ne; ++e) {
+      s.ledger.viscous += C.viscous[e];
+      s.ledger.friction += C.friction[e];
+    }
+  s.walls[0].z += dz0;
+  s.walls[1].z += dz1;
+  ++s.step;
+
+  if (bad && !s.non_finite.found) {
+    for (long e = 0; e < ne; ++e) {
+      const char* what = !E.force[e].allFinite()    ? "force"
+                         : !E.moment[e].allFinite() ? "moment"
+                         : !E.u[e].allFinite()      ? "position"
+                                                    : nullptr;
+      if (what) {
+        s.non_finite = {true, s.step, static_cast<int>(e), what};
+        break;
+      }
+    }
+  }
+
+  // 6. contact search by the displacement criterion
+  if (max_displacement_since_search(s) > 0.5 * s.skin) search_contacts(s);
+}
+
+Observation observe(const Simulation& s) {
+  const Material& m = s.cfg.material;
+  Observation o{};
+  const double gap = s.walls[1].z - s.walls[0].z;
+  o.strain_wall_gap = (s.ref.gap0 - gap) / s.ref.gap0;
+  double zt = 0.0, zb = 0.0;
+  for (int e : s.ref.top_layer) zt += s.el.u[e].z();
+  for (int e : s.ref.bottom_layer) zb += s.el.u[e].z();
+  const double layers = zt / s.ref.top_layer.size() - zb / s.ref.bottom_layer.size();
+  o.strain_end_layers = (s.ref.layers0 - layers) / s.ref.layers0;
+  double max_phi = 0.0;
+  for (std::size_t e = 0; e < s.el.size(); ++e) {
+    o.force_top -= s.wall_contacts[1].f[e].z();
+    o.force_bottom += s.wall_contacts[0].f[e].z();
+    o.kinetic_translation += 0.5 * m.m0 * s.el.v[e].squaredNorm();
+    o.kinetic_rotation += 0.5 * m.I0() * s.el.omega[e].squaredNorm();
+    max_phi = std::max(max_phi, s.el.phi[e].norm());
+    for (const auto& C : s.wall_contacts) {
+      const double kw = s.cfg.walls.stiffness_factor;
+      o.elastic_stored += 0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
+                          0.5 * C.fs[e].squaredNorm() / (kw * m.ks);
+    }
+  }
+  o.max_rotation_deg = max_phi * 180.0 / M_PI;
+  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
+    if (s.pairs.state[p] == PairState::bonded) ++o.intact_bonds;
+    else if (s.pairs.fn[p] > 0.0) ++o.contacts;
+    o.elastic_stored += elastic_energy(s.pairs.fn[p], s.pairs.fs[p], m);
+  }
+  return o;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,1 @@
+# Report generation checks (label: unit); the report scripts live beside this file.

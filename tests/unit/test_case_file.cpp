@@ -1,0 +1,97 @@
+// Case files: the paper's cases parse to Table 2; typos and unphysical values are named.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "rockdem/case_file.hpp"
+
+using namespace rockdem;
+using Catch::Matchers::Contains;
+
+namespace {
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string error_of(const std::string& text) {
+  try {
+    parse_case(text, "t.toml");
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  REQUIRE(p != std::string::npos);
+  return s.replace(p, from.size(), to);
+}
+const std::string case_a = read(ROCKDEM_CASES_DIR "/case_a.toml");
+}  // namespace
+
+TEST_CASE("case A holds Table 2", "[case]") {
+  const CaseConfig c = parse_case(case_a, "case_a.toml");
+  CHECK(c.material.r0 == 0.05);
+  CHECK(c.material.m0 == 1.12);
+  CHECK(c.material.ks == 1e6);
+  CHECK(c.material.kn == 1e6);
+  CHECK(c.material.kr == Approx(2 * 0.05 * 1e6).epsilon(1e-15));  // kr = 2 r0 ks
+  CHECK(c.material.c == 127.0);
+  CHECK(c.material.mu == 0.6);
+  CHECK(c.loading.dt == 1e-4);
+  CHECK(c.loading.strain_rate == 1e-3);
+  CHECK(c.total_steps() == 100000);  // e = 0.010 at t = 10 s
+  CHECK(c.model.rotation_slip == RotationSlip::contact_point);
+}
+
+TEST_CASE("case B differs from A only in the weak bonds", "[case]") {
+  CaseConfig a = parse_case(case_a, "a"), b = read_case_file(ROCKDEM_CASES_DIR "/case_b.toml");
+  CHECK(b.sample.weak_fraction == 0.01);
+  b.name = a.name;
+  b.sample.weak_fraction = a.sample.weak_fraction;
+  b.sample.weak_seed = a.sample.weak_seed;
+  b.output.snapshot_strains = a.output.snapshot_strains;
+  CHECK(case_to_toml(a) == case_to_toml(b));
+}
+
+TEST_CASE("a written case reads back the same", "[case]") {
+  const CaseConfig c = parse_case(case_a, "a");
+  CHECK(case_to_toml(parse_case(case_to_toml(c), "round")) == case_to_toml(c));
+}
+
+TEST_CASE("errors name file - line and key", "[case]") {
+  SECTION("unknown key, with a suggestion") {
+    const auto e = error_of(replace(case_a, "cohesion = 127.0", "cohesoin = 127.0"));
+    CHECK_THAT(e, Contains("t.toml:15: material.cohesoin: unknown key"));
+    CHECK_THAT(e, Contains("did you mean 'cohesion'"));
+  }
+  SECTION("unknown section") {
+    CHECK_THAT(error_of(case_a + "\n[wals]\nfriction = 1\n"), Contains("wals: unknown key (did you mean 'walls'?)"));
+  }
+  SECTION("negative radius") {
+    CHECK_THAT(error_of(replace(case_a, "radius = 0.05", "radius = -0.05")),
+               Contains("t.toml:6: sample.radius: must be > 0 (got -0.05)"));
+  }
+  SECTION("damping above one") {
+    CHECK_THAT(error_of(replace(case_a, "damping_shear = 0.2", "damping_shear = 1.5")),
+               Contains("material.damping_shear: must be in [0, 1]"));
+  }
+  SECTION("wrong type") {
+    CHECK_THAT(error_of(replace(case_a, "friction = 0.6        # mu", "friction = \"high\" # mu")),
+               Contains("material.friction: must be a number"));
+  }
+  SECTION("missing value") {
+    CHECK_THAT(error_of(replace(case_a, "time_step = 1.0e-4", "")),
+               Contains("loading.time_step: required value is missing"));
+  }
+  SECTION("unknown option value") {
+    CHECK_THAT(error_of(replace(case_a, "\"contact_point\"", "\"contact_pont\"")),
+               Contains("model.rotation_slip: unknown value 'contact_pont'"));
+  }
+  SECTION("not TOML") {
+    CHECK_THAT(error_of("name = \n"), Contains("t.toml: not valid TOML"));
+  }
+}

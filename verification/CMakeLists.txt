@@ -1,0 +1,1 @@
+# Verification cases (label: verification); each folder is added here.
