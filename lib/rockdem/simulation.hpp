@@ -14,6 +14,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "case_config.hpp"
@@ -69,7 +70,16 @@ struct Simulation {
   double nominal_strain() const { return cfg.loading.strain_rate * time(); }
 };
 
+// The case's fcc block with its bonds, cohesions and the two walls.
 Simulation make_simulation(const CaseConfig& cfg);
+
+// Any arrangement (tests, verification): elements at `positions`, the pairs `bonds` bonded
+// with `cohesion` each (zero force at their initial distance), and the walls touching the
+// extreme elements when `walls` is true, else far away and still. Velocities start at zero;
+// set sim.el.v / omega and sim.el.u_prev = u - dt v to start moving.
+Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& positions,
+                           const std::vector<std::pair<int, int>>& bonds,
+                           const std::vector<double>& cohesion, bool walls);
 void advance(Simulation& sim);  // one step; sets sim.non_finite if anything became NaN/inf
 
 // Observables of the current state.

@@ -112,49 +112,60 @@ double max_displacement_since_search(const Simulation& s) {
 }  // namespace
 
 Simulation make_simulation(const CaseConfig& cfg) {
+  const FccBlock block = fcc_block(cfg.sample.grid, cfg.material.r0);
+  return make_simulation(cfg, block.positions, block.bonds,
+                         bond_cohesions(block.bonds.size(), cfg.material.c,
+                                        cfg.sample.weak_fraction, cfg.sample.weak_seed),
+                         true);
+}
+
+Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& positions,
+                           const std::vector<std::pair<int, int>>& bonds,
+                           const std::vector<double>& cohesion, bool walls) {
   Simulation s;
   s.cfg = cfg;
   const Material& m = cfg.material;
-  FccBlock block = fcc_block(cfg.sample.grid, m.r0);
-  const std::size_t n = block.positions.size();
+  const std::size_t n = positions.size();
   s.el.resize(n);
-  s.el.u = block.positions;
-  s.el.u_prev = block.positions;
+  s.el.u = positions;
+  s.el.u_prev = positions;
 
-  const std::size_t nb = block.bonds.size();
+  const std::size_t nb = bonds.size();
   s.pairs.resize(nb);
   s.pairs.bonds_initial = nb;
-  const auto cohesion =
-      bond_cohesions(nb, m.c, cfg.sample.weak_fraction, cfg.sample.weak_seed);
   for (std::size_t p = 0; p < nb; ++p) {
-    s.pairs.i[p] = block.bonds[p].first;
-    s.pairs.j[p] = block.bonds[p].second;
+    s.pairs.i[p] = std::min(bonds[p].first, bonds[p].second);
+    s.pairs.j[p] = std::max(bonds[p].first, bonds[p].second);
     s.pairs.state[p] = PairState::bonded;
     s.pairs.cohesion[p] = cohesion[p];
   }
 
-  Vec3 lo = block.positions[0], hi = block.positions[0];
-  for (const Vec3& p : block.positions) {
+  Vec3 lo = positions[0], hi = positions[0];
+  for (const Vec3& p : positions) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
   const double tol = 1e-9 * m.r0;
   double ztop = 0.0, zbot = 0.0;
   for (std::size_t e = 0; e < n; ++e) {
-    if (block.positions[e].z() > hi.z() - tol) s.ref.top_layer.push_back(static_cast<int>(e));
-    if (block.positions[e].z() < lo.z() + tol) s.ref.bottom_layer.push_back(static_cast<int>(e));
+    if (positions[e].z() > hi.z() - tol) s.ref.top_layer.push_back(static_cast<int>(e));
+    if (positions[e].z() < lo.z() + tol) s.ref.bottom_layer.push_back(static_cast<int>(e));
   }
-  for (int e : s.ref.top_layer) ztop += block.positions[e].z();
-  for (int e : s.ref.bottom_layer) zbot += block.positions[e].z();
+  for (int e : s.ref.top_layer) ztop += positions[e].z();
+  for (int e : s.ref.bottom_layer) zbot += positions[e].z();
   s.ref.layers0 = ztop / s.ref.top_layer.size() - zbot / s.ref.bottom_layer.size();
   s.ref.gap0 = hi.z() - lo.z() + 2.0 * m.r0;
   s.ref.area_envelope = (hi.x() - lo.x() + 2.0 * m.r0) * (hi.y() - lo.y() + 2.0 * m.r0);
   s.ref.area_centres = (hi.x() - lo.x()) * (hi.y() - lo.y());
 
-  // walls touch the end spheres at t = 0 and close the gap at strain_rate * gap0
-  const double speed = 0.5 * cfg.loading.strain_rate * s.ref.gap0;
-  s.walls[0] = Wall{lo.z() - m.r0, +speed, -1.0};
-  s.walls[1] = Wall{hi.z() + m.r0, -speed, +1.0};
+  if (walls) {  // touching the end spheres at t = 0, closing the gap at strain_rate * gap0
+    const double speed = 0.5 * cfg.loading.strain_rate * s.ref.gap0;
+    s.walls[0] = Wall{lo.z() - m.r0, +speed, -1.0};
+    s.walls[1] = Wall{hi.z() + m.r0, -speed, +1.0};
+  } else {
+    s.walls[0] = Wall{-1e30, 0.0, -1.0};
+    s.walls[1] = Wall{+1e30, 0.0, +1.0};
+  }
   for (auto& wc : s.wall_contacts) wc.resize(n);
 
   s.skin = 0.2 * m.r0;
