@@ -1,0 +1,255 @@
+#include "verify.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace verif {
+
+double Json::num() const {
+  if (type != Type::number) throw std::runtime_error("json: expected a number");
+  return x;
+}
+const std::string& Json::str() const {
+  if (type != Type::string) throw std::runtime_error("json: expected a string");
+  return s;
+}
+const Json& Json::at(const std::string& key) const {
+  if (type != Type::object) throw std::runtime_error("json: not an object, looking for '" + key + "'");
+  const auto it = o.find(key);
+  if (it == o.end()) throw std::runtime_error("json: missing key '" + key + "'");
+  return it->second;
+}
+
+namespace {
+struct Parser {
+  const std::string& t;
+  std::size_t p = 0;
+  [[noreturn]] void fail(const char* what) const {
+    throw std::runtime_error(std::string("json: ") + what + " at offset " + std::to_string(p));
+  }
+  void ws() {
+    while (p < t.size() && (t[p] == ' ' || t[p] == '\n' || t[p] == '\t' || t[p] == '\r')) ++p;
+  }
+  bool lit(const char* w) {
+    const std::string s(w);
+    if (t.compare(p, s.size(), s) != 0) return false;
+    p += s.size();
+    return true;
+  }
+  std::string string() {
+    if (t[p] != '"') fail("expected a string");
+    ++p;
+    std::string out;
+    while (p < t.size() && t[p] != '"') {
+      if (t[p] == '\\') {
+        ++p;
+        if (p >= t.size()) fail("unterminated escape");
+        const char c = t[p];
+        out += c == 'n' ? '\n' : c == 't' ? '\t' : c;  // \" \\ \/ kept literally
+      } else {
+        out += t[p];
+      }
+      ++p;
+    }
+    if (p >= t.size()) fail("unterminated string");
+    ++p;
+    return out;
+  }
+  Json value() {
+    ws();
+    if (p >= t.size()) fail("unexpected end");
+    Json v;
+    const char c = t[p];
+    if (c == '{') {
+      v.type = Json::Type::object;
+      ++p;
+      ws();
+      if (t[p] == '}') { ++p; return v; }
+      for (;;) {
+        ws();
+        const std::string k = string();
+        ws();
+        if (t[p] != ':') fail("expected ':'");
+        ++p;
+        v.o[k] = value();
+        ws();
+        if (t[p] == ',') { ++p; continue; }
+        if (t[p] == '}') { ++p; return v; }
+        fail("expected ',' or '}'");
+      }
+    }
+    if (c == '[') {
+      v.type = Json::Type::array;
+      ++p;
+      ws();
+      if (t[p] == ']') { ++p; return v; }
+      for (;;) {
+        v.a.push_back(value());
+        ws();
+        if (t[p] == ',') { ++p; continue; }
+        if (t[p] == ']') { ++p; return v; }
+        fail("expected ',' or ']'");
+      }
+    }
+    if (c == '"') {
+      v.type = Json::Type::string;
+      v.s = string();
+      return v;
+    }
+    if (lit("true")) { v.type = Json::Type::boolean; v.b = true; return v; }
+    if (lit("false")) { v.type = Json::Type::boolean; return v; }
+    if (lit("null")) return v;
+    const char* begin = t.c_str() + p;
+    char* end = nullptr;
+    v.x = std::strtod(begin, &end);
+    if (end == begin) fail("bad value");
+    p += static_cast<std::size_t>(end - begin);
+    v.type = Json::Type::number;
+    return v;
+  }
+};
+}  // namespace
+
+Json parse_json(const std::string& text) {
+  Parser ps{text};
+  Json v = ps.value();
+  ps.ws();
+  if (ps.p != text.size()) ps.fail("trailing characters");
+  return v;
+}
+
+Json read_json(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_json(ss.str());
+}
+
+bool within(double measured, const Tol& t) {
+  if (!std::isfinite(measured)) return false;
+  return std::fabs(measured - t.expected) <= std::max(t.abs_tol, t.rel_tol * std::fabs(t.expected));
+}
+
+Check::Check(std::string case_name, const std::string& expected_path, std::string csv_path)
+    : case_(std::move(case_name)), csv_(std::move(csv_path)), doc_(read_json(expected_path)) {}
+
+Tol Check::tol(const std::string& quantity) const {
+  const Json& q = doc_.at("quantities").at(quantity);
+  return {q.at("expected").num(), q.at("rel_tol").num(), q.at("abs_tol").num()};
+}
+
+bool Check::compare(const std::string& quantity, double measured) {
+  return compare(quantity, measured, tol(quantity));
+}
+bool Check::compare(const std::string& quantity, double measured, const Tol& t) {
+  const bool ok = within(measured, t);
+  rows_.push_back({quantity, measured, t, ok});
+  return ok;
+}
+bool Check::control(const std::string& quantity, double measured) {
+  const Tol t = tol(quantity);
+  const bool rejected = !within(measured, t);
+  rows_.push_back({"control:" + quantity, measured, t, rejected});
+  ++controls_;
+  return rejected;
+}
+
+int Check::finish() {
+  std::ofstream f(csv_);
+  f << "case,quantity,measured,expected,rel_tol,abs_tol,pass\n";
+  bool all = true;
+  for (const Row& r : rows_) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%s,%.12g,%.12g,%.3g,%.3g,%d\n", case_.c_str(),
+                  r.quantity.c_str(), r.measured, r.tol.expected, r.tol.rel_tol, r.tol.abs_tol,
+                  r.pass ? 1 : 0);
+    f << line;
+    std::printf("%-4s %-44s measured %-14.8g expected %-14.8g rel %.1e abs %.1e\n",
+                r.pass ? "ok" : "FAIL", r.quantity.c_str(), r.measured, r.tol.expected,
+                r.tol.rel_tol, r.tol.abs_tol);
+    all = all && r.pass;
+  }
+  if (!f) {
+    std::printf("FAIL cannot write %s\n", csv_.c_str());
+    return 1;
+  }
+  if (controls_ == 0) {
+    std::printf("FAIL no negative control ran\n");
+    return 1;
+  }
+  std::printf("%s: %s\n", case_.c_str(), all ? "passed" : "FAILED");
+  return all ? 0 : 1;
+}
+
+rockdem::CaseConfig config_from(const Json& p) {
+  rockdem::CaseConfig cfg;
+  rockdem::Material& m = cfg.material;
+  auto set = [&](const char* key, double& field) {
+    if (p.has(key)) field = p.at(key).num();
+  };
+  set("r0", m.r0);
+  set("m0", m.m0);
+  set("kn", m.kn);
+  set("ks", m.ks);
+  set("kr", m.kr);
+  set("c", m.c);
+  set("mu", m.mu);
+  set("hn", m.hn);
+  set("hs", m.hs);
+  set("hr", m.hr);
+  set("dt", cfg.loading.dt);
+  set("mu_wall", cfg.walls.mu);
+  set("wall_factor", cfg.walls.stiffness_factor);
+  cfg.loading.strain_rate = 0.0;
+  return cfg;
+}
+
+void set_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& v) {
+  sim.el.v[e] = v;
+  sim.el.u_prev[e] = sim.el.u[e] - sim.cfg.loading.dt * v;
+}
+void set_angular_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& w) {
+  sim.el.omega[e] = w;
+  sim.el.phi_prev[e] = sim.el.phi[e] - sim.cfg.loading.dt * w;
+}
+
+}  // namespace verif
+
+namespace verif {
+rockdem::Simulation make_pair(const rockdem::CaseConfig& cfg, const rockdem::Vec3& axis,
+                              bool bonded, double c, double gap) {
+  const double a = 2.0 * cfg.material.r0 + gap;
+  const std::vector<rockdem::Vec3> pos{rockdem::Vec3::Zero(), a * axis};
+  std::vector<std::pair<int, int>> bonds;
+  std::vector<double> coh;
+  if (bonded) {
+    bonds.push_back({0, 1});
+    coh.push_back(c);
+  }
+  return rockdem::make_simulation(cfg, pos, bonds, coh, false);
+}
+}  // namespace verif
+
+#include "rockdem/pair_kinematics.hpp"
+
+namespace verif {
+void bonds_at_rest_at_t(rockdem::Simulation& sim) {
+  const rockdem::Material& m = sim.cfg.material;
+  auto& P = sim.pairs;
+  const auto& E = sim.el;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    if (P.state[p] != rockdem::PairState::bonded) continue;
+    const int i = P.i[p], j = P.j[p];
+    const rockdem::PairKinematics k =
+        rockdem::pair_kinematics(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i]);
+    const rockdem::Vec3 ds_rot = rockdem::rotational_slip(
+        sim.cfg.model.rotation_slip, true, E.phi[i] - E.phi_prev[i], E.phi[j] - E.phi_prev[j], k.n, m.r0);
+    P.fn[p] = m.kn * k.dn;                       // fn(t) = fn(t - dt) - kn dn = 0
+    P.fs[p] = -(m.ks * k.ds + m.ks_rot() * ds_rot);  // fs(t) = fs(t - dt) + ks ds + ... = 0
+  }
+}
+}  // namespace verif

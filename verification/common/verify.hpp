@@ -1,0 +1,95 @@
+// verify.hpp: the small driver shared by the verification cases.
+//
+//   * a minimal JSON reader for expected.json (objects, arrays, numbers, strings, booleans);
+//   * the one comparison every case uses, two-sided:
+//       pass  <=>  |measured - expected| <= max(abs_tol, rel_tol * |expected|)
+//     (rel_tol a fraction of the expected value, abs_tol in the quantity's own unit);
+//   * Check: reads expected.json, compares named quantities, runs negative controls
+//     (a comparison that must FAIL), writes <case>.csv with the header
+//       case,quantity,measured,expected,rel_tol,abs_tol,pass
+//     where a negative-control row is named "control:<quantity>" and pass = 1 means the
+//     control was rejected, as it must be.
+// Tested by verification/common/selftest.cpp (ctest verification.selftest).
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rockdem/case_config.hpp"
+#include "rockdem/simulation.hpp"
+
+namespace verif {
+
+struct Json {
+  enum class Type { null, boolean, number, string, array, object } type = Type::null;
+  bool b = false;
+  double x = 0.0;
+  std::string s;
+  std::vector<Json> a;
+  std::map<std::string, Json> o;
+
+  double num() const;                           // throws unless a number
+  const std::string& str() const;               // throws unless a string
+  const Json& at(const std::string& key) const; // throws, naming the key, if missing
+  bool has(const std::string& key) const { return type == Type::object && o.count(key) > 0; }
+};
+Json parse_json(const std::string& text);  // throws std::runtime_error with the offset
+Json read_json(const std::string& path);
+
+struct Tol {
+  double expected, rel_tol, abs_tol;
+};
+bool within(double measured, const Tol& t);
+
+struct Row {
+  std::string quantity;
+  double measured;
+  Tol tol;
+  bool pass;
+};
+
+class Check {
+ public:
+  Check(std::string case_name, const std::string& expected_path, std::string csv_path);
+  const Json& params() const { return doc_.at("parameters"); }
+  double param(const std::string& key) const { return params().at(key).num(); }
+  Tol tol(const std::string& quantity) const;  // from expected.json "quantities"
+  // Compare with expected.json's entry for `quantity` (or an explicit Tol); records a row.
+  bool compare(const std::string& quantity, double measured);
+  bool compare(const std::string& quantity, double measured, const Tol& t);
+  // A negative control: `measured` comes from a deliberately wrong run; the comparison with
+  // the entry for `quantity` must fail. Records a "control:" row.
+  bool control(const std::string& quantity, double measured);
+  const std::vector<Row>& rows() const { return rows_; }
+  int finish();  // writes the CSV, prints a table; 0 if every row passed and >= 1 control ran
+ private:
+  std::string case_, csv_;
+  Json doc_;
+  std::vector<Row> rows_;
+  int controls_ = 0;
+};
+
+// The case's material and numerics from expected.json "parameters" (missing keys keep the
+// library defaults; the keys used are r0, m0, kn, ks, kr, c, mu, hn, hs, hr, dt, mu_wall,
+// wall_factor). Strain rate zero: walls do not move.
+rockdem::CaseConfig config_from(const Json& params);
+// Start element e moving: v at t - dt/2 and u(t - dt) = u - dt v (the leapfrog state).
+void set_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& v);
+void set_angular_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& w);
+// make_simulation() starts every bond at zero force, but the first increment of eqs. (2)-(3)
+// is measured from u(t - dt): with initial velocities the bond's rest state would be the one
+// at t - dt. This sets each intact bond's force history (fn, fs at t - dt) to minus its first
+// increment, so that the force at t is zero: the rest state is the arrangement at t. (The
+// shear history is then turned into the new tangent plane, an O((v dt / r0)^2) change.)
+// Call after the set_velocity calls.
+void bonds_at_rest_at_t(rockdem::Simulation& sim);
+
+}  // namespace verif
+
+namespace verif {
+// Two elements 2 r0 + gap apart along `axis` (unit), i = 0 at the origin, bonded with cohesion c
+// when `bonded`, walls far away.
+rockdem::Simulation make_pair(const rockdem::CaseConfig& cfg, const rockdem::Vec3& axis,
+                              bool bonded, double c, double gap = 0.0);
+}  // namespace verif

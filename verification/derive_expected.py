@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""Derive the expected values of the verification cases from their analytic solutions.
+
+Independent of the library: only the formulas of each case's README, evaluated here with
+numpy, and written to <case>/expected.json together with the case's parameters. Run it after
+changing a formula or a parameter:  /usr/bin/python3 verification/derive_expected.py
+"""
+import json
+import math
+import os
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# The paper's Table 2 element (Matsuda & Iwase 2002); kr = 2 r0 ks as the text says.
+PAPER = dict(r0=0.05, m0=1.12, kn=1.0e6, ks=1.0e6, kr=1.0e5, c=127.0, mu=0.6)
+
+
+def q(expected, rel_tol, abs_tol, why):
+    return dict(expected=float(expected), rel_tol=rel_tol, abs_tol=abs_tol, why=why)
+
+
+def write(case, parameters, quantities):
+    path = os.path.join(HERE, case, "expected.json")
+    with open(path, "w") as f:
+        json.dump(dict(case=case, parameters=parameters, quantities=quantities), f, indent=2)
+        f.write("\n")
+
+
+def case01():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-5, v_rel=0.1, steps=20000)
+    w = math.sqrt(2 * p["kn"] / p["m0"])          # relative coordinate, reduced mass m0/2
+    wdt = w * p["dt"]
+    write("01_pair_normal_oscillation", p, dict(
+        period=q(2 * math.pi / w, 1e-4, 0.0,
+                 f"Verlet frequency error (w dt)^2/24 = {wdt**2/24:.1e}; crossing interpolation "
+                 "averages out over ~40 periods"),
+        amplitude=q(p["v_rel"] / w, 1e-4, 0.0,
+                    f"leapfrog amplitude excess (w dt)^2/8 = {wdt**2/8:.1e} plus peak sampling "
+                    f"(w dt)^2/8"),
+        energy_fluctuation=q(wdt / 2, 1e-3, 0.0,
+                             "E_n = E(1 + (w dt/2) sin(2 w t_n)) exactly for leapfrog with the "
+                             f"half-step KE; sampling of the extreme phase (w dt)^2/2 = {wdt**2/2:.1e}"),
+        energy_drift=q(0.0, 0.0, 1e-10,
+                       "shadow energy conserved exactly by the linear leapfrog; round-off ~1e-16 "
+                       "per step over 2e4 steps"),
+    ))
+
+
+if __name__ == "__main__":
+    for f in [case01]:
+        f()
