@@ -19,13 +19,14 @@ struct ElasticForces {
 };
 
 inline ElasticForces elastic_increment(double fn_prev, const Vec3& fs_turned, double dn,
-                                       const Vec3& ds, const Vec3& ds_rot, const Material& m) {
+                                       const Vec3& ds, const Vec3& ds_rot, const PairConstants& m) {
   return {fn_prev - m.kn * dn,                               // eqs. (7), (10)
-          fs_turned + m.ks * ds + m.ks_rot() * ds_rot};      // eqs. (8), (9), (11)
+          fs_turned + m.ks * ds + m.ks_rot * ds_rot};        // eqs. (8), (9), (11)
 }
 
 inline bool bond_fails(double fn, const Vec3& fs, double c, double mu) {
-  return fs.norm() >= c + mu * fn;  // eq. (12)
+  const double limit = c + mu * fn;  // eq. (12): |fs| >= limit, compared squared (no sqrt)
+  return limit <= 0.0 || fs.squaredNorm() >= limit * limit;
 }
 
 }  // namespace rockdem

@@ -57,6 +57,23 @@ struct Walls {
   double stiffness_factor = 1.0; // wall contact stiffness = factor * kn (normal), factor * ks (shear)
 };
 
+// The constants the pair law uses, derived from a Material once (not per pair and step).
+struct PairConstants {
+  double r0, kn, ks, ks_rot, mu;
+  double an, as, b_over_r0;  // eqs. (15), (16), (17) / r0
+  PairConstants(const Material& m)  // implicit: a law may be called with a Material
+      : r0(m.r0), kn(m.kn), ks(m.ks), ks_rot(m.ks_rot()), mu(m.mu), an(m.an()), as(m.as()),
+        b_over_r0(m.b() / m.r0) {}
+};
+
+// The constants of the wall contact: a flat element with stiffness factor * (kn, ks).
+struct WallConstants {
+  double r0, kw, ksw, mu, an, as;  // an, as: eqs. (15), (16) with kw, ksw
+  WallConstants(const Material& m, const Walls& w)
+      : r0(m.r0), kw(w.stiffness_factor * m.kn), ksw(w.stiffness_factor * m.ks), mu(w.mu),
+        an(2.0 * m.hn * std::sqrt(m.m0 * kw)), as(2.0 * m.hs * std::sqrt(m.m0 * ksw)) {}
+};
+
 struct Loading {
   double strain_rate = 1e-3;   // nominal rate of wall-gap closure / initial gap, 1/s
   double final_strain = 0.010; // run ends when the nominal strain reaches this

@@ -20,7 +20,7 @@
 namespace rockdem {
 
 // Elastic energy held by a pair's springs, J (the ledger's "stored" term).
-inline double elastic_energy(double fn, const Vec3& fs, const Material& m) {
+inline double elastic_energy(double fn, const Vec3& fs, const PairConstants& m) {
   return 0.5 * fn * fn / m.kn + 0.5 * fs.squaredNorm() / m.ks;
 }
 
@@ -37,9 +37,9 @@ struct PairStep {
   double break_fn, break_fs;  // trial forces that met eq. (12), N
 };
 
-inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
+[[gnu::always_inline]] inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
                          const Vec3& dphi_j, PairState state, double cohesion, double fn_prev,
-                         const Vec3& fs_prev, const Material& m, RotationSlip reading,
+                         const Vec3& fs_prev, const PairConstants& m, RotationSlip reading,
                          double dt) {
   const PairKinematics k = pair_kinematics(d, d_prev);
   PairStep out{state, 0.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0, 0.0, 0.0, false, 0.0, 0.0};
@@ -65,7 +65,7 @@ inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
     const double overlap = 2.0 * m.r0 - k.dist;
     if (overlap <= 0.0) return out;  // apart: no force, history cleared
     out.fn = contact_normal_force(m.kn, overlap);
-    const Vec3 trial = fs_turned + m.ks * k.ds + m.ks_rot() * ds_rot;  // eq. (11)
+    const Vec3 trial = fs_turned + m.ks * k.ds + m.ks_rot * ds_rot;    // eq. (11)
     const Slip s = coulomb_slip(trial, out.fn, m.mu, m.ks);          // eqs. (13)-(14)
     if (out.broke) out.released -= elastic_energy(out.fn, trial, m);
     out.fs = s.fs;

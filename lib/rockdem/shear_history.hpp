@@ -6,8 +6,8 @@
 // therefore turned with the pair, by two exact rotations (magnitude kept to round-off):
 //   1. the smallest rotation taking n' = d'/|d'| to n = d/|d|   (Rodrigues, axis n' x n);
 //   2. a twist about n by the mean spin of the two elements, t = (dphi_i + dphi_j).n / 2,
-//      applied as the exact rotation by atan(t) (= t to O(t^3); t ~ 1e-6 rad per step here),
-//      which needs no trigonometric call.
+//      to second order, f (1 - t^2/2) + t n x f: the angle is right to O(t^3) and the
+//      magnitude to O(t^4) (t ~ 1e-6 rad per step here), with no trigonometric call.
 // Any residual normal component from round-off is removed. (YADE's ScGeom does the same to
 // first order.)
 #pragma once
@@ -21,10 +21,7 @@ inline Vec3 rotate_shear_history(const Vec3& fs, const Vec3& n_prev, const Vec3&
   const double cosa = n_prev.dot(n);
   // Rodrigues for unit vectors a -> b: R x = cos x + (a x b) x x + (a x b)((a x b).x)/(1 + cos)
   Vec3 f = cosa * fs + axis.cross(fs) + axis * (axis.dot(fs) / (1.0 + cosa));
-  if (twist != 0.0) {
-    const double scale = 1.0 / std::sqrt(1.0 + twist * twist);  // cos(atan t)
-    f = scale * (f + twist * n.cross(f));
-  }
+  f = (1.0 - 0.5 * twist * twist) * f + twist * n.cross(f);
   return f - f.dot(n) * n;
 }
 

@@ -38,7 +38,6 @@ struct Pairs {
   // per-step results of the pair law, gathered onto the elements
   std::vector<Vec3> f_on_i;      // total force on i from j (elastic + viscous), N
   std::vector<Vec3> m_on_ij;     // moment on i and on j (equal, eq. 19), N m
-  std::vector<double> viscous, friction, released;  // this step's ledger terms, J
   std::size_t bonds_initial = 0;
 
   std::size_t size() const { return i.size(); }
@@ -56,8 +55,6 @@ struct WallContacts {          // per element, one slot per wall
   std::vector<Vec3> fs;        // shear force on the element from the wall, N
   std::vector<double> fn;      // normal force, compression positive, N
   std::vector<Vec3> f;         // total force on the element from the wall this step, N
-  std::vector<Vec3> m;         // moment on the element from the wall this step, N m
-  std::vector<double> viscous, friction;  // this step's ledger terms, J
   void resize(std::size_t n);
 };
 

@@ -21,9 +21,9 @@ struct ViscousForces {
 };
 
 inline ViscousForces viscous_forces(double dn, const Vec3& ds, const Vec3& ds_rot,
-                                    const Vec3& n, const Material& m, double dt) {
-  return {(m.an() * dn / dt) * n,                                  // eqs. (15), (20)
-          (m.as() * ds + (m.b() / m.r0) * ds_rot) / dt};          // eqs. (16), (17), (20)
+                                    const Vec3& n, const PairConstants& m, double dt) {
+  return {(m.an * dn / dt) * n,                                    // eqs. (15), (20)
+          (m.as * ds + m.b_over_r0 * ds_rot) / dt};               // eqs. (16), (17), (20)
 }
 
 }  // namespace rockdem

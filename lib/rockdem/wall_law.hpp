@@ -26,24 +26,22 @@ struct WallStep {
 
 // gap: distance from the element centre to the wall plane along e (> 0 while inside);
 // dgap: its change over the step; du, dphi: the element's increments over the step.
-inline WallStep wall_law(double gap, double dgap, const Vec3& e, const Vec3& du,
-                         const Vec3& dphi, const Vec3& fs_prev, const Material& m,
-                         const Walls& w, double dt) {
+[[gnu::always_inline]] inline WallStep wall_law(double gap, double dgap, const Vec3& e, const Vec3& du,
+                         const Vec3& dphi, const Vec3& fs_prev, const WallConstants& w,
+                         double dt) {
   WallStep out{0.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0, 0.0};
-  const double overlap = m.r0 - gap;
+  const double overlap = w.r0 - gap;
   if (overlap <= 0.0) return out;
-  const double kw = w.stiffness_factor * m.kn, ksw = w.stiffness_factor * m.ks;
-  Vec3 slip = -(du + m.r0 * dphi.cross(e));
+  Vec3 slip = -(du + w.r0 * dphi.cross(e));
   slip -= slip.dot(e) * e;
-  out.fn = contact_normal_force(kw, overlap);
-  const Slip s = coulomb_slip(fs_prev + ksw * slip, out.fn, w.mu, ksw);
+  out.fn = contact_normal_force(w.kw, overlap);
+  const Slip s = coulomb_slip(fs_prev + w.ksw * slip, out.fn, w.mu, w.ksw);
   out.fs = s.fs;
-  const double an = 2.0 * m.hn * std::sqrt(m.m0 * kw), as = 2.0 * m.hs * std::sqrt(m.m0 * ksw);
   // dgap > 0: the element moves away from the wall; the damper resists it (pulls toward it)
-  const Vec3 visc_n = (an * dgap / dt) * e, visc_s = (as / dt) * slip;
+  const Vec3 visc_n = (w.an * dgap / dt) * e, visc_s = (w.as / dt) * slip;
   const Vec3 shear = out.fs + visc_s;
   out.force = -out.fn * e + visc_n + shear;
-  out.moment = m.r0 * e.cross(shear);
+  out.moment = w.r0 * e.cross(shear);
   out.friction = s.dissipated;
   out.viscous = visc_n.dot(dgap * e) + visc_s.dot(slip);
   return out;

@@ -23,17 +23,11 @@ void Pairs::resize(std::size_t n) {
   fs.resize(n, Vec3::Zero());
   f_on_i.resize(n, Vec3::Zero());
   m_on_ij.resize(n, Vec3::Zero());
-  viscous.resize(n, 0.0);
-  friction.resize(n, 0.0);
-  released.resize(n, 0.0);
 }
 void WallContacts::resize(std::size_t n) {
   fs.assign(n, Vec3::Zero());
   fn.assign(n, 0.0);
   f.assign(n, Vec3::Zero());
-  m.assign(n, Vec3::Zero());
-  viscous.assign(n, 0.0);
-  friction.assign(n, 0.0);
 }
 
 namespace {
@@ -101,14 +95,6 @@ void search_contacts(Simulation& s) {
   rebuild_gather(s);
 }
 
-double max_displacement_since_search(const Simulation& s) {
-  double m2 = 0.0;
-  const long n = static_cast<long>(s.el.size());
-#pragma omp parallel for reduction(max : m2) schedule(static)
-  for (long e = 0; e < n; ++e) m2 = std::max(m2, (s.el.u[e] - s.u_at_search[e]).squaredNorm());
-  return std::sqrt(m2);
-}
-
 }  // namespace
 
 Simulation make_simulation(const CaseConfig& cfg) {
@@ -173,8 +159,19 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
   return s;
 }
 
+namespace {
+// Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
+// blocks in order: the rounding is the same whatever the number of threads.
+constexpr long kBlock = 1024;
+struct Partial {
+  double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
+};
+long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
+}  // namespace
+
 void advance(Simulation& s) {
-  const Material m = s.cfg.material;  // a local copy: its derived constants hoist out of loops
+  const PairConstants m(s.cfg.material);
+  const WallConstants wc(s.cfg.material, s.cfg.walls);
   const RotationSlip reading = s.cfg.model.rotation_slip;
   const double dt = s.cfg.loading.dt;
   Elements& E = s.el;
@@ -182,27 +179,32 @@ void advance(Simulation& s) {
   const long np = static_cast<long>(P.size());
   const long ne = static_cast<long>(E.size());
   s.breaks.clear();
+  std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
 
   // 1. pairs; each thread keeps its own break events, merged in pair order below
 #pragma omp parallel
   {
     std::vector<BreakEvent> mine;
 #pragma omp for schedule(static) nowait
-    for (long p = 0; p < np; ++p) {
-      const int i = P.i[p], j = P.j[p];
-      const PairStep r = pair_law(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i],
-                                  E.phi[i] - E.phi_prev[i], E.phi[j] - E.phi_prev[j],
-                                  P.state[p], P.cohesion[p], P.fn[p], P.fs[p], m, reading, dt);
-      P.state[p] = r.state;
-      P.fn[p] = r.fn;
-      P.fs[p] = r.fs;
-      P.f_on_i[p] = r.f_on_i;
-      P.m_on_ij[p] = r.moment;
-      P.viscous[p] = r.viscous;
-      P.friction[p] = r.friction;
-      P.released[p] = r.released;
-      if (r.broke)
-        mine.push_back({s.step, static_cast<int>(p), i, j, r.break_fn, r.break_fs, P.cohesion[p]});
+    for (long blk = 0; blk < blocks_of(np); ++blk) {
+      Partial sum;
+      for (long p = blk * kBlock; p < std::min(np, (blk + 1) * kBlock); ++p) {
+        const int i = P.i[p], j = P.j[p];
+        const PairStep r = pair_law(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i],
+                                    E.phi[i] - E.phi_prev[i], E.phi[j] - E.phi_prev[j],
+                                    P.state[p], P.cohesion[p], P.fn[p], P.fs[p], m, reading, dt);
+        P.state[p] = r.state;
+        P.fn[p] = r.fn;
+        P.fs[p] = r.fs;
+        P.f_on_i[p] = r.f_on_i;
+        P.m_on_ij[p] = r.moment;
+        sum.viscous += r.viscous;
+        sum.friction += r.friction;
+        sum.released += r.released;
+        if (r.broke)
+          mine.push_back({s.step, static_cast<int>(p), i, j, r.break_fn, r.break_fs, P.cohesion[p]});
+      }
+      pair_part[blk] = sum;
     }
     if (!mine.empty()) {
 #pragma omp critical
@@ -214,59 +216,58 @@ void advance(Simulation& s) {
 
   // 2-4. walls, gather, integrate
   const double dz0 = s.walls[0].vz * dt, dz1 = s.walls[1].vz * dt;
-  double wall_work = 0.0;
+  const double dt_over_m0 = dt / s.cfg.material.m0, dt_over_I0 = dt / s.cfg.material.I0();
   bool bad = false;
-#pragma omp parallel for reduction(|| : bad) schedule(static)
-  for (long e = 0; e < ne; ++e) {
-    const Vec3 du = E.u[e] - E.u_prev[e], dphi = E.phi[e] - E.phi_prev[e];
-    Vec3 F = Vec3::Zero(), M = Vec3::Zero();
-    for (int w = 0; w < 2; ++w) {
-      const Wall& W = s.walls[w];
-      WallContacts& C = s.wall_contacts[w];
-      const double dzw = w == 0 ? dz0 : dz1;
-      const double gap = W.outward * (W.z - E.u[e].z());
-      const double dgap = W.outward * (dzw - du.z());
-      const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], m,
-                                  s.cfg.walls, dt);
-      C.fn[e] = r.fn;
-      C.fs[e] = r.fs;
-      C.f[e] = r.force;
-      C.m[e] = r.moment;
-      C.viscous[e] = r.viscous;
-      C.friction[e] = r.friction;
-      F += r.force;
-      M += r.moment;
+  double moved2 = 0.0;  // largest squared displacement since the last contact search
+#pragma omp parallel for reduction(|| : bad) reduction(max : moved2) schedule(static)
+  for (long blk = 0; blk < blocks_of(ne); ++blk) {
+    Partial sum;
+    for (long e = blk * kBlock; e < std::min(ne, (blk + 1) * kBlock); ++e) {
+      const Vec3 du = E.u[e] - E.u_prev[e], dphi = E.phi[e] - E.phi_prev[e];
+      Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+      for (int w = 0; w < 2; ++w) {
+        const Wall& W = s.walls[w];
+        WallContacts& C = s.wall_contacts[w];
+        const double dzw = w == 0 ? dz0 : dz1;
+        const double gap = W.outward * (W.z - E.u[e].z());
+        const double dgap = W.outward * (dzw - du.z());
+        const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], wc, dt);
+        C.fn[e] = r.fn;
+        C.fs[e] = r.fs;
+        C.f[e] = r.force;
+        F += r.force;
+        M += r.moment;
+        sum.wall_work += r.force.z() * dzw;  // the wall's displacement this step
+        sum.viscous += r.viscous;
+        sum.friction += r.friction;
+      }
+      for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
+        const int g = s.gather_pair[k];
+        const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
+        if (g > 0) F += P.f_on_i[p]; else F -= P.f_on_i[p];
+        M += P.m_on_ij[p];
+      }
+      E.force[e] = F;
+      E.moment[e] = M;
+      E.v[e] += dt_over_m0 * F;                     // eq. (1), translation
+      E.omega[e] += dt_over_I0 * M;                 // eq. (1), rotation
+      E.u_prev[e] = E.u[e];
+      E.u[e] += dt * E.v[e];
+      E.phi_prev[e] = E.phi[e];
+      E.phi[e] += dt * E.omega[e];
+      if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad = true;
+      moved2 = std::max(moved2, (E.u[e] - s.u_at_search[e]).squaredNorm());
     }
-    for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
-      const int g = s.gather_pair[k];
-      const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
-      if (g > 0) F += P.f_on_i[p]; else F -= P.f_on_i[p];
-      M += P.m_on_ij[p];
-    }
-    E.force[e] = F;
-    E.moment[e] = M;
-    E.v[e] += (dt / m.m0) * F;                    // eq. (1), translation
-    E.omega[e] += (dt / m.I0()) * M;              // eq. (1), rotation
-    E.u_prev[e] = E.u[e];
-    E.u[e] += dt * E.v[e];
-    E.phi_prev[e] = E.phi[e];
-    E.phi[e] += dt * E.omega[e];
-    if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad = true;
+    elem_part[blk] = sum;
   }
 
-  // 5. walls, ledger
-  for (long e = 0; e < ne; ++e)  // fixed order: the same sum for any thread count
-    wall_work += s.wall_contacts[0].f[e].z() * dz0 + s.wall_contacts[1].f[e].z() * dz1;
-  s.ledger.wall_work += wall_work;
-  for (long p = 0; p < np; ++p) {
-    s.ledger.viscous += P.viscous[p];
-    s.ledger.friction += P.friction[p];
-    s.ledger.released += P.released[p];
-  }
-  for (const auto& C : s.wall_contacts)
-    for (long e = 0; e < ne; ++e) {
-      s.ledger.viscous += C.viscous[e];
-      s.ledger.friction += C.friction[e];
+  // 5. walls, ledger (block sums in order)
+  for (const auto* parts : {&pair_part, &elem_part})
+    for (const Partial& q : *parts) {
+      s.ledger.wall_work += q.wall_work;
+      s.ledger.viscous += q.viscous;
+      s.ledger.friction += q.friction;
+      s.ledger.released += q.released;
     }
   s.walls[0].z += dz0;
   s.walls[1].z += dz1;
@@ -286,11 +287,12 @@ void advance(Simulation& s) {
   }
 
   // 6. contact search by the displacement criterion
-  if (max_displacement_since_search(s) > 0.5 * s.skin) search_contacts(s);
+  if (std::sqrt(moved2) > 0.5 * s.skin) search_contacts(s);
 }
 
 Observation observe(const Simulation& s) {
   const Material& m = s.cfg.material;
+  const PairConstants k(m);
   Observation o{};
   const double gap = s.walls[1].z - s.walls[0].z;
   o.strain_wall_gap = (s.ref.gap0 - gap) / s.ref.gap0;
@@ -316,7 +318,7 @@ Observation observe(const Simulation& s) {
   for (std::size_t p = 0; p < s.pairs.size(); ++p) {
     if (s.pairs.state[p] == PairState::bonded) ++o.intact_bonds;
     else if (s.pairs.fn[p] > 0.0) ++o.contacts;
-    o.elastic_stored += elastic_energy(s.pairs.fn[p], s.pairs.fs[p], m);
+    o.elastic_stored += elastic_energy(s.pairs.fn[p], s.pairs.fs[p], k);
   }
   return o;
 }

@@ -12,12 +12,16 @@ TEST_CASE("a quarter turn of the normal turns the history with it", "[history]")
   CHECK((rotate_shear_history(2.0 * z, x, y, 0.0) - 2.0 * z).norm() < 1e-15);
 }
 
-TEST_CASE("a twist about the normal rotates the history by atan(t)", "[history]") {
+TEST_CASE("a twist about the normal rotates the history by t to second order", "[history]") {
   const Vec3 z(0, 0, 1), f(5, 0, 0);
-  const double t = 0.3;  // large on purpose: the exact angle is atan(t)
-  const Vec3 g = rotate_shear_history(f, z, z, t);
-  CHECK(std::abs(g.norm() - 5.0) < 1e-14);
-  CHECK(std::abs(std::atan2(g.y(), g.x()) - std::atan(t)) < 1e-14);
+  for (double t : {1e-2, 1e-3}) {
+    const Vec3 g = rotate_shear_history(f, z, z, t);
+    // second-order rotation: angle t + O(t^3) (atan2 of (t, 1 - t^2/2) = t + t^3/6 + ...),
+    // magnitude 5 (1 + t^4/8 + ...)
+    CHECK(std::abs(std::atan2(g.y(), g.x()) - t) < 0.2 * t * t * t);
+    CHECK(std::abs(g.norm() - 5.0) < 5.0 * 0.2 * t * t * t * t);
+    CHECK(std::abs(std::atan2(g.y(), g.x()) - t) > 0.1 * t * t * t);  // and not exact: the bound is tight
+  }
 }
 
 TEST_CASE("the turned history is tangent and keeps its magnitude for any small turn", "[history]") {

@@ -30,10 +30,10 @@ TEST_CASE("a wall pushes an overlapping element with kw overlap and never pulls"
   Walls w;
   w.stiffness_factor = 2.0;
   const Vec3 e(0, 0, 1);  // top wall above the element
-  const auto pressed = wall_law(m.r0 - 1e-4, 0.0, e, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), m, w, 1e-4);
+  const auto pressed = wall_law(m.r0 - 1e-4, 0.0, e, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), WallConstants(m, w), 1e-4);
   CHECK_THAT(pressed.fn, WithinRel(2.0 * m.kn * 1e-4, 1e-12));
   CHECK((pressed.force - Vec3(0, 0, -pressed.fn)).norm() < 1e-9);
-  const auto apart = wall_law(m.r0 + 1e-6, 0.0, e, Vec3::Zero(), Vec3::Zero(), Vec3(1, 0, 0), m, w, 1e-4);
+  const auto apart = wall_law(m.r0 + 1e-6, 0.0, e, Vec3::Zero(), Vec3::Zero(), Vec3(1, 0, 0), WallConstants(m, w), 1e-4);
   CHECK(apart.force == Vec3::Zero());
   CHECK(apart.fs == Vec3::Zero());  // history cleared once apart
 }
@@ -45,7 +45,7 @@ TEST_CASE("wall friction caps the shear force at mu fn and opposes the slip", "[
   const Vec3 e(0, 0, -1);  // bottom wall
   const double overlap = 1e-4;
   // the element slides +x by 1 mm in one step: trial ks * 1e-3 = 1000 N >> mu fn = 60 N
-  const auto r = wall_law(m.r0 - overlap, 0.0, e, Vec3(1e-3, 0, 0), Vec3::Zero(), Vec3::Zero(), m, w, 1e-4);
+  const auto r = wall_law(m.r0 - overlap, 0.0, e, Vec3(1e-3, 0, 0), Vec3::Zero(), Vec3::Zero(), WallConstants(m, w), 1e-4);
   CHECK_THAT(r.fs.norm(), WithinRel(w.mu * m.kn * overlap, 1e-12));
   CHECK(r.fs.x() < 0.0);
   // the moment of the wall's shear force about the centre: r0 e x fs
