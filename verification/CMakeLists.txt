@@ -25,3 +25,4 @@ function(rockdem_verification_case name)
 endfunction()
 
 rockdem_verification_case(01_pair_normal_oscillation)
+rockdem_verification_case(02_pair_normal_damped)
