@@ -26,3 +26,4 @@ endfunction()
 
 rockdem_verification_case(01_pair_normal_oscillation)
 rockdem_verification_case(02_pair_normal_damped)
+rockdem_verification_case(08_impact_restitution)

@@ -1,0 +1,82 @@
+// Case 08: impact of an unbonded element on an element and on a wall: coefficient of
+// restitution and contact duration against the linear spring-dashpot oscillator.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "verify.hpp"
+
+using rockdem::Vec3;
+
+namespace {
+struct Impact {
+  double restitution, duration;
+};
+
+// The overlap after each step; the contact interval by linear interpolation of its sign
+// changes; restitution from the separating over the approaching normal velocity.
+template <class Overlap, class NormalVelocity>
+Impact collide(rockdem::Simulation& sim, Overlap overlap, NormalVelocity vn, int max_steps) {
+  const double dt = sim.cfg.loading.dt, v_in = vn();
+  double prev = overlap(), t_in = NAN, t_out = NAN;
+  for (int n = 1; n <= max_steps && std::isnan(t_out); ++n) {
+    rockdem::advance(sim);
+    const double o = overlap();
+    if (prev <= 0.0 && o > 0.0 && std::isnan(t_in)) t_in = (n - 1 + prev / (prev - o)) * dt;
+    if (prev > 0.0 && o <= 0.0 && !std::isnan(t_in)) t_out = (n - 1 + prev / (prev - o)) * dt;
+    prev = o;
+  }
+  rockdem::advance(sim);  // one more step: no force acts once apart
+  return {-vn() / v_in, t_out - t_in};
+}
+
+Impact pair_impact(rockdem::CaseConfig cfg, double h, double v, double gap, int max_steps) {
+  cfg.material.hn = h;
+  rockdem::Simulation sim = verif::make_pair(cfg, Vec3::UnitX(), false, 0.0, gap);
+  verif::set_velocity(sim, 0, Vec3(+0.5 * v, 0, 0));
+  verif::set_velocity(sim, 1, Vec3(-0.5 * v, 0, 0));
+  const double a = 2.0 * cfg.material.r0;
+  return collide(sim, [&] { return a - (sim.el.u[1] - sim.el.u[0]).norm(); },
+                 [&] { return sim.el.v[0].x() - sim.el.v[1].x(); }, max_steps);
+}
+
+Impact wall_impact(rockdem::CaseConfig cfg, double h, double v, double gap, int max_steps) {
+  cfg.material.hn = h;
+  rockdem::Simulation sim =
+      rockdem::make_simulation(cfg, {Vec3::Zero()}, {}, {}, false);
+  sim.walls[0] = rockdem::Wall{-cfg.material.r0 - gap, 0.0, -1.0};  // still bottom wall
+  verif::set_velocity(sim, 0, Vec3(0, 0, -v));
+  const double zw = sim.walls[0].z, r0 = cfg.material.r0;
+  return collide(sim, [&] { return r0 - (sim.el.u[0].z() - zw); },
+                 [&] { return -sim.el.v[0].z(); }, max_steps);
+}
+
+std::string tag(double h) { return std::to_string(h).substr(0, 4); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) return 2;
+  verif::Check check("08_impact_restitution", argv[1], argv[2]);
+  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const double v = check.param("v"), gap = check.param("gap");
+  const int max_steps = static_cast<int>(check.param("max_steps"));
+  for (double h : {0.05, 0.2, 0.5}) {
+    const Impact r = pair_impact(cfg, h, v, gap, max_steps);
+    check.compare("pair_restitution_h" + tag(h), r.restitution);
+    check.compare("pair_duration_h" + tag(h), r.duration);
+    check.control("pair_restitution_h" + tag(h), pair_impact(cfg, 1.01 * h, v, gap, max_steps).restitution);
+    rockdem::CaseConfig stiff = cfg;
+    stiff.material.kn *= 1.01;
+    check.control("pair_duration_h" + tag(h), pair_impact(stiff, h, v, gap, max_steps).duration);
+  }
+  for (double h : {0.05, 0.2, 0.5, 0.7}) {
+    const Impact r = wall_impact(cfg, h, v, gap, max_steps);
+    check.compare("wall_restitution_h" + tag(h), r.restitution);
+    check.compare("wall_duration_h" + tag(h), r.duration);
+    check.control("wall_restitution_h" + tag(h), wall_impact(cfg, 1.01 * h, v, gap, max_steps).restitution);
+    rockdem::CaseConfig stiff = cfg;
+    stiff.material.kn *= 1.01;
+    check.control("wall_duration_h" + tag(h), wall_impact(stiff, h, v, gap, max_steps).duration);
+  }
+  return check.finish();
+}
