@@ -1,0 +1,328 @@
+"""Figures in the manner of the paper's Figs. 3-8 (matplotlib, Agg)."""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402,F401  (registers 3d)
+from matplotlib.collections import LineCollection  # noqa: E402
+
+DPI = 110
+LIGHT, DARK = "#b8b8b8", "#404040"
+
+
+def _box(run):
+    p = run.elements(run.snapshots()[0][0])["points"] if run.snapshots() else None
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    return lo, hi
+
+
+def _frame3d(ax, lo, hi, r0):
+    """Wire frame of the initial sample envelope (the paper's frame boxes)."""
+    a, b = lo - r0, hi + r0
+    xs = [a[0], b[0]]
+    ys = [a[1], b[1]]
+    zs = [a[2], b[2]]
+    for x in xs:
+        for y in ys:
+            ax.plot([x, x], [y, y], zs, color="k", lw=0.5)
+    for x in xs:
+        for z in zs:
+            ax.plot([x, x], ys, [z, z], color="k", lw=0.5)
+    for y in ys:
+        for z in zs:
+            ax.plot(xs, [y, y], [z, z], color="k", lw=0.5)
+    ax.set_box_aspect(tuple(b - a))
+    ax.set_xlim(a[0], b[0])
+    ax.set_ylim(a[1], b[1])
+    ax.set_zlim(a[2], b[2])
+    ax.view_init(elev=12, azim=-55)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_zticks([])
+    ax.set_axis_off()
+
+
+def _frame2d(ax, lo, hi, r0):
+    a, b = lo - r0, hi + r0
+    ax.plot([a[1], b[1], b[1], a[1], a[1]], [a[2], a[2], b[2], b[2], a[2]], color="k", lw=0.5)
+    ax.set_aspect("equal")
+    pad = 4 * r0
+    ax.set_xlim(a[1] - pad, b[1] + pad)
+    ax.set_ylim(a[2] - pad, b[2] + pad)
+    ax.set_xlabel("y (m)")
+    ax.set_ylabel("z (m)")
+
+
+def slab_mask_points(p, lo, hi, r0):
+    xm = 0.5 * (lo[0] + hi[0])
+    return np.abs(p[:, 0] - xm) <= 0.75 * r0
+
+
+def _lines3d(ax, seg, color="k", lw=0.3):
+    if len(seg):
+        ax.add_collection3d(Line3DCollection(seg, colors=color, linewidths=lw))
+
+
+def _lines2d(ax, seg, color="k", lw=0.5):
+    if len(seg):
+        ax.add_collection(LineCollection(seg[:, :, 1:3], colors=color, linewidths=lw))
+
+
+def _seg_slab(seg, lo, hi, r0):
+    mid = seg.mean(axis=1)
+    return seg[slab_mask_points(mid, lo, hi, r0)]
+
+
+# --------------------------------------------------------------------- Fig. 8
+
+def fig_stress_strain(runs, paper, path, definitions, marks=None):
+    """runs: [(label, style, curve dict)]; one panel per (strain_def, area)."""
+    n = len(definitions)
+    cols = 2 if n > 1 else 1
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.8 * rows), squeeze=False)
+    for ax, (sd, area) in zip(axes.flat, definitions):
+        for label, style, c in runs:
+            ax.plot(c["strain_" + sd], c[f"stress_top_{area}_pa"] / 1e3, style, color="k", lw=1.2, label=label)
+        for m_label, m_strain in (marks or []):
+            ax.axvline(m_strain, color="0.5", lw=0.8, ls=":")
+            ax.text(m_strain, ax.get_ylim()[1] * 0.97, m_label, rotation=90, va="top", ha="right", fontsize=7, color="0.35")
+        ax.set_xlabel(f"axial strain e ({sd.replace('_', ' ')})")
+        ax.set_ylabel(f"stress on the top wall (kPa, {area} area)")
+        ax.set_xlim(0, max(c["strain_wall_gap"].max() for _, _, c in runs))  # same range for every definition
+        ax.set_ylim(bottom=0)
+        ax.legend(frameon=False, fontsize=8)
+        ax.set_title(f"{sd} / {area}", fontsize=9)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------- Figs. 3 and 4
+
+def fig_units_and_cracks(run, k, title, path):
+    """Fig. 3: elements coloured by unit (units of > 4 elements) and the disconnection lines,
+    whole block and the central slab |x - x_mid| < 0.75 r0 seen along x."""
+    r0 = run.radius()
+    lo, hi = _box(run)
+    el = run.elements(k)
+    cr = run.cracks(k)
+    p = el["points"]
+    unit = el["unit_id"]
+    seg = cr["points"][cr["lines"]] if len(cr["lines"]) else np.zeros((0, 2, 3))
+    cmap = plt.get_cmap("tab20")
+    colors = np.where(unit[:, None] >= 0, cmap(np.mod(unit, 20)), (0.85, 0.85, 0.85, 1.0))
+    fig = plt.figure(figsize=(10, 8.5))
+    ax = fig.add_subplot(2, 2, 1, projection="3d")
+    ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=colors, s=4, depthshade=False, linewidths=0)
+    _frame3d(ax, lo, hi, r0)
+    ax.set_title(f"units of > 4 elements ({int(unit.max()) + 1} units)", fontsize=9)
+    ax = fig.add_subplot(2, 2, 2, projection="3d")
+    _lines3d(ax, seg)
+    _frame3d(ax, lo, hi, r0)
+    ax.set_title(f"disconnection lines ({len(seg)})", fontsize=9)
+    s = slab_mask_points(p, lo, hi, r0)
+    ax = fig.add_subplot(2, 2, 3)
+    ax.scatter(p[s, 1], p[s, 2], c=colors[s], s=14, linewidths=0)
+    _frame2d(ax, lo, hi, r0)
+    ax.set_title("central slab |x - x_mid| < 0.75 r0, seen along x", fontsize=9)
+    ax = fig.add_subplot(2, 2, 4)
+    _lines2d(ax, _seg_slab(seg, lo, hi, r0))
+    _frame2d(ax, lo, hi, r0)
+    ax.set_title("disconnection lines with midpoint in the slab", fontsize=9)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def crack_segments_from_breaks(run, upto_step):
+    """Disconnection lines of the bonds broken up to a step, between the element centres of
+    the first snapshot (the sample has strained < 1% by then, so this is the paper's picture
+    to well under an element radius)."""
+    b = run.breaks
+    p0 = run.elements(run.snapshots()[0][0])["points"]
+    sel = b["step"] <= upto_step
+    i = b["i"][sel].astype(int)
+    j = b["j"][sel].astype(int)
+    return np.stack([p0[i], p0[j]], axis=1)
+
+
+def fig_crack_development(run, stages, title, path):
+    """Fig. 4: disconnection lines at stages [(label, step)], 3-D block and central slab."""
+    r0 = run.radius()
+    lo, hi = _box(run)
+    n = len(stages)
+    fig = plt.figure(figsize=(2.3 * n, 8.2))
+    for c, (label, step) in enumerate(stages):
+        seg = crack_segments_from_breaks(run, step)
+        ax = fig.add_subplot(2, n, c + 1, projection="3d")
+        _lines3d(ax, seg, lw=0.25)
+        _frame3d(ax, lo, hi, r0)
+        ax.set_title(f"{label}\n{len(seg)} broken", fontsize=8)
+        ax = fig.add_subplot(2, n, n + c + 1)
+        _lines2d(ax, _seg_slab(seg, lo, hi, r0), lw=0.6)
+        _frame2d(ax, lo, hi, r0)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_xlabel("")
+        ax.set_ylabel("")
+    fig.suptitle(title + "\n(top: whole block; bottom: central slab |x - x_mid| < 0.75 r0 seen along x)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------- Figs. 5 and 6
+
+def _sphere_panels(run, snaps, values_fn, style_fn, title, path, scale_note):
+    r0 = run.radius()
+    lo, hi = _box(run)
+    n = len(snaps)
+    fig = plt.figure(figsize=(2.3 * n, 8.2))
+    for c, (k, label) in enumerate(snaps):
+        el = run.elements(k)
+        p = el["points"]
+        size, color, sub = style_fn(values_fn(el), k)
+        ax = fig.add_subplot(2, n, c + 1, projection="3d")
+        order = np.argsort(p[:, 0] - p[:, 1])  # rough painter's order for the view
+        ax.scatter(p[order, 0], p[order, 1], p[order, 2], s=size[order] * 0.25, c=np.asarray(color)[order],
+                   depthshade=False, linewidths=0)
+        _frame3d(ax, lo, hi, r0)
+        ax.set_title(f"{label}\n{sub}", fontsize=8)
+        s = slab_mask_points(p, lo, hi, r0)
+        ax = fig.add_subplot(2, n, n + c + 1)
+        ax.scatter(p[s, 1], p[s, 2], s=size[s], c=np.asarray(color)[s], linewidths=0)
+        _frame2d(ax, lo, hi, r0)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_xlabel("")
+        ax.set_ylabel("")
+    fig.suptitle(f"{title}\n(top: whole block; bottom: central slab seen along x; {scale_note})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def fig_stress_spheres(run, snaps, title, path):
+    """Fig. 5: sphere radius proportional to the element's normal force (compression), one
+    scale for all stages."""
+    fmax = max(max(run.elements(k)["normal_force_sum"].max() for k, _ in snaps), 1e-30)
+    smax = 40.0
+
+    def style(v, k):
+        f = np.clip(v, 0, None) / fmax
+        return smax * f ** 2, np.full(len(v), "#303030"), f"max fn {v.max():.0f} N"
+
+    _sphere_panels(run, snaps, lambda el: el["normal_force_sum"], style, title, path,
+                   f"radius ~ normal force, common scale, {fmax:.0f} N = largest")
+
+
+def fig_rotation_spheres(run, snaps, title, path):
+    """Fig. 6: sphere radius proportional to |rotation about x|, light grey clockwise (negative
+    phi_x seen from +x), dark grey counterclockwise; scaled per stage (rotations grow by orders
+    of magnitude after the fracture), the largest written on each panel."""
+    smax = 40.0
+
+    def style(v, k):
+        m = max(np.abs(v).max(), 1e-30)
+        f = np.abs(v) / m
+        col = np.where(v < 0, LIGHT, DARK)
+        return smax * f ** 2, col, f"max |phi_x| {np.degrees(m):.3g} deg"
+
+    _sphere_panels(run, snaps, lambda el: el["rotation_x"], style, title, path,
+                   "radius ~ |phi_x| per stage; light: clockwise, dark: counterclockwise seen from +x")
+
+
+# --------------------------------------------------------------------- Fig. 7
+
+def fig_fn_fs(run, snaps, c, mu, title, path):
+    n = len(snaps)
+    cols = min(n, 5)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(2.8 * cols, 2.7 * rows), squeeze=False)
+    fn_all = np.concatenate([run.pairs(k)["fn_n"] for k, _ in snaps])
+    fs_all = np.concatenate([run.pairs(k)["fs_n"] for k, _ in snaps])
+    xl = (min(fn_all.min(), -c / mu) * 1.05, max(fn_all.max(), 1.0) * 1.05)
+    yl = (0, max(fs_all.max(), c) * 1.1)
+    for ax, (k, label) in zip(axes.flat, snaps):
+        p = run.pairs(k)
+        b = p["bonded"] > 0
+        ax.scatter(p["fn_n"][b], p["fs_n"][b], s=1, c="k", linewidths=0, label="bonded")
+        ax.scatter(p["fn_n"][~b], p["fs_n"][~b], s=1, c="tab:red", linewidths=0, label="contact")
+        x = np.linspace(-c / mu, xl[1], 50)
+        ax.plot(x, c + mu * x, "k--", lw=0.8, label="fs = c + mu fn")
+        x = np.linspace(0, xl[1], 50)
+        ax.plot(x, mu * x, ":", color="tab:red", lw=0.8, label="fs = mu fn")
+        ax.set_xlim(*xl)
+        ax.set_ylim(*yl)
+        ax.set_title(f"{label}: {int(b.sum())} bonded, {int((~b).sum())} contacts", fontsize=7)
+        ax.set_xlabel("fn (N)", fontsize=8)
+        ax.set_ylabel("fs (N)", fontsize=8)
+        ax.tick_params(labelsize=7)
+    axes.flat[0].legend(fontsize=6, frameon=False, markerscale=5, loc="upper left")
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------- ensemble, verification
+
+def fig_ensemble(quantities, path):
+    """quantities: [(name, values, reference_run_value or None, paper value or None)]."""
+    n = len(quantities)
+    fig, axes = plt.subplots(1, n, figsize=(3.3 * n, 3.2), squeeze=False)
+    for ax, (name, vals, ref, pap) in zip(axes.flat, quantities):
+        v = np.asarray(vals, float)
+        jitter = np.random.default_rng(0).uniform(-0.15, 0.15, len(v))
+        ax.scatter(jitter, v, s=14, c="k", label="seeds")
+        if len(v):
+            ax.errorbar([0.4], [v.mean()], yerr=[v.std(ddof=1) if len(v) > 1 else 0], fmt="s", color="tab:blue",
+                        capsize=4, label="mean +- std")
+        if ref is not None:
+            ax.scatter([0], [ref], marker="*", s=120, c="tab:orange", label="case_b (seed of case file)", zorder=3)
+        if pap is not None:
+            ax.axhline(pap, color="tab:red", ls="--", lw=1, label="paper (its single draw)")
+        ax.set_xlim(-0.6, 0.8)
+        ax.set_xticks([])
+        ax.set_title(name, fontsize=9)
+    axes.flat[0].legend(fontsize=7, frameon=False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def fig_verification(rows, path):
+    """Relative deviation |measured - expected| / max(|expected|, abs_tol) per row, with the
+    tolerance."""
+    if not rows:
+        return False
+    labels = [f"{r['case']}: {r['quantity']}" for r in rows]
+    dev, tol, ok = [], [], []
+    for r in rows:
+        m, e = float(r["measured"]), float(r["expected"])
+        rt, at = float(r.get("rel_tol") or 0), float(r.get("abs_tol") or 0)
+        allowed = max(rt * abs(e), at)
+        dev.append(abs(m - e) / allowed if allowed > 0 else 0.0)
+        ok.append(str(r["pass"]).strip().lower() in ("1", "true", "yes", "pass"))
+        tol.append(1.0)
+    h = max(2.5, 0.22 * len(rows) + 1)
+    fig, ax = plt.subplots(figsize=(7, h))
+    y = np.arange(len(rows))
+    ax.barh(y, np.maximum(dev, 1e-6), color=["tab:green" if o else "tab:red" for o in ok])
+    ax.axvline(1.0, color="k", ls="--", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yticks(y)
+    ax.set_yticklabels(labels, fontsize=6)
+    ax.invert_yaxis()
+    ax.set_xlabel("|measured - expected| / allowed (1 = tolerance)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return True

@@ -1,0 +1,32 @@
+#!/usr/bin/python3
+"""Checks a generated report folder: comparison.md with every section, its figures exist and
+are non-empty PNGs, and every image the report links exists."""
+import re
+import sys
+from pathlib import Path
+
+out = Path(sys.argv[1])
+md = (out / "comparison.md").read_text()
+errors = []
+for section in ("## 1. Headline", "## 2. Stress-strain", "## 3. Fracture pattern", "## 4. Inner stress",
+                "## 5. Case B as an ensemble", "## 6. Verification", "## 7. Provenance"):
+    if section not in md:
+        errors.append(f"missing section {section}")
+for needed in ("fig8_stress_strain.png", "fig3_case_a_units_cracks.png", "fig4_case_a_crack_development.png",
+               "fig5_case_a_stress_spheres.png", "fig6_case_a_rotation_spheres.png", "fig7_case_a_fn_fs.png",
+               "fig3_case_b_units_cracks.png", "ensemble_case_b.png"):
+    p = out / "figures" / needed
+    if not p.exists() or p.stat().st_size < 1000 or p.read_bytes()[:8] != b"\x89PNG\r\n\x1a\n":
+        errors.append(f"figure {needed} missing or not a PNG")
+for link in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md):
+    if not (out / link).exists() and not Path(link).exists():
+        errors.append(f"linked image {link} does not exist")
+if "n/a" in md.split("## 1. Headline")[1].split("#### Which")[0].split("\n| Young")[1].split("\n")[0]:
+    errors.append("headline modulus is n/a")
+if "2 runs of case B" not in md:
+    errors.append("ensemble section did not pick up the two seed runs")
+if not (out / "comparison.html").exists():
+    errors.append("no comparison.html")
+for e in errors:
+    print(e)
+sys.exit(1 if errors else 0)
