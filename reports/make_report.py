@@ -295,7 +295,7 @@ def figures_for(name, run, a, figdir, paper, rel):
                f"at the snapshot strains of the case file):\n\n![]({rel(f5)})\n")
     f6 = figdir / f"fig6_{name}_rotation_spheres.png"
     fg.fig_rotation_spheres(run, sn, f"Fig. 6 analogue, {name}: rotation about x", f6)
-    out.append(f"**Fig. 6 analogue** (radius proportional to |rotation about x|, scaled per stage; light grey "
+    out.append(f"**Fig. 6 analogue** (radius proportional to |rotation about x|, scaled per stage to its 99th percentile; light grey "
                f"clockwise, dark grey counterclockwise seen from +x):\n\n![]({rel(f6)})\n")
     f7 = figdir / f"fig7_{name}_fn_fs.png"
     fg.fig_fn_fs(run, sn, c, mu, f"Fig. 7 analogue, {name}: fn-fs of every interacting pair (c = {fmt(c)} N, mu = {fmt(mu)})", f7)

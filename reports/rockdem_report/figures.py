@@ -8,7 +8,7 @@ from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402,F401  (reg
 from matplotlib.collections import LineCollection  # noqa: E402
 
 DPI = 110
-LIGHT, DARK = "#b8b8b8", "#404040"
+LIGHT, DARK = "#a8a8a8", "#202020"
 
 
 def _box(run):
@@ -223,18 +223,19 @@ def fig_stress_spheres(run, snaps, title, path):
 
 def fig_rotation_spheres(run, snaps, title, path):
     """Fig. 6: sphere radius proportional to |rotation about x|, light grey clockwise (negative
-    phi_x seen from +x), dark grey counterclockwise; scaled per stage (rotations grow by orders
-    of magnitude after the fracture), the largest written on each panel."""
+    phi_x seen from +x), dark grey counterclockwise; scaled per stage to its 99th percentile
+    (rotations grow by orders of magnitude after the fracture, and a few corner elements would
+    dominate), the largest written on each panel."""
     smax = 40.0
 
     def style(v, k):
-        m = max(np.abs(v).max(), 1e-30)
-        f = np.abs(v) / m
+        m = max(float(np.percentile(np.abs(v), 99)), 1e-30)
+        f = np.clip(np.abs(v) / m, 0, 1)
         col = np.where(v < 0, LIGHT, DARK)
-        return smax * f ** 2, col, f"max |phi_x| {np.degrees(m):.3g} deg"
+        return smax * f ** 2, col, f"max |phi_x| {np.degrees(np.abs(v).max()):.3g} deg"
 
     _sphere_panels(run, snaps, lambda el: el["rotation_x"], style, title, path,
-                   "radius ~ |phi_x| per stage; light: clockwise, dark: counterclockwise seen from +x")
+                   "radius ~ |phi_x| per stage, full size at its 99th percentile;\nlight: clockwise, dark: counterclockwise seen from +x")
 
 
 # --------------------------------------------------------------------- Fig. 7
