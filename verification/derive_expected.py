@@ -88,6 +88,36 @@ def case08():
     write("08_impact_restitution", p, qs)
 
 
+def case11():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, steps=1000, bisection_rel_width=5e-4,
+             lanczos_iterations=300)
+    m0, ks = p["m0"], p["ks"]
+    # pair: normal w^2 = 2 kn/m0; shear-rotation w^2 = ks (2/m0 + 2 r0^2/I0) = 7 ks/m0
+    I0 = 0.4 * m0 * p["r0"] ** 2
+    w2 = max(2 * p["kn"] / m0, ks * (2 / m0 + 2 * p["r0"] ** 2 / I0))
+    pair_dt = 2 / math.sqrt(w2)
+    # Gershgorin bound of the block with walls, from the model document: 2.16e-4 s; the
+    # block's limit lies between it and the pair's (K_block >= K_pair: more springs, same masses)
+    gersh = 2.16e-4
+    lo, hi = gersh * 0.99, pair_dt
+    bisect_why = ("bisection to 5e-4 relative; an unstable run at 1e-5 beyond the limit grows "
+                  "KE by >1e8 in 1000 steps, a stable one near it by < 1/(8 eps)")
+    paper_bound = 2 * math.sqrt(m0 / ks)
+    write("11_time_step_stability", p, dict(
+        pair_dt_eigen=q(pair_dt, 1e-10, 0.0, "dense eigen-solve of the 12x12 system: round-off"),
+        pair_dt_bisection=q(pair_dt, 2e-3, 0.0, bisect_why),
+        chain_dt_bisection_over_eigen=q(1.0, 2e-3, 0.0, bisect_why),
+        block_dt_bisection_over_eigen=q(1.0, 2e-3, 0.0, bisect_why),
+        block_elements=q(4163, 0.0, 0.0, "the paper's sample: exact"),
+        block_dt_eigen=q((lo + hi) / 2, 0.0, (hi - lo) / 2,
+                         "bounded below by the Gershgorin bound (2.16e-4 s, MODEL.md) and above by the pair's limit"),
+        paper_bound_over_block_limit=q((paper_bound / hi + paper_bound / lo) / 2, 0.0,
+                                       (paper_bound / lo - paper_bound / hi) / 2,
+                                       "2 sqrt(m0/ks) over a limit within [Gershgorin, pair]"),
+        gershgorin_over_block_limit=q(0.5, 0.0, 0.5, "Gershgorin is a guaranteed bound: in (0, 1]"),
+    ))
+
+
 if __name__ == "__main__":
-    for f in [case01, case02, case08]:
+    for f in [case01, case02, case08, case11]:
         f()
