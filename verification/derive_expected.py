@@ -118,6 +118,18 @@ def case11():
     ))
 
 
+def case12():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt0=1.0e-4, T=0.0192, v_rel=0.1, halvings=5,
+             hn_damped=0.2)
+    write("12_convergence_order", p, dict(
+        order_pair_undamped=q(2.0, 0.0, 0.1, "leapfrog is second order; the brief's 2 +- 0.1"),
+        order_cluster_undamped=q(2.0, 0.0, 0.1, "leapfrog is second order; the brief's 2 +- 0.1"),
+        order_pair_damped=q(1.0, 0.0, 0.1,
+                            "the damping uses the backward-difference velocity, a lag of dt/2: "
+                            "local error O(dt^2) in the force, global O(dt); 1 +- 0.1"),
+    ))
+
+
 if __name__ == "__main__":
-    for f in [case01, case02, case08, case11]:
+    for f in [case01, case02, case08, case11, case12]:
         f()
