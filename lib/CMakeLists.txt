@@ -2,6 +2,7 @@ configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 
 add_library(rockdem
   src/case_file.cpp
+  src/checkpoint.cpp
   src/clusters.cpp
   src/contact_search.cpp
   src/curve_analysis.cpp

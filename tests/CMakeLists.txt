@@ -14,3 +14,14 @@ add_executable(unit_tests
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)
 target_compile_definitions(unit_tests PRIVATE ROCKDEM_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 catch_discover_tests(unit_tests PROPERTIES LABELS unit)
+
+# Property-based tests with rapidcheck (label: property); RC_PARAMS="seed=..." reproduces a
+# failure, see property/generators.hpp.
+add_executable(property_tests
+  property/test_pair_properties.cpp
+  property/test_cluster_properties.cpp
+  property/test_search_and_case_properties.cpp)
+target_link_libraries(property_tests PRIVATE rockdem catch_main rapidcheck)
+target_compile_options(property_tests PRIVATE -Werror)  # clean whatever ROCKDEM_WERROR says
+catch_discover_tests(property_tests PROPERTIES LABELS property)
+add_subdirectory(cli)

@@ -1,5 +1,6 @@
 // rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]`.
-// Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf.
+// Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf,
+// 4 interrupted (SIGINT/SIGTERM; checkpoint written, continue with --resume DIR).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -42,11 +43,17 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", rockdem::version());
   app.require_subcommand(1);
 
-  std::string case_path, out_dir;
+  std::string case_path, out_dir, resume_dir;
+  long stop_at_step = -1;
   int threads = 1;
   bool quiet = false, force = false, allow_unstable = false;
   auto* run = app.add_subcommand("run", "run a case and write its run folder");
-  run->add_option("case", case_path, "case file (TOML)")->required();
+  auto* case_opt = run->add_option("case", case_path, "case file (TOML)");
+  auto* resume_opt = run->add_option("--resume", resume_dir, "continue the interrupted run in this folder");
+  case_opt->excludes(resume_opt);
+  run->add_option("--stop-at-step", stop_at_step,
+                  "stop as if interrupted after this step (to test restarts)")
+      ->check(CLI::PositiveNumber);
   run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
@@ -65,6 +72,15 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  if (*run && case_path.empty() && resume_dir.empty())
+    return bad_input("run: give a case file, or --resume DIR");
+  if (!resume_dir.empty()) {
+    if (!out_dir.empty() && out_dir != resume_dir) return bad_input("--out and --resume name different folders");
+    out_dir = resume_dir;
+    case_path = resume_dir + "/case.toml";
+    if (!fs::exists(resume_dir + "/checkpoint.bin"))
+      return bad_input(resume_dir + ": no checkpoint.bin to resume from");
+  }
   rockdem::CaseConfig cfg;
   try {
     cfg = rockdem::read_case_file(case_path);
@@ -80,7 +96,7 @@ int main(int argc, char** argv) {
 
   if (out_dir.empty()) out_dir = "runs/" + cfg.name;
   std::error_code ec;
-  if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec)) {
+  if (resume_dir.empty() && fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec)) {
     if (!force) return bad_input(out_dir + ": run folder exists and is not empty (use --force to replace it)");
     fs::remove_all(out_dir, ec);
   }
@@ -89,8 +105,13 @@ int main(int argc, char** argv) {
     return bad_input(out_dir + ": cannot create or write the run folder");
 
   try {
-    rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO)};
+    rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO), !resume_dir.empty(),
+                            stop_at_step};
     const rockdem::RunResult r = rockdem::run_case(cfg, opt);
+    if (r.status == rockdem::RunStatus::interrupted) {
+      std::cerr << "rockdem: " << r.message << "\n";
+      return 4;
+    }
     if (r.status != rockdem::RunStatus::completed) {
       std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << out_dir << "\n";
       return 3;

@@ -88,6 +88,7 @@ struct ModelOptions {
 
 struct OutputSpec {
   int sample_every = 10;                 // steps between rows of stress_strain.csv
+  long checkpoint_every = 10000;         // steps between checkpoints (for --resume)
   std::vector<double> snapshot_strains;  // nominal strains at which VTK snapshots are written
 };
 

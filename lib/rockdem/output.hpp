@@ -1,6 +1,7 @@
 // output.hpp: files of a run folder. Every file is written under a temporary name and
 // renamed into place when complete, so no reader ever sees a half-written file.
 #pragma once
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -12,6 +13,9 @@ namespace rockdem {
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);
+  // Continue a file a checkpoint left at `keep_bytes` (its temporary, or the committed file
+  // when an interrupted run had closed it), dropping whatever was written after.
+  AtomicFile(std::string path, std::uint64_t keep_bytes);
   ~AtomicFile();  // an uncommitted file is removed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;

@@ -10,17 +10,23 @@ namespace rockdem {
 struct RunOptions {
   std::string out_dir;
   int threads = 1;
-  bool progress = false;  // progress lines on stderr
+  bool progress = false;      // progress lines on stderr
+  bool resume = false;        // continue from out_dir/checkpoint.bin
+  long stop_at_step = -1;     // stop as if interrupted after this step (tests of restart)
 };
 
-enum class RunStatus { completed, failed_non_finite };
+enum class RunStatus { completed, failed_non_finite, interrupted };
+
+// SIGINT and SIGTERM, while run_case runs, end the run cleanly at the end of the step:
+// checkpoint, complete CSVs, summary marked "interrupted".
 
 struct RunResult {
   RunStatus status = RunStatus::completed;
   std::string message;  // what went wrong, naming step, element and quantity
 };
 
-// The folder must exist and be empty or new. Throws std::runtime_error on I/O errors.
+// The folder must exist and be empty or new (or hold the checkpoint when resuming).
+// Throws std::runtime_error on I/O errors.
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);
 
 }  // namespace rockdem

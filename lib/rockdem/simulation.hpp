@@ -81,6 +81,7 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
                            const std::vector<std::pair<int, int>>& bonds,
                            const std::vector<double>& cohesion, bool walls);
 void advance(Simulation& sim);  // one step; sets sim.non_finite if anything became NaN/inf
+void rebuild_gather(Simulation& sim);  // gather lists from the pair list (after a restore)
 
 // Observables of the current state.
 struct Observation {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -36,7 +37,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"walls", {"friction", "stiffness_factor?"}},
       {"loading", {"strain_rate", "final_strain", "time_step"}},
       {"model", {"rotation_slip?", "strain_definition?", "stress_area?"}},
-      {"output", {"sample_every?", "snapshot_strains?"}},
+      {"output", {"sample_every?", "checkpoint_every?", "snapshot_strains?"}},
   };
   return s;
 }
@@ -233,6 +234,9 @@ CaseConfig parse_case(const std::string& text, const std::string& origin) {
     if (every < 1 || every > 1000000)
       r.fail(*r.find("output", "sample_every"), "output.sample_every", "must be in 1..1000000");
     c.output.sample_every = static_cast<int>(every);
+    c.output.checkpoint_every = r.integer("output", "checkpoint_every", 10000);
+    if (c.output.checkpoint_every < 1)
+      r.fail(*r.find("output", "checkpoint_every"), "output.checkpoint_every", "must be >= 1");
     if (const toml::value* snaps = r.find("output", "snapshot_strains")) {
       if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_strains", "must be an array of numbers");
       for (const auto& s : snaps->as_array()) c.output.snapshot_strains.push_back(r.number(s, "output.snapshot_strains"));
@@ -307,8 +311,19 @@ std::string case_to_toml(const CaseConfig& c) {
   std::ostringstream o;
   o << std::setprecision(17);
   const Material& m = c.material;
-  std::string quoted;
-  for (char ch : c.name) quoted += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
+  std::string quoted;  // a TOML basic string: quote, backslash and control characters escaped
+  for (char ch : c.name) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      quoted += std::string("\\") + ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04X", static_cast<unsigned>(u));
+      quoted += esc;
+    } else {
+      quoted += ch;
+    }
+  }
   o << "name = \"" << quoted << "\"\n\n[sample]\n";
   o << "grid = [" << c.sample.grid[0] << ", " << c.sample.grid[1] << ", " << c.sample.grid[2] << "]\n";
   o << "radius = " << m.r0 << "\nmass = " << m.m0 << "\nweak_fraction = " << c.sample.weak_fraction
@@ -321,7 +336,8 @@ std::string case_to_toml(const CaseConfig& c) {
     << "\ntime_step = " << c.loading.dt << "\n\n[model]\n";
   o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nstrain_definition = \""
     << to_string(c.model.strain_definition) << "\"\nstress_area = \"" << to_string(c.model.stress_area)
-    << "\"\n\n[output]\nsample_every = " << c.output.sample_every << "\nsnapshot_strains = [";
+    << "\"\n\n[output]\nsample_every = " << c.output.sample_every
+    << "\ncheckpoint_every = " << c.output.checkpoint_every << "\nsnapshot_strains = [";
   for (std::size_t k = 0; k < c.output.snapshot_strains.size(); ++k)
     o << (k ? ", " : "") << c.output.snapshot_strains[k];
   o << "]\n";

@@ -16,9 +16,9 @@ std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, 
   }
   // cells at least `cutoff` wide; never more cells than ~8 per element (scattered fragments)
   double cell = cutoff;
-  auto cells_along = [&](int a) { return std::max(1, static_cast<int>((hi[a] - lo[a]) / cell) + 1); };
-  while (static_cast<double>(cells_along(0)) * cells_along(1) * cells_along(2) > 8.0 * n + 64)
-    cell *= 2.0;
+  auto along = [&](int a) { return std::floor((hi[a] - lo[a]) / cell) + 1.0; };  // in double: no overflow
+  while (along(0) * along(1) * along(2) > 8.0 * n + 64) cell *= 2.0;
+  auto cells_along = [&](int a) { return static_cast<int>(along(a)); };
   const int cx = cells_along(0), cy = cells_along(1), cz = cells_along(2);
   auto coord = [&](const Vec3& p, int a, int nc) {
     return std::min(nc - 1, static_cast<int>((p[a] - lo[a]) / cell));

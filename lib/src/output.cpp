@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "rockdem/clusters.hpp"
@@ -14,6 +15,17 @@ namespace rockdem {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".part") {
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error(tmp_ + ": cannot write (" + std::strerror(errno) + ")");
+}
+AtomicFile::AtomicFile(std::string path, std::uint64_t keep_bytes)
+    : path_(std::move(path)), tmp_(path_ + ".part") {
+  std::error_code ec;
+  if (!std::filesystem::exists(tmp_, ec)) std::filesystem::rename(path_, tmp_, ec);
+  if (ec || std::filesystem::file_size(tmp_, ec) < keep_bytes)
+    throw std::runtime_error(tmp_ + ": missing or shorter than the checkpoint says");
+  std::filesystem::resize_file(tmp_, keep_bytes, ec);
+  if (ec) throw std::runtime_error(tmp_ + ": cannot truncate (" + ec.message() + ")");
+  out_.open(tmp_, std::ios::binary | std::ios::app);
   if (!out_) throw std::runtime_error(tmp_ + ": cannot write (" + std::strerror(errno) + ")");
 }
 AtomicFile::~AtomicFile() {

@@ -2,13 +2,18 @@
 
 #include <omp.h>
 
+#include <csignal>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "rockdem/case_file.hpp"
+#include "rockdem/checkpoint.hpp"
 #include "rockdem/curve_analysis.hpp"
 #include "rockdem/output.hpp"
 #include "rockdem/simulation.hpp"
@@ -19,10 +24,20 @@ namespace rockdem {
 
 namespace {
 
-struct Row {
-  long step;
-  Observation o;
-  Ledger l;
+using Row = CurveRow;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+// Installs the handlers for the life of a run and puts the previous ones back.
+struct StopSignals {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  StopSignals() : old_int(std::signal(SIGINT, on_stop_signal)), old_term(std::signal(SIGTERM, on_stop_signal)) { g_stop = 0; }
+  ~StopSignals() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
 };
 
 double area_of(const Simulation& s, StressArea a) {
@@ -81,34 +96,48 @@ Headline headline(const std::vector<Row>& rows, const Simulation& s, StrainDefin
 
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   omp_set_num_threads(std::max(1, opt.threads));
+  const StopSignals signals;
   const auto t0 = std::chrono::steady_clock::now();
   RunResult result;
   const std::string& dir = opt.out_dir;
-  {
+  const std::string checkpoint = dir + "/checkpoint.bin";
+  Simulation s = make_simulation(cfg);
+  const long steps = cfg.total_steps();
+  DriverState d;
+  std::vector<double> targets = cfg.output.snapshot_strains;
+  std::sort(targets.begin(), targets.end());
+
+  std::unique_ptr<AtomicFile> curve, breaks;
+  if (opt.resume) {
+    read_checkpoint(checkpoint, s, d);
+    curve = std::make_unique<AtomicFile>(dir + "/stress_strain.csv", d.curve_bytes);
+    breaks = std::make_unique<AtomicFile>(dir + "/breaks.csv", d.breaks_bytes);
+  } else {
     AtomicFile f(dir + "/case.toml");
     f.stream() << "# as run by " << provenance_line(cfg) << "\n" << case_to_toml(cfg);
     f.commit();
+    d.break_step.assign(s.pairs.bonds_initial, -1);
+    curve = std::make_unique<AtomicFile>(dir + "/stress_strain.csv");
+    breaks = std::make_unique<AtomicFile>(dir + "/breaks.csv");
+    csv_header(curve->stream(), cfg);
+    breaks->stream() << "# " << provenance_line(cfg) << "\n"
+                     << "step,time_s,strain_wall_gap,strain_end_layers,i,j,x,y,z,fn_n,fs_n,cohesion_n\n";
   }
-  Simulation s = make_simulation(cfg);
-  const long steps = cfg.total_steps();
-  std::vector<long> break_step(s.pairs.bonds_initial, -1);
-  std::vector<Row> rows;
-  std::vector<SnapshotRecord> snaps;
-  std::size_t next_snap = 0;
-  std::vector<double> targets = cfg.output.snapshot_strains;
-  std::sort(targets.begin(), targets.end());
-  long first_break = -1, broken = 0;
-
-  AtomicFile curve(dir + "/stress_strain.csv"), breaks(dir + "/breaks.csv");
-  csv_header(curve.stream(), cfg);
-  breaks.stream() << "# " << provenance_line(cfg) << "\n"
-                  << "step,time_s,strain_wall_gap,strain_end_layers,i,j,x,y,z,fn_n,fs_n,cohesion_n\n";
+  std::vector<Row>& rows = d.rows;
   auto record = [&]() {
     rows.push_back({s.step, observe(s), s.ledger});
-    csv_row(curve.stream(), s, rows.back());
+    csv_row(curve->stream(), s, rows.back());
   };
-  record();
+  auto save = [&]() {
+    curve->stream().flush();
+    breaks->stream().flush();
+    d.curve_bytes = static_cast<std::uint64_t>(curve->stream().tellp());
+    d.breaks_bytes = static_cast<std::uint64_t>(breaks->stream().tellp());
+    write_checkpoint(checkpoint, s, d);
+  };
+  if (!opt.resume) record();
   auto last_print = t0;
+  const long first_step = s.step;
   while (s.step < steps) {
     advance(s);
     if (s.non_finite.found) {
@@ -121,24 +150,30 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     if (!s.breaks.empty()) {
       const Observation o = observe(s);  // strains of this step for the events
       for (const BreakEvent& b : s.breaks) {
-        break_step[b.pair] = b.step;
-        if (first_break < 0) first_break = b.step;
-        ++broken;
+        d.break_step[b.pair] = b.step;
+        if (d.first_break < 0) d.first_break = b.step;
+        ++d.broken;
         const Vec3 mid = 0.5 * (s.el.u_prev[b.i] + s.el.u_prev[b.j]);
-        breaks.stream() << b.step << ',' << format_double(b.step * cfg.loading.dt) << ','
-                        << format_double(o.strain_wall_gap) << ','
-                        << format_double(o.strain_end_layers) << ',' << b.i << ',' << b.j << ','
-                        << format_double(mid.x()) << ',' << format_double(mid.y()) << ','
-                        << format_double(mid.z()) << ',' << format_double(b.fn) << ','
-                        << format_double(b.fs) << ',' << format_double(b.cohesion) << '\n';
+        breaks->stream() << b.step << ',' << format_double(b.step * cfg.loading.dt) << ','
+                         << format_double(o.strain_wall_gap) << ','
+                         << format_double(o.strain_end_layers) << ',' << b.i << ',' << b.j << ','
+                         << format_double(mid.x()) << ',' << format_double(mid.y()) << ','
+                         << format_double(mid.z()) << ',' << format_double(b.fn) << ','
+                         << format_double(b.fs) << ',' << format_double(b.cohesion) << '\n';
       }
     }
     if (s.step % cfg.output.sample_every == 0 || s.step == steps) record();
-    while (next_snap < targets.size() && s.nominal_strain() >= targets[next_snap] - 1e-12) {
-      snaps.push_back(write_snapshot(dir, static_cast<int>(snaps.size()), s, break_step));
-      write_pvd(dir, snaps, cfg);
-      ++next_snap;
+    while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12) {
+      d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
+      write_pvd(dir, d.snaps, cfg);
+      ++d.next_snap;
     }
+    if (g_stop || s.step == opt.stop_at_step) {
+      result = {RunStatus::interrupted, "interrupted at step " + std::to_string(s.step) +
+                                            "; continue with: rockdem run --resume " + dir};
+      break;
+    }
+    if (s.step % cfg.output.checkpoint_every == 0 && s.step < steps) save();
     if (opt.progress && s.step % 500 == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_print > std::chrono::seconds(1)) {
@@ -147,24 +182,36 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
         const Row& r = rows.back();
         std::fprintf(stderr, "\rstrain %.5f  stress %8.1f kPa  broken %6ld  eta %5.0f s   ",
                      r.o.strain_wall_gap, r.o.force_top / area_of(s, cfg.model.stress_area) / 1e3,
-                     broken, el / s.step * (steps - s.step));
+                     d.broken, el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step));
       }
     }
   }
   if (opt.progress) std::fprintf(stderr, "\n");
-  curve.commit();
-  breaks.commit();
-  if (snaps.empty() || result.status != RunStatus::completed) {
-    snaps.push_back(write_snapshot(dir, static_cast<int>(snaps.size()), s, break_step));
-    write_pvd(dir, snaps, cfg);
+  if (result.status == RunStatus::interrupted) save();
+  curve->commit();
+  breaks->commit();
+  if (result.status == RunStatus::failed_non_finite) {
+    // the last good state: the latest checkpoint, or the start when there is none yet
+    Simulation good = make_simulation(cfg);
+    DriverState gd;
+    gd.break_step.assign(good.pairs.bonds_initial, -1);
+    if (std::ifstream(checkpoint).good()) read_checkpoint(checkpoint, good, gd);
+    d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), good, gd.break_step));
+    write_pvd(dir, d.snaps, cfg);
+    result.message += "; last good state (step " + std::to_string(good.step) + ") written as snapshot " +
+                      d.snaps.back().elements_file;
   }
+  if (result.status == RunStatus::completed) std::remove(checkpoint.c_str());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long first_break = d.first_break, broken = d.broken;
 
   const Headline h = headline(rows, s, cfg.model.strain_definition, cfg.model.stress_area, first_break);
   AtomicFile f(dir + "/summary.json");
   std::ostream& o = f.stream();
   o << "{\n  \"name\": \"" << cfg.name << "\",\n"
-    << "  \"status\": \"" << (result.status == RunStatus::completed ? "completed" : "failed") << "\",\n"
+    << "  \"status\": \"" << (result.status == RunStatus::completed     ? "completed"
+                               : result.status == RunStatus::interrupted ? "interrupted"
+                                                                         : "failed") << "\",\n"
     << "  \"message\": \"" << result.message << "\",\n"
     << "  \"version\": \"" << version() << "\",\n"
     << "  \"elements\": " << s.el.size() << ",\n"
@@ -198,13 +245,13 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   bool first = true;
   for (StrainDefinition sd : {StrainDefinition::wall_gap, StrainDefinition::end_layers})
     for (StressArea sa : {StressArea::envelope, StressArea::centres}) {
-      const Headline d = headline(rows, s, sd, sa, first_break);
+      const Headline hd = headline(rows, s, sd, sa, first_break);
       o << (first ? "\n" : ",\n") << "    \"" << to_string(sd) << "/" << to_string(sa) << "\": {"
-        << "\"youngs_modulus_pa\": " << json_number(d.f.youngs_modulus)
-        << ", \"peak_stress_pa\": " << json_number(d.f.peak_stress)
-        << ", \"strain_at_peak\": " << json_number(d.f.strain_at_peak)
-        << ", \"strain_at_drop\": " << json_number(d.f.strain_at_drop)
-        << ", \"first_break_strain\": " << json_number(d.first_break_strain) << "}";
+        << "\"youngs_modulus_pa\": " << json_number(hd.f.youngs_modulus)
+        << ", \"peak_stress_pa\": " << json_number(hd.f.peak_stress)
+        << ", \"strain_at_peak\": " << json_number(hd.f.strain_at_peak)
+        << ", \"strain_at_drop\": " << json_number(hd.f.strain_at_drop)
+        << ", \"first_break_strain\": " << json_number(hd.first_break_strain) << "}";
       first = false;
     }
   o << "\n  }\n}\n";

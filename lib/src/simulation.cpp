@@ -30,8 +30,6 @@ void WallContacts::resize(std::size_t n) {
   f.assign(n, Vec3::Zero());
 }
 
-namespace {
-
 void rebuild_gather(Simulation& s) {
   const std::size_t n = s.el.size();
   s.gather_start.assign(n + 1, 0);
@@ -48,6 +46,8 @@ void rebuild_gather(Simulation& s) {
     s.gather_pair[fill[s.pairs.j[p]]++] = -(static_cast<int>(p) + 1);
   }
 }
+
+namespace {
 
 // Replace the contacts after the bonds by the candidates now within 2 r0 + skin,
 // keeping the history of contacts that persist.
@@ -286,8 +286,8 @@ void advance(Simulation& s) {
     }
   }
 
-  // 6. contact search by the displacement criterion
-  if (std::sqrt(moved2) > 0.5 * s.skin) search_contacts(s);
+  // 6. contact search by the displacement criterion (not on a state that holds NaN/inf)
+  if (!s.non_finite.found && std::sqrt(moved2) > 0.5 * s.skin) search_contacts(s);
 }
 
 Observation observe(const Simulation& s) {

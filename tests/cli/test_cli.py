@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""Command line: bad input gets a clear error and exit code 2 with no run folder; a run split
+by interruption and resumed is byte-identical to the unsplit run; SIGTERM ends a run cleanly;
+a non-finite value stops the run with exit code 3 naming step, element and quantity.
+
+Usage: test_cli.py ROCKDEM CASE_A_TOML WORKDIR
+"""
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import unittest
+from pathlib import Path
+
+ROCKDEM, CASE_A, WORK = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
+
+
+def edit(text, old, new):
+    """Replace the whole line that starts with `old` (comment included) by `new`."""
+    out, n = re.subn(rf"^{re.escape(old)}.*$", new, text, count=1, flags=re.M)
+    assert n == 1, old
+    return out
+
+
+def small_case(path, **changes):
+    """A 5 x 5 x 11 block with weak bonds so that it fractures within 8000 steps."""
+    t = CASE_A.read_text()
+    t = re.sub(r"^grid = .*$", "grid = [5, 5, 11]", t, flags=re.M)
+    t = re.sub(r"^cohesion = .*$", "cohesion = 5.0", t, flags=re.M)
+    t = re.sub(r"^final_strain = .*$", "final_strain = 0.0008", t, flags=re.M)
+    t = re.sub(r"^snapshot_strains = .*$", "snapshot_strains = [0.0002, 0.0005]", t, flags=re.M)
+    for k, v in changes.items():
+        t = re.sub(rf"^{k} = .*$", f"{k} = {v}", t, flags=re.M)
+    path.write_text(t)
+    return path
+
+
+def run(*args, **kw):
+    return subprocess.run([ROCKDEM, *map(str, args)], capture_output=True, text=True, **kw)
+
+
+def same_outputs(a, b):
+    """Every file byte for byte; summary.json without its wall-clock and thread-count lines."""
+    names_a, names_b = sorted(os.listdir(a)), sorted(os.listdir(b))
+    if names_a != names_b:
+        return f"different files: {names_a} vs {names_b}"
+    for n in names_a:
+        x, y = (Path(a) / n).read_bytes(), (Path(b) / n).read_bytes()
+        if n == "summary.json":
+            strip = lambda s: re.sub(rb'\n  "(wall_seconds|threads)": [^\n]*', b"", s)
+            x, y = strip(x), strip(y)
+        if x != y:
+            return f"{n} differs"
+    return None
+
+
+class BadInput(unittest.TestCase):
+    def expect_error(self, case_text, *needles, extra=()):
+        case = WORK / "bad.toml"
+        case.write_text(case_text)
+        out = WORK / "bad_run"
+        shutil.rmtree(out, ignore_errors=True)
+        r = run("run", case, "--out", out, *extra)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        for n in needles:
+            self.assertIn(n, r.stderr)
+        self.assertFalse(out.exists(), "no run folder may be created for bad input")
+        return r.stderr
+
+    def test_typo_names_key_line_and_suggestion(self):
+        text = edit(CASE_A.read_text(), "friction = 0.6        # mu", "fricton = 0.6")
+        self.expect_error(text, "bad.toml:16: material.fricton: unknown key", "did you mean 'friction'")
+
+    def test_unphysical_values(self):
+        base = CASE_A.read_text()
+        for old, new, key in [("radius = 0.05", "radius = 0", "sample.radius: must be > 0"),
+                              ("mass = 1.12", "mass = -1", "sample.mass: must be > 0"),
+                              ("ks = 1.0e6", "ks = -1e6", "material.ks: must be > 0"),
+                              ("friction = 0.6        # mu", "friction = -0.1", "material.friction: must be >= 0"),
+                              ("damping_normal = 0.2", "damping_normal = 1.01", "material.damping_normal: must be in [0, 1]"),
+                              ("final_strain = 0.010", "final_strain = 0", "loading.final_strain: must be > 0"),
+                              ("grid = [15, 15, 37]", "grid = [1, 1, 1]", "sample.grid"),
+                              ("weak_fraction = 0.0", "weak_fraction = 1.5", "sample.weak_fraction: must be in [0, 1]")]:
+            with self.subTest(key=key):
+                self.expect_error(edit(base, old, new), key)
+
+    def test_time_step_above_the_stability_bound(self):
+        text = edit(CASE_A.read_text(), "time_step = 1.0e-4", "time_step = 1.0e-3")
+        err = self.expect_error(text, "loading.time_step", "above the stability bound", "--allow-unstable")
+        self.assertRegex(err, r"stability bound 0\.000\d+ s")
+
+    def test_command_line_errors(self):
+        self.assertEqual(run("run", WORK / "missing.toml").returncode, 2)
+        self.assertIn("cannot open case file", run("run", WORK / "missing.toml").stderr)
+        self.assertEqual(run("run", CASE_A, "--thread", "2").returncode, 2)
+        self.assertEqual(run("frobnicate").returncode, 2)
+        r = run("run", CASE_A, "--out", "/proc/rockdem_cannot_write_here")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("cannot create or write", r.stderr)
+        self.assertEqual(run("--help").returncode, 0)
+        v = run("--version")
+        self.assertEqual(v.returncode, 0)
+        self.assertRegex(v.stdout, r"\d+\.\d+\.\d+")
+
+    def test_existing_run_folder_needs_force(self):
+        out = WORK / "existing"
+        out.mkdir(exist_ok=True)
+        (out / "precious.txt").write_text("keep me")
+        r = run("run", small_case(WORK / "s.toml"), "--out", out, "--quiet")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--force", r.stderr)
+        self.assertEqual((out / "precious.txt").read_text(), "keep me")
+
+
+class Restart(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.case = small_case(WORK / "restart.toml")
+        cls.full = WORK / "full"
+        r = run("run", cls.case, "--out", cls.full, "--force", "--quiet")
+        assert r.returncode == 0, r.stderr
+        cls.breaks = [int(l.split(",")[0]) for l in (cls.full / "breaks.csv").read_text().splitlines()[2:]]
+        assert len(cls.breaks) > 100, "the small case must fracture"
+
+    def test_split_runs_are_byte_identical(self):
+        mid_fracture = self.breaks[len(self.breaks) // 2]
+        for splits in ([1], [2500], [mid_fracture], [mid_fracture + 1, 7999], [1000, 4000, 6000]):
+            with self.subTest(splits=splits):
+                out = WORK / "split"
+                r = run("run", self.case, "--out", out, "--force", "--quiet", "--stop-at-step", splits[0])
+                self.assertEqual(r.returncode, 4, r.stderr)
+                self.assertIn('"status": "interrupted"', (out / "summary.json").read_text())
+                for s in splits[1:]:
+                    self.assertEqual(run("run", "--resume", out, "--quiet", "--stop-at-step", s).returncode, 4)
+                r = run("run", "--resume", out, "--quiet", "--threads", "2")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIsNone(same_outputs(self.full, out))
+
+    def test_sigterm_checkpoints_and_resumes(self):
+        out = WORK / "term"
+        case = small_case(WORK / "long.toml", final_strain="0.004")
+        p = subprocess.Popen([ROCKDEM, "run", str(case), "--out", str(out), "--force", "--quiet"],
+                             stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=60)
+        if p.returncode == 0:
+            self.skipTest("the run finished before the signal arrived")
+        self.assertEqual(p.returncode, 4, err)
+        self.assertIn("interrupted at step", err)
+        self.assertTrue((out / "checkpoint.bin").exists())
+        self.assertIn('"status": "interrupted"', (out / "summary.json").read_text())
+        for f in ("stress_strain.csv", "breaks.csv"):
+            self.assertTrue((out / f).exists())
+            self.assertFalse((out / (f + ".part")).exists(), "no half-written file left behind")
+        self.assertEqual(run("run", "--resume", out, "--quiet").returncode, 0)
+        ref = WORK / "term_ref"
+        self.assertEqual(run("run", case, "--out", ref, "--force", "--quiet").returncode, 0)
+        self.assertIsNone(same_outputs(ref, out))
+
+    def test_resume_without_checkpoint_is_an_error(self):
+        r = run("run", "--resume", self.full)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no checkpoint.bin", r.stderr)
+
+
+class Watchdog(unittest.TestCase):
+    def test_non_finite_stops_the_run_naming_step_element_quantity(self):
+        # 25x the stability bound: every step multiplies the fastest mode by ~(w dt)^2 ~ 400,
+        # so the walls' first push overflows to inf/NaN within a few hundred of the 800 steps
+        case = small_case(WORK / "unstable.toml", time_step="5.0e-3", final_strain="0.004")
+        out = WORK / "nan"
+        r = run("run", case, "--out", out, "--force", "--quiet", "--allow-unstable")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertRegex(r.stderr, r"non-finite (force|moment|position) of element \d+ at step \d+")
+        self.assertIn('"status": "failed"', (out / "summary.json").read_text())
+        self.assertTrue((out / "snapshots.pvd").exists())
+
+
+if __name__ == "__main__":
+    WORK.mkdir(parents=True, exist_ok=True)
+    unittest.main(argv=sys.argv[:1], verbosity=2)
