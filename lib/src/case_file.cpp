@@ -161,9 +161,39 @@ void check_keys(const toml::value& root, const std::string& origin) {
   }
 }
 
+// Case files are small and flat. The TOML parser recurses on nested arrays and inline
+// tables, so deep nesting (found by the fuzzer) would overflow the stack: refuse it first.
+void check_shape(const std::string& text, const std::string& origin) {
+  if (text.size() > (1u << 20)) throw CaseError(origin + ": larger than 1 MiB; not a case file");
+  int depth = 0, line = 1;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char ch = text[k];
+    if (ch == '\n') {
+      ++line;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (ch == '\\' && quote == '"') ++k;
+      else if (ch == quote) quote = 0;
+      continue;
+    }
+    if (ch == '#') comment = true;
+    else if (ch == '"' || ch == '\'') quote = ch;
+    else if (ch == '[' || ch == '{') {
+      if (++depth > 16)
+        throw CaseError(origin + ":" + std::to_string(line) + ": arrays or tables nested deeper than 16");
+    } else if (ch == ']' || ch == '}') depth = std::max(0, depth - 1);
+  }
+}
+
 }  // namespace
 
 CaseConfig parse_case(const std::string& text, const std::string& origin) {
+  check_shape(text, origin);
   toml::value root;
   try {
     std::istringstream in(text);
@@ -297,10 +327,14 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
   positive("loading.final_strain", c.loading.final_strain);
   if (c.loading.final_strain >= 0.5) e.push_back("loading.final_strain: must be < 0.5 (got " + fmt(c.loading.final_strain) + ")");
   positive("loading.time_step", c.loading.dt);
-  const long cells = static_cast<long>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
+  const double cells = static_cast<double>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
   if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
-  if (e.empty() && c.total_steps() < 1)
-    e.push_back("loading.final_strain: reached in less than one time step");
+  if (cells > 2e8) e.push_back("sample.grid: more than 1e8 elements (got " + fmt(cells / 2) + ")");
+  if (e.empty()) {
+    const double steps = c.loading.final_strain / (c.loading.strain_rate * c.loading.dt);
+    if (!(steps >= 0.5)) e.push_back("loading.final_strain: reached in less than one time step");
+    if (steps > 1e10) e.push_back("loading.time_step: more than 1e10 steps to final_strain (got " + fmt(steps) + ")");
+  }
   for (double s : c.output.snapshot_strains)
     if (!(s >= 0.0 && s <= c.loading.final_strain))
       e.push_back("output.snapshot_strains: " + fmt(s) + " is outside [0, final_strain]");

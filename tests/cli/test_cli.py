@@ -115,6 +115,18 @@ class BadInput(unittest.TestCase):
         self.assertEqual((out / "precious.txt").read_text(), "keep me")
 
 
+    def test_fuzz_regressions_are_rejected_cleanly(self):
+        """Inputs the fuzzer found (or that guard its limits) get exit 2 and a message."""
+        regressions = Path(__file__).resolve().parent.parent / "fuzz" / "regressions"
+        files = sorted(regressions.glob("*.toml"))
+        self.assertGreater(len(files), 3)
+        for f in files:
+            with self.subTest(f=f.name):
+                r = run("check", f)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertRegex(r.stderr, r"^rockdem: error: .*regressions/" + re.escape(f.name) + r"(:\d+)?: ")
+
+
 class Restart(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
