@@ -60,10 +60,13 @@ void search_contacts(Simulation& s) {
   std::size_t keep = 0, old = nb;  // merge the sorted candidates with the old sorted contacts
   std::vector<std::size_t> from;   // old index for each new contact, or SIZE_MAX
   std::vector<std::pair<int, int>> fresh;
-  std::size_t b = 0;               // bonds are sorted too: skip candidates that are bonds
+  // skip candidates that are bonds; the bond list keeps the order it was given in, which
+  // need not be sorted (make_simulation takes any order), so search a sorted copy
+  std::vector<std::pair<int, int>> bonds(nb);
+  for (std::size_t q = 0; q < nb; ++q) bonds[q] = {P.i[q], P.j[q]};
+  std::sort(bonds.begin(), bonds.end());
   for (const auto& c : cand) {
-    while (b < nb && std::make_pair(P.i[b], P.j[b]) < c) ++b;
-    if (b < nb && P.i[b] == c.first && P.j[b] == c.second) continue;
+    if (std::binary_search(bonds.begin(), bonds.end(), c)) continue;
     while (old < P.size() && std::make_pair(P.i[old], P.j[old]) < c) ++old;
     fresh.push_back(c);
     from.push_back(old < P.size() && P.i[old] == c.first && P.j[old] == c.second ? old
