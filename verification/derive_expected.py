@@ -68,6 +68,37 @@ def case02():
     write("02_pair_normal_damped", p, qs)
 
 
+def case07():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, mu_wall=0.6, wall_factor=1.0,
+             fn=100.0, ds_per_step=1.0e-7, travel_over_elastic=3.0)
+    qs = {}
+    for where in ["pair_translate", "pair_spin", "wall_translate", "wall_spin"]:
+        mu = p["mu"] if where.startswith("pair") else p["mu_wall"]
+        k = p["ks"] if where.startswith("pair") else p["wall_factor"] * p["ks"]
+        fn, ds = p["fn"], p["ds_per_step"]
+        limit = mu * fn
+        s_el = limit / k                          # elastic slip before sliding
+        travel = p["travel_over_elastic"] * s_el
+        s_p = travel - s_el                       # plastic slip
+        bias = k * ds / (2 * limit)               # trial-energy excess per sliding step
+        qs[f"{where}_stick_fs_over_ks_slip"] = q(1.0, 1e-9, 0.0,
+            "sticking: |fs| = ks x accumulated slip at half the elastic range (chord vs arc "
+            "O(dtheta^2) ~ 1e-13)")
+        qs[f"{where}_stick_friction"] = q(0.0, 0.0, 0.0,
+            "no dissipation while |fs| < mu fn: exactly zero")
+        qs[f"{where}_slide_fs_over_mu_fn"] = q(1.0, 1e-12, 0.0, "eq. (14): |fs| = mu fn, round-off")
+        qs[f"{where}_moment_over_r0_mu_fn"] = q(1.0, 1e-12, 0.0,
+            "eq. (19) while sliding: |M| = r0 |n x fs| = r0 mu fn, round-off")
+        qs[f"{where}_friction_energy"] = q(limit * s_p, 2 * bias, 0.0,
+            f"mu fn x plastic slip; the law dissipates the trial energy (|fs_trial|^2 - (mu fn)^2)"
+            f"/(2 ks) = mu fn ds + ks ds^2/2 per sliding step: excess ks ds/(2 mu fn) = "
+            f"{bias:.1e}, doubled for the first sliding step")
+        qs[f"{where}_plastic_sum_energy"] = q(limit * s_p, 0.0, limit * ds,
+            "independent sum of mu fn x (|ds| - d|fs|/ks) over the steps: one increment "
+            "mu fn ds for the first sliding step")
+    write("07_friction", p, qs)
+
+
 def case08():
     p = dict(PAPER, hs=0.0, hr=0.0, dt=1.0e-6, v=0.1, gap=5.0e-4, max_steps=40000)
     qs = {}
@@ -202,5 +233,5 @@ def case12():
 
 
 if __name__ == "__main__":
-    for f in [case01, case02, case04, case06, case08, case11, case12]:
+    for f in [case01, case02, case04, case06, case07, case08, case11, case12]:
         f()
