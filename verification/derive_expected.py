@@ -162,6 +162,33 @@ def case04():
     write("04_chain_modes", p, qs)
 
 
+def case05():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-5, mu_wall=0.6, wall_factor=1.0,
+             overlap=1.0e-4, omega0=100.0, n1=10, n2=1500, free_steps=10000,
+             cluster_steps=20000, cluster_v=1.0e-3, seed=505)
+    I0 = 0.4 * p["m0"] * p["r0"] ** 2              # solid sphere, derived here
+    kw = p["wall_factor"] * p["kn"]
+    M = 2 * p["r0"] * p["mu_wall"] * kw * p["overlap"]   # two sliding wall contacts
+    alpha = M / I0
+    t_stop = p["omega0"] / alpha
+    assert p["n2"] * p["dt"] < t_stop, "n2 must be before the spin stops"
+    stick_steps = p["mu_wall"] * kw * p["overlap"] / (p["wall_factor"] * p["ks"] * p["r0"] * p["omega0"] * p["dt"])
+    assert stick_steps < p["n1"], "n1 must be after the contacts slide"
+    write("05_moment_rotation", p, dict(
+        angular_acceleration=q(alpha, 1e-9, 0.0,
+            f"M/I0 with M = 2 r0 mu_w kw overlap = {M:.4g} N m and I0 = 2/5 m0 r0^2; constant "
+            "while sliding, so leapfrog is exact: round-off"),
+        net_force=q(0.0, 0.0, 1e-9, "the two walls' forces cancel by symmetry: round-off"),
+        free_omega_change=q(0.0, 0.0, 0.0, "no moment on a free element: omega is not touched"),
+        cluster_identity_residual=q(0.0, 0.0, 1e-12,
+            "L_N - L_0 - sum dt (2 r0 - |d|) n x fs, relative to |L_0|: exact for the leapfrog "
+            "(README), round-off ~1e-16 per step"),
+        cluster_identity_residual_unbonded_only=q(0.0, 0.0, 1e-12,
+            "the same identity holds for every rotation reading (forces -fn n + fs, moment "
+            "r0 n x fs on both): round-off"),
+    ))
+
+
 def case06():
     p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, preload_steps=200, ds_per_step=1.07e-7,
              dn_per_step=1.0e-8)
@@ -233,5 +260,5 @@ def case12():
 
 
 if __name__ == "__main__":
-    for f in [case01, case02, case04, case06, case07, case08, case11, case12]:
+    for f in [case01, case02, case04, case05, case06, case07, case08, case11, case12]:
         f()
