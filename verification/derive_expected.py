@@ -217,6 +217,57 @@ def case06():
     write("06_bond_failure_envelope", p, qs)
 
 
+def fcc_sites(grid, r0):
+    """The fcc block of the README: grid points (a, b, c) r0 sqrt(2), a + b + c even."""
+    h = r0 * math.sqrt(2)
+    pts = [(a * h, b * h, c * h) for c in range(grid[2]) for b in range(grid[1])
+           for a in range(grid[0]) if (a + b + c) % 2 == 0]
+    x = np.array(pts)
+    dist = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+    i, j = np.nonzero(np.triu(np.abs(dist - 2 * r0) < 1e-9 * r0, 1))
+    return x, list(zip(i, j))
+
+
+def w_max_block(p, grid):
+    """Largest angular frequency of the free bonded block: dense eigen-solve of M^-1/2 K M^-1/2
+    with the per-bond energy kn/2 (n.du)^2 + ks/2 |P du + r0 n x (phi_i + phi_j)|^2."""
+    x, bonds = fcc_sites(grid, p["r0"])
+    n, r0 = len(x), p["r0"]
+    I0 = 0.4 * p["m0"] * r0 ** 2
+    K = np.zeros((6 * n, 6 * n))
+    for i, j in bonds:
+        nv = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
+        cross = np.array([[0, -nv[2], nv[1]], [nv[2], 0, -nv[0]], [-nv[1], nv[0], 0]])
+        P = np.eye(3) - np.outer(nv, nv)
+        bn = np.concatenate([-nv, np.zeros(3), nv, np.zeros(3)])
+        bs = np.hstack([-P, r0 * cross, P, r0 * cross])
+        k = p["kn"] * np.outer(bn, bn) + p["ks"] * bs.T @ bs
+        idx = np.r_[6 * i:6 * i + 6, 6 * j:6 * j + 6]
+        K[np.ix_(idx, idx)] += k
+    s = np.tile(np.r_[[1 / math.sqrt(p["m0"])] * 3, [1 / math.sqrt(I0)] * 3], n)
+    lam = np.linalg.eigvalsh(s[:, None] * K * s[None, :])
+    return math.sqrt(lam.max()), n
+
+
+def case09():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=2.0e-5, grid=7, steps=100000, windows=10,
+             v=1.0e-3, seed=909, control_h=1.0e-4)
+    w, n = w_max_block(p, [p["grid"]] * 3)
+    W = p["steps"] // p["windows"]
+    k = np.arange(p["windows"]) - (p["windows"] - 1) / 2
+    gain = np.sum(np.abs(k)) * (p["windows"] - 1) / np.sum(k ** 2)   # fit's response to bounded errors
+    band = w * p["dt"] / 2
+    write("09_energy_conservation", p, dict(
+        energy_fluctuation=q(band / 2, 0.0, band / 2,
+            f"in [0, w_max dt / 2] = [0, {band:.3g}]: each mode's observed energy is "
+            f"E_m (1 + (w_m dt/2) sin(2 theta_m n + theta_m/2)) (case 01); w_max = {w:.1f} rad/s "
+            f"from the eigen-solve of the {n}-element block"),
+        energy_drift=q(0.0, 0.0, gain / (2 * W),
+            f"window means (W = {W} steps) deviate by <= E/(2W) (the sum of the oscillation over a "
+            f"window is <= 1/sin(theta_m)); the fitted change of 10 such means is <= {gain:.3f} x that"),
+    ))
+
+
 def case11():
     p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, steps=1000, bisection_rel_width=5e-4,
              lanczos_iterations=300)
@@ -289,5 +340,5 @@ def case15():
 
 
 if __name__ == "__main__":
-    for f in [case01, case02, case04, case05, case06, case07, case08, case11, case12, case15]:
+    for f in [case01, case02, case04, case05, case06, case07, case08, case09, case11, case12, case15]:
         f()

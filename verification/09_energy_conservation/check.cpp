@@ -1,0 +1,86 @@
+// Case 09: energy conservation of an undamped free bonded fcc block from seeded random
+// velocities and spins: bounded, no secular drift (README.md).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "rockdem/sample.hpp"
+#include "verify.hpp"
+
+using rockdem::Vec3;
+
+namespace {
+
+struct Measured {
+  double fluctuation;  // max |E_n - mean| / mean
+  double drift;        // fitted change over the run of the window means / mean
+};
+
+Measured run(const rockdem::CaseConfig& cfg, int grid, long steps, int windows, double v,
+             unsigned seed) {
+  const double r0 = cfg.material.r0;
+  const rockdem::FccBlock b = rockdem::fcc_block({grid, grid, grid}, r0);
+  rockdem::Simulation sim = rockdem::make_simulation(
+      cfg, b.positions, b.bonds, std::vector<double>(b.bonds.size(), 1e12), false);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  const std::size_t ne = b.positions.size();
+  std::vector<Vec3> vel(ne);
+  Vec3 mean = Vec3::Zero();
+  for (auto& x : vel) {
+    x = v * Vec3(g(rng), g(rng), g(rng));
+    mean += x / static_cast<double>(ne);
+  }
+  for (std::size_t e = 0; e < ne; ++e) {
+    verif::set_velocity(sim, static_cast<int>(e), vel[e] - mean);  // zero momentum
+    verif::set_angular_velocity(sim, static_cast<int>(e), v / r0 * Vec3(g(rng), g(rng), g(rng)));
+  }
+  verif::bonds_at_rest_at_t(sim);
+  const long per = steps / windows;
+  std::vector<double> E(steps), wmean(windows, 0.0);
+  for (long n = 0; n < steps; ++n) {
+    rockdem::advance(sim);
+    const rockdem::Observation o = rockdem::observe(sim);
+    E[n] = o.kinetic_translation + o.kinetic_rotation + o.elastic_stored;
+    wmean[n / per] += E[n] / per;
+  }
+  double all = 0.0;
+  for (double x : E) all += x / steps;
+  Measured m{0.0, 0.0};
+  for (double x : E) m.fluctuation = std::max(m.fluctuation, std::fabs(x - all) / all);
+  // least-squares line through the window means; its change from the first to the last window
+  double xm = 0.5 * (windows - 1), ym = 0.0, sxy = 0.0, sxx = 0.0;
+  for (double y : wmean) ym += y / windows;
+  for (int k = 0; k < windows; ++k) {
+    sxy += (k - xm) * (wmean[k] - ym);
+    sxx += (k - xm) * (k - xm);
+  }
+  m.drift = sxy / sxx * (windows - 1) / all;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) return 2;
+  verif::Check check("09_energy_conservation", argv[1], argv[2]);
+  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const int grid = static_cast<int>(check.param("grid"));
+  const long steps = static_cast<long>(check.param("steps"));
+  const int windows = static_cast<int>(check.param("windows"));
+  const double v = check.param("v");
+  const unsigned seed = static_cast<unsigned>(check.param("seed"));
+  const auto t0 = std::chrono::steady_clock::now();
+  const Measured m = run(cfg, grid, steps, windows, v, seed);
+  std::printf("run: %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  check.compare("energy_fluctuation", m.fluctuation);
+  check.compare("energy_drift", m.drift);
+  // negative control: a trace of damping (hn = hs = hr = 1e-4) must show as drift
+  rockdem::CaseConfig wrong = cfg;
+  wrong.material.hn = wrong.material.hs = wrong.material.hr = check.param("control_h");
+  // (over a tenth of the run, to save time: the decay is e-fold within it)
+  check.control("energy_drift", run(wrong, grid, steps / 10, windows, v, seed).drift);
+  return check.finish();
+}
