@@ -15,7 +15,13 @@ add_library(rockdem
 target_include_directories(rockdem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
                               PRIVATE toml11::toml11)
-target_compile_options(rockdem PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)
+# -ffp-contract=off: no FMA contraction, so every rounding is the source's (the lane kernel
+# is bitwise equal to the law functions, with or without ROCKDEM_NATIVE).
+target_compile_options(rockdem PRIVATE -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3>)
+option(ROCKDEM_NATIVE "Build the library for this machine's CPU (-march=native: the pair lanes run as AVX-512/AVX2)" ON)
+if(ROCKDEM_NATIVE)
+  target_compile_options(rockdem PRIVATE -march=native)
+endif()
 
 add_executable(rockdem_cli cli/rockdem.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
 
   std::string case_path, out_dir, resume_dir;
   long stop_at_step = -1;
+  std::vector<std::string> overrides;
   int threads = 1;
   bool quiet = false, force = false, allow_unstable = false;
   auto* run = app.add_subcommand("run", "run a case and write its run folder");
@@ -57,6 +58,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
+  run->add_option("--set", overrides,
+                  "override a case value, key=value in TOML syntax (repeatable), e.g. "
+                  "--set model.rotation_slip='\"unbonded_only\"' --set walls.friction=0")
+      ->excludes(resume_opt);
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--force", force, "replace an existing, non-empty run folder");
   run->add_flag("--allow-unstable", allow_unstable, "run a time step above the stability bound");
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
   }
   rockdem::CaseConfig cfg;
   try {
-    cfg = rockdem::read_case_file(case_path);
+    cfg = rockdem::read_case_file(case_path, overrides);
   } catch (const rockdem::CaseError& e) {
     return bad_input(e.what());
   }

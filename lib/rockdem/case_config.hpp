@@ -90,6 +90,7 @@ struct OutputSpec {
   int sample_every = 10;                 // steps between rows of stress_strain.csv
   long checkpoint_every = 10000;         // steps between checkpoints (for --resume)
   std::vector<double> snapshot_strains;  // nominal strains at which VTK snapshots are written
+  std::vector<double> snapshot_broken;   // and the fractions of broken bonds at which they are
 };
 
 struct CaseConfig {

@@ -16,9 +16,13 @@ struct CaseError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Parse TOML text; `origin` names the file in messages. Throws CaseError.
-CaseConfig parse_case(const std::string& text, const std::string& origin);
-CaseConfig read_case_file(const std::string& path);
+// Parse TOML text; `origin` names the file in messages. `overrides` are "section.key=value"
+// (value in TOML syntax, e.g. model.rotation_slip="unbonded_only" or material.cohesion=100),
+// applied before validation, so they are checked like the file (the command line's --set).
+// Throws CaseError.
+CaseConfig parse_case(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides = {});
+CaseConfig read_case_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Problems of a config, each as "key: reason". Empty when valid. Does not check the
 // time step against the stability bound (see stability.hpp).

@@ -23,7 +23,8 @@ struct DriverState {
   std::vector<long> break_step;   // per initial bond, -1 while intact
   long first_break = -1, broken = 0;
   std::vector<SnapshotRecord> snaps;
-  std::uint64_t next_snap = 0;
+  std::uint64_t next_snap = 0;        // next of the snapshot strains
+  std::uint64_t next_broken_snap = 0; // next of the broken-bond fractions
   std::uint64_t curve_bytes = 0, breaks_bytes = 0;  // lengths of the two CSVs at the checkpoint
 };
 

@@ -63,6 +63,7 @@ struct Simulation {
   // gather lists: entries of element e are gather_pair[gather_start[e] .. gather_start[e+1])
   std::vector<int> gather_start, gather_pair;
   std::vector<Vec3> u_at_search;        // positions at the last contact search
+  std::vector<Vec3> dphi;               // scratch of advance(): phi - phi_prev per element
   double skin = 0.0;                    // m
   long searches = 0;
 

@@ -1,6 +1,7 @@
 #include "rockdem/case_file.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -37,7 +38,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"walls", {"friction", "stiffness_factor?"}},
       {"loading", {"strain_rate", "final_strain", "time_step"}},
       {"model", {"rotation_slip?", "strain_definition?", "stress_area?"}},
-      {"output", {"sample_every?", "checkpoint_every?", "snapshot_strains?"}},
+      {"output", {"sample_every?", "checkpoint_every?", "snapshot_strains?", "snapshot_broken?"}},
   };
   return s;
 }
@@ -73,6 +74,7 @@ std::string suggestion(const std::string& word, const std::vector<std::string>& 
 
 std::string where(const toml::value& v, const std::string& origin) {
   const auto loc = v.location();
+  if (loc.file_name().rfind("--set ", 0) == 0) return loc.file_name();  // a command-line value
   if (loc.line() == 0) return origin;
   return origin + ":" + std::to_string(loc.line());
 }
@@ -192,7 +194,40 @@ void check_shape(const std::string& text, const std::string& origin) {
 
 }  // namespace
 
-CaseConfig parse_case(const std::string& text, const std::string& origin) {
+namespace {
+
+// "section.key=value" into the parsed file, the value read as TOML.
+void apply_override(toml::value& root, const std::string& item) {
+  const auto eq = item.find('=');
+  const std::string key = item.substr(0, eq);
+  const auto dot = key.find('.');
+  if (eq == std::string::npos || key.empty())
+    throw CaseError("--set " + item + ": expected key=value, e.g. material.cohesion=100");
+  const std::string origin = "--set " + key;
+  check_shape(item, origin);
+  toml::value snippet;
+  try {
+    std::istringstream in("v = " + item.substr(eq + 1) + "\n");
+    snippet = toml::parse(in, origin);
+  } catch (const std::exception& e) {
+    throw CaseError(origin + ": not a TOML value: " + e.what());
+  }
+  const toml::value& v = snippet.at("v");
+  if (dot == std::string::npos) {
+    root[key] = v;
+  } else {
+    const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
+    if (root.contains(section) && !root.at(section).is_table())
+      throw CaseError(origin + ": " + section + " is not a table");
+    if (!root.contains(section)) root[section] = toml::table{};
+    root[section][name] = v;
+  }
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides) {
   check_shape(text, origin);
   toml::value root;
   try {
@@ -201,6 +236,7 @@ CaseConfig parse_case(const std::string& text, const std::string& origin) {
   } catch (const std::exception& e) {
     throw CaseError(origin + ": not valid TOML: " + e.what());
   }
+  for (const auto& o : overrides) apply_override(root, o);
   check_keys(root, origin);
   Reader r{root, origin};
   CaseConfig c;
@@ -271,6 +307,10 @@ CaseConfig parse_case(const std::string& text, const std::string& origin) {
       if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_strains", "must be an array of numbers");
       for (const auto& s : snaps->as_array()) c.output.snapshot_strains.push_back(r.number(s, "output.snapshot_strains"));
     }
+    if (const toml::value* snaps = r.find("output", "snapshot_broken")) {
+      if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_broken", "must be an array of numbers");
+      for (const auto& s : snaps->as_array()) c.output.snapshot_broken.push_back(r.number(s, "output.snapshot_broken"));
+    }
   } catch (const toml::exception& e) {
     throw CaseError(origin + ": " + e.what());
   }
@@ -288,12 +328,12 @@ CaseConfig parse_case(const std::string& text, const std::string& origin) {
   return c;
 }
 
-CaseConfig read_case_file(const std::string& path) {
+CaseConfig read_case_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CaseError(path + ": cannot open case file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_case(text.str(), path);
+  return parse_case(text.str(), path, overrides);
 }
 
 std::vector<std::string> validation_errors(const CaseConfig& c) {
@@ -338,12 +378,26 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
   for (double s : c.output.snapshot_strains)
     if (!(s >= 0.0 && s <= c.loading.final_strain))
       e.push_back("output.snapshot_strains: " + fmt(s) + " is outside [0, final_strain]");
+  for (double f : c.output.snapshot_broken)
+    if (!(f > 0.0 && f <= 1.0)) e.push_back("output.snapshot_broken: " + fmt(f) + " is outside (0, 1]");
   return e;
 }
 
+namespace {
+struct Shortest {  // the shortest text that reads back to the same double
+  double x;
+};
+std::ostream& operator<<(std::ostream& o, Shortest s) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, s.x);
+  std::string t(buf, r.ptr);
+  if (t.find_first_of(".eEn") == std::string::npos) t += ".0";  // stay a TOML float
+  return o << t;
+}
+}  // namespace
+
 std::string case_to_toml(const CaseConfig& c) {
   std::ostringstream o;
-  o << std::setprecision(17);
   const Material& m = c.material;
   std::string quoted;  // a TOML basic string: quote, backslash and control characters escaped
   for (char ch : c.name) {
@@ -360,20 +414,23 @@ std::string case_to_toml(const CaseConfig& c) {
   }
   o << "name = \"" << quoted << "\"\n\n[sample]\n";
   o << "grid = [" << c.sample.grid[0] << ", " << c.sample.grid[1] << ", " << c.sample.grid[2] << "]\n";
-  o << "radius = " << m.r0 << "\nmass = " << m.m0 << "\nweak_fraction = " << c.sample.weak_fraction
+  o << "radius = " << Shortest{m.r0} << "\nmass = " << Shortest{m.m0} << "\nweak_fraction = " << Shortest{c.sample.weak_fraction}
     << "\nweak_seed = " << c.sample.weak_seed << "\n\n[material]\n";
-  o << "ks = " << m.ks << "\nkn = " << m.kn << "\nkr = " << m.kr << "\ncohesion = " << m.c
-    << "\nfriction = " << m.mu << "\ndamping_normal = " << m.hn << "\ndamping_shear = " << m.hs
-    << "\ndamping_rotation = " << m.hr << "\n\n[walls]\n";
-  o << "friction = " << c.walls.mu << "\nstiffness_factor = " << c.walls.stiffness_factor << "\n\n[loading]\n";
-  o << "strain_rate = " << c.loading.strain_rate << "\nfinal_strain = " << c.loading.final_strain
-    << "\ntime_step = " << c.loading.dt << "\n\n[model]\n";
+  o << "ks = " << Shortest{m.ks} << "\nkn = " << Shortest{m.kn} << "\nkr = " << Shortest{m.kr} << "\ncohesion = " << Shortest{m.c}
+    << "\nfriction = " << Shortest{m.mu} << "\ndamping_normal = " << Shortest{m.hn} << "\ndamping_shear = " << Shortest{m.hs}
+    << "\ndamping_rotation = " << Shortest{m.hr} << "\n\n[walls]\n";
+  o << "friction = " << Shortest{c.walls.mu} << "\nstiffness_factor = " << Shortest{c.walls.stiffness_factor} << "\n\n[loading]\n";
+  o << "strain_rate = " << Shortest{c.loading.strain_rate} << "\nfinal_strain = " << Shortest{c.loading.final_strain}
+    << "\ntime_step = " << Shortest{c.loading.dt} << "\n\n[model]\n";
   o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nstrain_definition = \""
     << to_string(c.model.strain_definition) << "\"\nstress_area = \"" << to_string(c.model.stress_area)
     << "\"\n\n[output]\nsample_every = " << c.output.sample_every
     << "\ncheckpoint_every = " << c.output.checkpoint_every << "\nsnapshot_strains = [";
   for (std::size_t k = 0; k < c.output.snapshot_strains.size(); ++k)
-    o << (k ? ", " : "") << c.output.snapshot_strains[k];
+    o << (k ? ", " : "") << Shortest{c.output.snapshot_strains[k]};
+  o << "]\nsnapshot_broken = [";
+  for (std::size_t k = 0; k < c.output.snapshot_broken.size(); ++k)
+    o << (k ? ", " : "") << Shortest{c.output.snapshot_broken[k]};
   o << "]\n";
   return o.str();
 }

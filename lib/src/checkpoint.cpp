@@ -8,7 +8,7 @@ namespace rockdem {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x726f636b64656d31ULL;  // "rockdem1"
+constexpr std::uint64_t kMagic = 0x726f636b64656d32ULL;  // "rockdem2"
 
 struct Writer {
   std::ostream& o;
@@ -89,6 +89,7 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.pod(d.first_break);
   io.pod(d.broken);
   io.pod(d.next_snap);
+  io.pod(d.next_broken_snap);
   io.pod(d.curve_bytes);
   io.pod(d.breaks_bytes);
 }

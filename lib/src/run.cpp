@@ -106,6 +106,8 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   DriverState d;
   std::vector<double> targets = cfg.output.snapshot_strains;
   std::sort(targets.begin(), targets.end());
+  std::vector<double> broken_targets = cfg.output.snapshot_broken;
+  std::sort(broken_targets.begin(), broken_targets.end());
 
   std::unique_ptr<AtomicFile> curve, breaks;
   if (opt.resume) {
@@ -163,10 +165,15 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
       }
     }
     if (s.step % cfg.output.sample_every == 0 || s.step == steps) record();
-    while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12) {
+    bool snap = false;
+    while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12)
+      ++d.next_snap, snap = true;
+    while (d.next_broken_snap < broken_targets.size() &&
+           static_cast<double>(d.broken) >= broken_targets[d.next_broken_snap] * static_cast<double>(s.pairs.bonds_initial))
+      ++d.next_broken_snap, snap = true;
+    if (snap) {
       d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
       write_pvd(dir, d.snaps, cfg);
-      ++d.next_snap;
     }
     if (g_stop || s.step == opt.stop_at_step) {
       result = {RunStatus::interrupted, "interrupted at step " + std::to_string(s.step) +

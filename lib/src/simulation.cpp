@@ -5,6 +5,7 @@
 
 #include "rockdem/contact_search.hpp"
 #include "rockdem/pair_law.hpp"
+#include "rockdem/pair_lanes.hpp"
 #include "rockdem/sample.hpp"
 #include "rockdem/wall_law.hpp"
 
@@ -184,28 +185,67 @@ void advance(Simulation& s) {
   s.breaks.clear();
   std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
 
-  // 1. pairs; each thread keeps its own break events, merged in pair order below
+  s.dphi.resize(ne);
+  // 1. pairs, kLanes at a time (pair_lanes.hpp, bitwise equal to pair_law(); a bond that
+  // fails now goes through pair_law() itself); each thread keeps its own break events,
+  // merged in pair order below
 #pragma omp parallel
   {
+#pragma omp for schedule(static)
+    for (long e = 0; e < ne; ++e) s.dphi[e] = E.phi[e] - E.phi_prev[e];
     std::vector<BreakEvent> mine;
+    PairLanesIn in;
+    PairLanesOut out;
 #pragma omp for schedule(static) nowait
     for (long blk = 0; blk < blocks_of(np); ++blk) {
       Partial sum;
-      for (long p = blk * kBlock; p < std::min(np, (blk + 1) * kBlock); ++p) {
-        const int i = P.i[p], j = P.j[p];
-        const PairStep r = pair_law(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i],
-                                    E.phi[i] - E.phi_prev[i], E.phi[j] - E.phi_prev[j],
-                                    P.state[p], P.cohesion[p], P.fn[p], P.fs[p], m, reading, dt);
-        P.state[p] = r.state;
-        P.fn[p] = r.fn;
-        P.fs[p] = r.fs;
-        P.f_on_i[p] = r.f_on_i;
-        P.m_on_ij[p] = r.moment;
-        sum.viscous += r.viscous;
-        sum.friction += r.friction;
-        sum.released += r.released;
-        if (r.broke)
-          mine.push_back({s.step, static_cast<int>(p), i, j, r.break_fn, r.break_fs, P.cohesion[p]});
+      const long end = std::min(np, (blk + 1) * kBlock);
+      for (long q = blk * kBlock; q < end; q += kLanes) {
+        const int count = static_cast<int>(std::min<long>(kLanes, end - q));
+        for (int l = 0; l < kLanes; ++l) {  // the last lanes of a short chunk repeat a pair
+          const long p = q + std::min(l, count - 1);
+          const int i = P.i[p], j = P.j[p];
+          const Vec3 d = E.u[j] - E.u[i], d_prev = E.u_prev[j] - E.u_prev[i];
+          const Vec3 &ai = s.dphi[i], &aj = s.dphi[j], &fs = P.fs[p];
+          for (int c = 0; c < 3; ++c) {
+            in.d[c][l] = d[c];
+            in.d_prev[c][l] = d_prev[c];
+            in.dphi_i[c][l] = ai[c];
+            in.dphi_j[c][l] = aj[c];
+            in.fs[c][l] = fs[c];
+          }
+          in.fn[l] = P.fn[p];
+          in.c[l] = P.cohesion[p];
+          in.bonded[l] = P.state[p] == PairState::bonded;
+        }
+        pair_lanes(in, out, m, reading, dt);
+        for (int l = 0; l < count; ++l) {
+          const long p = q + l;
+          if (out.exact[l]) {
+            P.fn[p] = out.fn[l];
+            P.fs[p] = Vec3(out.fs[0][l], out.fs[1][l], out.fs[2][l]);
+            P.f_on_i[p] = Vec3(out.f_on_i[0][l], out.f_on_i[1][l], out.f_on_i[2][l]);
+            P.m_on_ij[p] = Vec3(out.moment[0][l], out.moment[1][l], out.moment[2][l]);
+            sum.viscous += out.viscous[l];
+            sum.friction += out.friction[l];
+            sum.released += 0.0;  // as pair_law's zero, to keep the rounding of the sum
+            continue;
+          }
+          const int i = P.i[p], j = P.j[p];
+          const PairStep r = pair_law(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i], s.dphi[i],
+                                      s.dphi[j], P.state[p], P.cohesion[p], P.fn[p], P.fs[p], m,
+                                      reading, dt);
+          P.state[p] = r.state;
+          P.fn[p] = r.fn;
+          P.fs[p] = r.fs;
+          P.f_on_i[p] = r.f_on_i;
+          P.m_on_ij[p] = r.moment;
+          sum.viscous += r.viscous;
+          sum.friction += r.friction;
+          sum.released += r.released;
+          if (r.broke)
+            mine.push_back({s.step, static_cast<int>(p), i, j, r.break_fn, r.break_fs, P.cohesion[p]});
+        }
       }
       pair_part[blk] = sum;
     }
@@ -226,7 +266,7 @@ void advance(Simulation& s) {
   for (long blk = 0; blk < blocks_of(ne); ++blk) {
     Partial sum;
     for (long e = blk * kBlock; e < std::min(ne, (blk + 1) * kBlock); ++e) {
-      const Vec3 du = E.u[e] - E.u_prev[e], dphi = E.phi[e] - E.phi_prev[e];
+      const Vec3 du = E.u[e] - E.u_prev[e], &dphi = s.dphi[e];
       Vec3 F = Vec3::Zero(), M = Vec3::Zero();
       for (int w = 0; w < 2; ++w) {
         const Wall& W = s.walls[w];
@@ -247,7 +287,7 @@ void advance(Simulation& s) {
       for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
         const int g = s.gather_pair[k];
         const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
-        if (g > 0) F += P.f_on_i[p]; else F -= P.f_on_i[p];
+        F += (g > 0 ? 1.0 : -1.0) * P.f_on_i[p];  // -1 * f is exact: F - f, bitwise
         M += P.m_on_ij[p];
       }
       E.force[e] = F;
