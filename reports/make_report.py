@@ -24,6 +24,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from rockdem_report import analysis as an  # noqa: E402
 from rockdem_report import figures as fg  # noqa: E402
+from rockdem_report import sweep as sw  # noqa: E402
 from rockdem_report.runio import Run  # noqa: E402
 
 DEFINITIONS = [("wall_gap", "envelope"), ("wall_gap", "centres"), ("end_layers", "envelope"), ("end_layers", "centres")]
@@ -469,6 +470,8 @@ def main(argv=None):
     ap.add_argument("--verification", type=Path, default=Path("build/verification"),
                     help="folder of verification CSVs (default build/verification)")
     ap.add_argument("--paper", type=Path, default=HERE / "paper_values.json")
+    ap.add_argument("--sweep", type=Path, default=HERE.parent / "cases" / "sweep.toml",
+                    help="sweep file whose runs (runs/sweep/) fill the ambiguity section")
     ap.add_argument("--no-html", action="store_true")
     ap.add_argument("--no-figures", action="store_true", help="tables only (quick)")
     args = ap.parse_args(argv)
@@ -559,10 +562,19 @@ def main(argv=None):
     md.append("\n## 5. Case B as an ensemble of weak-bond draws\n")
     md.append(ensemble_section(args.runs, A, B, paper, figdir, rel) if not args.no_figures else "(skipped: --no-figures)")
 
-    md.append("\n## 6. Verification summary\n")
+    md.append("\n## 6. Ambiguity sweep: how far each unstated choice moves the results\n")
+    if args.no_figures:
+        md.append("(skipped: --no-figures)")
+    else:
+        def pattern_of(p):
+            m = pattern(Run(p), None)
+            return m["offaxis_index"] if m else None
+        md.append(sw.section(args.runs, args.sweep, figdir, rel, paper, fmt, table, fg.fig_sweep_curves, pattern_of))
+
+    md.append("\n## 7. Verification summary\n")
     md.append(verification_section(args.verification, figdir, rel))
 
-    md.append("\n## 7. Provenance\n")
+    md.append("\n## 8. Provenance\n")
     md.append(provenance(runs))
     text = "\n".join(md) + "\n"
     (args.out / "comparison.md").write_text(text)

@@ -327,3 +327,39 @@ def fig_verification(rows, path):
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return True
+
+
+def fig_sweep_curves(groups, ref, path):
+    """One panel per ambiguity: the defaults in black, each variant in colour; A solid, B broken."""
+    n = max(1, len(groups))
+    cols = min(3, n)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.6 * rows), squeeze=False)
+    from .runio import Run
+    cache = {}
+
+    def curve(p):
+        if p not in cache:
+            c = Run(p).curve
+            cache[p] = (c["strain_wall_gap"], c["stress_top_envelope_pa"] / 1e3)
+        return cache[p]
+
+    for ax, (amb, rs) in zip(axes.flat, sorted(groups.items())):
+        for case, ls in (("case_a", "-"), ("case_b", "--")):
+            if case in ref["runs"]:
+                e, s = curve(ref["runs"][case])
+                ax.plot(e, s, "k" + ls, lw=1.2, label="defaults" if case == "case_a" else None)
+        for k, r in enumerate(rs):
+            for case, ls in (("case_a", "-"), ("case_b", "--")):
+                if case in r["runs"]:
+                    e, s = curve(r["runs"][case])
+                    ax.plot(e, s, ls, color=f"C{k}", lw=1.0, label=r["variant"]["name"] if case == "case_a" or "case_a" not in r["runs"] else None)
+        ax.set_title(amb, fontsize=9)
+        ax.set_xlabel("strain (wall gap)")
+        ax.set_ylabel("stress (kPa, envelope area)")
+        ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(groups):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

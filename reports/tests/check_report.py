@@ -9,7 +9,7 @@ out = Path(sys.argv[1])
 md = (out / "comparison.md").read_text()
 errors = []
 for section in ("## 1. Headline", "## 2. Stress-strain", "## 3. Fracture pattern", "## 4. Inner stress",
-                "## 5. Case B as an ensemble", "## 6. Verification", "## 7. Provenance"):
+                "## 5. Case B as an ensemble", "## 6. Ambiguity sweep", "## 7. Verification", "## 8. Provenance"):
     if section not in md:
         errors.append(f"missing section {section}")
 for needed in ("fig8_stress_strain.png", "fig3_case_a_units_cracks.png", "fig4_case_a_crack_development.png",
@@ -21,6 +21,9 @@ for needed in ("fig8_stress_strain.png", "fig3_case_a_units_cracks.png", "fig4_c
 for link in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md):
     if not (out / link).exists() and not Path(link).exists():
         errors.append(f"linked image {link} does not exist")
+sweep = md.split("## 6. Ambiguity sweep")[1].split("## 7.")[0]
+if "| wall_stiffness_x2 |" not in sweep or "sweep_stress_strain.png" not in sweep or "### Verdict" not in sweep:
+    errors.append("sweep section did not pick up the reduced sweep variant")
 if "n/a" in md.split("## 1. Headline")[1].split("#### Which")[0].split("\n| Young")[1].split("\n")[0]:
     errors.append("headline modulus is n/a")
 if "2 runs of case B" not in md:

@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Test fixture: runs reduced variants of case A and B (grid [5,5,11], low cohesion so the
 small sample fractures within e = 0.004, about a second each) and two ensemble seeds of B,
-into OUT/case_a, OUT/case_b, OUT/case_b_seed1, OUT/case_b_seed2. Checks that they fractured."""
+into OUT/case_a, OUT/case_b, OUT/case_b_seed1, OUT/case_b_seed2, and one sweep variant
+(OUT/sweep/wall_stiffness_x2/, with OUT/sweep/defaults/ linking the reduced A and B).
+Checks that they fractured."""
 import argparse
 import json
 import re
@@ -37,15 +39,24 @@ def main():
     args.out.mkdir(parents=True, exist_ok=True)
     jobs = [("case_a", ROOT / "cases/case_a.toml", None), ("case_b", ROOT / "cases/case_b.toml", None),
             ("case_b_seed1", ROOT / "cases/case_b.toml", 1), ("case_b_seed2", ROOT / "cases/case_b.toml", 2)]
+    sweep = args.out / "sweep"
+    jobs += [("sweep/wall_stiffness_x2/case_a", ROOT / "cases/case_a.toml", None),
+             ("sweep/wall_stiffness_x2/case_b", ROOT / "cases/case_b.toml", None)]
     for name, base, seed in jobs:
-        toml = args.out / f"{name}.toml"
-        toml.write_text(reduced(base, name, seed))
+        toml = args.out / f"{name.replace('/', '_')}.toml"
+        toml.write_text(reduced(base, Path(name).name, seed))
+        extra = ["--set", "walls.stiffness_factor=2.0"] if name.startswith("sweep/") else []
         subprocess.run([args.rockdem, "run", str(toml), "--out", str(args.out / name), "--force", "--quiet",
-                        "--threads", "1"], check=True)
+                        "--threads", "1", *extra], check=True)
         s = json.loads((args.out / name / "summary.json").read_text())
         if not (s["status"] == "completed" and s["strain_at_drop"] > 0 and s["bonds_broken_final"] > 0):
             print(f"{name}: the reduced sample did not fracture: {s}", file=sys.stderr)
             return 1
+    (sweep / "defaults").mkdir(parents=True, exist_ok=True)
+    for case in ("case_a", "case_b"):
+        link = sweep / "defaults" / case
+        if not link.exists():
+            link.symlink_to(Path("..") / ".." / case)
     return 0
 
 

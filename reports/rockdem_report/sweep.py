@@ -1,0 +1,141 @@
+"""The ambiguity sweep (cases/sweep.toml, run by cases/run_sweep.py): one row per variant
+with the headline numbers and their change from the defaults, the stress-strain curves per
+ambiguity, and a verdict derived from the numbers."""
+import json
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis as an
+from .runio import Run
+
+QUANTITIES = ("E", "peak", "drop")  # modulus, peak stress, strain at drop
+
+
+def headline_of(summary, definition=None):
+    """E, peak and drop strain of a run under its configured or a named definition."""
+    if definition:
+        d = summary["by_definition"][definition]
+        E, pk, dr = d["youngs_modulus_pa"], d["peak_stress_pa"], d["strain_at_drop"]
+    else:
+        E, pk, dr = summary["youngs_modulus_pa"], summary["peak_stress_pa"], summary["strain_at_drop"]
+    return {"E": E, "peak": pk, "drop": dr if dr is not None and dr >= 0 else None}
+
+
+def rel_change(x, ref):
+    if x is None or ref in (None, 0):
+        return None
+    return (x - ref) / ref
+
+
+def paper_misfit(row, paper):
+    """Mean |relative deviation| from the paper's numbers that a variant has: modulus,
+    both drop strains and B/A. None when a quantity is missing."""
+    pv = paper["values"]
+    targets = [(row["a"]["E"] if row["a"] else None, pv["youngs_modulus_pa"]["value"]),
+               (row["a"]["drop"] if row["a"] else None, pv["strain_at_drop_a"]["value"]),
+               (row["b"]["drop"] if row["b"] else None, pv["strain_at_drop_b"]["value"]),
+               (row["ratio"], pv["strength_ratio_b_over_a"]["value"])]
+    devs = [abs(m - p) / abs(p) for m, p in targets if m is not None]
+    return (float(np.mean(devs)), devs) if len(devs) == len(targets) else (None, devs)
+
+
+def load(runs_dir, sweep_file):
+    sweep = tomllib.loads(Path(sweep_file).read_text())
+    base = Path(runs_dir) / "sweep"
+    rows = []
+    for v in sweep["variant"]:
+        src = "defaults" if v.get("recorded") else v["name"]
+        row = {"variant": v, "a": None, "b": None, "ratio": None, "runs": {}}
+        for case, key in (("case_a", "a"), ("case_b", "b")):
+            f = base / src / case / "summary.json"
+            if f.exists():
+                s = json.loads(f.read_text())
+                if s.get("status") == "completed":
+                    row[key] = headline_of(s, v.get("definition"))
+                    row["runs"][case] = base / src / case
+        if row["a"] and row["b"] and row["a"]["peak"]:
+            row["ratio"] = row["b"]["peak"] / row["a"]["peak"]
+        elif row["b"] and not row["a"] and "only" in v:
+            row["ratio"] = None
+        rows.append(row)
+    return sweep, rows
+
+
+def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pattern_of):
+    sweep, rows = load(runs_dir, sweep_file)
+    done = [r for r in rows if r["a"] or r["b"]]
+    if not done:
+        return ("No sweep runs found (`runs/sweep/`). Produce them with\n\n"
+                "    /usr/bin/python3 cases/run_sweep.py                   # every variant of cases/sweep.toml, then this report\n"
+                "    /usr/bin/python3 cases/run_sweep.py --skip-expensive  # without the finer sample\n")
+    ref = next((r for r in rows if r["variant"]["name"] == "defaults"), None)
+    out = [f"{len(done)} of {len(rows)} variants of `cases/sweep.toml` have completed runs (under `runs/sweep/`). "
+           "Each changes one choice from the defaults (`--set` overrides); the strain definition and stress area "
+           "are read from the default runs, which record every definition. Change: relative to the defaults.\n"]
+    trows = []
+    for r in rows:
+        v = r["variant"]
+        pat = {c: pattern_of(p) for c, p in r["runs"].items()}
+        cells = [v["name"], v["ambiguity"]]
+        for key in ("a", "b"):
+            for q in QUANTITIES:
+                x = r[key][q] if r[key] else None
+                d = rel_change(x, ref[key][q] if ref and ref[key] else None)
+                cells.append(f"{fmt(x)} ({d:+.1%})" if d is not None and v["name"] != "defaults" else fmt(x))
+        d = rel_change(r["ratio"], ref["ratio"] if ref else None)
+        cells.append(f"{fmt(r['ratio'])} ({d:+.1%})" if d is not None and v["name"] != "defaults" else fmt(r["ratio"]))
+        cells.append(" / ".join(f"{pat[c]:.2f}" if pat.get(c) is not None else "n/a" for c in ("case_a", "case_b")))
+        m, _ = paper_misfit(r, paper)
+        cells.append(f"{m:.1%}" if m is not None else "n/a")
+        trows.append(cells)
+    out.append(table(["variant", "ambiguity", "E A (Pa)", "peak A (Pa)", "drop A", "E B (Pa)", "peak B (Pa)",
+                      "drop B", "B/A", "off-axis A / B", "misfit to paper"], trows))
+    out.append("\n*Off-axis*: the fracture-pattern index of section 3 (0 cone-like, towards 1 one oblique plane). "
+               "*Misfit*: mean |relative deviation| from the paper's modulus, both drop strains and B/A.\n")
+
+    # curves per ambiguity
+    groups = {}
+    for r in rows:
+        if r["runs"] and not r["variant"].get("recorded"):
+            groups.setdefault(r["variant"]["ambiguity"], []).append(r)
+    if ref and ref["runs"]:
+        f = Path(figdir) / "sweep_stress_strain.png"
+        fig_curves(groups, ref, f)
+        out.append(f"Stress-strain curves per ambiguity (case A solid, case B broken; black: defaults):\n\n![]({rel(f)})\n")
+
+    # verdict
+    out.append("### Verdict (derived from the table)\n")
+    if ref and ref["a"]:
+        moves = []
+        for r in rows:
+            if r is ref or not (r["a"] or r["b"]):
+                continue
+            ch = [abs(rel_change(r[k][q], ref[k][q])) for k in ("a", "b") for q in QUANTITIES
+                  if r[k] and ref[k] and rel_change(r[k][q], ref[k][q]) is not None]
+            if ch:
+                moves.append((max(ch), r["variant"]["name"], r["variant"]["ambiguity"]))
+        moves.sort(reverse=True)
+        out.append("Choices that move the headline numbers most (largest relative change of E, peak or drop strain "
+                   "in A or B): " + "; ".join(f"**{n}** ({a}): {m:.1%}" for m, n, a in moves[:3]) + ".\n")
+    best = {}
+    for r in rows:
+        m, _ = paper_misfit(r, paper)
+        if m is None:
+            continue
+        a = r["variant"]["ambiguity"] if r["variant"]["name"] != "defaults" else None
+        tried = {x["variant"]["ambiguity"] for x in rows
+                 if x["variant"]["name"] != "defaults" and paper_misfit(x, paper)[0] is not None}
+        for amb in ([a] if a else tried):
+            if amb not in best or m < best[amb][0]:
+                best[amb] = (m, r["variant"]["name"])
+    if best:
+        out.append(table(["ambiguity", "reading closest to the paper's figures", "misfit"],
+                         [[a, n, f"{m:.1%}"] for a, (m, n) in sorted(best.items())]))
+    fits = [r for r in rows if paper_misfit(r, paper)[1] and len(paper_misfit(r, paper)[1]) == 4
+            and max(paper_misfit(r, paper)[1]) <= 0.05]
+    out.append("\n" + ("Variants within 5% of every paper number: " + ", ".join(r["variant"]["name"] for r in fits)
+                       if fits else "No single variant is within 5% of all four paper numbers (modulus, both drop "
+                       "strains, B/A): the paper's figures are not reproduced by any one reading tried here.") + "\n")
+    return "\n".join(out)

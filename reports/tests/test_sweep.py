@@ -1,0 +1,41 @@
+"""The sweep section's numbers on hand-made rows with known answers."""
+import json
+import sys
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from rockdem_report import sweep as sw  # noqa: E402
+
+PAPER = json.loads((Path(__file__).resolve().parents[1] / "paper_values.json").read_text())
+
+
+class Sweep(unittest.TestCase):
+    def test_relative_change(self):
+        self.assertAlmostEqual(sw.rel_change(1.1, 1.0), 0.1, places=15)
+        self.assertIsNone(sw.rel_change(None, 1.0))
+        self.assertIsNone(sw.rel_change(1.0, 0.0))
+
+    def test_misfit_is_zero_on_the_paper_and_grows_with_deviation(self):
+        pv = PAPER["values"]
+        exact = {"a": {"E": pv["youngs_modulus_pa"]["value"], "drop": pv["strain_at_drop_a"]["value"]},
+                 "b": {"drop": pv["strain_at_drop_b"]["value"]}, "ratio": pv["strength_ratio_b_over_a"]["value"]}
+        m, devs = sw.paper_misfit(exact, PAPER)
+        self.assertEqual(m, 0.0)
+        off = json.loads(json.dumps(exact))
+        off["a"]["E"] *= 1.10  # one of four quantities 10% off: mean 2.5%
+        m, devs = sw.paper_misfit(off, PAPER)
+        self.assertAlmostEqual(m, 0.025, places=12)
+        missing = dict(exact, ratio=None)
+        self.assertIsNone(sw.paper_misfit(missing, PAPER)[0])
+
+    def test_headline_reads_a_named_definition(self):
+        s = {"youngs_modulus_pa": 1.0, "peak_stress_pa": 2.0, "strain_at_drop": -1,
+             "by_definition": {"end_layers/envelope": {"youngs_modulus_pa": 3.0, "peak_stress_pa": 4.0,
+                                                       "strain_at_drop": 0.005}}}
+        self.assertEqual(sw.headline_of(s), {"E": 1.0, "peak": 2.0, "drop": None})
+        self.assertEqual(sw.headline_of(s, "end_layers/envelope"), {"E": 3.0, "peak": 4.0, "drop": 0.005})
+
+
+if __name__ == "__main__":
+    unittest.main()
