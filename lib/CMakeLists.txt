@@ -18,9 +18,11 @@ target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
 # -ffp-contract=off: no FMA contraction, so every rounding is the source's (the lane kernel
 # is bitwise equal to the law functions, with or without ROCKDEM_NATIVE).
 target_compile_options(rockdem PRIVATE -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3>)
-option(ROCKDEM_NATIVE "Build the library for this machine's CPU (-march=native: the pair lanes run as AVX-512/AVX2)" ON)
+# The step loop (simulation.cpp) for this machine's CPU, so the pair lanes run as AVX-512/AVX2.
+# Only that file: the rest need no wide SIMD (and Eigen's AVX-512 paths warn under GCC 12).
+option(ROCKDEM_NATIVE "Build the step loop for this machine's CPU (-march=native)" ON)
 if(ROCKDEM_NATIVE)
-  target_compile_options(rockdem PRIVATE -march=native)
+  set_source_files_properties(src/simulation.cpp PROPERTIES COMPILE_OPTIONS -march=native)
 endif()
 
 add_executable(rockdem_cli cli/rockdem.cpp)
