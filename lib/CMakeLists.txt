@@ -25,6 +25,6 @@ if(ROCKDEM_NATIVE)
   set_source_files_properties(src/simulation.cpp PROPERTIES COMPILE_OPTIONS -march=native)
 endif()
 
-add_executable(rockdem_cli cli/rockdem.cpp)
+add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
 target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11)

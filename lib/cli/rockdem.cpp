@@ -1,4 +1,5 @@
-// rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]`.
+// rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]`,
+// `rockdem check CASE.toml`, `rockdem bench [CASE.toml]` (timings, bench.cpp).
 // Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf,
 // 4 interrupted (SIGINT/SIGTERM; checkpoint written, continue with --resume DIR).
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bench.hpp"
 #include "rockdem/case_file.hpp"
 #include "rockdem/run.hpp"
 #include "rockdem/stability.hpp"
@@ -70,6 +72,15 @@ int main(int argc, char** argv) {
   check->add_option("case", case_path, "case file (TOML)")->required();
   check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
 
+  long bench_steps = 2000, bench_scale_steps = 200;
+  int bench_threads = 2;
+  std::string bench_case = "cases/case_a.toml";
+  auto* bench = app.add_subcommand("bench", "time the step loop: a case with 1 and 2 threads, and 4k..1M elements");
+  bench->add_option("case", bench_case, "case file (default cases/case_a.toml)");
+  bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::PositiveNumber);
+  bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::PositiveNumber);
+  bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,6 +88,13 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  if (*bench) {
+    try {
+      return bench_main(rockdem::read_case_file(bench_case), bench_steps, bench_scale_steps, bench_threads);
+    } catch (const rockdem::CaseError& e) {
+      return bad_input(e.what());
+    }
+  }
   if (*run && case_path.empty() && resume_dir.empty())
     return bad_input("run: give a case file, or --resume DIR");
   if (!resume_dir.empty()) {

@@ -1,0 +1,79 @@
+// bench.cpp: `rockdem bench`, timings of the step loop (not a test: numbers depend on the
+// machine and its load; run it a few times and take the minimum).
+//
+//   1. the case (default cases/case_a.toml) for `steps` steps with 1 and 2 threads: wall time,
+//      ns per bond-step (wall, and wall x threads = per core), element-steps per second, and
+//      the full run's wall time EXTRAPOLATED from these steps (steps before fracture; after
+//      it the broken pairs cost about the same in the lane kernel);
+//   2. the scale series, fcc blocks of ~4k, 36k, 280k and 1M elements, `scale_steps` steps
+//      each with the given threads, with the peak resident memory (getrusage) after each:
+//      sizes grow, so the peak after a size is that size's (set-up included).
+#include "bench.hpp"
+
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+
+#include "rockdem/simulation.hpp"
+
+namespace {
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
+}
+
+struct Timing {
+  double wall_s;
+  std::size_t pairs, elements;
+};
+
+Timing time_steps(rockdem::Simulation& s, long steps) {
+  rockdem::advance(s);  // warm the caches and the thread pool
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) rockdem::advance(s);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {wall, s.pairs.size(), s.el.size()};
+}
+
+}  // namespace
+
+int bench_main(const rockdem::CaseConfig& cfg, long steps, long scale_steps, int scale_threads) {
+  std::printf("rockdem bench: %s, %ld steps (timed after one warm-up step); min of repeated runs "
+              "is the figure to quote\n",
+              cfg.name.c_str(), steps);
+  std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
+              "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    rockdem::Simulation s = rockdem::make_simulation(cfg);
+    const Timing t = time_steps(s, steps);
+    const double ns = 1e9 * t.wall_s / (static_cast<double>(steps) * t.pairs);
+    std::printf("%-8d %10zu %10zu %12.3f %12.2f %14.2f %18.3e\n", threads, t.elements, t.pairs,
+                t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
+    std::printf("         full run (%ld steps), EXTRAPOLATED from %ld steps: %.1f s wall\n",
+                cfg.total_steps(), steps, t.wall_s / steps * cfg.total_steps());
+  }
+
+  std::printf("\nscale series: %ld steps each, %d thread(s)\n", scale_steps, scale_threads);
+  std::printf("%-14s %10s %10s %12s %12s %18s %12s\n", "grid", "elements", "pairs", "wall_s",
+              "ns/bond-step", "elem-steps/s", "peak_rss_mb");
+  omp_set_num_threads(scale_threads);
+  const std::array<std::array<int, 3>, 4> grids{{{15, 15, 37}, {31, 31, 75}, {61, 61, 150}, {99, 99, 200}}};
+  for (const auto& g : grids) {
+    rockdem::CaseConfig c = cfg;
+    c.sample.grid = g;
+    rockdem::Simulation s = rockdem::make_simulation(c);
+    const Timing t = time_steps(s, scale_steps);
+    std::printf("%4d,%4d,%4d %10zu %10zu %12.3f %12.2f %18.3e %12.0f\n", g[0], g[1], g[2],
+                t.elements, t.pairs, t.wall_s,
+                1e9 * t.wall_s / (static_cast<double>(scale_steps) * t.pairs),
+                static_cast<double>(scale_steps) * t.elements / t.wall_s, peak_rss_mb());
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -1,0 +1,6 @@
+// bench.hpp: `rockdem bench` (bench.cpp).
+#pragma once
+#include "rockdem/case_config.hpp"
+
+// Prints the timings of `cfg` for 1 and 2 threads and the scale series; returns the exit code.
+int bench_main(const rockdem::CaseConfig& cfg, long steps, long scale_steps, int scale_threads);
