@@ -268,6 +268,36 @@ def case09():
     ))
 
 
+def case10():
+    p = dict(PAPER, c=10.0, hn=0.2, hs=0.2, hr=0.2, dt=1.0e-4, strain_rate=0.05, grid=[5, 5, 11],
+             T=0.02, t_probe=0.013)
+    r0 = p["r0"]
+    # per-step turn of a pair normal ~ relative tangential displacement / 2 r0; the element
+    # speeds stay below ~0.1 m/s (wall speed 0.02 m/s, fragments), so theta <= 0.1 dt / r0
+    theta = 0.1 * p["dt"] / r0
+    qs = {}
+    for k in [1, 2, 4]:
+        th = theta / k
+        qs[f"closure_pre_break_dt{k}"] = q(0.0, 0.0, th / 2,
+            f"dt/{k}: after the derived O(dt) terms only the incremental normal (|d| - d'.n) and "
+            f"history-turn mismatch is left, fn |d| (1 - cos theta) per pair and step, at most "
+            f"theta/2 = {th/2:.1e} of the work (theta <= 0.1 m/s x dt / r0)")
+        qs[f"closure_through_break_dt{k}"] = q(0.0, 0.0, 1e-4,
+            f"dt/{k}: as before the break, plus the unsigned shear term of bonds that fail apart "
+            "(<= |fs| |ds| / 2 per event, measured 2.5e-5 W at dt) and contact separations "
+            "(O(kn (v dt)^2) per event): 1e-4 of the wall work")
+    for a, b in [(1, 2), (2, 4)]:
+        qs[f"ledger_order_pre_break_{a}{b}"] = q(1.0, 0.0, 0.05,
+            "every term by which the ledger differs from the discrete identity is O(dt) "
+            "(boundary F dz/2 and F.du/2, damper lag a |dv|^2 dt/4); the same trajectory at both "
+            "steps before failure: log2 of the ratio = 1 up to O(w dt) corrections")
+        qs[f"ledger_order_through_break_{a}{b}"] = q(1.0, 0.0, 0.1,
+            "the friction excess ks |ds|^2 / 2 per sliding step dominates, O(dt); the break "
+            "sequence differs slightly between the steps (first-order coefficient varies by a "
+            "few %), hence 0.1")
+    write("10_energy_ledger", p, qs)
+
+
 def case11():
     p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, steps=1000, bisection_rel_width=5e-4,
              lanczos_iterations=300)
@@ -340,5 +370,6 @@ def case15():
 
 
 if __name__ == "__main__":
-    for f in [case01, case02, case04, case05, case06, case07, case08, case09, case11, case12, case15]:
+    for f in [case01, case02, case04, case05, case06, case07, case08, case09, case10, case11, case12,
+              case15]:
         f()
