@@ -59,6 +59,7 @@ int bench_main(const rockdem::CaseConfig& cfg, long steps, long scale_steps, int
                 cfg.total_steps(), steps, t.wall_s / steps * cfg.total_steps());
   }
 
+  if (scale_steps <= 0) return 0;
   std::printf("\nscale series: %ld steps each, %d thread(s)\n", scale_steps, scale_threads);
   std::printf("%-14s %10s %10s %12s %12s %18s %12s\n", "grid", "elements", "pairs", "wall_s",
               "ns/bond-step", "elem-steps/s", "peak_rss_mb");

@@ -2,5 +2,6 @@
 #pragma once
 #include "rockdem/case_config.hpp"
 
-// Prints the timings of `cfg` for 1 and 2 threads and the scale series; returns the exit code.
+// Prints the timings of `cfg` for 1 and 2 threads and, unless scale_steps is 0, the scale
+// series; returns the exit code.
 int bench_main(const rockdem::CaseConfig& cfg, long steps, long scale_steps, int scale_threads);
