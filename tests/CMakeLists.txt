@@ -8,6 +8,7 @@ add_executable(unit_tests
   unit/test_bond_and_friction.cpp
   unit/test_viscous_and_wall.cpp
   unit/test_pair_law.cpp
+  unit/test_pair_lanes.cpp
   unit/test_sample_and_search.cpp
   unit/test_case_file.cpp
   unit/test_curve_and_stability.cpp)
