@@ -24,5 +24,6 @@ add_executable(property_tests
   property/test_search_and_case_properties.cpp)
 target_link_libraries(property_tests PRIVATE rockdem catch_main rapidcheck)
 target_compile_options(property_tests PRIVATE -Werror)  # clean whatever ROCKDEM_WERROR says
-catch_discover_tests(property_tests PROPERTIES LABELS property)
+# passive OpenMP waits: the 2-thread determinism runs stay fast on a busy machine
+catch_discover_tests(property_tests PROPERTIES LABELS property ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_subdirectory(cli)

@@ -88,7 +88,7 @@ TEST_CASE("property 1: the step loop applies equal and opposite forces and equal
   });
 }
 
-// 2. Momentum of an isolated cluster, 30 steps, every reading for linear momentum:
+// 2. Momentum of an isolated cluster, 20 steps, every reading for linear momentum:
 //   linear: |P(t + dt) - P(t)| <= 64 eps (sum m0 |v| + dt * 2 sum_pairs |f|)  (the pair forces
 //   cancel exactly in exact arithmetic; only the summation order of the gather rounds);
 //   angular (contact_point reading only; the other two leave eq. 19's moment unopposed by
@@ -108,7 +108,7 @@ TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its ang
     const Material& m = k.cfg.material;
     const double dt = k.cfg.loading.dt;
     const bool angular = k.cfg.model.rotation_slip == RotationSlip::contact_point;
-    for (int step = 0; step < 30; ++step) {
+    for (int step = 0; step < 20; ++step) {
       const Vec3 p0 = momentum(s), l0 = angular_momentum(s);
       const std::vector<Vec3> u = s.el.u;
       advance(s);

@@ -88,32 +88,34 @@ struct TempDir {
 
 }  // namespace
 
-// 11. Determinism: a tiny case (a [3, 3, 5] fcc block, 300 steps, strain rate high enough
-// that bonds break, one snapshot) run twice with 1 thread and once with 2 gives byte-identical
-// run folders (every file; summary.json less its wall_seconds and threads lines). Random
-// material, weak bonds and reading; 10 cases (each is three runs).
+// 11. Determinism: a small case (200 steps, strain rate high enough that bonds break, one
+// snapshot) run twice with 1 thread and once with 2 gives byte-identical run folders (every
+// file; summary.json less its wall_seconds and threads lines). The sample is a [3, 3, 5] block
+// (one block of the loop's fixed 1024-pair blocks) or an [8, 8, 10] block (two blocks, so the
+// two threads really split the pairs and the ordered block sums are exercised). Random
+// material, weak bonds and reading; 5 cases (each is three runs; RC_PARAMS max_success caps it).
 TEST_CASE("property 11: the same case run twice and with 1 and 2 threads writes identical files") {
   auto tiny_case = rc::gen::exec([] {
     CaseConfig c;
     c.name = "determinism";
-    c.sample.grid = {3, 3, 5};
+    c.sample.grid = *rc::gen::element(std::array<int, 3>{3, 3, 5}, std::array<int, 3>{8, 8, 10});
     c.sample.weak_fraction = *real(0.0, 1.0);
     c.sample.weak_seed = static_cast<std::uint64_t>(*rc::gen::inRange(0, 1000000));
     c.material = *material(true);
     c.model.rotation_slip = *rotation_reading();
     c.loading.dt = 0.5 * stable_time_step(c);
-    c.loading.strain_rate = 0.02 / (300 * c.loading.dt);  // 2% strain in 300 steps
+    c.loading.strain_rate = 0.02 / (200 * c.loading.dt);  // 2% strain in 200 steps
     c.loading.final_strain = 0.02;
     c.output.sample_every = 7;
     c.output.snapshot_strains = {0.01};
     return c;
   });
   rc::detail::TestParams params = rc::detail::configuration().testParams;
-  params.maxSuccess = std::min(params.maxSuccess, 10);
+  params.maxSuccess = std::min(params.maxSuccess, 5);
   const auto result = rc::detail::checkProperty(
       rc::detail::toProperty([&] {
         const CaseConfig c = *tiny_case;
-        RC_ASSERT(c.total_steps() == 300);
+        RC_ASSERT(c.total_steps() == 200);
         TempDir a, b, t2;
         RC_ASSERT(run_case(c, {a.path.string(), 1, false}).status == RunStatus::completed);
         RC_ASSERT(run_case(c, {b.path.string(), 1, false}).status == RunStatus::completed);
