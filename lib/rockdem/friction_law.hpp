@@ -5,7 +5,9 @@
 // The trial shear force from eq. (11) slips when |fs| >= mu fn (13) and is then scaled to
 //   fs <- mu fn fs / |fs|              (14)
 // The elastic energy lost in the slip, (|fs_trial|^2 - |fs|^2) / (2 ks), is the friction
-// dissipation of the step (it closes the energy ledger of the discrete scheme exactly).
+// dissipation of the step: it closes the spring's own bookkeeping exactly, and exceeds what
+// the elements lose by about ks |ds|^2 / 2 per sliding step, a first-order excess that
+// vanishes with dt (verification/10 derives it).
 #pragma once
 #include "state.hpp"
 

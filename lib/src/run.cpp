@@ -68,6 +68,20 @@ void csv_row(std::ostream& o, const Simulation& s, const Row& r) {
 
 std::string json_number(double x) { return std::isfinite(x) ? format_double(x) : "null"; }
 
+std::string json_string(const std::string& s) {  // quoted, with JSON's escapes
+  std::string out = "\"";
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') out += std::string("\\") + ch;
+    else if (u < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04x", static_cast<unsigned>(u));
+      out += esc;
+    } else out += ch;
+  }
+  return out + "\"";
+}
+
 struct Headline {
   CurveFeatures f;
   double max_rotation_deg = 0.0, first_break_strain = -1.0;
@@ -215,11 +229,11 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   const Headline h = headline(rows, s, cfg.model.strain_definition, cfg.model.stress_area, first_break);
   AtomicFile f(dir + "/summary.json");
   std::ostream& o = f.stream();
-  o << "{\n  \"name\": \"" << cfg.name << "\",\n"
+  o << "{\n  \"name\": " << json_string(cfg.name) << ",\n"
     << "  \"status\": \"" << (result.status == RunStatus::completed     ? "completed"
                                : result.status == RunStatus::interrupted ? "interrupted"
                                                                          : "failed") << "\",\n"
-    << "  \"message\": \"" << result.message << "\",\n"
+    << "  \"message\": " << json_string(result.message) << ",\n"
     << "  \"version\": \"" << version() << "\",\n"
     << "  \"elements\": " << s.el.size() << ",\n"
     << "  \"bonds_initial\": " << s.pairs.bonds_initial << ",\n"

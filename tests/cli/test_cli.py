@@ -32,6 +32,7 @@ def small_case(path, **changes):
     t = re.sub(r"^cohesion = .*$", "cohesion = 5.0", t, flags=re.M)
     t = re.sub(r"^final_strain = .*$", "final_strain = 0.0008", t, flags=re.M)
     t = re.sub(r"^snapshot_strains = .*$", "snapshot_strains = [0.0002, 0.0005]", t, flags=re.M)
+    t = re.sub(r"^snapshot_broken = .*$", "snapshot_broken = [0.05, 0.3]", t, flags=re.M)
     for k, v in changes.items():
         t = re.sub(rf"^{k} = .*$", f"{k} = {v}", t, flags=re.M)
     path.write_text(t)

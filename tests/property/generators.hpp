@@ -253,6 +253,9 @@ inline rc::Gen<CaseConfig> valid_case() {
     c.output.sample_every = *rc::gen::inRange(1, 1000001);
     const int nsnap = *rc::gen::inRange(0, 5);
     for (int k = 0; k < nsnap; ++k) c.output.snapshot_strains.push_back(*real(0.0, c.loading.final_strain));
+    const int nbroken = *rc::gen::inRange(0, 4);
+    for (int k = 0; k < nbroken; ++k) c.output.snapshot_broken.push_back(*real(1e-4, 1.0));
+    c.output.checkpoint_every = *rc::gen::inRange(1L, 100000000L);
     return c;
   });
 }

@@ -163,6 +163,8 @@ void require_same(const CaseConfig& a, const CaseConfig& b) {
   RC_ASSERT(a.model.stress_area == b.model.stress_area);
   RC_ASSERT(a.output.sample_every == b.output.sample_every);
   RC_ASSERT(a.output.snapshot_strains == b.output.snapshot_strains);
+  RC_ASSERT(a.output.snapshot_broken == b.output.snapshot_broken);
+  RC_ASSERT(a.output.checkpoint_every == b.output.checkpoint_every);
 }
 
 // An invalid value for one key: the key as messages name it, and how to break the config.
