@@ -26,7 +26,8 @@ DROP_WITHIN = 5.0e-4       # strain
 
 def load(run):
     summary = json.loads((run / "summary.json").read_text())
-    data = np.genfromtxt(run / "stress_strain.csv", delimiter=",", names=True, comments="#")
+    lines = [l for l in (run / "stress_strain.csv").read_text().splitlines() if not l.startswith("#")]
+    data = np.genfromtxt(lines, delimiter=",", names=True)
     return summary, data
 
 

@@ -172,6 +172,17 @@ void check_shape(const std::string& text, const std::string& origin) {
   bool comment = false;
   for (std::size_t k = 0; k < text.size(); ++k) {
     const char ch = text[k];
+    // TOML is UTF-8; the parser mishandles malformed sequences (found by the fuzzer: '\x8e')
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x80) {
+      const int extra = u >= 0xf0 && u < 0xf5 ? 3 : u >= 0xe0 ? 2 : u >= 0xc2 && u < 0xe0 ? 1 : -1;
+      bool ok = extra > 0 && k + extra < text.size();
+      for (int b = 1; ok && b <= extra; ++b) ok = (static_cast<unsigned char>(text[k + b]) & 0xc0) == 0x80;
+      if (!ok) throw CaseError(origin + ":" + std::to_string(line) + ": not valid UTF-8");
+      k += static_cast<std::size_t>(extra);
+      continue;
+    }
+    if (ch == '\0') throw CaseError(origin + ":" + std::to_string(line) + ": contains a NUL byte");
     if (ch == '\n') {
       ++line;
       comment = false;
