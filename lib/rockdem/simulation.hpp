@@ -77,7 +77,9 @@ Simulation make_simulation(const CaseConfig& cfg);
 // Any arrangement (tests, verification): elements at `positions`, the pairs `bonds` bonded
 // with `cohesion` each (zero force at their initial distance), and the walls touching the
 // extreme elements when `walls` is true, else far away and still. Velocities start at zero;
-// set sim.el.v / omega and sim.el.u_prev = u - dt v to start moving.
+// set sim.el.v / omega and sim.el.u_prev = u - dt v to start moving. Then the bonds rest at
+// the arrangement of t - dt (their first increment is measured from u_prev): preset their
+// force history if they must rest at u (verification/common: bonds_at_rest_at_t).
 Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& positions,
                            const std::vector<std::pair<int, int>>& bonds,
                            const std::vector<double>& cohesion, bool walls);
