@@ -330,7 +330,9 @@ def fig_verification(rows, path):
 
 
 def fig_sweep_curves(groups, ref, path):
-    """One panel per ambiguity: the defaults in black, each variant in colour; A solid, B broken."""
+    """One panel per ambiguity: the defaults in black, each variant in colour; A solid, B broken.
+    The stress axis stops at twice the defaults' peak (unstable readings run far above it)."""
+    groups = {k: v for k, v in groups.items() if k != "defaults"}
     n = max(1, len(groups))
     cols = min(3, n)
     rows = (n + cols - 1) // cols
@@ -354,6 +356,8 @@ def fig_sweep_curves(groups, ref, path):
                 if case in r["runs"]:
                     e, s = curve(r["runs"][case])
                     ax.plot(e, s, ls, color=f"C{k}", lw=1.0, label=r["variant"]["name"] if case == "case_a" or "case_a" not in r["runs"] else None)
+        top = max(curve(p)[1].max() for p in ref["runs"].values())
+        ax.set_ylim(-0.05 * top, 2.0 * top)
         ax.set_title(amb, fontsize=9)
         ax.set_xlabel("strain (wall gap)")
         ax.set_ylabel("stress (kPa, envelope area)")
