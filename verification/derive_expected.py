@@ -68,6 +68,106 @@ def case02():
     write("02_pair_normal_damped", p, qs)
 
 
+def pair_shear_system(p, reading):
+    """Two bonded elements along x, shear in y with rotation about z (README of case 03).
+
+    dof q = (y0, y1, phi0_z, phi1_z). The bond's shear force on 0 is f = k . q with the slip
+    row of the reading (ks_rot = kr / (2 r0)); 0 gets +f, 1 gets -f, both the moment r0 f
+    (eq. 19, n = e_x, e_x x e_y = e_z): M q'' = c f with c = (1, -1, r0, r0), so
+    M q'' = -K q with K = -c k^T (symmetric only when k is parallel to c)."""
+    m0, r0, ks = p["m0"], p["r0"], p["ks"]
+    I0 = 0.4 * m0 * r0 ** 2
+    ks_rot = p["kr"] / (2 * r0)
+    c = np.array([1.0, -1.0, r0, r0])
+    if reading == "contact_point":        # slip y1 - y0 - r0 (phi0 + phi1)
+        k = np.array([-ks, ks, -ks_rot * r0, -ks_rot * r0])
+        srow = np.array([-1.0, 1.0, -r0, -r0])
+    else:                                 # bonds ignore rotations: slip y1 - y0
+        k = np.array([-ks, ks, 0.0, 0.0])
+        srow = np.array([-1.0, 1.0, 0.0, 0.0])
+    M = np.diag([m0, m0, I0, I0])
+    K = -np.outer(c, k)
+    A = np.linalg.solve(M, K)
+    lam, V = np.linalg.eig(A)
+    lam, V = lam.real, V.real
+    kk = int(np.argmax(lam))
+    assert np.all(np.abs(np.delete(lam, kk)) < 1e-9 * lam[kk]), "three zero modes"
+    # eig returns a degenerate basis for the triple zero root: take the null space of K (SVD)
+    _, sv, Vt = np.linalg.svd(K)
+    assert np.sum(sv > 1e-9 * sv.max()) == 1
+    basis = np.column_stack([V[:, kk], Vt[1:].T])     # mode, then the three zero modes
+    return dict(M=M, K=K, lam=lam[kk], mode=V[:, kk], V=basis, kk=0, srow=srow, I0=I0)
+
+
+def case03():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-5, steps=10000, v=1.0e-4, gear=2.0e-3,
+             zero_spin=2.0e-3)
+    m0, r0, ks, kn, dt = p["m0"], p["r0"], p["ks"], p["kn"], p["dt"]
+    q0 = np.array([0.0, p["v"], p["gear"], -p["gear"]])   # the generic start (velocities)
+    T = p["steps"] * dt
+    qs = {}
+    for reading, closed in [("contact_point", 7.0), ("unbonded_only", 2.0), ("relative_rotation", 2.0)]:
+        s = pair_shear_system(p, reading)
+        w = math.sqrt(s["lam"])
+        # closed forms of the README: ks (2/m0 + 2 r0^2/I0) = 7 ks/m0, and 2 ks/m0
+        assert abs(s["lam"] / (closed * ks / m0) - 1) < 1e-12
+        alpha = np.linalg.solve(s["V"], q0)              # modal coordinates of the start
+        osc = alpha[s["kk"]] * s["mode"]
+        nul = q0 - osc                                   # velocity of the zero modes
+        mode = s["mode"]
+        wdt = w * dt
+        vs = s["srow"] @ q0                              # slip rate of the start
+        qs[f"{reading}_omega"] = q(w, 1e-4, 0.0,
+            f"w^2 = {closed:g} ks/m0 (numpy eigenvalue of M^-1 K); Verlet excess (w dt)^2/24 = "
+            f"{wdt**2/24:.1e}, crossing interpolation averages out over {T*w/(2*math.pi):.0f} periods")
+        qs[f"{reading}_slip_amplitude"] = q(abs(vs) / w, 2e-4, 0.0,
+            f"|slip rate| / w; leapfrog amplitude excess (w dt)^2/8 = {wdt**2/8:.1e} plus peak "
+            f"sampling (w dt)^2/8")
+        qs[f"{reading}_ratio_phi0_over_dy"] = q(mode[2] / (mode[1] - mode[0]), 1e-6, 0.0,
+            "eigenvector of M^-1 K (leapfrog keeps the eigenvectors); fit of the exact discrete "
+            "solution a + b t + C sin(theta n + psi) with w from the crossings: round-off and the "
+            "~1e-6 error of w")
+        qs[f"{reading}_ratio_phi1_over_phi0"] = q(mode[3] / mode[2], 1e-6, 0.0,
+            "eigenvector: both elements turn alike in the vibration mode; fit as above")
+        qs[f"{reading}_spin_rate"] = q((nul[2] + nul[3]) / 2, 1e-5, 0.0,
+            "mean spin of the zero-mode part of the start (modal decomposition in the eigenbasis "
+            "of M^-1 K); fitted slope, the oscillation's leakage into it O(1/(w T)) x the w error")
+        qs[f"{reading}_gear_rate"] = q((nul[2] - nul[3]) / 2, 1e-5, 0.0,
+            "the gear (rolling) mode carries the start's phi0 - phi1 unchanged: fitted slope")
+        qs[f"{reading}_centre_velocity"] = q((nul[0] + nul[1]) / 2, 1e-5, 0.0,
+            "momentum: the centre moves at v/2; fitted slope")
+        if reading == "contact_point":
+            M = s["M"]
+            e_osc = 0.5 * osc @ M @ osc
+            e_tot = 0.5 * q0 @ M @ q0                    # zero modes M-orthogonal to the mode
+            qs["contact_point_energy_fluctuation"] = q(e_osc / e_tot * wdt / 2, 1e-3, 0.0,
+                "only the vibration mode's energy oscillates, by (w dt/2) as in case 01 (half-step "
+                f"KE); its share of the energy {e_osc/e_tot:.4f}; sampling (w dt)^2/2")
+            Th = (nul[2] + nul[3]) / 2 * T               # the rigid-rotation part turns the pair
+            qs["contact_point_energy_drift"] = q(0.0, 0.0, 20 * Th ** 2,
+                "the leapfrog invariant KE + ks s s'/2 + kn x x'/2 of the linear system is exact; "
+                f"the start's rigid-rotation part turns the pair by Theta = {Th:.1e} rad, and the "
+                "geometric terms of the turned pair (force direction, normal stretch r0 Theta^2) "
+                "are relative O(Theta^2): 20 Theta^2 (measured 8 Theta^2 of the mode energy, "
+                "scaling as v^4 over v = 1e-4, 5e-5, 2.5e-5)")
+    # zero modes alone (contact_point)
+    Om = p["zero_spin"]
+    Th = Om * T
+    bound = kn * r0 * Th ** 2 + ks * r0 * Th ** 3 / 3
+    qs["zero_translation_max_force"] = q(0.0, 0.0, 1e-9,
+        "rigid translation: d - d' = 0 up to round-off of the positions (~1e-17 m x kn per step)")
+    qs["zero_gear_max_force"] = q(0.0, 0.0, 1e-12,
+        "gear mode phi0 = -phi1: dphi0 + dphi1 = 0 exactly, no slip, no force")
+    qs["zero_rotation_max_force"] = q(2 * m0 * r0 * Om ** 2, 1e-3, 0.0,
+        f"rigid rotation at {Om:g} rad/s: the linear force is zero; what is left is the "
+        f"centripetal tension m0 Om^2 r0 of each element, applied at once to the normal "
+        f"oscillator (w_n = sqrt(2 kn/m0) >> Om), so it overshoots to twice that; the shear is "
+        f"O(ks r0 Theta^3) (Theta = {Th:.0e} rad) and free flight would bound the tension by "
+        f"kn r0 Theta^2 = {bound:.1e} N. For scale, the vibration mode at the same speed: "
+        f"ks r0 Om / w = {ks*r0*Om/math.sqrt(7*ks/m0):.1e} N")
+    write("03_pair_shear_rotation", p, qs)
+
+
 def case07():
     p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, mu_wall=0.6, wall_factor=1.0,
              fn=100.0, ds_per_step=1.0e-7, travel_over_elastic=3.0)
@@ -340,6 +440,78 @@ def case12():
     ))
 
 
+def axial_period(p, grid):
+    """Lowest period of the block between the walls that the symmetric wall motion excites.
+
+    Dense eigen-solve of M^-1/2 K M^-1/2 (bonds as in w_max_block, contact-point reading) with
+    a normal spring kw = wall_factor kn to ground at each end-layer element (the wall
+    contacts; their shear springs do not enter the axial modes). The loading shape is the
+    quasi-static field u_z ~ (z - z_c); the mode with the largest mass-weighted projection on
+    it is returned (its period and its share of the projection)."""
+    x, bonds = fcc_sites(grid, p["r0"])
+    n, r0, m0 = len(x), p["r0"], p["m0"]
+    I0 = 0.4 * m0 * r0 ** 2
+    K = np.zeros((6 * n, 6 * n))
+    for i, j in bonds:
+        nv = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
+        cross = np.array([[0, -nv[2], nv[1]], [nv[2], 0, -nv[0]], [-nv[1], nv[0], 0]])
+        P = np.eye(3) - np.outer(nv, nv)
+        bn = np.concatenate([-nv, np.zeros(3), nv, np.zeros(3)])
+        bs = np.hstack([-P, r0 * cross, P, r0 * cross])
+        idx = np.r_[6 * i:6 * i + 6, 6 * j:6 * j + 6]
+        K[np.ix_(idx, idx)] += p["kn"] * np.outer(bn, bn) + p["ks"] * bs.T @ bs
+    z = x[:, 2]
+    for e in np.nonzero((np.abs(z - z.min()) < 1e-9) | (np.abs(z - z.max()) < 1e-9))[0]:
+        K[6 * e + 2, 6 * e + 2] += p["wall_factor"] * p["kn"]
+    s = np.tile(np.r_[[1 / math.sqrt(m0)] * 3, [1 / math.sqrt(I0)] * 3], n)
+    lam, V = np.linalg.eigh(s[:, None] * K * s[None, :])
+    g = np.zeros(6 * n)
+    g[2::6] = (z - 0.5 * (z.min() + z.max())) * math.sqrt(m0)
+    proj = (V.T @ g) ** 2
+    k = int(np.argmax(proj))
+    return 2 * math.pi / math.sqrt(lam[k]), proj[k] / proj.sum(), n
+
+
+def chain_axial_period(p, layers):
+    """The same for the bulk as a chain of layers (one site each: mass m0, 4 bonds of axial
+    stiffness (kn + ks)/2 to the next layer, kw to the wall at the ends)."""
+    kl, kw = 2 * (p["kn"] + p["ks"]), p["wall_factor"] * p["kn"]
+    K = np.zeros((layers, layers))
+    for a in range(layers - 1):
+        K[a:a + 2, a:a + 2] += kl * np.array([[1, -1], [-1, 1]])
+    K[0, 0] += kw
+    K[-1, -1] += kw
+    lam, V = np.linalg.eigh(K / p["m0"])
+    g = np.arange(layers) - (layers - 1) / 2
+    k = int(np.argmax((V.T @ g) ** 2))
+    return 2 * math.pi / math.sqrt(lam[k])
+
+
+def case14():
+    p = dict(PAPER, c=25.0, hn=0.2, hs=0.2, hr=0.2, dt=1.0e-4, mu_wall=0.6, wall_factor=1.0,
+             grid=[5, 5, 11], strain_rate=1.0e-3, slow_factor=0.5, fast_factor=50.0,
+             drop_fraction=0.5, max_strain=0.01)
+    Ta, share, n = axial_period(p, p["grid"])
+    Tc_small, Tc_paper = chain_axial_period(p, p["grid"][2]), chain_axial_period(p, 37)
+    w0 = math.sqrt(p["kn"] / p["m0"])
+    why = (f"requirement (issue 3): the quasi-static regime is a change below 2% when the rate "
+           f"halves. Derived size of the rate effect (README): the wall keeps loading while the "
+           f"failure's unloading wave crosses the block, delta ~ T_a / (2 t_peak) at the rate and "
+           f"half that at half the rate; T_a = {Ta*1e3:.2f} ms (lowest excited period of the "
+           f"{n}-element block between the walls, eigen-solve, {share:.0%} of the loading "
+           f"shape), so the difference is <= T_a / (4 t_peak) = 1.3e-3 at t_peak = 1.75 s (measured); viscous "
+           f"stress 2 hn / (w0 t_peak) = 2.4e-4; the start-up transient has decayed")
+    # derived, for the README and the check's printout (not inputs of the run)
+    p.update(axial_period=Ta, chain_axial_period=Tc_small, chain_axial_period_paper=Tc_paper)
+    write("14_loading_rate", p, dict(
+        peak_stress_ratio_half_over_rate=q(1.0, 0.0, 0.02, why),
+        strain_at_peak_ratio_half_over_rate=q(1.0, 0.0, 0.02,
+            "as the peak stress: the block is linear up to the peak, so the strain at peak "
+            "moves with the stress; the viscous lag of the strain is 2 hn eps' / w0 = "
+            f"{2*p['hn']*p['strain_rate']/w0:.1e}, {2*p['hn']*p['strain_rate']/w0/1.75e-3:.0e} of the strain at peak (1.75e-3)"),
+    ))
+
+
 def case15():
     p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-4, axis_x=1.0, axis_y=2.0, axis_z=3.0,
              shift_x=0.3, shift_y=-0.2, shift_z=0.1, theta=0.5, increments=20000)
@@ -369,7 +541,8 @@ def case15():
     ))
 
 
+
 if __name__ == "__main__":
-    for f in [case01, case02, case04, case05, case06, case07, case08, case09, case10, case11, case12,
-              case15]:
+    for f in [case01, case02, case03, case04, case05, case06, case07, case08, case09, case10, case11, case12,
+              case14, case15]:
         f()
