@@ -13,6 +13,8 @@ add_executable(unit_tests
   unit/test_case_file.cpp
   unit/test_curve_and_stability.cpp)
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)
+# the lane test is built as the step loop is (lib/CMakeLists.txt), so it checks that code
+set_source_files_properties(unit/test_pair_lanes.cpp PROPERTIES COMPILE_OPTIONS "${ROCKDEM_LANE_FLAGS}")
 target_compile_definitions(unit_tests PRIVATE ROCKDEM_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 catch_discover_tests(unit_tests PROPERTIES LABELS unit)
 

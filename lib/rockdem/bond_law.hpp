@@ -7,26 +7,31 @@
 //   fs(t) = fs(t - dt) + dfs + dfr/r0   (11), fs(t - dt) first turned into the tangent plane
 //   a bond fails when |fs| >= c + mu fn  (12), and never heals.
 // Sign convention: fn > 0 in compression (as the paper); fs is the shear force on i from j.
+// One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
 #include "case_config.hpp"
-#include "state.hpp"
+#include "lanes.hpp"
 
 namespace rockdem {
 
+template <class V>
 struct ElasticForces {
-  double fn;  // N, compression positive
-  Vec3 fs;    // N, on i from j
+  ScalarOf<V> fn;  // N, compression positive
+  V fs;            // N, on i from j
 };
 
-inline ElasticForces elastic_increment(double fn_prev, const Vec3& fs_turned, double dn,
-                                       const Vec3& ds, const Vec3& ds_rot, const PairConstants& m) {
+template <class V>
+ElasticForces<V> elastic_increment(const ScalarOf<V>& fn_prev, const V& fs_turned,
+                                   const ScalarOf<V>& dn, const V& ds, const V& ds_rot,
+                                   const PairConstants& m) {
   return {fn_prev - m.kn * dn,                               // eqs. (7), (10)
           fs_turned + m.ks * ds + m.ks_rot * ds_rot};        // eqs. (8), (9), (11)
 }
 
-inline bool bond_fails(double fn, const Vec3& fs, double c, double mu) {
-  const double limit = c + mu * fn;  // eq. (12): |fs| >= limit, compared squared (no sqrt)
-  return limit <= 0.0 || fs.squaredNorm() >= limit * limit;
+template <class V>
+MaskOf<V> bond_fails(const ScalarOf<V>& fn, const V& fs, const ScalarOf<V>& c, double mu) {
+  const ScalarOf<V> limit = c + mu * fn;  // eq. (12): |fs| >= limit, compared squared (no sqrt)
+  return (limit <= 0.0) || (dot(fs, fs) >= limit * limit);
 }
 
 }  // namespace rockdem

@@ -8,27 +8,35 @@
 // dissipation of the step: it closes the spring's own bookkeeping exactly, and exceeds what
 // the elements lose by about ks |ds|^2 / 2 per sliding step, a first-order excess that
 // vanishes with dt (verification/10 derives it).
+// One contact (V = Vec3) or kLanes contacts (V = LaneV), lanes.hpp.
 #pragma once
-#include "state.hpp"
+#include "lanes.hpp"
 
 namespace rockdem {
 
-inline double contact_normal_force(double kn, double overlap) {
-  return overlap > 0.0 ? kn * overlap : 0.0;
+template <class S>
+S contact_normal_force(double kn, const S& overlap) {
+  const MaskOf<S> pressed = overlap > 0.0;
+  return select(pressed, S(kn * overlap), zero<S>());
 }
 
+template <class V>
 struct Slip {
-  Vec3 fs;
-  double dissipated;  // J
+  V fs;
+  ScalarOf<V> dissipated;  // J
 };
 
-inline Slip coulomb_slip(const Vec3& fs_trial, double fn, double mu, double ks) {
-  const double limit = mu * fn;
-  const double f2 = fs_trial.squaredNorm();
-  if (f2 < limit * limit) return {fs_trial, 0.0};  // sticks: eq. (13) not met
-  const double f = std::sqrt(f2);
-  const Vec3 fs = f > 0.0 ? Vec3(fs_trial * (limit / f)) : Vec3::Zero();  // eq. (14)
-  return {fs, (f2 - limit * limit) / (2.0 * ks)};
+template <class V>
+Slip<V> coulomb_slip(const V& fs_trial, const ScalarOf<V>& fn, double mu, double ks) {
+  using S = ScalarOf<V>;
+  const S limit = mu * fn;
+  const S f2 = dot(fs_trial, fs_trial);
+  const MaskOf<V> sticks = f2 < limit * limit;  // eq. (13) not met
+  const S f = sqrt(f2);
+  const MaskOf<V> moving = f > 0.0;
+  const V slid = select(moving, scale(S(limit / f), fs_trial), zero<V>());  // eq. (14)
+  return {select(sticks, fs_trial, slid),
+          select(sticks, zero<S>(), S((f2 - limit * limit) / (2.0 * ks)))};
 }
 
 }  // namespace rockdem

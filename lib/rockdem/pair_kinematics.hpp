@@ -6,27 +6,30 @@
 //   ds  = d - d' - dn n    (3), n = d/|d|
 //   dtheta = dphi_j - dphi_i                              (6)
 // The rotational part of the shear slip (how eqs. 6, 9 and 11 are read) is rotational_slip().
+// Written for one pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
 #include "case_config.hpp"
-#include "state.hpp"
+#include "lanes.hpp"
 
 namespace rockdem {
 
+template <class V>
 struct PairKinematics {
-  Vec3 n;        // unit normal from i to j at t
-  Vec3 n_prev;   // unit normal at t - dt
-  double dist;   // |d|, m
-  double dn;     // normal increment (eq. 2), m, positive = separating
-  Vec3 ds;       // translational shear increment (eq. 3), m, motion of j relative to i
+  V n;                 // unit normal from i to j at t
+  V n_prev;            // unit normal at t - dt
+  ScalarOf<V> dist;    // |d|, m
+  ScalarOf<V> dn;      // normal increment (eq. 2), m, positive = separating
+  V ds;                // translational shear increment (eq. 3), m, motion of j relative to i
 };
 
-inline PairKinematics pair_kinematics(const Vec3& d, const Vec3& d_prev) {
-  PairKinematics k;
-  k.dist = d.norm();
-  k.n = d / k.dist;
-  k.n_prev = d_prev.normalized();
-  k.dn = k.dist - d_prev.dot(k.n);   // eq. (2)
-  k.ds = d - d_prev - k.dn * k.n;    // eq. (3)
+template <class V>
+PairKinematics<V> pair_kinematics(const V& d, const V& d_prev) {
+  PairKinematics<V> k;
+  k.dist = sqrt(dot(d, d));
+  k.n = divide(d, k.dist);
+  k.n_prev = normalized(d_prev);
+  k.dn = k.dist - dot(d_prev, k.n);   // eq. (2)
+  k.ds = d - d_prev - scale(k.dn, k.n);  // eq. (3)
   return k;
 }
 
@@ -34,17 +37,14 @@ inline PairKinematics pair_kinematics(const Vec3& d, const Vec3& d_prev) {
 //   contact_point:     -r0 (dphi_i + dphi_j) x n   (the contact point of each sphere moves)
 //   unbonded_only:     as contact_point for contacts, zero for bonds ("connected: no rotation")
 //   relative_rotation: -r0 (dphi_j - dphi_i) x n = -r0 dtheta x n (eq. 6), zero for bonds
-inline Vec3 rotational_slip(RotationSlip reading, bool bonded, const Vec3& dphi_i,
-                            const Vec3& dphi_j, const Vec3& n, double r0) {
-  switch (reading) {
-    case RotationSlip::contact_point:
-      return -r0 * (dphi_i + dphi_j).cross(n);
-    case RotationSlip::unbonded_only:
-      return bonded ? Vec3::Zero() : Vec3(-r0 * (dphi_i + dphi_j).cross(n));
-    case RotationSlip::relative_rotation:
-      return bonded ? Vec3::Zero() : Vec3(-r0 * (dphi_j - dphi_i).cross(n));  // eq. (6)
-  }
-  return Vec3::Zero();
+// `bonded` is one flag for all lanes: the pair law asks for both slips, as a bond and as a
+// contact, and selects per lane.
+template <class V>
+V rotational_slip(RotationSlip reading, bool bonded, const V& dphi_i, const V& dphi_j,
+                  const V& n, double r0) {
+  if (bonded && reading != RotationSlip::contact_point) return zero<V>();
+  const V turn = reading == RotationSlip::relative_rotation ? V(dphi_j - dphi_i) : V(dphi_i + dphi_j);
+  return -r0 * cross(turn, n);  // eq. (6) under relative_rotation
 }
 
 }  // namespace rockdem

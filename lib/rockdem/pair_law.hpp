@@ -1,7 +1,8 @@
 // pair_law.hpp: one step of the Matsuda-Iwase interaction of a pair (eqs. 2-21), composed
 // from the law headers. Pure: takes geometry, increments, parameters and history; returns
 // the new history, the force on i, the moment (eq. 19), the work dissipated and whether the
-// bond failed this step. The loop over pairs lives in simulation.cpp.
+// bond failed this step. The loop over pairs lives in simulation.cpp, which runs this law on
+// kLanes pairs at once (V = LaneV, lanes.hpp); tests and verification run it on one pair.
 //
 // Order within the step:
 //   1. kinematics (2)-(5), rotational slip (6), history turned into the new tangent plane;
@@ -10,6 +11,7 @@
 //   3. contact: fn from the overlap, trial fs (11), Coulomb slip (13)-(14); no overlap means
 //      no force, no damping, and the shear history is cleared;
 //   4. viscous terms (15)-(17), (20) while interacting; moment r0 n x (total shear) (19), (21).
+// Each branch is a select() per pair (lanes.hpp): both sides are computed, each pair keeps its own.
 #pragma once
 #include "bond_law.hpp"
 #include "friction_law.hpp"
@@ -20,12 +22,81 @@
 namespace rockdem {
 
 // Elastic energy held by a pair's springs, J (the ledger's "stored" term).
-inline double elastic_energy(double fn, const Vec3& fs, const PairConstants& m) {
-  return 0.5 * fn * fn / m.kn + 0.5 * fs.squaredNorm() / m.ks;
+template <class V>
+ScalarOf<V> elastic_energy(const ScalarOf<V>& fn, const V& fs, const PairConstants& m) {
+  return 0.5 * fn * fn / m.kn + 0.5 * dot(fs, fs) / m.ks;
 }
 
+template <class V>
+struct PairResult {
+  using S = ScalarOf<V>;
+  S fn;               // N, compression positive
+  V fs;               // N, elastic shear force on i (history)
+  V f_on_i;           // elastic + viscous force on i, N (j gets -f_on_i)
+  V moment;           // on i and on j, N m (eq. 19)
+  S viscous;          // work dissipated by the dampers this step, J
+  S friction;         // work dissipated by Coulomb slip this step, J
+  S released;         // elastic energy lost when the bond failed this step, J
+  MaskOf<V> broke;    // the bond failed this step (eq. 12)
+  S break_fn, break_fs;  // trial forces of a bond, N: those that met eq. (12) where it broke
+};
+
+template <class V>
+PairResult<V> pair_law(
+    const V& d, const V& d_prev, const V& dphi_i, const V& dphi_j, const MaskOf<V>& bonded,
+    const ScalarOf<V>& cohesion, const ScalarOf<V>& fn_prev, const V& fs_prev,
+    const PairConstants& m, RotationSlip reading, double dt) {
+  using S = ScalarOf<V>;
+  using B = MaskOf<V>;
+  const PairKinematics<V> k = pair_kinematics(d, d_prev);
+  const V spin = dphi_i + dphi_j;
+  const S twist = 0.5 * dot(spin, k.n);
+  const V fs_turned = rotate_shear_history(fs_prev, k.n_prev, k.n, twist);
+  const V rot_bond = rotational_slip(reading, true, dphi_i, dphi_j, k.n, m.r0);
+  const V rot_contact = rotational_slip(reading, false, dphi_i, dphi_j, k.n, m.r0);
+
+  // 2. an intact bond: eqs. (7)-(12)
+  const ElasticForces<V> e = elastic_increment(fn_prev, fs_turned, k.dn, k.ds, rot_bond, m);
+  const B fails = bond_fails(e.fn, e.fs, cohesion, m.mu);
+  const B broke = bonded && fails;
+  const B intact = bonded && !fails;
+  // 3. a contact, or the bond that failed now: eqs. (10), (11), (13), (14)
+  const S overlap = 2.0 * m.r0 - k.dist;
+  const B touching = overlap > 0.0;
+  const S fn_contact = contact_normal_force(m.kn, overlap);
+  const V trial = fs_turned + m.ks * k.ds + m.ks_rot * rot_contact;  // eq. (11)
+  const Slip<V> slip = coulomb_slip(trial, fn_contact, m.mu, m.ks);   // eqs. (13)-(14)
+  const B interacting = intact || touching;
+  const B sliding = !intact && touching;
+
+  PairResult<V> out;
+  out.fn = select(intact, e.fn, select(touching, fn_contact, zero<S>()));
+  out.fs = select(intact, e.fs, select(touching, slip.fs, zero<V>()));
+  out.friction = select(sliding, slip.dissipated, zero<S>());
+  const S lost = elastic_energy(e.fn, e.fs, m) -
+                 select(touching, elastic_energy(fn_contact, trial, m), zero<S>());
+  out.released = select(broke, lost, zero<S>());
+  out.broke = broke;
+  out.break_fn = e.fn;
+  out.break_fs = sqrt(dot(e.fs, e.fs));
+
+  // 4. viscous terms while interacting
+  const V rot = select(intact, rot_bond, rot_contact);
+  const ViscousForces<V> v = viscous_forces(k.dn, k.ds, rot, k.n, m, dt);
+  const V shear = out.fs + v.shear;
+  const V force = scale(S(-out.fn), k.n) + v.normal + shear;  // eq. (18), viscous force (20)
+  const V moment = m.r0 * cross(k.n, shear);                   // eqs. (19), (21)
+  const V slip_total = k.ds + rot;
+  const S work = dot(v.normal, V(scale(k.dn, k.n))) + dot(v.shear, slip_total);
+  out.f_on_i = select(interacting, force, zero<V>());
+  out.moment = select(interacting, moment, zero<V>());
+  out.viscous = select(interacting, work, zero<S>());
+  return out;
+}
+
+// One pair with its state (tests, verification, the examples in the docs).
 struct PairStep {
-  PairState state;
+  PairState state;    // after the step
   double fn;          // N, compression positive
   Vec3 fs;            // N, elastic shear force on i (history)
   Vec3 f_on_i;        // elastic + viscous force on i, N (j gets -f_on_i)
@@ -34,49 +105,18 @@ struct PairStep {
   double friction;    // work dissipated by Coulomb slip this step, J
   double released;    // elastic energy lost when the bond failed this step, J
   bool broke;
-  double break_fn, break_fs;  // trial forces that met eq. (12), N
+  double break_fn, break_fs;  // trial forces that met eq. (12), N (0 unless broke)
 };
 
-[[gnu::always_inline]] inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
+inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
                          const Vec3& dphi_j, PairState state, double cohesion, double fn_prev,
                          const Vec3& fs_prev, const PairConstants& m, RotationSlip reading,
                          double dt) {
-  const PairKinematics k = pair_kinematics(d, d_prev);
-  PairStep out{state, 0.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0, 0.0, 0.0, false, 0.0, 0.0};
-  const Vec3 fs_turned =
-      rotate_shear_history(fs_prev, k.n_prev, k.n, 0.5 * (dphi_i + dphi_j).dot(k.n));
-
-  Vec3 ds_rot = rotational_slip(reading, state == PairState::bonded, dphi_i, dphi_j, k.n, m.r0);
-  if (state == PairState::bonded) {
-    const ElasticForces e = elastic_increment(fn_prev, fs_turned, k.dn, k.ds, ds_rot, m);
-    if (!bond_fails(e.fn, e.fs, cohesion, m.mu)) {
-      out.fn = e.fn;
-      out.fs = e.fs;
-    } else {
-      out.state = PairState::broken;
-      out.broke = true;
-      out.break_fn = e.fn;
-      out.break_fs = e.fs.norm();
-      out.released = elastic_energy(e.fn, e.fs, m);
-      ds_rot = rotational_slip(reading, false, dphi_i, dphi_j, k.n, m.r0);
-    }
-  }
-  if (out.state != PairState::bonded) {
-    const double overlap = 2.0 * m.r0 - k.dist;
-    if (overlap <= 0.0) return out;  // apart: no force, history cleared
-    out.fn = contact_normal_force(m.kn, overlap);
-    const Vec3 trial = fs_turned + m.ks * k.ds + m.ks_rot * ds_rot;    // eq. (11)
-    const Slip s = coulomb_slip(trial, out.fn, m.mu, m.ks);          // eqs. (13)-(14)
-    if (out.broke) out.released -= elastic_energy(out.fn, trial, m);
-    out.fs = s.fs;
-    out.friction = s.dissipated;
-  }
-  const ViscousForces v = viscous_forces(k.dn, k.ds, ds_rot, k.n, m, dt);
-  const Vec3 shear = out.fs + v.shear;
-  out.f_on_i = -out.fn * k.n + v.normal + shear;        // eq. (18) and the viscous force (20)
-  out.moment = m.r0 * k.n.cross(shear);                 // eqs. (19), (21)
-  out.viscous = v.normal.dot(k.dn * k.n) + v.shear.dot(k.ds + ds_rot);
-  return out;
+  const PairResult<Vec3> r = pair_law<Vec3>(d, d_prev, dphi_i, dphi_j, state == PairState::bonded,
+                                            cohesion, fn_prev, fs_prev, m, reading, dt);
+  return {r.broke ? PairState::broken : state, r.fn, r.fs, r.f_on_i, r.moment, r.viscous,
+          r.friction, r.released, r.broke, r.broke ? r.break_fn : 0.0,
+          r.broke ? r.break_fs : 0.0};
 }
 
 }  // namespace rockdem

@@ -9,20 +9,23 @@
 //      to second order, f (1 - t^2/2) + t n x f: the angle is right to O(t^3) and the
 //      magnitude to O(t^4) (t ~ 1e-6 rad per step here), with no trigonometric call.
 // Any residual normal component from round-off is removed. (YADE's ScGeom does the same to
-// first order.)
+// first order.) One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
-#include "state.hpp"
+#include "lanes.hpp"
 
 namespace rockdem {
 
-inline Vec3 rotate_shear_history(const Vec3& fs, const Vec3& n_prev, const Vec3& n,
-                                 double twist) {
-  const Vec3 axis = n_prev.cross(n);
-  const double cosa = n_prev.dot(n);
+template <class V>
+V rotate_shear_history(const V& fs, const V& n_prev, const V& n, const ScalarOf<V>& twist) {
+  using S = ScalarOf<V>;
+  const V axis = cross(n_prev, n);
+  const S cosa = dot(n_prev, n);
   // Rodrigues for unit vectors a -> b: R x = cos x + (a x b) x x + (a x b)((a x b).x)/(1 + cos)
-  Vec3 f = cosa * fs + axis.cross(fs) + axis * (axis.dot(fs) / (1.0 + cosa));
-  f = (1.0 - 0.5 * twist * twist) * f + twist * n.cross(f);
-  return f - f.dot(n) * n;
+  const S w = dot(axis, fs) / (1.0 + cosa);
+  const V f = scale(cosa, fs) + cross(axis, fs) + scale(w, axis);
+  const S h = 1.0 - 0.5 * twist * twist;
+  const V g = scale(h, f) + scale(twist, cross(n, f));
+  return g - scale(dot(g, n), n);
 }
 
 }  // namespace rockdem

@@ -9,21 +9,25 @@
 // The increments are those of the last step, so the damping uses the backward-difference
 // velocity (u(t) - u(t - dt)) / dt and stays explicit (MODEL.md, "time integration").
 // Acts only while the pair interacts (intact bond, or overlapping contact).
+// One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
 #include "case_config.hpp"
-#include "state.hpp"
+#include "lanes.hpp"
 
 namespace rockdem {
 
+template <class V>
 struct ViscousForces {
-  Vec3 normal;  // on i, N
-  Vec3 shear;   // on i, N
+  V normal;  // on i, N
+  V shear;   // on i, N
 };
 
-inline ViscousForces viscous_forces(double dn, const Vec3& ds, const Vec3& ds_rot,
-                                    const Vec3& n, const PairConstants& m, double dt) {
-  return {(m.an * dn / dt) * n,                                    // eqs. (15), (20)
-          (m.as * ds + m.b_over_r0 * ds_rot) / dt};               // eqs. (16), (17), (20)
+template <class V>
+ViscousForces<V> viscous_forces(const ScalarOf<V>& dn, const V& ds, const V& ds_rot, const V& n,
+                                const PairConstants& m, double dt) {
+  using S = ScalarOf<V>;
+  return {scale(S(m.an * dn / dt), n),                          // eqs. (15), (20)
+          (m.as * ds + m.b_over_r0 * ds_rot) / dt};             // eqs. (16), (17), (20)
 }
 
 }  // namespace rockdem

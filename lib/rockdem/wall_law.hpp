@@ -35,7 +35,7 @@ struct WallStep {
   Vec3 slip = -(du + w.r0 * dphi.cross(e));
   slip -= slip.dot(e) * e;
   out.fn = contact_normal_force(w.kw, overlap);
-  const Slip s = coulomb_slip(fs_prev + w.ksw * slip, out.fn, w.mu, w.ksw);
+  const Slip<Vec3> s = coulomb_slip(Vec3(fs_prev + w.ksw * slip), out.fn, w.mu, w.ksw);
   out.fs = s.fs;
   // dgap > 0: the element moves away from the wall; the damper resists it (pulls toward it)
   const Vec3 visc_n = (w.an * dgap / dt) * e, visc_s = (w.as / dt) * slip;

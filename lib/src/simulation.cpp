@@ -5,7 +5,6 @@
 
 #include "rockdem/contact_search.hpp"
 #include "rockdem/pair_law.hpp"
-#include "rockdem/pair_lanes.hpp"
 #include "rockdem/sample.hpp"
 #include "rockdem/wall_law.hpp"
 
@@ -171,6 +170,49 @@ struct Partial {
   double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
 };
 long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
+
+// kLanes pairs from q (count of them real; the last lanes of a short chunk repeat a pair):
+// gathered into lanes, pair_law<LaneV>, written back. Flattened: every law is inlined here.
+[[gnu::flatten]] void pair_chunk(Simulation& s, long q, int count, const PairConstants& m,
+                                 RotationSlip reading, double dt, Partial& sum,
+                                 std::vector<BreakEvent>& mine) {
+  const Elements& E = s.el;
+  Pairs& P = s.pairs;
+  LaneV d, d_prev, dphi_i, dphi_j, fs;
+  LaneS fn, cohesion;
+  LaneB bonded;
+  for (int l = 0; l < kLanes; ++l) {  // the last lanes of a short chunk repeat a pair
+    const long p = q + std::min(l, count - 1);
+    const int i = P.i[p], j = P.j[p];
+    const Vec3 dl = E.u[j] - E.u[i], dpl = E.u_prev[j] - E.u_prev[i];
+    const Vec3 &ai = s.dphi[i], &aj = s.dphi[j], &fsl = P.fs[p];
+    d.x[l] = dl.x(), d.y[l] = dl.y(), d.z[l] = dl.z();
+    d_prev.x[l] = dpl.x(), d_prev.y[l] = dpl.y(), d_prev.z[l] = dpl.z();
+    dphi_i.x[l] = ai.x(), dphi_i.y[l] = ai.y(), dphi_i.z[l] = ai.z();
+    dphi_j.x[l] = aj.x(), dphi_j.y[l] = aj.y(), dphi_j.z[l] = aj.z();
+    fs.x[l] = fsl.x(), fs.y[l] = fsl.y(), fs.z[l] = fsl.z();
+    fn[l] = P.fn[p];
+    cohesion[l] = P.cohesion[p];
+    bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
+  }
+  const PairResult<LaneV> r =
+      pair_law(d, d_prev, dphi_i, dphi_j, bonded, cohesion, fn, fs, m, reading, dt);
+  for (int l = 0; l < count; ++l) {
+    const long p = q + l;
+    P.fn[p] = r.fn[l];
+    P.fs[p] = Vec3(r.fs.x[l], r.fs.y[l], r.fs.z[l]);
+    P.f_on_i[p] = Vec3(r.f_on_i.x[l], r.f_on_i.y[l], r.f_on_i.z[l]);
+    P.m_on_ij[p] = Vec3(r.moment.x[l], r.moment.y[l], r.moment.z[l]);
+    sum.viscous += r.viscous[l];
+    sum.friction += r.friction[l];
+    sum.released += r.released[l];
+    if (r.broke[l]) {
+      P.state[p] = PairState::broken;
+      mine.push_back({s.step, static_cast<int>(p), P.i[p], P.j[p], r.break_fn[l],
+                      r.break_fs[l], P.cohesion[p]});
+    }
+  }
+}
 }  // namespace
 
 void advance(Simulation& s) {
@@ -186,67 +228,20 @@ void advance(Simulation& s) {
   std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
 
   s.dphi.resize(ne);
-  // 1. pairs, kLanes at a time (pair_lanes.hpp, bitwise equal to pair_law(); a bond that
-  // fails now goes through pair_law() itself); each thread keeps its own break events,
-  // merged in pair order below
+  // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each thread
+  // keeps its own break events, merged in pair order below
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (long e = 0; e < ne; ++e) s.dphi[e] = E.phi[e] - E.phi_prev[e];
     std::vector<BreakEvent> mine;
-    PairLanesIn in;
-    PairLanesOut out;
 #pragma omp for schedule(static) nowait
     for (long blk = 0; blk < blocks_of(np); ++blk) {
       Partial sum;
       const long end = std::min(np, (blk + 1) * kBlock);
-      for (long q = blk * kBlock; q < end; q += kLanes) {
-        const int count = static_cast<int>(std::min<long>(kLanes, end - q));
-        for (int l = 0; l < kLanes; ++l) {  // the last lanes of a short chunk repeat a pair
-          const long p = q + std::min(l, count - 1);
-          const int i = P.i[p], j = P.j[p];
-          const Vec3 d = E.u[j] - E.u[i], d_prev = E.u_prev[j] - E.u_prev[i];
-          const Vec3 &ai = s.dphi[i], &aj = s.dphi[j], &fs = P.fs[p];
-          for (int c = 0; c < 3; ++c) {
-            in.d[c][l] = d[c];
-            in.d_prev[c][l] = d_prev[c];
-            in.dphi_i[c][l] = ai[c];
-            in.dphi_j[c][l] = aj[c];
-            in.fs[c][l] = fs[c];
-          }
-          in.fn[l] = P.fn[p];
-          in.c[l] = P.cohesion[p];
-          in.bonded[l] = P.state[p] == PairState::bonded;
-        }
-        pair_lanes(in, out, m, reading, dt);
-        for (int l = 0; l < count; ++l) {
-          const long p = q + l;
-          if (out.exact[l]) {
-            P.fn[p] = out.fn[l];
-            P.fs[p] = Vec3(out.fs[0][l], out.fs[1][l], out.fs[2][l]);
-            P.f_on_i[p] = Vec3(out.f_on_i[0][l], out.f_on_i[1][l], out.f_on_i[2][l]);
-            P.m_on_ij[p] = Vec3(out.moment[0][l], out.moment[1][l], out.moment[2][l]);
-            sum.viscous += out.viscous[l];
-            sum.friction += out.friction[l];
-            sum.released += 0.0;  // as pair_law's zero, to keep the rounding of the sum
-            continue;
-          }
-          const int i = P.i[p], j = P.j[p];
-          const PairStep r = pair_law(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i], s.dphi[i],
-                                      s.dphi[j], P.state[p], P.cohesion[p], P.fn[p], P.fs[p], m,
-                                      reading, dt);
-          P.state[p] = r.state;
-          P.fn[p] = r.fn;
-          P.fs[p] = r.fs;
-          P.f_on_i[p] = r.f_on_i;
-          P.m_on_ij[p] = r.moment;
-          sum.viscous += r.viscous;
-          sum.friction += r.friction;
-          sum.released += r.released;
-          if (r.broke)
-            mine.push_back({s.step, static_cast<int>(p), i, j, r.break_fn, r.break_fs, P.cohesion[p]});
-        }
-      }
+      for (long q = blk * kBlock; q < end; q += kLanes)
+        pair_chunk(s, q, static_cast<int>(std::min<long>(kLanes, end - q)), m, reading, dt, sum,
+                   mine);
       pair_part[blk] = sum;
     }
     if (!mine.empty()) {

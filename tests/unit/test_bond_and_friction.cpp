@@ -25,8 +25,8 @@ TEST_CASE("Mohr-Coulomb: fails at |fs| >= c + mu fn - in tension at fn <= -c/mu"
     CHECK_FALSE(bond_fails(fn, Vec3(0, std::nextafter(limit, 0.0), 0), c, mu));
     CHECK(bond_fails(fn, Vec3(0, limit, 0), c, mu));
   }
-  CHECK(bond_fails(-c / mu, Vec3::Zero(), c, mu));
-  CHECK_FALSE(bond_fails(-c / mu + 1e-9, Vec3::Zero(), c, mu));
+  CHECK(bond_fails(-c / mu, Vec3(Vec3::Zero()), c, mu));
+  CHECK_FALSE(bond_fails(-c / mu + 1e-9, Vec3(Vec3::Zero()), c, mu));
 }
 
 TEST_CASE("contacts push in proportion to the overlap and never pull", "[friction]") {

@@ -36,7 +36,7 @@ TEST_CASE("contact-point slip cancels the translation of a rigid spin", "[kinema
   const Vec3 rot = rotational_slip(RotationSlip::contact_point, true, dphi, dphi, n, r0);
   CHECK((translation + rot).norm() < 1e-20);
   // rolling without sliding (dphi_j = -dphi_i) moves no contact point
-  CHECK(rotational_slip(RotationSlip::contact_point, true, dphi, -dphi, n, r0).norm() == 0.0);
+  CHECK(rotational_slip(RotationSlip::contact_point, true, dphi, Vec3(-dphi), n, r0).norm() == 0.0);
 }
 
 TEST_CASE("readings of the paper's rotation term", "[kinematics]") {

@@ -1,28 +1,41 @@
-// The lane kernel of the step loop (pair_lanes.hpp) against pair_law(): bitwise equal on
-// random pairs (intact bonds, broken pairs touching and apart, contacts), every reading.
+// The step loop runs pair_law<LaneV> on kLanes pairs at once (lanes.hpp); tests and
+// verification run pair_law<Vec3> on one. Both are the same source, but the lane version
+// computes both sides of every branch and selects, and is built for the machine's SIMD: the
+// results must still be bitwise those of the one-pair law, for every kind of pair (intact
+// bond, bond failing now, broken pair touching or apart, contact) and every reading.
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <random>
 
-#include "rockdem/pair_lanes.hpp"
 #include "rockdem/pair_law.hpp"
 
 using namespace rockdem;
 
-TEST_CASE("pair_lanes gives pair_law's results bit for bit, or defers to it", "[pair][lanes]") {
+namespace {
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const Vec3& a, double x, double y, double z) {
+  return same_bits(a.x(), x) && same_bits(a.y(), y) && same_bits(a.z(), z);
+}
+void put(LaneV& v, int l, const Vec3& a) { v.x[l] = a.x(), v.y[l] = a.y(), v.z[l] = a.z(); }
+}  // namespace
+
+TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][lanes]") {
   const Material mat{};
   const PairConstants m(mat);
   const double dt = 1e-4;
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   auto vec = [&](double s) { return Vec3(s * U(rng), s * U(rng), s * U(rng)); };
-  long exact = 0, deferred = 0;
+  long bonds = 0, failing = 0, touching = 0, apart = 0;
   for (RotationSlip reading : {RotationSlip::contact_point, RotationSlip::unbonded_only,
                                RotationSlip::relative_rotation})
     for (int trial = 0; trial < 2000; ++trial) {
-      PairLanesIn in;
       Vec3 d[kLanes], dp[kLanes], ai[kLanes], aj[kLanes], fs[kLanes];
       PairState st[kLanes];
+      LaneV D, DP, AI, AJ, FS;
+      LaneS FN, C;
+      LaneB BONDED;
       for (int l = 0; l < kLanes; ++l) {
         const Vec3 dir = vec(1.0).normalized();
         d[l] = (2.0 * mat.r0 + 2e-4 * U(rng)) * dir;
@@ -32,39 +45,36 @@ TEST_CASE("pair_lanes gives pair_law's results bit for bit, or defers to it", "[
         fs[l] = vec(100.0);
         fs[l] -= fs[l].dot(dir) * dir;
         st[l] = static_cast<PairState>(trial % 3 == 0 ? l % 3 : (l % 2 ? 0 : 1));
-        for (int c = 0; c < 3; ++c) {
-          in.d[c][l] = d[l][c];
-          in.d_prev[c][l] = dp[l][c];
-          in.dphi_i[c][l] = ai[l][c];
-          in.dphi_j[c][l] = aj[l][c];
-          in.fs[c][l] = fs[l][c];
-        }
-        in.fn[l] = 100.0 * U(rng);
-        in.c[l] = mat.c * (1.0 + U(rng));
-        in.bonded[l] = st[l] == PairState::bonded;
+        put(D, l, d[l]), put(DP, l, dp[l]), put(AI, l, ai[l]), put(AJ, l, aj[l]), put(FS, l, fs[l]);
+        FN[l] = 100.0 * U(rng);
+        C[l] = mat.c * (1.0 + U(rng));  // from 0 to 2 c: many bonds fail on the first step
+        BONDED[l] = st[l] == PairState::bonded ? -1 : 0;
       }
-      PairLanesOut out;
-      pair_lanes(in, out, m, reading, dt);
+      const PairResult<LaneV> r = pair_law(D, DP, AI, AJ, BONDED, C, FN, FS, m, reading, dt);
       for (int l = 0; l < kLanes; ++l) {
-        const PairStep r =
-            pair_law(d[l], dp[l], ai[l], aj[l], st[l], in.c[l], in.fn[l], fs[l], m, reading, dt);
-        if (!out.exact[l]) {
-          REQUIRE(r.broke);  // deferred only for a bond that fails now
-          ++deferred;
-          continue;
-        }
-        ++exact;
-        REQUIRE(!r.broke);
-        REQUIRE(out.fn[l] == r.fn);
-        REQUIRE(out.viscous[l] == r.viscous);
-        REQUIRE(out.friction[l] == r.friction);
-        for (int c = 0; c < 3; ++c) {
-          REQUIRE(out.fs[c][l] == r.fs[c]);
-          REQUIRE(out.f_on_i[c][l] == r.f_on_i[c]);
-          REQUIRE(out.moment[c][l] == r.moment[c]);
+        const PairStep one =
+            pair_law(d[l], dp[l], ai[l], aj[l], st[l], C[l], FN[l], fs[l], m, reading, dt);
+        bonds += st[l] == PairState::bonded;
+        failing += one.broke;
+        touching += st[l] != PairState::bonded && d[l].norm() < 2.0 * mat.r0;
+        apart += st[l] != PairState::bonded && d[l].norm() >= 2.0 * mat.r0;
+        CHECK(one.broke == (r.broke[l] != 0));
+        CHECK(same_bits(one.fn, r.fn[l]));
+        CHECK(same_bits(one.fs, r.fs.x[l], r.fs.y[l], r.fs.z[l]));
+        CHECK(same_bits(one.f_on_i, r.f_on_i.x[l], r.f_on_i.y[l], r.f_on_i.z[l]));
+        CHECK(same_bits(one.moment, r.moment.x[l], r.moment.y[l], r.moment.z[l]));
+        CHECK(same_bits(one.viscous, r.viscous[l]));
+        CHECK(same_bits(one.friction, r.friction[l]));
+        CHECK(same_bits(one.released, r.released[l]));
+        if (one.broke) {
+          CHECK(same_bits(one.break_fn, r.break_fn[l]));
+          CHECK(same_bits(one.break_fs, r.break_fs[l]));
         }
       }
     }
-  CHECK(exact > 10000);
-  CHECK(deferred > 100);
+  // every kind of pair was exercised
+  CHECK(bonds > 1000);
+  CHECK(failing > 100);
+  CHECK(touching > 1000);
+  CHECK(apart > 1000);
 }

@@ -8,8 +8,8 @@ using namespace rockdem;
 TEST_CASE("a quarter turn of the normal turns the history with it", "[history]") {
   // n' = x -> n = y is the rotation by 90 degrees about z, which maps y to -x and keeps z.
   const Vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
-  CHECK((rotate_shear_history(3.0 * y, x, y, 0.0) - Vec3(-3, 0, 0)).norm() < 1e-15);
-  CHECK((rotate_shear_history(2.0 * z, x, y, 0.0) - 2.0 * z).norm() < 1e-15);
+  CHECK((rotate_shear_history(Vec3(3.0 * y), x, y, 0.0) - Vec3(-3, 0, 0)).norm() < 1e-15);
+  CHECK((rotate_shear_history(Vec3(2.0 * z), x, y, 0.0) - 2.0 * z).norm() < 1e-15);
 }
 
 TEST_CASE("a twist about the normal rotates the history by t to second order", "[history]") {

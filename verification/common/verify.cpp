@@ -245,8 +245,8 @@ void bonds_at_rest_at_t(rockdem::Simulation& sim) {
     if (P.state[p] != rockdem::PairState::bonded) continue;
     const int i = P.i[p], j = P.j[p];
     const rockdem::PairKinematics k =
-        rockdem::pair_kinematics(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i]);
-    const rockdem::Vec3 ds_rot = rockdem::rotational_slip(
+        rockdem::pair_kinematics<rockdem::Vec3>(E.u[j] - E.u[i], E.u_prev[j] - E.u_prev[i]);
+    const rockdem::Vec3 ds_rot = rockdem::rotational_slip<rockdem::Vec3>(
         sim.cfg.model.rotation_slip, true, E.phi[i] - E.phi_prev[i], E.phi[j] - E.phi_prev[j], k.n, m.r0);
     P.fn[p] = m.kn * k.dn;                       // fn(t) = fn(t - dt) - kn dn = 0
     P.fs[p] = -(m.ks * k.ds + m.ks_rot() * ds_rot);  // fs(t) = fs(t - dt) + ks ds + ... = 0
