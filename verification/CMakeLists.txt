@@ -38,3 +38,7 @@ rockdem_verification_case(09_energy_conservation)
 rockdem_verification_case(10_energy_ledger)
 rockdem_verification_case(03_pair_shear_rotation)
 rockdem_verification_case(14_loading_rate)
+rockdem_verification_case(13_static_agreement)
+# the full 4163-element block to its first break (60,433 steps): ~45 s on an idle core; more
+# headroom than the default 120 s for a loaded shared machine
+set_tests_properties(verification.13_static_agreement PROPERTIES TIMEOUT 300)
