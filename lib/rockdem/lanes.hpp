@@ -3,8 +3,8 @@
 // Every law (pair_kinematics, shear_history, bond_law, friction_law, viscous_law, pair_law) is
 // a template over its vector type V, written once:
 //   V = Vec3:  one pair; scalars are double, masks bool (tests, verification, wall contacts);
-//   V = LaneV: kLanes pairs at once; scalars LaneS (GCC/Clang vector extension: each operation
-//              is one SIMD instruction, or two or four where the CPU's registers are narrower),
+//   V = LaneV: kLanes pairs at once; scalars LaneS (GCC/Clang vector extension, as wide as the
+//              CPU's SIMD registers the file is built for: each operation is one instruction),
 //              masks LaneB (all bits set where true), vectors three LaneS.
 // Branches of a law are written as select(mask, a, b), which computes both sides: a lane takes
 // its own branch and no lane's result depends on another's. The helpers below do the same
@@ -18,7 +18,8 @@
 
 #include "state.hpp"
 
-// Only simulation.cpp (built for the machine's CPU) runs the lane code; the other files see
+// Only the files built with ROCKDEM_LANE_FLAGS (simulation.cpp and its lane test, CMake) use
+// the lane types, so all of them agree on kLanes; the other files see
 // these declarations, and GCC's note that a 64-byte vector is passed differently without
 // AVX-512 (-Wpsabi) concerns functions they never call.
 #pragma GCC diagnostic push
@@ -26,7 +27,14 @@
 
 namespace rockdem {
 
+// as many pairs as one SIMD register holds doubles, so each lane operation is one instruction
+#if defined(__AVX512F__)
 constexpr int kLanes = 8;
+#elif defined(__AVX__)
+constexpr int kLanes = 4;
+#else
+constexpr int kLanes = 2;
+#endif
 typedef double LaneS __attribute__((vector_size(8 * kLanes)));        // a scalar per pair
 typedef std::int64_t LaneB __attribute__((vector_size(8 * kLanes)));  // a mask per pair
 

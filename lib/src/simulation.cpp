@@ -178,9 +178,9 @@ long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
                                  std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
   Pairs& P = s.pairs;
-  LaneV d, d_prev, dphi_i, dphi_j, fs;
-  LaneS fn, cohesion;
-  LaneB bonded;
+  LaneV d{}, d_prev{}, dphi_i{}, dphi_j{}, fs{};
+  LaneS fn{}, cohesion{};
+  LaneB bonded{};
   for (int l = 0; l < kLanes; ++l) {  // the last lanes of a short chunk repeat a pair
     const long p = q + std::min(l, count - 1);
     const int i = P.i[p], j = P.j[p];
