@@ -25,14 +25,6 @@ find_package(rapidcheck REQUIRED)
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-execute_process(COMMAND git describe --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE ROCKDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT ROCKDEM_GIT)
-  set(ROCKDEM_GIT "unknown")
-endif()
-
 enable_testing()
 include(Catch)
 

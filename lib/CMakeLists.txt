@@ -1,4 +1,9 @@
-configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+add_custom_target(rockdem_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp.in
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  COMMENT "rockdem version from git describe")
 
 add_library(rockdem
   src/case_file.cpp
@@ -12,6 +17,7 @@ add_library(rockdem
   src/simulation.cpp
   src/stability.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_dependencies(rockdem rockdem_version)
 target_include_directories(rockdem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
                               PRIVATE toml11::toml11)
