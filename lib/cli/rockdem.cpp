@@ -25,13 +25,14 @@ int bad_input(const std::string& msg) {
 }
 
 // Checks of a case that need more than its own values: the time step against the bound.
-int check_case(const rockdem::CaseConfig& cfg, const std::string& path, bool allow_unstable) {
-  const double bound = rockdem::stable_time_step(cfg);
+int check_case(const rockdem::CaseConfig& cfg, const std::string& path, double bound,
+               bool allow_unstable) {
   if (cfg.loading.dt > bound && !allow_unstable) {
-    char buf[256];
+    char buf[512];
     std::snprintf(buf, sizeof buf,
                   "%s: loading.time_step: %.4g s is above the stability bound %.4g s "
-                  "(Gershgorin, undamped leapfrog); use --allow-unstable to run anyway",
+                  "(leapfrog with the lagged dampers included: w_max^2 dt^2 + 2 c_max dt < 4); "
+                  "use --allow-unstable to run anyway",
                   path.c_str(), cfg.loading.dt, bound);
     return bad_input(buf);
   }
@@ -66,7 +67,8 @@ int main(int argc, char** argv) {
       ->excludes(resume_opt);
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--force", force, "replace an existing, non-empty run folder");
-  run->add_flag("--allow-unstable", allow_unstable, "run a time step above the stability bound");
+  run->add_flag("--allow-unstable", allow_unstable,
+                "run a time step above the stability bound, and on when the run creates energy");
 
   auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
   check->add_option("case", case_path, "case file (TOML)")->required();
@@ -113,10 +115,11 @@ int main(int argc, char** argv) {
   } catch (const rockdem::CaseError& e) {
     return bad_input(e.what());
   }
-  if (const int rc = check_case(cfg, case_path, allow_unstable)) return rc;
+  const double bound = rockdem::stable_time_step(cfg);
+  if (const int rc = check_case(cfg, case_path, bound, allow_unstable)) return rc;
   if (*check) {
     std::cout << case_path << ": valid; " << cfg.total_steps() << " steps; stable time step bound "
-              << rockdem::stable_time_step(cfg) << " s\n";
+              << bound << " s\n";
     return 0;
   }
 
@@ -132,7 +135,7 @@ int main(int argc, char** argv) {
 
   try {
     rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO), !resume_dir.empty(),
-                            stop_at_step};
+                            stop_at_step, !allow_unstable};
     const rockdem::RunResult r = rockdem::run_case(cfg, opt);
     if (r.status == rockdem::RunStatus::interrupted) {
       std::cerr << "rockdem: " << r.message << "\n";

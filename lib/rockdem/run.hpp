@@ -4,6 +4,7 @@
 #include <string>
 
 #include "case_config.hpp"
+#include "checkpoint.hpp"
 
 namespace rockdem {
 
@@ -13,9 +14,17 @@ struct RunOptions {
   bool progress = false;      // progress lines on stderr
   bool resume = false;        // continue from out_dir/checkpoint.bin
   long stop_at_step = -1;     // stop as if interrupted after this step (tests of restart)
+  bool energy_watchdog = true;  // stop a run that creates energy (creates_energy below)
 };
 
-enum class RunStatus { completed, failed_non_finite, interrupted };
+enum class RunStatus { completed, failed_non_finite, failed_energy, interrupted };
+
+// The energy watchdog (MODEL.md, "energy ledger"): the sample is passive, so the energy it
+// holds (kinetic, elastic) and has lost (viscous, friction, breaks) cannot exceed the work
+// the walls did on it by more than the integrator's error (a few percent of it). A run whose
+// excess exceeds the wall work itself is creating energy (a reading of eqs. 6, 9, 11 that
+// pumps energy, or a time step past the damped stability limit) and stops as failed.
+bool creates_energy(const CurveRow& row);
 
 // SIGINT and SIGTERM, while run_case runs, end the run cleanly at the end of the step:
 // checkpoint, complete CSVs, summary marked "interrupted".

@@ -26,6 +26,12 @@ namespace {
 
 using Row = CurveRow;
 
+// the energy the sample holds and has lost, J: the left side of the ledger (verification/10)
+double held_and_lost(const Row& r) {
+  return r.o.kinetic_translation + r.o.kinetic_rotation + r.o.elastic_stored + r.l.viscous +
+         r.l.friction + r.l.released;
+}
+
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_stop_signal(int) { g_stop = 1; }
 
@@ -108,6 +114,10 @@ Headline headline(const std::vector<Row>& rows, const Simulation& s, StrainDefin
 
 }  // namespace
 
+bool creates_energy(const CurveRow& r) {
+  return r.l.wall_work > 0.0 && held_and_lost(r) - r.l.wall_work > r.l.wall_work;
+}
+
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   omp_set_num_threads(std::max(1, opt.threads));
   const StopSignals signals;
@@ -178,7 +188,23 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                          << format_double(b.fs) << ',' << format_double(b.cohesion) << '\n';
       }
     }
-    if (s.step % cfg.output.sample_every == 0 || s.step == steps) record();
+    if (s.step % cfg.output.sample_every == 0 || s.step == steps) {
+      record();
+      if (opt.energy_watchdog && creates_energy(rows.back())) {
+        const Row& r = rows.back();
+        const Observation& o = r.o;
+        std::ostringstream m;
+        m << "energy balance violated at step " << s.step << " (strain "
+          << format_double(o.strain_wall_gap) << "): kinetic + elastic + dissipated = "
+          << format_double(held_and_lost(r)) << " J against wall work "
+          << format_double(r.l.wall_work)
+          << " J; the model is creating energy (model.rotation_slip or loading.time_step)";
+        result = {RunStatus::failed_energy, m.str()};
+        d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
+        write_pvd(dir, d.snaps, cfg);
+        break;
+      }
+    }
     bool snap = false;
     while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12)
       ++d.next_snap, snap = true;

@@ -192,6 +192,23 @@ class Watchdog(unittest.TestCase):
         self.assertIn('"status": "failed"', (out / "summary.json").read_text())
         self.assertTrue((out / "snapshots.pvd").exists())
 
+    def test_a_reading_that_creates_energy_is_stopped(self):
+        # relative_rotation leaves a bond's moments r0 n x fs unresisted by any slip: the
+        # elements spin up from nothing, and within a few hundred steps the sample holds more
+        # than twice the work the walls did (defaults: within ~4% of it, verification/10)
+        case = small_case(WORK / "pumping.toml", final_strain="0.001")
+        out = WORK / "pumping"
+        r = run("run", case, "--out", out, "--force", "--quiet", "--set",
+                'model.rotation_slip="relative_rotation"')
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertRegex(r.stderr, r"energy balance violated at step \d+ \(strain [0-9.e-]+\)")
+        self.assertIn("model.rotation_slip", r.stderr)
+        self.assertIn('"status": "failed"', (out / "summary.json").read_text())
+        self.assertTrue((out / "snapshots.pvd").exists())
+        # the same case with the default reading closes its ledger and completes
+        r = run("run", case, "--out", WORK / "balanced", "--force", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+
 
 if __name__ == "__main__":
     WORK.mkdir(parents=True, exist_ok=True)
