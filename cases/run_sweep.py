@@ -2,8 +2,9 @@
 """Runs the ambiguity sweep of cases/sweep.toml: case A and case B under every variant, into
 runs/sweep/<variant>/<case>/, then regenerates the report (which gains its sweep section).
 
-A variant already completed (summary.json with status "completed") is not run again, so an
-interrupted sweep continues where it stopped. Usage:
+A variant already run (summary.json with status "completed", or "failed": stopped by the
+energy watchdog or a non-finite state) is not run again, so an interrupted sweep continues
+where it stopped. Usage:
     /usr/bin/python3 cases/run_sweep.py [--runs runs] [--threads N] [--skip-expensive] [--only NAME ...]
 Time on this 2-core machine, 2 threads: ~1-2 min per case and variant at the paper's
 resolution (dt 5e-5 and rate 5e-4 take twice as long), the finer sample ~8x more; the
@@ -43,7 +44,9 @@ def main():
         for case in v.get("only", sweep["cases"]):
             out = args.runs / "sweep" / v["name"] / Path(case).stem
             summary = out / "summary.json"
-            if summary.exists() and json.loads(summary.read_text()).get("status") == "completed":
+            # done: completed, or failed (the energy watchdog or a non-finite state: rerunning
+            # gives the same bits); an interrupted run is run again
+            if summary.exists() and json.loads(summary.read_text()).get("status") in ("completed", "failed"):
                 continue
             cmd = [str(args.rockdem), "run", str(ROOT / "cases" / case), "--out", str(out), "--force",
                    "--quiet", "--threads", str(args.threads)]

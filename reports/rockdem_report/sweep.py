@@ -2,6 +2,7 @@
 with the headline numbers and their change from the defaults, the stress-strain curves per
 ambiguity, and a verdict derived from the numbers."""
 import json
+import re
 import tomllib
 from pathlib import Path
 
@@ -41,17 +42,31 @@ def paper_misfit(row, paper):
     return (float(np.mean(devs)), devs) if len(devs) == len(targets) else (None, devs)
 
 
+def status_of(summary):
+    """'completed', or why the run stopped: the energy watchdog or a non-finite state, with
+    its strain (lib/src/run.cpp writes 'energy balance violated at step N (strain X)')."""
+    st, msg = summary.get("status"), summary.get("message", "")
+    if st == "completed":
+        return "completed"
+    m = re.search(r"\(strain ([0-9.eE+-]+)\)", msg)
+    where = f" at e = {float(m.group(1)):.2g}" if m else f" at step {summary.get('steps')}"
+    if "energy balance" in msg:
+        return "creates energy" + where
+    return f"{st}{where}"
+
+
 def load(runs_dir, sweep_file):
     sweep = tomllib.loads(Path(sweep_file).read_text())
     base = Path(runs_dir) / "sweep"
     rows = []
     for v in sweep["variant"]:
         src = "defaults" if v.get("recorded") else v["name"]
-        row = {"variant": v, "a": None, "b": None, "ratio": None, "runs": {}}
+        row = {"variant": v, "a": None, "b": None, "ratio": None, "runs": {}, "status": {}}
         for case, key in (("case_a", "a"), ("case_b", "b")):
             f = base / src / case / "summary.json"
             if f.exists():
                 s = json.loads(f.read_text())
+                row["status"][case] = status_of(s)
                 if s.get("status") == "completed":
                     row[key] = headline_of(s, v.get("definition"))
                     row["runs"][case] = base / src / case
@@ -65,13 +80,13 @@ def load(runs_dir, sweep_file):
 
 def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pattern_of):
     sweep, rows = load(runs_dir, sweep_file)
-    done = [r for r in rows if r["a"] or r["b"]]
+    done = [r for r in rows if r["a"] or r["b"] or r["status"]]
     if not done:
         return ("No sweep runs found (`runs/sweep/`). Produce them with\n\n"
                 "    /usr/bin/python3 cases/run_sweep.py                   # every variant of cases/sweep.toml, then this report\n"
                 "    /usr/bin/python3 cases/run_sweep.py --skip-expensive  # without the finer sample\n")
     ref = next((r for r in rows if r["variant"]["name"] == "defaults"), None)
-    out = [f"{len(done)} of {len(rows)} variants of `cases/sweep.toml` have completed runs (under `runs/sweep/`). "
+    out = [f"{len(done)} of {len(rows)} variants of `cases/sweep.toml` have runs (under `runs/sweep/`). "
            "Each changes one choice from the defaults (`--set` overrides); the strain definition and stress area "
            "are read from the default runs, which record every definition. Change: relative to the defaults.\n"]
     trows = []
@@ -89,9 +104,16 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
         cells.append(" / ".join(f"{pat[c]:.2f}" if pat.get(c) is not None else "n/a" for c in ("case_a", "case_b")))
         m, _ = paper_misfit(r, paper)
         cells.append(f"{m:.1%}" if m is not None else "n/a")
+        cells.append(" / ".join(r["status"].get(c, "not run") for c in ("case_a", "case_b")))
         trows.append(cells)
     out.append(table(["variant", "ambiguity", "E A (Pa)", "peak A (Pa)", "drop A", "E B (Pa)", "peak B (Pa)",
-                      "drop B", "B/A", "off-axis A / B", "misfit to paper"], trows))
+                      "drop B", "B/A", "off-axis A / B", "misfit to paper", "run A / B"], trows))
+    failing = [r["variant"]["name"] for r in rows
+               if any(x.startswith("creates energy") for x in r["status"].values())]
+    if failing:
+        out.append("\nStopped by the energy watchdog (the sample held more than twice the wall work; "
+                   "lib/MODEL.md, \"Energy watchdog\"): " + ", ".join(f"**{n}**" for n in failing) +
+                   ". Their rows have no headline numbers: the reading (or step) creates energy.\n")
     out.append("\n*Off-axis*: the fracture-pattern index of section 3 (0 cone-like, towards 1 one oblique plane). "
                "*Misfit*: mean |relative deviation| from the paper's modulus, both drop strains and B/A.\n")
 
