@@ -55,6 +55,18 @@ def status_of(summary):
     return f"{st}{where}"
 
 
+def energy_created_at(curve):
+    """The first strain at which the ledger of stress_strain.csv shows the sample holding and
+    having dissipated more than twice the wall work (the runner's energy watchdog,
+    lib/src/run.cpp creates_energy), or None. Finds runs made with --allow-unstable or before
+    the watchdog existed that the watchdog would have stopped."""
+    held = sum(curve[k] for k in ("kinetic_translation_j", "kinetic_rotation_j", "elastic_stored_j",
+                                  "viscous_dissipated_j", "friction_dissipated_j", "break_released_j"))
+    w = curve["wall_work_j"]
+    bad = (w > 0) & (held - w > w)
+    return float(curve["strain_wall_gap"][np.argmax(bad)]) if bad.any() else None
+
+
 def load(runs_dir, sweep_file):
     sweep = tomllib.loads(Path(sweep_file).read_text())
     base = Path(runs_dir) / "sweep"
@@ -68,6 +80,10 @@ def load(runs_dir, sweep_file):
                 s = json.loads(f.read_text())
                 row["status"][case] = status_of(s)
                 if s.get("status") == "completed":
+                    e = energy_created_at(Run(base / src / case).curve)
+                    if e is not None:
+                        row["status"][case] = f"creates energy at e = {e:.2g} (ran on)"
+                        continue
                     row[key] = headline_of(s, v.get("definition"))
                     row["runs"][case] = base / src / case
         if row["a"] and row["b"] and row["a"]["peak"]:
@@ -111,9 +127,10 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
     failing = [r["variant"]["name"] for r in rows
                if any(x.startswith("creates energy") for x in r["status"].values())]
     if failing:
-        out.append("\nStopped by the energy watchdog (the sample held more than twice the wall work; "
-                   "lib/MODEL.md, \"Energy watchdog\"): " + ", ".join(f"**{n}**" for n in failing) +
-                   ". Their rows have no headline numbers: the reading (or step) creates energy.\n")
+        out.append("\nCreating energy (the sample holds and has dissipated more than twice the wall work: "
+                   "stopped by the runner's energy watchdog, or, for runs made with `--allow-unstable`, found "
+                   "in their ledger; lib/MODEL.md, \"Energy watchdog\"): " + ", ".join(f"**{n}**" for n in failing) +
+                   ". Their rows have no headline numbers: that reading or step is not a usable model.\n")
     out.append("\n*Off-axis*: the fracture-pattern index of section 3 (0 cone-like, towards 1 one oblique plane). "
                "*Misfit*: mean |relative deviation| from the paper's modulus, both drop strains and B/A.\n")
 

@@ -45,6 +45,18 @@ class Sweep(unittest.TestCase):
         self.assertEqual(sw.status_of(nan), "failed at step 230")
         self.assertEqual(sw.status_of({"status": "completed"}), "completed")
 
+    def test_energy_creation_is_found_in_the_ledger(self):
+        import numpy as np
+        z = np.zeros(4)
+        curve = {"strain_wall_gap": np.array([0.0, 1e-4, 2e-4, 3e-4]),
+                 "wall_work_j": np.array([0.0, 1.0, 2.0, 3.0]),
+                 "kinetic_translation_j": np.array([0.0, 0.5, 4.5, 9.0]),  # held > 2 x work from row 2
+                 "kinetic_rotation_j": z, "elastic_stored_j": np.array([0.0, 0.4, 0.5, 0.5]),
+                 "viscous_dissipated_j": z, "friction_dissipated_j": z, "break_released_j": z}
+        self.assertEqual(sw.energy_created_at(curve), 2e-4)
+        curve["kinetic_translation_j"] = np.array([0.0, 0.5, 1.4, 2.9])  # within the ledger's error
+        self.assertIsNone(sw.energy_created_at(curve))
+
 
 if __name__ == "__main__":
     unittest.main()
