@@ -52,6 +52,8 @@ def main():
                    "--quiet", "--threads", str(args.threads)]
             for s in v["set"]:
                 cmd += ["--set", s]
+            if v.get("allow_unstable"):  # a step above the stability bound, on purpose
+                cmd.append("--allow-unstable")
             t0 = time.time()
             print(f"sweep: {v['name']} / {case} ...", flush=True)
             r = subprocess.run(cmd)

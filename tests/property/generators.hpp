@@ -186,11 +186,8 @@ inline rc::Gen<Cluster> cluster(ClusterSpec spec) {
     k.cfg.sample.grid = {nx, ny, nz};
     const Material& m = k.cfg.material;
     const FccBlock block = fcc_block(k.cfg.sample.grid, m.r0);
-    // stable step from the Gershgorin bound on w_max of this block (stability.hpp):
-    const double w2 = gershgorin_omega2(block.positions, block.bonds, m, k.cfg.walls, {});
-    // undamped leapfrog is stable for dt w < 2; the lagged dampers (h up to 1, pair damping
-    // ratio up to sqrt(2)) need dt w below about 0.6, so dt w is drawn in [0.1, 0.5]
-    k.cfg.loading.dt = *real(0.05, 0.25) * 2.0 / std::sqrt(w2);
+    // a stable step: 0.1 to 0.5 of this block's bound, lagged dampers included (stability.hpp)
+    k.cfg.loading.dt = *real(0.1, 0.5) * stability_bound(block.positions, block.bonds, m, k.cfg.walls, {}).dt;
     const Vec3 centre = std::accumulate(block.positions.begin(), block.positions.end(),
                                         Vec3(Vec3::Zero())) /
                         static_cast<double>(block.positions.size());

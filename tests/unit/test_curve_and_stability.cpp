@@ -1,11 +1,13 @@
-// Curve features on synthetic curves with known answers; the stability bound against an
-// eigenvalue solve of the same stiffness.
+// Curve features on synthetic curves with known answers; the stability bound against the
+// pair's analytic modes, a dense eigen-solve of a small block, and real damped runs.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
+#include <random>
 
 #include "rockdem/curve_analysis.hpp"
 #include "rockdem/sample.hpp"
+#include "rockdem/simulation.hpp"
 #include "rockdem/stability.hpp"
 
 using namespace rockdem;
@@ -28,17 +30,51 @@ TEST_CASE("modulus - peak and drop of a synthetic elastic-brittle curve", "[curv
   CHECK(std::abs(analyse_curve(e, s).youngs_modulus - 2e7) > 1e-3 * 2e7);
 }
 
-TEST_CASE("one pair: the Gershgorin bound is the exact w^2 = 2 k/m of the normal mode", "[stability]") {
-  // Two free spheres on a spring: w^2 = 2 kn/m0 for the stretch. With rotations the
-  // shear-rotation modes are stiffer; the bound must lie above the largest eigenvalue.
-  Material m;
+namespace {
+// The positive root of w2 dt^2 + 2 c dt = 4 (MODEL.md, stability).
+double damped_root(double w2, double c) { return (-c + std::sqrt(c * c + 4.0 * w2)) / w2; }
+}  // namespace
+
+TEST_CASE("stability bound of one bonded pair: w^2 = 7 ks/m0 or 2 kn/m0 and the damped root", "[stability]") {
+  Material m;  // Table 2: kr = 2 r0 ks, h = 0.2 for all three dampers
   Walls w;
   const std::vector<Vec3> p{Vec3::Zero(), Vec3(2 * m.r0, 0, 0)};
-  const double bound = gershgorin_omega2(p, {{0, 1}}, m, w, {});
-  CHECK(bound >= 2 * m.kn / m.m0);
+  // shear with rotation: slip Y - r0 Theta over inertias m0/2 and I0/2: w^2 = 7 ks/m0
+  StabilityBound b = stability_bound(p, {{0, 1}}, m, w, {});
+  CHECK_THAT(b.omega2_max, WithinRel(7 * m.ks / m.m0, 1e-10));
+  CHECK_THAT(b.undamped_dt, WithinRel(2 * std::sqrt(m.m0 / (7 * m.ks)), 1e-10));
+  // C = r K with r = a/k = 2 h sqrt(m0/k) for every damper: c = r w^2 on the same mode
+  const double r = 2 * 0.2 * std::sqrt(m.m0 / m.ks);
+  CHECK_THAT(b.damping_rate, WithinRel(r * 7 * m.ks / m.m0, 1e-10));
+  CHECK_THAT(b.dt, WithinRel(damped_root(7 * m.ks / m.m0, r * 7 * m.ks / m.m0), 1e-10));
+  CHECK_THAT(b.dt, WithinRel(4.8178e-4, 1e-4));
+  // a stiffer normal spring: the stretch w^2 = 2 kn/m0 is the top of M^-1 K, while the
+  // shear-rotation mode keeps the top of M^-1 C, 7 a_s/m0 > 2 a_n/m0 = 2 sqrt(5) a_s/m0
+  m.kn = 5 * m.ks;
+  b = stability_bound(p, {{0, 1}}, m, w, {});
+  CHECK_THAT(b.omega2_max, WithinRel(2 * m.kn / m.m0, 1e-10));
+  CHECK_THAT(b.damping_rate, WithinRel(7 * m.as() / m.m0, 1e-10));
+  CHECK_THAT(b.dt, WithinRel(damped_root(2 * m.kn / m.m0, 7 * m.as() / m.m0), 1e-10));
+  // no damping: the undamped 2 / w_max
+  m.hn = m.hs = m.hr = 0.0;
+  b = stability_bound(p, {{0, 1}}, m, w, {});
+  CHECK_THAT(b.dt, WithinRel(2 / std::sqrt(2 * m.kn / m.m0), 1e-12));
 }
 
-TEST_CASE("the Gershgorin bound lies above the true w_max^2 of a small block - within 4x", "[stability]") {
+TEST_CASE("stability bound of one element on a wall: w^2 = 3.5 ksw/m0", "[stability]") {
+  // slip u_x + r0 phi_y at the contact point, inertias m0 and I0: ksw (1/m0 + r0^2/I0)
+  Material m;
+  Walls w;
+  w.stiffness_factor = 2.0;
+  for (const double side : {1.0, -1.0}) {
+    const StabilityBound b = stability_bound({Vec3::Zero()}, {}, m, w, {{0, Vec3(0, 0, side)}});
+    CHECK_THAT(b.omega2_max, WithinRel(3.5 * 2.0 * m.ks / m.m0, 1e-10));
+    // the wall's dampers use its own stiffness: a/k = 2 h sqrt(m0 / ksw) on both rows
+    CHECK_THAT(b.damping_rate, WithinRel(2 * 0.2 * std::sqrt(m.m0 / (2.0 * m.ks)) * b.omega2_max, 1e-10));
+  }
+}
+
+TEST_CASE("stability bound of a small block equals the dense eigen-solve of M^-1 K", "[stability]") {
   Material m;
   Walls w;
   const FccBlock b = fcc_block({3, 3, 4}, m.r0);
@@ -71,9 +107,65 @@ TEST_CASE("the Gershgorin bound lies above the true w_max^2 of a small block - w
     inv.segment<6>(6 * e) << Vec3::Constant(1 / std::sqrt(m.m0)), Vec3::Constant(1 / std::sqrt(m.I0()));
   const Eigen::MatrixXd A = inv.asDiagonal() * K * inv.asDiagonal();
   const double w2max = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().maxCoeff();
-  const double bound = gershgorin_omega2(b.positions, b.bonds, m, w, {});
-  CHECK(bound >= w2max * (1 - 1e-12));
-  // Gershgorin counts every off-diagonal coupling at full weight; for the fcc block with
-  // rotations it overestimates w_max^2 by ~3.4, so 4x is the sanity bound on it.
-  CHECK(bound <= 4.0 * w2max);
+  const StabilityBound s = stability_bound(b.positions, b.bonds, m, w, {});
+  CHECK_THAT(s.omega2_max, WithinRel(w2max, 1e-6));  // Lanczos converged to 1e-7 per 10 steps
+  CHECK(s.iterations <= 6 * static_cast<int>(n));
+  // the case's own sample: walls add springs, so the bound can only be lower
+  CaseConfig cfg;
+  cfg.sample.grid = {3, 3, 4};
+  const StabilityBound sw = stability_bound(cfg);
+  CHECK(sw.omega2_max >= s.omega2_max * (1 - 1e-6));
+  CHECK(sw.dt <= s.dt * (1 + 1e-6));
+}
+
+namespace {
+// Largest total energy (kinetic + elastic) over `steps` of a free damped block from seeded
+// random velocities and spins, relative to its start; stops once it passed 1e8.
+double energy_growth(const CaseConfig& cfg, const FccBlock& b, int steps) {
+  Simulation sim = make_simulation(cfg, b.positions, b.bonds, std::vector<double>(b.bonds.size(), 1e12), false);
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dt = cfg.loading.dt, r0 = cfg.material.r0;
+  for (std::size_t e = 0; e < b.positions.size(); ++e) {
+    sim.el.v[e] = 1e-3 * Vec3(u(rng), u(rng), u(rng));
+    sim.el.omega[e] = 1e-3 / r0 * Vec3(u(rng), u(rng), u(rng));
+    sim.el.u_prev[e] = sim.el.u[e] - dt * sim.el.v[e];
+    sim.el.phi_prev[e] = sim.el.phi[e] - dt * sim.el.omega[e];
+  }
+  auto energy = [&] {
+    const Observation o = observe(sim);
+    return o.kinetic_translation + o.kinetic_rotation + o.elastic_stored;
+  };
+  const double e0 = energy();
+  double growth = 1.0;
+  for (int n = 0; n < steps && growth < 1e8 && !sim.non_finite.found; ++n) {
+    advance(sim);
+    growth = std::max(growth, energy() / e0);
+  }
+  return sim.non_finite.found ? 1e300 : growth;
+}
+}  // namespace
+
+TEST_CASE("stability bound is sharp for a damped block run: 0.98 x stays bounded and 1.05 x blows up", "[stability]") {
+  // Table 2's dampers (h = 0.2 throughout, kr = 2 r0 ks) are proportional to the springs,
+  // C = r K: the top mode of M^-1 K meets the Jury limit first, so the bound is the limit
+  CaseConfig cfg;
+  cfg.loading.strain_rate = 0.0;
+  const FccBlock b = fcc_block({3, 3, 4}, cfg.material.r0);
+  const double bound = stability_bound(b.positions, b.bonds, cfg.material, cfg.walls, {}).dt;
+  cfg.loading.dt = 0.98 * bound;
+  const double below = energy_growth(cfg, b, 600);
+  CHECK(below < 10.0);
+  cfg.loading.dt = 1.05 * bound;
+  const double above = energy_growth(cfg, b, 600);
+  CHECK(above > 1e6);
+  INFO("damped bound " << bound << " s");
+  // the undamped 2 / w_max, the kind of bound the check used before, accepts this blow-up
+  CHECK(1.05 * bound < stability_bound(b.positions, b.bonds, cfg.material, cfg.walls, {}).undamped_dt);
+
+  // unequal dampers: w_max and c_max on different modes, so the bound is safe (not sharp)
+  cfg.material.hn = 0.6;
+  cfg.material.hs = cfg.material.hr = 0.1;
+  cfg.loading.dt = 0.98 * stability_bound(b.positions, b.bonds, cfg.material, cfg.walls, {}).dt;
+  CHECK(energy_growth(cfg, b, 600) < 10.0);
 }

@@ -1,6 +1,7 @@
 // Case 11: largest stable time step by bisection against 2 / w_max from the eigenvalues of
 // M^-1 K (assembled here, independently of stability.cpp), for the pair, the chain and the
-// paper's 4163-element block.
+// paper's 4163-element block; and the damped block (Table 2's h = 0.2) against the library's
+// bound (stability.hpp), the root of w_max^2 dt^2 + 2 c_max dt = 4.
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <chrono>
@@ -183,16 +184,46 @@ int main(int argc, char** argv) {
                 bisect(stiff, block, 0.98 * block_eig, 1.02 * block_eig, rel, steps) / block_eig);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  // the damped block: the library's bound on the same network (no walls) against this case's
+  // eigenvalue, against the closed-form root (README), and against bisection on real runs
+  rockdem::CaseConfig damped = cfg;
+  const double h = check.param("h_damped");
+  damped.material.hn = damped.material.hs = damped.material.hr = h;
+  const auto t1 = std::chrono::steady_clock::now();
+  const rockdem::StabilityBound lib =
+      rockdem::stability_bound(block.positions, block.bonds, damped.material, damped.walls, {});
+  const double lib_secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  check.compare("library_undamped_over_block_limit", lib.undamped_dt / block_eig);
+  const double ratio = 2.0 * h * std::sqrt(m.m0 / m.ks);  // a/k of every damper (kn = ks)
+  const double w2 = 4.0 / (block_eig * block_eig);
+  check.compare("library_damped_over_closed_form", lib.dt / (-ratio + std::sqrt(ratio * ratio + 4.0 / w2)));
+  const auto t2 = std::chrono::steady_clock::now();
+  const double damped_bis = bisect(damped, block, 0.99 * lib.dt, 1.03 * lib.dt,
+                                   check.param("damped_bisection_rel_width"),
+                                   static_cast<int>(check.param("damped_steps")));
+  const double damped_secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
+  check.compare("block_damped_dt_bisection_over_bound", damped_bis / lib.dt);
+  // control: dampers 2% stronger in the runs (the limit moves by -1.6%), same bound
+  rockdem::CaseConfig more = damped;
+  more.material.hn = more.material.hs = more.material.hr = 1.02 * h;
+  check.control("block_damped_dt_bisection_over_bound",
+                bisect(more, block, 0.99 * lib.dt, 1.03 * lib.dt, check.param("damped_bisection_rel_width"),
+                       static_cast<int>(check.param("damped_steps"))) / lib.dt);
+
   // where the numbers sit (reported, and checked as orderings)
   const double paper_bound = 2.0 * std::sqrt(m.m0 / m.ks), paper_dt = 1e-4;
-  cfg.sample.grid = {15, 15, 37};
-  const double gersh = rockdem::stable_time_step(cfg);
-  std::printf("block: 2/w_max = %.6e s (Lanczos), bisection %.6e s; Gershgorin (library, with walls) %.6e s;\n"
-              "       paper dt %.1e s = %.3f of the limit; paper bound 2 sqrt(m0/ks) = %.4e s = %.2f x the limit (%.1f s)\n",
-              block_eig, block_bis, gersh, paper_dt, paper_dt / block_eig, paper_bound,
-              paper_bound / block_eig, secs);
+  rockdem::CaseConfig paper = damped;
+  paper.sample.grid = {15, 15, 37};
+  const rockdem::StabilityBound with_walls = rockdem::stability_bound(paper);
+  std::printf("block: 2/w_max = %.6e s (Lanczos), bisection %.6e s; paper dt %.1e s = %.3f of it;\n"
+              "       paper bound 2 sqrt(m0/ks) = %.4e s = %.2f x the limit (%.1f s)\n"
+              "damped (h = %.2f): library bound %.6e s (%d Lanczos steps, %.3f s; undamped %.6e s), bisection %.6e s = %.5f x (%.1f s)\n"
+              "paper's sample with walls: undamped %.6e s, damped %.6e s; paper dt = %.3f of the damped bound\n",
+              block_eig, block_bis, paper_dt, paper_dt / block_eig, paper_bound, paper_bound / block_eig,
+              secs, h, lib.dt, lib.iterations, lib_secs, lib.undamped_dt, damped_bis, damped_bis / lib.dt, damped_secs,
+              with_walls.undamped_dt, with_walls.dt, paper_dt / with_walls.dt);
   check.compare("block_dt_eigen", block_eig);
   check.compare("paper_bound_over_block_limit", paper_bound / block_eig);
-  check.compare("gershgorin_over_block_limit", gersh / block_eig);
+  check.compare("paper_dt_over_damped_bound", paper_dt / with_walls.dt);
   return check.finish();
 }
