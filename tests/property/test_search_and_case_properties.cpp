@@ -117,9 +117,16 @@ TEST_CASE("property 11: the same case run twice and with 1 and 2 threads writes 
         const CaseConfig c = *tiny_case;
         RC_ASSERT(c.total_steps() == 200);
         TempDir a, b, t2;
-        RC_ASSERT(run_case(c, {a.path.string(), 1, false}).status == RunStatus::completed);
-        RC_ASSERT(run_case(c, {b.path.string(), 1, false}).status == RunStatus::completed);
-        RC_ASSERT(run_case(c, {t2.path.string(), 2, false}).status == RunStatus::completed);
+        // the whole path, whatever the reading: the literal readings create energy, and the
+        // watchdog (run.hpp) would stop them at a step that is itself deterministic
+        auto opts = [](const TempDir& d, int threads) {
+          RunOptions o{d.path.string(), threads, false};
+          o.energy_watchdog = false;
+          return o;
+        };
+        RC_ASSERT(run_case(c, opts(a, 1)).status == RunStatus::completed);
+        RC_ASSERT(run_case(c, opts(b, 1)).status == RunStatus::completed);
+        RC_ASSERT(run_case(c, opts(t2, 2)).status == RunStatus::completed);
         const auto fa = folder(a.path), fb = folder(b.path), f2 = folder(t2.path);
         RC_ASSERT(fa.size() >= 4u);
         RC_ASSERT(fa == fb);
