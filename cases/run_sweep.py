@@ -5,10 +5,11 @@ runs/sweep/<variant>/<case>/, then regenerates the report (which gains its sweep
 A variant already run (summary.json with status "completed", or "failed": stopped by the
 energy watchdog or a non-finite state) is not run again, so an interrupted sweep continues
 where it stopped. Usage:
-    /usr/bin/python3 cases/run_sweep.py [--runs runs] [--threads N] [--skip-expensive] [--only NAME ...]
-Time on this 2-core machine, 2 threads: ~1-2 min per case and variant at the paper's
-resolution (dt 5e-5 and rate 5e-4 take twice as long), the finer sample ~8x more; the
-whole sweep ~50 min without the finer sample.
+    /usr/bin/python3 cases/run_sweep.py [--runs runs] [--jobs N] [--threads N] [--skip-expensive] [--only NAME ...]
+Runs go side by side, one per core (--jobs), one thread each (--threads). Measured on this
+2-core machine, one thread per run: ~1.1 min per case and variant at the paper's resolution
+(2.2 min at dt 5e-5 s or rate 5e-4 /s), ~11-16 min per case of the finer sample with 2
+threads; the whole sweep (34 runs) ~25 min without the finer sample and ~50 min with it.
 """
 import argparse
 import json
@@ -17,6 +18,7 @@ import subprocess
 import sys
 import time
 import tomllib
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,12 +29,15 @@ def main():
     ap.add_argument("--sweep", type=Path, default=ROOT / "cases" / "sweep.toml")
     ap.add_argument("--runs", type=Path, default=ROOT / "runs")
     ap.add_argument("--rockdem", type=Path, default=ROOT / "build" / "lib" / "rockdem")
-    ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--threads", type=int, default=1, help="threads per run (default 1)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="runs at the same time (default: one per core)")
     ap.add_argument("--skip-expensive", action="store_true")
     ap.add_argument("--only", nargs="*", help="variant names to run")
     ap.add_argument("--no-report", action="store_true")
     args = ap.parse_args()
     sweep = tomllib.loads(args.sweep.read_text())
+    jobs = []
     for v in sweep["variant"]:
         if v.get("recorded"):
             continue  # read from the default runs
@@ -54,10 +59,20 @@ def main():
                 cmd += ["--set", s]
             if v.get("allow_unstable"):  # a step above the stability bound, on purpose
                 cmd.append("--allow-unstable")
-            t0 = time.time()
-            print(f"sweep: {v['name']} / {case} ...", flush=True)
-            r = subprocess.run(cmd)
-            print(f"sweep: {v['name']} / {case}: exit {r.returncode}, {time.time() - t0:.0f} s", flush=True)
+            jobs.append((f"{v['name']} / {case}", cmd))
+
+    def run(job):
+        name, cmd = job
+        t0 = time.time()
+        print(f"sweep: {name} ...", flush=True)
+        r = subprocess.run(cmd)
+        print(f"sweep: {name}: exit {r.returncode}, {time.time() - t0:.0f} s", flush=True)
+
+    # independent runs side by side: each run's files are its own and its bits do not depend
+    # on what else runs; on a 2-core machine two 1-thread runs do ~1.7x the work of one, two
+    # threads of one run ~1.1x (issue 6 note)
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        list(pool.map(run, jobs))
     if not args.no_report:
         return subprocess.run(["/usr/bin/python3", str(ROOT / "reports" / "make_report.py"),
                                "--runs", str(args.runs), "--out", str(ROOT / "reports")]).returncode
