@@ -94,29 +94,24 @@ PairResult<V> pair_law(
   return out;
 }
 
-// One pair with its state (tests, verification, the examples in the docs).
-struct PairStep {
-  PairState state;    // after the step
-  double fn;          // N, compression positive
-  Vec3 fs;            // N, elastic shear force on i (history)
-  Vec3 f_on_i;        // elastic + viscous force on i, N (j gets -f_on_i)
-  Vec3 moment;        // on i and on j, N m (eq. 19)
-  double viscous;     // work dissipated by the dampers this step, J
-  double friction;    // work dissipated by Coulomb slip this step, J
-  double released;    // elastic energy lost when the bond failed this step, J
-  bool broke;
-  double break_fn, break_fs;  // trial forces that met eq. (12), N (0 unless broke)
+// One pair with its state (tests, verification): the law's result and the state after the
+// step; break_fn and break_fs are 0 unless the bond broke.
+struct PairStep : PairResult<Vec3> {
+  PairState state;
 };
 
 inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
                          const Vec3& dphi_j, PairState state, double cohesion, double fn_prev,
                          const Vec3& fs_prev, const PairConstants& m, RotationSlip reading,
                          double dt) {
-  const PairResult<Vec3> r = pair_law<Vec3>(d, d_prev, dphi_i, dphi_j, state == PairState::bonded,
-                                            cohesion, fn_prev, fs_prev, m, reading, dt);
-  return {r.broke ? PairState::broken : state, r.fn, r.fs, r.f_on_i, r.moment, r.viscous,
-          r.friction, r.released, r.broke, r.broke ? r.break_fn : 0.0,
-          r.broke ? r.break_fs : 0.0};
+  PairStep out{pair_law<Vec3>(d, d_prev, dphi_i, dphi_j, state == PairState::bonded, cohesion,
+                              fn_prev, fs_prev, m, reading, dt),
+               state};
+  if (out.broke)
+    out.state = PairState::broken;
+  else
+    out.break_fn = out.break_fs = 0.0;
+  return out;
 }
 
 }  // namespace rockdem
