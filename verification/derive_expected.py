@@ -328,6 +328,17 @@ def fcc_sites(grid, r0):
     return x, list(zip(i, j))
 
 
+def bond_rows(x, i, j, r0):
+    """The rows of bond i-j over (u_i, phi_i, u_j, phi_j): its stretch n.(u_j - u_i) and its
+    contact-point slip P (u_j - u_i) + r0 n x (phi_i + phi_j) (the contact_point reading)."""
+    nv = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
+    cross = np.array([[0, -nv[2], nv[1]], [nv[2], 0, -nv[0]], [-nv[1], nv[0], 0]])
+    P = np.eye(3) - np.outer(nv, nv)
+    bn = np.concatenate([-nv, np.zeros(3), nv, np.zeros(3)])
+    bs = np.hstack([-P, r0 * cross, P, r0 * cross])
+    return bn, bs
+
+
 def w_max_block(p, grid):
     """Largest angular frequency of the free bonded block: dense eigen-solve of M^-1/2 K M^-1/2
     with the per-bond energy kn/2 (n.du)^2 + ks/2 |P du + r0 n x (phi_i + phi_j)|^2."""
@@ -336,11 +347,7 @@ def w_max_block(p, grid):
     I0 = 0.4 * p["m0"] * r0 ** 2
     K = np.zeros((6 * n, 6 * n))
     for i, j in bonds:
-        nv = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
-        cross = np.array([[0, -nv[2], nv[1]], [nv[2], 0, -nv[0]], [-nv[1], nv[0], 0]])
-        P = np.eye(3) - np.outer(nv, nv)
-        bn = np.concatenate([-nv, np.zeros(3), nv, np.zeros(3)])
-        bs = np.hstack([-P, r0 * cross, P, r0 * cross])
+        bn, bs = bond_rows(x, i, j, r0)
         k = p["kn"] * np.outer(bn, bn) + p["ks"] * bs.T @ bs
         idx = np.r_[6 * i:6 * i + 6, 6 * j:6 * j + 6]
         K[np.ix_(idx, idx)] += k
@@ -483,11 +490,7 @@ def axial_period(p, grid):
     I0 = 0.4 * m0 * r0 ** 2
     K = np.zeros((6 * n, 6 * n))
     for i, j in bonds:
-        nv = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
-        cross = np.array([[0, -nv[2], nv[1]], [nv[2], 0, -nv[0]], [-nv[1], nv[0], 0]])
-        P = np.eye(3) - np.outer(nv, nv)
-        bn = np.concatenate([-nv, np.zeros(3), nv, np.zeros(3)])
-        bs = np.hstack([-P, r0 * cross, P, r0 * cross])
+        bn, bs = bond_rows(x, i, j, r0)
         idx = np.r_[6 * i:6 * i + 6, 6 * j:6 * j + 6]
         K[np.ix_(idx, idx)] += p["kn"] * np.outer(bn, bn) + p["ks"] * bs.T @ bs
     z = x[:, 2]
