@@ -84,21 +84,24 @@ inline LaneV scale(const LaneS& s, const LaneV& v) { return {s * v.x, s * v.y, s
 inline Vec3 divide(const Vec3& v, double s) { return v / s; }
 inline LaneV divide(const LaneV& v, const LaneS& s) { return {v.x / s, v.y / s, v.z / s}; }
 
-// v / |v|, and v itself where |v| = 0 (as Eigen's normalized())
-inline Vec3 normalized(const Vec3& v) { return v.normalized(); }
-inline LaneV select(const LaneB& m, const LaneV& a, const LaneV& b);
-inline LaneV normalized(const LaneV& v) {
-  const LaneS l2 = dot(v, v);
-  const LaneB positive = l2 > 0.0;
-  return select(positive, divide(v, sqrt(l2)), v);
-}
-
 inline double select(bool m, double a, double b) { return m ? a : b; }
 inline Vec3 select(bool m, const Vec3& a, const Vec3& b) { return m ? a : b; }
 inline LaneS select(const LaneB& m, const LaneS& a, const LaneS& b) { return m ? a : b; }
 inline LaneV select(const LaneB& m, const LaneV& a, const LaneV& b) {
   return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
+
+// v / |v|, and v itself where |v| = 0 (as Eigen's normalized())
+inline Vec3 normalized(const Vec3& v) { return v.normalized(); }
+inline LaneV normalized(const LaneV& v) {
+  const LaneS l2 = dot(v, v);
+  const LaneB positive = l2 > 0.0;
+  return select(positive, divide(v, sqrt(l2)), v);
+}
+
+// one pair's vector in and out of its lane
+inline void set_lane(LaneV& v, int l, const Vec3& a) { v.x[l] = a.x(), v.y[l] = a.y(), v.z[l] = a.z(); }
+inline Vec3 lane(const LaneV& v, int l) { return Vec3(v.x[l], v.y[l], v.z[l]); }
 
 }  // namespace rockdem
 

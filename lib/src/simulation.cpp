@@ -184,13 +184,11 @@ long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
   for (int l = 0; l < kLanes; ++l) {  // the last lanes of a short chunk repeat a pair
     const long p = q + std::min(l, count - 1);
     const int i = P.i[p], j = P.j[p];
-    const Vec3 dl = E.u[j] - E.u[i], dpl = E.u_prev[j] - E.u_prev[i];
-    const Vec3 &ai = s.dphi[i], &aj = s.dphi[j], &fsl = P.fs[p];
-    d.x[l] = dl.x(), d.y[l] = dl.y(), d.z[l] = dl.z();
-    d_prev.x[l] = dpl.x(), d_prev.y[l] = dpl.y(), d_prev.z[l] = dpl.z();
-    dphi_i.x[l] = ai.x(), dphi_i.y[l] = ai.y(), dphi_i.z[l] = ai.z();
-    dphi_j.x[l] = aj.x(), dphi_j.y[l] = aj.y(), dphi_j.z[l] = aj.z();
-    fs.x[l] = fsl.x(), fs.y[l] = fsl.y(), fs.z[l] = fsl.z();
+    set_lane(d, l, E.u[j] - E.u[i]);
+    set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
+    set_lane(dphi_i, l, s.dphi[i]);
+    set_lane(dphi_j, l, s.dphi[j]);
+    set_lane(fs, l, P.fs[p]);
     fn[l] = P.fn[p];
     cohesion[l] = P.cohesion[p];
     bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
@@ -200,9 +198,9 @@ long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
   for (int l = 0; l < count; ++l) {
     const long p = q + l;
     P.fn[p] = r.fn[l];
-    P.fs[p] = Vec3(r.fs.x[l], r.fs.y[l], r.fs.z[l]);
-    P.f_on_i[p] = Vec3(r.f_on_i.x[l], r.f_on_i.y[l], r.f_on_i.z[l]);
-    P.m_on_ij[p] = Vec3(r.moment.x[l], r.moment.y[l], r.moment.z[l]);
+    P.fs[p] = lane(r.fs, l);
+    P.f_on_i[p] = lane(r.f_on_i, l);
+    P.m_on_ij[p] = lane(r.moment, l);
     sum.viscous += r.viscous[l];
     sum.friction += r.friction[l];
     sum.released += r.released[l];

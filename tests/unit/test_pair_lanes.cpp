@@ -14,10 +14,9 @@ using namespace rockdem;
 
 namespace {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool same_bits(const Vec3& a, double x, double y, double z) {
-  return same_bits(a.x(), x) && same_bits(a.y(), y) && same_bits(a.z(), z);
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
 }
-void put(LaneV& v, int l, const Vec3& a) { v.x[l] = a.x(), v.y[l] = a.y(), v.z[l] = a.z(); }
 }  // namespace
 
 TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][lanes]") {
@@ -45,7 +44,8 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
         fs[l] = vec(100.0);
         fs[l] -= fs[l].dot(dir) * dir;
         st[l] = static_cast<PairState>(trial % 3 == 0 ? l % 3 : (l % 2 ? 0 : 1));
-        put(D, l, d[l]), put(DP, l, dp[l]), put(AI, l, ai[l]), put(AJ, l, aj[l]), put(FS, l, fs[l]);
+        set_lane(D, l, d[l]), set_lane(DP, l, dp[l]), set_lane(AI, l, ai[l]), set_lane(AJ, l, aj[l]);
+        set_lane(FS, l, fs[l]);
         FN[l] = 100.0 * U(rng);
         C[l] = mat.c * (1.0 + U(rng));  // from 0 to 2 c: many bonds fail on the first step
         BONDED[l] = st[l] == PairState::bonded ? -1 : 0;
@@ -60,9 +60,9 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
         apart += st[l] != PairState::bonded && d[l].norm() >= 2.0 * mat.r0;
         CHECK(one.broke == (r.broke[l] != 0));
         CHECK(same_bits(one.fn, r.fn[l]));
-        CHECK(same_bits(one.fs, r.fs.x[l], r.fs.y[l], r.fs.z[l]));
-        CHECK(same_bits(one.f_on_i, r.f_on_i.x[l], r.f_on_i.y[l], r.f_on_i.z[l]));
-        CHECK(same_bits(one.moment, r.moment.x[l], r.moment.y[l], r.moment.z[l]));
+        CHECK(same_bits(one.fs, lane(r.fs, l)));
+        CHECK(same_bits(one.f_on_i, lane(r.f_on_i, l)));
+        CHECK(same_bits(one.moment, lane(r.moment, l)));
         CHECK(same_bits(one.viscous, r.viscous[l]));
         CHECK(same_bits(one.friction, r.friction[l]));
         CHECK(same_bits(one.released, r.released[l]));
