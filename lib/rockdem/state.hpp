@@ -55,6 +55,7 @@ struct WallContacts {          // per element, one slot per wall
   std::vector<Vec3> fs;        // shear force on the element from the wall, N
   std::vector<double> fn;      // normal force, compression positive, N
   std::vector<Vec3> f;         // total force on the element from the wall this step, N
+  std::vector<double> work, viscous, friction;  // this step's wall work and dissipation, J
   void resize(std::size_t n);
 };
 

@@ -28,6 +28,7 @@ void WallContacts::resize(std::size_t n) {
   fs.assign(n, Vec3::Zero());
   fn.assign(n, 0.0);
   f.assign(n, Vec3::Zero());
+  for (auto* a : {&work, &viscous, &friction}) a->assign(n, 0.0);
 }
 
 void rebuild_gather(Simulation& s) {
@@ -224,14 +225,23 @@ void advance(Simulation& s) {
   const long ne = static_cast<long>(E.size());
   s.breaks.clear();
   std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
-
   s.dphi.resize(ne);
-  // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each thread
-  // keeps its own break events, merged in pair order below
+  const double dz0 = s.walls[0].vz * dt, dz1 = s.walls[1].vz * dt;
+  const double dt_over_m0 = dt / s.cfg.material.m0, dt_over_I0 = dt / s.cfg.material.I0();
+  bool bad = false;
+  double moved2 = 0.0;  // largest squared displacement since the last contact search
+
+  // One parallel region per step. Elements are shared out evenly in both element loops, so a
+  // thread integrates the elements whose rotations it prepared; pairs are in spatial order
+  // (ascending i), so the pair blocks a thread gets lie mostly among its own elements, and
+  // little state moves between cores.
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (long e = 0; e < ne; ++e) s.dphi[e] = E.phi[e] - E.phi_prev[e];
+
+    // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each
+    // thread keeps its own break events, merged in pair order below
     std::vector<BreakEvent> mine;
 #pragma omp for schedule(static) nowait
     for (long blk = 0; blk < blocks_of(np); ++blk) {
@@ -246,19 +256,12 @@ void advance(Simulation& s) {
 #pragma omp critical
       s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
     }
-  }
-  std::sort(s.breaks.begin(), s.breaks.end(),
-            [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
+#pragma omp barrier
 
-  // 2-4. walls, gather, integrate
-  const double dz0 = s.walls[0].vz * dt, dz1 = s.walls[1].vz * dt;
-  const double dt_over_m0 = dt / s.cfg.material.m0, dt_over_I0 = dt / s.cfg.material.I0();
-  bool bad = false;
-  double moved2 = 0.0;  // largest squared displacement since the last contact search
-#pragma omp parallel for reduction(|| : bad) reduction(max : moved2) schedule(static)
-  for (long blk = 0; blk < blocks_of(ne); ++blk) {
-    Partial sum;
-    for (long e = blk * kBlock; e < std::min(ne, (blk + 1) * kBlock); ++e) {
+    // 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element
+    // and summed in fixed blocks below
+#pragma omp for schedule(static) reduction(|| : bad) reduction(max : moved2)
+    for (long e = 0; e < ne; ++e) {
       const Vec3 du = E.u[e] - E.u_prev[e], &dphi = s.dphi[e];
       Vec3 F = Vec3::Zero(), M = Vec3::Zero();
       for (int w = 0; w < 2; ++w) {
@@ -271,11 +274,11 @@ void advance(Simulation& s) {
         C.fn[e] = r.fn;
         C.fs[e] = r.fs;
         C.f[e] = r.force;
+        C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
+        C.viscous[e] = r.viscous;
+        C.friction[e] = r.friction;
         F += r.force;
         M += r.moment;
-        sum.wall_work += r.force.z() * dzw;  // the wall's displacement this step
-        sum.viscous += r.viscous;
-        sum.friction += r.friction;
       }
       for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
         const int g = s.gather_pair[k];
@@ -294,7 +297,17 @@ void advance(Simulation& s) {
       if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad = true;
       moved2 = std::max(moved2, (E.u[e] - s.u_at_search[e]).squaredNorm());
     }
-    elem_part[blk] = sum;
+  }
+  std::sort(s.breaks.begin(), s.breaks.end(),
+            [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
+  for (long blk = 0; blk < blocks_of(ne); ++blk) {
+    Partial& sum = elem_part[blk];
+    for (long e = blk * kBlock; e < std::min(ne, (blk + 1) * kBlock); ++e)
+      for (const WallContacts& C : s.wall_contacts) {
+        sum.wall_work += C.work[e];
+        sum.viscous += C.viscous[e];
+        sum.friction += C.friction[e];
+      }
   }
 
   // 5. walls, ledger (block sums in order)
