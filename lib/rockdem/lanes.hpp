@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "state.hpp"
 
@@ -102,6 +103,72 @@ inline LaneV normalized(const LaneV& v) {
 // one pair's vector in and out of its lane
 inline void set_lane(LaneV& v, int l, const Vec3& a) { v.x[l] = a.x(), v.y[l] = a.y(), v.z[l] = a.z(); }
 inline Vec3 lane(const LaneV& v, int l) { return Vec3(v.x[l], v.y[l], v.z[l]); }
+
+// Memory to lanes and back, for the step loop. Only data moves, so the values are bitwise
+// those of set_lane()/lane().
+// kLanes consecutive scalars x[0 .. kLanes), and back: one register load or store
+inline LaneS load_lanes(const double* x) {
+  LaneS r;
+  std::memcpy(&r, x, sizeof r);
+  return r;
+}
+inline void store_lanes(double* x, const LaneS& a) { std::memcpy(x, &a, sizeof a); }
+
+// kLanes consecutive vectors v[0 .. kLanes) (3 kLanes doubles), and back: three register loads
+// or stores and a transpose by shuffles. Double k of the array is component k % 3 of lane k / 3.
+namespace detail {
+// The shuffle masks of the transpose, as constant tables (GCC does not fold them from a loop).
+// Transpose: component c gathers from registers 0 and 1 (`first`), then fills in from 2.
+// Inverse: register k of the array gathers from x and y, then fills in from z.
+struct TransposeMasks {
+  std::int64_t to_lanes[3][2][kLanes], to_memory[3][2][kLanes];
+  constexpr TransposeMasks() : to_lanes{}, to_memory{} {
+    for (int c = 0; c < 3; ++c)
+      for (int l = 0; l < kLanes; ++l) {
+        const int at = 3 * l + c;
+        to_lanes[c][0][l] = at < 2 * kLanes ? at : 0;
+        to_lanes[c][1][l] = at < 2 * kLanes ? l : at - kLanes;
+      }
+    for (int k = 0; k < 3; ++k)
+      for (int o = 0; o < kLanes; ++o) {
+        const int at = k * kLanes + o, l = at / 3, c = at % 3;
+        to_memory[k][0][o] = c == 0 ? l : c == 1 ? kLanes + l : 0;
+        to_memory[k][1][o] = c == 2 ? kLanes + l : o;
+      }
+  }
+};
+inline constexpr TransposeMasks kTranspose{};
+inline LaneB mask(const std::int64_t (&m)[kLanes]) {
+  LaneB r;
+  std::memcpy(&r, m, sizeof r);
+  return r;
+}
+}  // namespace detail
+
+inline LaneV load_lanes(const Vec3* v) {
+  const LaneS a[3] = {load_lanes(v->data()), load_lanes(v->data() + kLanes),
+                      load_lanes(v->data() + 2 * kLanes)};
+  LaneS r[3];
+  for (int c = 0; c < 3; ++c)
+    r[c] = __builtin_shuffle(__builtin_shuffle(a[0], a[1], detail::mask(detail::kTranspose.to_lanes[c][0])),
+                             a[2], detail::mask(detail::kTranspose.to_lanes[c][1]));
+  return {r[0], r[1], r[2]};
+}
+inline void store_lanes(Vec3* v, const LaneV& x) {
+  LaneS a[3];
+  for (int k = 0; k < 3; ++k)
+    a[k] = __builtin_shuffle(__builtin_shuffle(x.x, x.y, detail::mask(detail::kTranspose.to_memory[k][0])),
+                             x.z, detail::mask(detail::kTranspose.to_memory[k][1]));
+  for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
+}
+
+// v[idx[l]] in lane l (GCC loads each component straight into its lane: a masked broadcast;
+// an AVX-512 gather instruction measured no faster)
+inline LaneV gather_lanes(const Vec3* v, const int* idx) {
+  LaneV r;
+  for (int l = 0; l < kLanes; ++l) set_lane(r, l, v[idx[l]]);
+  return r;
+}
 
 }  // namespace rockdem
 

@@ -179,29 +179,50 @@ long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
                                  std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
   Pairs& P = s.pairs;
-  LaneV d{}, d_prev{}, dphi_i{}, dphi_j{}, fs{};
-  LaneS fn{}, cohesion{};
-  LaneB bonded{};
-  for (int l = 0; l < kLanes; ++l) {  // the last lanes of a short chunk repeat a pair
-    const long p = q + std::min(l, count - 1);
-    const int i = P.i[p], j = P.j[p];
-    set_lane(d, l, E.u[j] - E.u[i]);
-    set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
-    set_lane(dphi_i, l, s.dphi[i]);
-    set_lane(dphi_j, l, s.dphi[j]);
-    set_lane(fs, l, P.fs[p]);
-    fn[l] = P.fn[p];
-    cohesion[l] = P.cohesion[p];
-    bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
+  LaneV d, d_prev, dphi_i, dphi_j, fs;
+  LaneS fn, cohesion;
+  LaneB bonded;
+  if (count == kLanes) {  // a full chunk: whole registers in and out
+    const int *i = &P.i[q], *j = &P.j[q];
+    d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
+    d_prev = gather_lanes(E.u_prev.data(), j) - gather_lanes(E.u_prev.data(), i);
+    dphi_i = gather_lanes(s.dphi.data(), i);
+    dphi_j = gather_lanes(s.dphi.data(), j);
+    fs = load_lanes(&P.fs[q]);
+    fn = load_lanes(&P.fn[q]);
+    cohesion = load_lanes(&P.cohesion[q]);
+    for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[q + l] == PairState::bonded ? -1 : 0;
+  } else {  // the last chunk: its last lanes repeat a pair
+    for (int l = 0; l < kLanes; ++l) {
+      const long p = q + std::min(l, count - 1);
+      const int i = P.i[p], j = P.j[p];
+      set_lane(d, l, E.u[j] - E.u[i]);
+      set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
+      set_lane(dphi_i, l, s.dphi[i]);
+      set_lane(dphi_j, l, s.dphi[j]);
+      set_lane(fs, l, P.fs[p]);
+      fn[l] = P.fn[p];
+      cohesion[l] = P.cohesion[p];
+      bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
+    }
   }
   const PairResult<LaneV> r =
       pair_law(d, d_prev, dphi_i, dphi_j, bonded, cohesion, fn, fs, m, reading, dt);
+  if (count == kLanes) {
+    store_lanes(&P.fn[q], r.fn);
+    store_lanes(&P.fs[q], r.fs);
+    store_lanes(&P.f_on_i[q], r.f_on_i);
+    store_lanes(&P.m_on_ij[q], r.moment);
+  } else {
+    for (int l = 0; l < count; ++l) {
+      P.fn[q + l] = r.fn[l];
+      P.fs[q + l] = lane(r.fs, l);
+      P.f_on_i[q + l] = lane(r.f_on_i, l);
+      P.m_on_ij[q + l] = lane(r.moment, l);
+    }
+  }
   for (int l = 0; l < count; ++l) {
     const long p = q + l;
-    P.fn[p] = r.fn[l];
-    P.fs[p] = lane(r.fs, l);
-    P.f_on_i[p] = lane(r.f_on_i, l);
-    P.m_on_ij[p] = lane(r.moment, l);
     sum.viscous += r.viscous[l];
     sum.friction += r.friction[l];
     sum.released += r.released[l];

@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "rockdem/pair_law.hpp"
 
@@ -77,4 +78,36 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
   CHECK(failing > 100);
   CHECK(touching > 1000);
   CHECK(apart > 1000);
+}
+
+// The step loop moves pair data with load_lanes/store_lanes (consecutive pairs, a transpose by
+// shuffles) and gather_lanes (elements by index): the lanes must hold exactly the vectors
+// set_lane() would put there, and memory must get back exactly what lane() reads.
+TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<Vec3> v(5 * kLanes);
+  std::vector<double> x(5 * kLanes);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = Vec3(U(rng), U(rng), U(rng)), x[k] = U(rng);
+  for (int start = 0; start < 3 * kLanes; start += 3) {  // aligned or not
+    const LaneV a = load_lanes(&v[start]);
+    const LaneS s = load_lanes(&x[start]);
+    for (int l = 0; l < kLanes; ++l) {
+      CHECK(same_bits(lane(a, l), v[start + l]));
+      CHECK(same_bits(s[l], x[start + l]));
+    }
+    std::vector<Vec3> w(v.size(), Vec3::Zero());
+    std::vector<double> y(x.size(), 0.0);
+    store_lanes(&w[start], a);
+    store_lanes(&y[start], s);
+    for (std::size_t k = 0; k < w.size(); ++k) {  // the kLanes targets written, nothing else
+      const bool inside = k >= std::size_t(start) && k < std::size_t(start + kLanes);
+      CHECK(same_bits(w[k], inside ? v[k] : Vec3::Zero()));
+      CHECK(same_bits(y[k], inside ? x[k] : 0.0));
+    }
+  }
+  int idx[kLanes];
+  for (int l = 0; l < kLanes; ++l) idx[l] = static_cast<int>((7 * l + 3) % v.size());
+  const LaneV g = gather_lanes(v.data(), idx);
+  for (int l = 0; l < kLanes; ++l) CHECK(same_bits(lane(g, l), v[idx[l]]));
 }
