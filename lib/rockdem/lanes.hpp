@@ -92,6 +92,20 @@ inline LaneV select(const LaneB& m, const LaneV& a, const LaneV& b) {
   return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
 
+// whether a mask holds for every pair, for any pair (a law may skip work no pair needs)
+inline bool all(bool m) { return m; }
+inline bool any(bool m) { return m; }
+inline bool all(const LaneB& m) {
+  std::int64_t a = -1;
+  for (int l = 0; l < kLanes; ++l) a &= m[l];
+  return a != 0;
+}
+inline bool any(const LaneB& m) {
+  std::int64_t a = 0;
+  for (int l = 0; l < kLanes; ++l) a |= m[l];
+  return a != 0;
+}
+
 // v / |v|, and v itself where |v| = 0 (as Eigen's normalized())
 inline Vec3 normalized(const Vec3& v) { return v.normalized(); }
 inline LaneV normalized(const LaneV& v) {

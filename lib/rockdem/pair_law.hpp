@@ -12,6 +12,8 @@
 //      no force, no damping, and the shear history is cleared;
 //   4. viscous terms (15)-(17), (20) while interacting; moment r0 n x (total shear) (19), (21).
 // Each branch is a select() per pair (lanes.hpp): both sides are computed, each pair keeps its own.
+// Work that no pair needs is skipped: branch 3 when every pair is an intact bond, the energy
+// released when no bond broke.
 #pragma once
 #include "bond_law.hpp"
 #include "friction_law.hpp"
@@ -39,7 +41,25 @@ struct PairResult {
   S released;         // elastic energy lost when the bond failed this step, J
   MaskOf<V> broke;    // the bond failed this step (eq. 12)
   S break_fn, break_fs;  // trial forces of a bond, N: those that met eq. (12) where it broke
+                         // (break_fs is set only when some pair broke)
 };
+
+// 4. viscous terms (15)-(17), (20) and the force and moment (18), (19), (21) of the pairs
+// that interact; `rot` is the rotational slip of each pair's branch.
+template <class V>
+void add_viscous_and_moment(PairResult<V>& out, const PairKinematics<V>& k, const V& rot,
+                            const MaskOf<V>& interacting, const PairConstants& m, double dt) {
+  using S = ScalarOf<V>;
+  const ViscousForces<V> v = viscous_forces(k.dn, k.ds, rot, k.n, m, dt);
+  const V shear = out.fs + v.shear;
+  const V force = scale(S(-out.fn), k.n) + v.normal + shear;  // eq. (18), viscous force (20)
+  const V moment = m.r0 * cross(k.n, shear);                   // eqs. (19), (21)
+  const V slip_total = k.ds + rot;
+  const S work = dot(v.normal, V(scale(k.dn, k.n))) + dot(v.shear, slip_total);
+  out.f_on_i = select(interacting, force, zero<V>());
+  out.moment = select(interacting, moment, zero<V>());
+  out.viscous = select(interacting, work, zero<S>());
+}
 
 template <class V>
 PairResult<V> pair_law(
@@ -53,44 +73,40 @@ PairResult<V> pair_law(
   const S twist = 0.5 * dot(spin, k.n);
   const V fs_turned = rotate_shear_history(fs_prev, k.n_prev, k.n, twist);
   const V rot_bond = rotational_slip(reading, true, dphi_i, dphi_j, k.n, m.r0);
-  const V rot_contact = rotational_slip(reading, false, dphi_i, dphi_j, k.n, m.r0);
 
   // 2. an intact bond: eqs. (7)-(12)
   const ElasticForces<V> e = elastic_increment(fn_prev, fs_turned, k.dn, k.ds, rot_bond, m);
   const B fails = bond_fails(e.fn, e.fs, cohesion, m.mu);
   const B broke = bonded && fails;
   const B intact = bonded && !fails;
+  PairResult<V> out;
+  out.broke = broke;
+  out.break_fn = e.fn;
+  out.friction = out.released = out.break_fs = zero<S>();
+  if (all(intact)) {  // every pair an intact bond (the usual case): no pair takes branch 3
+    out.fn = e.fn;
+    out.fs = e.fs;
+    add_viscous_and_moment(out, k, rot_bond, intact, m, dt);
+    return out;
+  }
   // 3. a contact, or the bond that failed now: eqs. (10), (11), (13), (14)
+  const V rot_contact = rotational_slip(reading, false, dphi_i, dphi_j, k.n, m.r0);
   const S overlap = 2.0 * m.r0 - k.dist;
   const B touching = overlap > 0.0;
   const S fn_contact = contact_normal_force(m.kn, overlap);
   const V trial = fs_turned + m.ks * k.ds + m.ks_rot * rot_contact;  // eq. (11)
   const Slip<V> slip = coulomb_slip(trial, fn_contact, m.mu, m.ks);   // eqs. (13)-(14)
-  const B interacting = intact || touching;
   const B sliding = !intact && touching;
-
-  PairResult<V> out;
   out.fn = select(intact, e.fn, select(touching, fn_contact, zero<S>()));
   out.fs = select(intact, e.fs, select(touching, slip.fs, zero<V>()));
   out.friction = select(sliding, slip.dissipated, zero<S>());
-  const S lost = elastic_energy(e.fn, e.fs, m) -
-                 select(touching, elastic_energy(fn_contact, trial, m), zero<S>());
-  out.released = select(broke, lost, zero<S>());
-  out.broke = broke;
-  out.break_fn = e.fn;
-  out.break_fs = sqrt(dot(e.fs, e.fs));
-
-  // 4. viscous terms while interacting
-  const V rot = select(intact, rot_bond, rot_contact);
-  const ViscousForces<V> v = viscous_forces(k.dn, k.ds, rot, k.n, m, dt);
-  const V shear = out.fs + v.shear;
-  const V force = scale(S(-out.fn), k.n) + v.normal + shear;  // eq. (18), viscous force (20)
-  const V moment = m.r0 * cross(k.n, shear);                   // eqs. (19), (21)
-  const V slip_total = k.ds + rot;
-  const S work = dot(v.normal, V(scale(k.dn, k.n))) + dot(v.shear, slip_total);
-  out.f_on_i = select(interacting, force, zero<V>());
-  out.moment = select(interacting, moment, zero<V>());
-  out.viscous = select(interacting, work, zero<S>());
+  if (any(broke)) {
+    const S lost = elastic_energy(e.fn, e.fs, m) -
+                   select(touching, elastic_energy(fn_contact, trial, m), zero<S>());
+    out.released = select(broke, lost, zero<S>());
+    out.break_fs = sqrt(dot(e.fs, e.fs));
+  }
+  add_viscous_and_moment(out, k, select(intact, rot_bond, rot_contact), intact || touching, m, dt);
   return out;
 }
 

@@ -2,7 +2,8 @@
 // verification run pair_law<Vec3> on one. Both are the same source, but the lane version
 // computes both sides of every branch and selects, and is built for the machine's SIMD: the
 // results must still be bitwise those of the one-pair law, for every kind of pair (intact
-// bond, bond failing now, broken pair touching or apart, contact) and every reading.
+// bond, bond failing now, broken pair touching or apart, contact), every reading, and chunks
+// of intact bonds only (where the law skips the contact branch).
 #include <catch2/catch.hpp>
 
 #include <cstring>
@@ -27,7 +28,7 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   auto vec = [&](double s) { return Vec3(s * U(rng), s * U(rng), s * U(rng)); };
-  long bonds = 0, failing = 0, touching = 0, apart = 0;
+  long bonds = 0, failing = 0, touching = 0, apart = 0, intact_chunks = 0;
   for (RotationSlip reading : {RotationSlip::contact_point, RotationSlip::unbonded_only,
                                RotationSlip::relative_rotation})
     for (int trial = 0; trial < 2000; ++trial) {
@@ -44,19 +45,24 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
         aj[l] = vec(1e-3);
         fs[l] = vec(100.0);
         fs[l] -= fs[l].dot(dir) * dir;
-        st[l] = static_cast<PairState>(trial % 3 == 0 ? l % 3 : (l % 2 ? 0 : 1));
+        // every fourth chunk: all strong intact bonds, the law's shortcut (no contact branch)
+        const bool strong = trial % 4 == 3;
+        st[l] = strong ? PairState::bonded
+                       : static_cast<PairState>(trial % 3 == 0 ? l % 3 : (l % 2 ? 0 : 1));
         set_lane(D, l, d[l]), set_lane(DP, l, dp[l]), set_lane(AI, l, ai[l]), set_lane(AJ, l, aj[l]);
         set_lane(FS, l, fs[l]);
         FN[l] = 100.0 * U(rng);
-        C[l] = mat.c * (1.0 + U(rng));  // from 0 to 2 c: many bonds fail on the first step
+        C[l] = strong ? 1e6 * mat.c : mat.c * (1.0 + U(rng));  // 0 to 2 c: many bonds fail
         BONDED[l] = st[l] == PairState::bonded ? -1 : 0;
       }
       const PairResult<LaneV> r = pair_law(D, DP, AI, AJ, BONDED, C, FN, FS, m, reading, dt);
+      bool all_intact = true;
       for (int l = 0; l < kLanes; ++l) {
         const PairStep one =
             pair_law(d[l], dp[l], ai[l], aj[l], st[l], C[l], FN[l], fs[l], m, reading, dt);
         bonds += st[l] == PairState::bonded;
         failing += one.broke;
+        all_intact = all_intact && st[l] == PairState::bonded && !one.broke;
         touching += st[l] != PairState::bonded && d[l].norm() < 2.0 * mat.r0;
         apart += st[l] != PairState::bonded && d[l].norm() >= 2.0 * mat.r0;
         CHECK(one.broke == (r.broke[l] != 0));
@@ -72,12 +78,14 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
           CHECK(same_bits(one.break_fs, r.break_fs[l]));
         }
       }
+      intact_chunks += all_intact;
     }
   // every kind of pair was exercised
   CHECK(bonds > 1000);
   CHECK(failing > 100);
   CHECK(touching > 1000);
   CHECK(apart > 1000);
+  CHECK(intact_chunks > 1000);  // the shortcut for chunks of intact bonds
 }
 
 // The step loop moves pair data with load_lanes/store_lanes (consecutive pairs, a transpose by
