@@ -162,17 +162,19 @@ inline LaneB mask(const std::int64_t (&m)[kLanes]) {
 inline LaneV load_lanes(const Vec3* v) {
   const LaneS a[3] = {load_lanes(v->data()), load_lanes(v->data() + kLanes),
                       load_lanes(v->data() + 2 * kLanes)};
+  const auto& t = detail::kTranspose.to_lanes;
   LaneS r[3];
   for (int c = 0; c < 3; ++c)
-    r[c] = __builtin_shuffle(__builtin_shuffle(a[0], a[1], detail::mask(detail::kTranspose.to_lanes[c][0])),
-                             a[2], detail::mask(detail::kTranspose.to_lanes[c][1]));
+    r[c] = __builtin_shuffle(__builtin_shuffle(a[0], a[1], detail::mask(t[c][0])), a[2],
+                             detail::mask(t[c][1]));
   return {r[0], r[1], r[2]};
 }
 inline void store_lanes(Vec3* v, const LaneV& x) {
+  const auto& t = detail::kTranspose.to_memory;
   LaneS a[3];
   for (int k = 0; k < 3; ++k)
-    a[k] = __builtin_shuffle(__builtin_shuffle(x.x, x.y, detail::mask(detail::kTranspose.to_memory[k][0])),
-                             x.z, detail::mask(detail::kTranspose.to_memory[k][1]));
+    a[k] = __builtin_shuffle(__builtin_shuffle(x.x, x.y, detail::mask(t[k][0])), x.z,
+                             detail::mask(t[k][1]));
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 

@@ -1,7 +1,11 @@
 #include "rockdem/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 
 #include "rockdem/contact_search.hpp"
 #include "rockdem/pair_law.hpp"
@@ -172,6 +176,46 @@ struct Partial {
 };
 long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
 
+// The blocks 0 .. n of a loop, shared out as OpenMP's static schedule does (each thread a
+// contiguous share, so it works mostly on the elements it integrates), except that a thread
+// done with its own share goes on with blocks from the back of the others': on a machine whose
+// cores run at different speeds the fast one does not wait. Which thread computes a block
+// changes no result (a block's sums are kept apart and added in block order).
+class Shares {
+ public:
+  explicit Shares(long blocks) : blocks_(blocks), share_(omp_get_max_threads()) {}
+  // called by every thread of the team, then a barrier before any for_each()
+  void init(int thread, int threads) {
+    const auto cut = [&](int t) { return static_cast<std::uint64_t>(blocks_ * t / threads); };
+    share_[thread].range.store(cut(thread) | cut(thread + 1) << 32);
+  }
+  template <class Body>
+  void for_each(int thread, int threads, Body&& body) {
+    long b;
+    while (take(share_[thread], false, b)) body(b);
+    for (int k = 1; k < threads; ++k)
+      while (take(share_[(thread + k) % threads], true, b)) body(b);
+  }
+
+ private:
+  struct alignas(64) Share {  // next block in the low 32 bits, end in the high 32 (one CAS)
+    std::atomic<std::uint64_t> range{0};
+  };
+  static bool take(Share& sh, bool from_back, long& block) {
+    std::uint64_t r = sh.range.load(std::memory_order_relaxed), next;
+    do {
+      const std::uint64_t front = r & 0xffffffffu, back = r >> 32;
+      if (front >= back) return false;
+      block = static_cast<long>(from_back ? back - 1 : front);
+      next = from_back ? (front | (back - 1) << 32) : ((front + 1) | back << 32);
+    } while (!sh.range.compare_exchange_weak(r, next, std::memory_order_relaxed));
+    return true;
+  }
+  long blocks_;
+  std::vector<Share> share_;
+};
+constexpr long kElementBlock = 128;  // elements per block of the element loop
+
 // kLanes pairs from q (count of them real; the last lanes of a short chunk repeat a pair):
 // gathered into lanes, pair_law<LaneV>, written back. Flattened: every law is inlined here.
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, int count, const PairConstants& m,
@@ -252,27 +296,30 @@ void advance(Simulation& s) {
   bool bad = false;
   double moved2 = 0.0;  // largest squared displacement since the last contact search
 
-  // One parallel region per step. Elements are shared out evenly in both element loops, so a
-  // thread integrates the elements whose rotations it prepared; pairs are in spatial order
-  // (ascending i), so the pair blocks a thread gets lie mostly among its own elements, and
-  // little state moves between cores.
+  // One parallel region per step. Each thread's shares of the elements (both element loops)
+  // and of the pairs are contiguous and in step: pairs are in spatial order (ascending i), so
+  // the pair blocks a thread gets lie mostly among its own elements, and little state moves
+  // between cores. A thread that finishes its share early takes blocks from the others' (Shares).
+  Shares pair_shares(blocks_of(np)), element_shares((ne + kElementBlock - 1) / kElementBlock);
 #pragma omp parallel
   {
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    pair_shares.init(thread, threads);
+    element_shares.init(thread, threads);
 #pragma omp for schedule(static)
     for (long e = 0; e < ne; ++e) s.dphi[e] = E.phi[e] - E.phi_prev[e];
 
     // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each
     // thread keeps its own break events, merged in pair order below
     std::vector<BreakEvent> mine;
-#pragma omp for schedule(static) nowait
-    for (long blk = 0; blk < blocks_of(np); ++blk) {
+    pair_shares.for_each(thread, threads, [&](long blk) {
       Partial sum;
       const long end = std::min(np, (blk + 1) * kBlock);
       for (long q = blk * kBlock; q < end; q += kLanes)
         pair_chunk(s, q, static_cast<int>(std::min<long>(kLanes, end - q)), m, reading, dt, sum,
                    mine);
       pair_part[blk] = sum;
-    }
+    });
     if (!mine.empty()) {
 #pragma omp critical
       s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
@@ -281,42 +328,51 @@ void advance(Simulation& s) {
 
     // 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element
     // and summed in fixed blocks below
-#pragma omp for schedule(static) reduction(|| : bad) reduction(max : moved2)
-    for (long e = 0; e < ne; ++e) {
-      const Vec3 du = E.u[e] - E.u_prev[e], &dphi = s.dphi[e];
-      Vec3 F = Vec3::Zero(), M = Vec3::Zero();
-      for (int w = 0; w < 2; ++w) {
-        const Wall& W = s.walls[w];
-        WallContacts& C = s.wall_contacts[w];
-        const double dzw = w == 0 ? dz0 : dz1;
-        const double gap = W.outward * (W.z - E.u[e].z());
-        const double dgap = W.outward * (dzw - du.z());
-        const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], wc, dt);
-        C.fn[e] = r.fn;
-        C.fs[e] = r.fs;
-        C.f[e] = r.force;
-        C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
-        C.viscous[e] = r.viscous;
-        C.friction[e] = r.friction;
-        F += r.force;
-        M += r.moment;
+    bool bad_here = false;
+    double moved2_here = 0.0;
+    element_shares.for_each(thread, threads, [&](long blk) {
+      for (long e = blk * kElementBlock; e < std::min(ne, (blk + 1) * kElementBlock); ++e) {
+        const Vec3 du = E.u[e] - E.u_prev[e], &dphi = s.dphi[e];
+        Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+        for (int w = 0; w < 2; ++w) {
+          const Wall& W = s.walls[w];
+          WallContacts& C = s.wall_contacts[w];
+          const double dzw = w == 0 ? dz0 : dz1;
+          const double gap = W.outward * (W.z - E.u[e].z());
+          const double dgap = W.outward * (dzw - du.z());
+          const WallStep r =
+              wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], wc, dt);
+          C.fn[e] = r.fn;
+          C.fs[e] = r.fs;
+          C.f[e] = r.force;
+          C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
+          C.viscous[e] = r.viscous;
+          C.friction[e] = r.friction;
+          F += r.force;
+          M += r.moment;
+        }
+        for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
+          const int g = s.gather_pair[k];
+          const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
+          F += (g > 0 ? 1.0 : -1.0) * P.f_on_i[p];  // -1 * f is exact: F - f, bitwise
+          M += P.m_on_ij[p];
+        }
+        E.force[e] = F;
+        E.moment[e] = M;
+        E.v[e] += dt_over_m0 * F;                     // eq. (1), translation
+        E.omega[e] += dt_over_I0 * M;                 // eq. (1), rotation
+        E.u_prev[e] = E.u[e];
+        E.u[e] += dt * E.v[e];
+        E.phi_prev[e] = E.phi[e];
+        E.phi[e] += dt * E.omega[e];
+        if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad_here = true;
+        moved2_here = std::max(moved2_here, (E.u[e] - s.u_at_search[e]).squaredNorm());
       }
-      for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
-        const int g = s.gather_pair[k];
-        const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
-        F += (g > 0 ? 1.0 : -1.0) * P.f_on_i[p];  // -1 * f is exact: F - f, bitwise
-        M += P.m_on_ij[p];
-      }
-      E.force[e] = F;
-      E.moment[e] = M;
-      E.v[e] += dt_over_m0 * F;                     // eq. (1), translation
-      E.omega[e] += dt_over_I0 * M;                 // eq. (1), rotation
-      E.u_prev[e] = E.u[e];
-      E.u[e] += dt * E.v[e];
-      E.phi_prev[e] = E.phi[e];
-      E.phi[e] += dt * E.omega[e];
-      if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad = true;
-      moved2 = std::max(moved2, (E.u[e] - s.u_at_search[e]).squaredNorm());
+    });
+#pragma omp critical
+    {
+      bad = bad || bad_here;
+      moved2 = std::max(moved2, moved2_here);
     }
   }
   std::sort(s.breaks.begin(), s.breaks.end(),
