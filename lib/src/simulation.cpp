@@ -218,8 +218,9 @@ constexpr long kElementBlock = 128;  // elements per block of the element loop
 
 // kLanes pairs from q (count of them real; the last lanes of a short chunk repeat a pair):
 // gathered into lanes, pair_law<LaneV>, written back. Flattened: every law is inlined here.
+template <RotationSlip reading>
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, int count, const PairConstants& m,
-                                 RotationSlip reading, double dt, Partial& sum,
+                                 double dt, Partial& sum,
                                  std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
   Pairs& P = s.pairs;
@@ -282,7 +283,12 @@ constexpr long kElementBlock = 128;  // elements per block of the element loop
 void advance(Simulation& s) {
   const PairConstants m(s.cfg.material);
   const WallConstants wc(s.cfg.material, s.cfg.walls);
-  const RotationSlip reading = s.cfg.model.rotation_slip;
+  // the reading is a constant inside the kernel, so its branches fold away
+  const auto chunk = s.cfg.model.rotation_slip == RotationSlip::contact_point
+                         ? pair_chunk<RotationSlip::contact_point>
+                     : s.cfg.model.rotation_slip == RotationSlip::unbonded_only
+                         ? pair_chunk<RotationSlip::unbonded_only>
+                         : pair_chunk<RotationSlip::relative_rotation>;
   const double dt = s.cfg.loading.dt;
   Elements& E = s.el;
   Pairs& P = s.pairs;
@@ -316,8 +322,7 @@ void advance(Simulation& s) {
       Partial sum;
       const long end = std::min(np, (blk + 1) * kBlock);
       for (long q = blk * kBlock; q < end; q += kLanes)
-        pair_chunk(s, q, static_cast<int>(std::min<long>(kLanes, end - q)), m, reading, dt, sum,
-                   mine);
+        chunk(s, q, static_cast<int>(std::min<long>(kLanes, end - q)), m, dt, sum, mine);
       pair_part[blk] = sum;
     });
     if (!mine.empty()) {
