@@ -344,6 +344,8 @@ void advance(Simulation& s) {
           WallContacts& C = s.wall_contacts[w];
           const double dzw = w == 0 ? dz0 : dz1;
           const double gap = W.outward * (W.z - E.u[e].z());
+          // apart now and at the last step: the contact's stored state is zero and stays so
+          if (gap >= wc.r0 && C.fn[e] == 0.0) continue;
           const double dgap = W.outward * (dzw - du.z());
           const WallStep r =
               wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], wc, dt);
