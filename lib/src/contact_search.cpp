@@ -27,15 +27,20 @@ std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, 
     return (static_cast<std::size_t>(coord(p, 2, cz)) * cy + coord(p, 1, cy)) * cx + coord(p, 0, cx);
   };
   const std::size_t ncell = static_cast<std::size_t>(cx) * cy * cz;
+  std::vector<std::size_t> cell_at(n);  // each element's cell
+  for (int i = 0; i < n; ++i) cell_at[i] = cell_of(u[i]);
   std::vector<int> start(ncell + 1, 0), members(n);
-  for (const Vec3& p : u) ++start[cell_of(p) + 1];
+  for (int i = 0; i < n; ++i) ++start[cell_at[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
   std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int i = 0; i < n; ++i) members[fill[cell_of(u[i])]++] = i;  // ascending i in each cell
+  for (int i = 0; i < n; ++i) members[fill[cell_at[i]]++] = i;  // ascending i in each cell
+  out.reserve(8 * static_cast<std::size_t>(n));
 
   const double cut2 = cutoff * cutoff;
   for (int i = 0; i < n; ++i) {
-    const int ax = coord(u[i], 0, cx), ay = coord(u[i], 1, cy), az = coord(u[i], 2, cz);
+    const std::size_t first = out.size();
+    const int ax = static_cast<int>(cell_at[i] % cx), ay = static_cast<int>(cell_at[i] / cx % cy),
+              az = static_cast<int>(cell_at[i] / cx / cy);
     for (int z = std::max(0, az - 1); z <= std::min(cz - 1, az + 1); ++z)
       for (int y = std::max(0, ay - 1); y <= std::min(cy - 1, ay + 1); ++y)
         for (int x = std::max(0, ax - 1); x <= std::min(cx - 1, ax + 1); ++x) {
@@ -45,8 +50,8 @@ std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, 
             if (j > i && (u[j] - u[i]).squaredNorm() < cut2) out.emplace_back(i, j);
           }
         }
+    std::sort(out.begin() + first, out.end());  // i ascending, so each i's run sorted is all
   }
-  std::sort(out.begin(), out.end());
   return out;
 }
 

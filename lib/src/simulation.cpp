@@ -60,8 +60,6 @@ void search_contacts(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t nb = P.bonds_initial;
   const auto cand = pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.skin);
-  Pairs next;
-  next.bonds_initial = nb;
   std::size_t keep = 0, old = nb;  // merge the sorted candidates with the old sorted contacts
   std::vector<std::size_t> from;   // old index for each new contact, or SIZE_MAX
   std::vector<std::pair<int, int>> fresh;
@@ -70,8 +68,10 @@ void search_contacts(Simulation& s) {
   std::vector<std::pair<int, int>> bonds(nb);
   for (std::size_t q = 0; q < nb; ++q) bonds[q] = {P.i[q], P.j[q]};
   std::sort(bonds.begin(), bonds.end());
+  auto bond = bonds.begin();  // both lists sorted: one walk
   for (const auto& c : cand) {
-    if (std::binary_search(bonds.begin(), bonds.end(), c)) continue;
+    while (bond != bonds.end() && *bond < c) ++bond;
+    if (bond != bonds.end() && *bond == c) continue;
     while (old < P.size() && std::make_pair(P.i[old], P.j[old]) < c) ++old;
     fresh.push_back(c);
     from.push_back(old < P.size() && P.i[old] == c.first && P.j[old] == c.second ? old
