@@ -89,12 +89,14 @@ struct TempDir {
 }  // namespace
 
 // 11. Determinism: a small case (200 steps, strain rate high enough that bonds break, one
-// snapshot) run twice with 1 thread and once with 2 gives byte-identical run folders (every
-// file; summary.json less its wall_seconds and threads lines). The sample is a [3, 3, 5] block
+// snapshot) run twice with 1 thread, once with 2 and once with 3 gives byte-identical run
+// folders (every file; summary.json less its wall_seconds and threads lines). With 3 threads on
+// this 2-core machine, threads finish their shares at different times and take blocks from
+// each other (simulation.cpp, Shares), so which thread computes a block varies from step to step. The sample is a [3, 3, 5] block
 // (one block of the loop's fixed 1024-pair blocks) or an [8, 8, 10] block (two blocks, so the
 // two threads really split the pairs and the ordered block sums are exercised). Random
 // material, weak bonds and reading; 5 cases (each is three runs; RC_PARAMS max_success caps it).
-TEST_CASE("property 11: the same case run twice and with 1 and 2 threads writes identical files") {
+TEST_CASE("property 11: the same case run twice and with 1, 2 and 3 threads writes identical files") {
   auto tiny_case = rc::gen::exec([] {
     CaseConfig c;
     c.name = "determinism";
@@ -116,7 +118,7 @@ TEST_CASE("property 11: the same case run twice and with 1 and 2 threads writes 
       rc::detail::toProperty([&] {
         const CaseConfig c = *tiny_case;
         RC_ASSERT(c.total_steps() == 200);
-        TempDir a, b, t2;
+        TempDir a, b, t2, t3;
         // the whole path, whatever the reading: the literal readings create energy, and the
         // watchdog (run.hpp) would stop them at a step that is itself deterministic
         auto opts = [](const TempDir& d, int threads) {
@@ -127,10 +129,13 @@ TEST_CASE("property 11: the same case run twice and with 1 and 2 threads writes 
         RC_ASSERT(run_case(c, opts(a, 1)).status == RunStatus::completed);
         RC_ASSERT(run_case(c, opts(b, 1)).status == RunStatus::completed);
         RC_ASSERT(run_case(c, opts(t2, 2)).status == RunStatus::completed);
-        const auto fa = folder(a.path), fb = folder(b.path), f2 = folder(t2.path);
+        RC_ASSERT(run_case(c, opts(t3, 3)).status == RunStatus::completed);
+        const auto fa = folder(a.path), fb = folder(b.path), f2 = folder(t2.path),
+                   f3 = folder(t3.path);
         RC_ASSERT(fa.size() >= 4u);
         RC_ASSERT(fa == fb);
         RC_ASSERT(fa == f2);
+        RC_ASSERT(fa == f3);
         RC_CLASSIFY(fa.at("breaks.csv").find('\n', fa.at("breaks.csv").find('\n') + 1) !=
                         fa.at("breaks.csv").size() - 1,
                     "bonds broke");
