@@ -64,10 +64,10 @@ void search_contacts(Simulation& s) {
   std::vector<std::size_t> from;   // old index for each new contact, or SIZE_MAX
   std::vector<std::pair<int, int>> fresh;
   // skip candidates that are bonds; the bond list keeps the order it was given in, which
-  // need not be sorted (make_simulation takes any order), so search a sorted copy
+  // need not be sorted (make_simulation takes any order; the fcc block's is), so walk a sorted copy
   std::vector<std::pair<int, int>> bonds(nb);
   for (std::size_t q = 0; q < nb; ++q) bonds[q] = {P.i[q], P.j[q]};
-  std::sort(bonds.begin(), bonds.end());
+  if (!std::is_sorted(bonds.begin(), bonds.end())) std::sort(bonds.begin(), bonds.end());
   auto bond = bonds.begin();  // both lists sorted: one walk
   for (const auto& c : cand) {
     while (bond != bonds.end() && *bond < c) ++bond;
