@@ -34,7 +34,6 @@ std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, 
   for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (int i = 0; i < n; ++i) members[fill[cell_at[i]]++] = i;  // ascending i in each cell
-  out.reserve(8 * static_cast<std::size_t>(n));
 
   const double cut2 = cutoff * cutoff;
   for (int i = 0; i < n; ++i) {
