@@ -3,8 +3,10 @@
 //
 //   1. the case (default cases/case_a.toml) for `steps` steps with 1 and 2 threads: wall time,
 //      ns per bond-step (wall, and wall x threads = per core), element-steps per second, and
-//      the full run's wall time EXTRAPOLATED from these steps (steps before fracture; after
-//      it the broken pairs cost about the same in the lane kernel);
+//      the full run's wall time EXTRAPOLATED from these steps (steps before fracture: after
+//      it, chunks holding broken bonds take the pair law's general path and contact searches
+//      start, so a whole run takes longer); with --full-run, the whole step loop MEASURED
+//      (every step of the case, advance() only, no output);
 //   2. the scale series, fcc blocks of ~4k, 36k, 280k and 1M elements, `scale_steps` steps
 //      each with the given threads, with the peak resident memory (getrusage) after each:
 //      sizes grow, so the peak after a size is that size's (set-up included).
@@ -42,7 +44,8 @@ Timing time_steps(rockdem::Simulation& s, long steps) {
 
 }  // namespace
 
-int bench_main(const rockdem::CaseConfig& cfg, long steps, long scale_steps, int scale_threads) {
+int bench_main(const rockdem::CaseConfig& cfg, long steps, bool full_run, long scale_steps,
+               int scale_threads) {
   std::printf("rockdem bench: %s, %ld steps (timed after one warm-up step); min of repeated runs "
               "is the figure to quote\n",
               cfg.name.c_str(), steps);
@@ -57,6 +60,13 @@ int bench_main(const rockdem::CaseConfig& cfg, long steps, long scale_steps, int
                 t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
     std::printf("         full run (%ld steps), EXTRAPOLATED from %ld steps: %.1f s wall\n",
                 cfg.total_steps(), steps, t.wall_s / steps * cfg.total_steps());
+    if (full_run) {
+      rockdem::Simulation whole = rockdem::make_simulation(cfg);
+      const Timing f = time_steps(whole, cfg.total_steps() - 1);  // + the warm-up step
+      std::printf("         full run (%ld steps), MEASURED (step loop, no output): %.1f s wall\n",
+                  cfg.total_steps(), f.wall_s);
+    }
+    std::fflush(stdout);
   }
 
   if (scale_steps <= 0) return 0;

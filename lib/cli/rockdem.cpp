@@ -82,8 +82,9 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::PositiveNumber);
   bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::PositiveNumber);
   bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
-  bool bench_no_scale = false;
+  bool bench_no_scale = false, bench_full = false;
   bench->add_flag("--no-scale", bench_no_scale, "only the case, no scale series");
+  bench->add_flag("--full-run", bench_full, "also time the case's whole step loop (every step, no output)");
 
   try {
     app.parse(argc, argv);
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
 
   if (*bench) {
     try {
-      return bench_main(rockdem::read_case_file(bench_case), bench_steps,
+      return bench_main(rockdem::read_case_file(bench_case), bench_steps, bench_full,
                         bench_no_scale ? 0 : bench_scale_steps, bench_threads);
     } catch (const rockdem::CaseError& e) {
       return bad_input(e.what());

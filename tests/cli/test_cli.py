@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Command line: bad input gets a clear error and exit code 2 with no run folder; a run split
 by interruption and resumed is byte-identical to the unsplit run; SIGTERM ends a run cleanly;
-a non-finite value stops the run with exit code 3 naming step, element and quantity.
+a non-finite value stops the run with exit code 3 naming step, element and quantity; the
+benchmark prints every figure it promises.
 
 Usage: test_cli.py ROCKDEM CASE_A_TOML WORKDIR
 """
@@ -208,6 +209,21 @@ class Watchdog(unittest.TestCase):
         # the same case with the default reading closes its ledger and completes
         r = run("run", case, "--out", WORK / "balanced", "--force", "--quiet")
         self.assertEqual(r.returncode, 0, r.stderr)
+
+    def test_bench_prints_every_figure(self):
+        # the benchmark's report, not its speed: both thread counts, the extrapolated and the
+        # measured whole run (small_case: 8000 steps), ns per bond-step and element-steps/s
+        case = small_case(WORK / "bench.toml")
+        r = run("bench", case, "--steps", "20", "--full-run", "--no-scale")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = [l.split() for l in r.stdout.splitlines() if re.match(r"^[12] +\d", l)]
+        self.assertEqual([row[0] for row in rows], ["1", "2"])
+        for row in rows:
+            self.assertEqual(len(row), 7)
+            self.assertGreater(float(row[4]), 0.0)  # ns per bond-step
+        self.assertEqual(len(re.findall(r"full run \(8000 steps\), EXTRAPOLATED", r.stdout)), 2)
+        self.assertEqual(len(re.findall(r"full run \(8000 steps\), MEASURED .*: [0-9.]+ s wall",
+                                        r.stdout)), 2)
 
 
 if __name__ == "__main__":
