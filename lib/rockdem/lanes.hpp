@@ -13,6 +13,7 @@
 // (tests/unit/test_pair_lanes.cpp), with -ffp-contract=off (no FMA changes a rounding).
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -176,6 +177,19 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
     a[k] = __builtin_shuffle(__builtin_shuffle(x.x, x.y, detail::mask(t[k][0])), x.z,
                              detail::mask(t[k][1]));
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
+}
+
+// the same, named by the vector type: one vector (V = Vec3) or kLanes of them (V = LaneV)
+template <class V> V load(const Vec3* v);
+template <> inline Vec3 load<Vec3>(const Vec3* v) { return *v; }
+template <> inline LaneV load<LaneV>(const Vec3* v) { return load_lanes(v); }
+inline void store(Vec3* v, const Vec3& x) { *v = x; }
+inline void store(Vec3* v, const LaneV& x) { store_lanes(v, x); }
+
+// m = max(m, x) for each pair in lane order
+inline void max_into(double& m, double x) { m = std::max(m, x); }
+inline void max_into(double& m, const LaneS& x) {
+  for (int l = 0; l < kLanes; ++l) m = std::max(m, x[l]);
 }
 
 // v[idx[l]] in lane l (GCC loads each component straight into its lane: a masked broadcast;

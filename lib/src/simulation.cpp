@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "rockdem/contact_search.hpp"
+#include "rockdem/leapfrog.hpp"
 #include "rockdem/pair_law.hpp"
 #include "rockdem/sample.hpp"
 #include "rockdem/wall_law.hpp"
@@ -333,10 +334,10 @@ void advance(Simulation& s) {
 
     // 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element
     // and summed in fixed blocks below
-    bool bad_here = false;
-    double moved2_here = 0.0;
+    LeapfrogCheck check;
     element_shares.for_each(thread, threads, [&](long blk) {
-      for (long e = blk * kElementBlock; e < std::min(ne, (blk + 1) * kElementBlock); ++e) {
+      const long end = std::min(ne, (blk + 1) * kElementBlock);
+      for (long e = blk * kElementBlock; e < end; ++e) {
         const Vec3 du = E.u[e] - E.u_prev[e], &dphi = s.dphi[e];
         Vec3 F = Vec3::Zero(), M = Vec3::Zero();
         for (int w = 0; w < 2; ++w) {
@@ -366,20 +367,17 @@ void advance(Simulation& s) {
         }
         E.force[e] = F;
         E.moment[e] = M;
-        E.v[e] += dt_over_m0 * F;                     // eq. (1), translation
-        E.omega[e] += dt_over_I0 * M;                 // eq. (1), rotation
-        E.u_prev[e] = E.u[e];
-        E.u[e] += dt * E.v[e];
-        E.phi_prev[e] = E.phi[e];
-        E.phi[e] += dt * E.omega[e];
-        if (!(E.u[e].allFinite() && F.allFinite() && M.allFinite())) bad_here = true;
-        moved2_here = std::max(moved2_here, (E.u[e] - s.u_at_search[e]).squaredNorm());
       }
+      // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
+      long e = blk * kElementBlock;
+      for (; e + kLanes <= end; e += kLanes)
+        leapfrog<LaneV>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
+      for (; e < end; ++e) leapfrog<Vec3>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
     });
 #pragma omp critical
     {
-      bad = bad || bad_here;
-      moved2 = std::max(moved2, moved2_here);
+      bad = bad || check.non_finite;
+      moved2 = std::max(moved2, check.moved2);
     }
   }
   std::sort(s.breaks.begin(), s.breaks.end(),

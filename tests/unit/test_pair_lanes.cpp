@@ -7,9 +7,11 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
+#include "rockdem/leapfrog.hpp"
 #include "rockdem/pair_law.hpp"
 
 using namespace rockdem;
@@ -118,4 +120,46 @@ TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") 
   for (int l = 0; l < kLanes; ++l) idx[l] = static_cast<int>((7 * l + 3) % v.size());
   const LaneV g = gather_lanes(v.data(), idx);
   for (int l = 0; l < kLanes; ++l) CHECK(same_bits(lane(g, l), v[idx[l]]));
+}
+
+// The step loop integrates eq. (1) on kLanes elements at once (leapfrog<LaneV>) and on the
+// block's last few one by one (leapfrog<Vec3>): both must give each element bitwise the same
+// new state and the same largest displacement, and a non-finite value in any one lane, in
+// position, force or moment, must be reported.
+TEST_CASE("leapfrog on lanes gives the one-element results bit for bit", "[lanes][leapfrog]") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const int n = kLanes;
+  Elements a;
+  a.resize(n);
+  std::vector<Vec3> at_search(n);
+  for (int e = 0; e < n; ++e) {
+    for (auto* x : {&a.u, &a.u_prev, &a.v, &a.phi, &a.phi_prev, &a.omega, &a.force, &a.moment})
+      (*x)[e] = Vec3(U(rng), U(rng), U(rng));
+    at_search[e] = a.u[e] + 1e-3 * Vec3(U(rng), U(rng), U(rng));
+  }
+  const double dt_over_m0 = 0.37, dt_over_I0 = 2.9, dt = 1e-4;
+  Elements b = a;
+  LeapfrogCheck in_lanes, one_by_one;
+  leapfrog<LaneV>(a, at_search, 0, dt_over_m0, dt_over_I0, dt, in_lanes);
+  for (int e = 0; e < n; ++e) leapfrog<Vec3>(b, at_search, e, dt_over_m0, dt_over_I0, dt, one_by_one);
+  for (int e = 0; e < n; ++e)
+    for (auto m : {&Elements::u, &Elements::u_prev, &Elements::v, &Elements::phi,
+                   &Elements::phi_prev, &Elements::omega})
+      CHECK(same_bits((a.*m)[e], (b.*m)[e]));
+  CHECK(same_bits(in_lanes.moved2, one_by_one.moved2));
+  CHECK(in_lanes.moved2 > 0.0);
+  CHECK_FALSE(in_lanes.non_finite);
+  CHECK_FALSE(one_by_one.non_finite);
+
+  for (int l = 0; l < kLanes; ++l)
+    for (int what = 0; what < 3; ++what) {
+      Elements c = b;
+      const double bad = what == 1 ? std::numeric_limits<double>::infinity()
+                                   : std::numeric_limits<double>::quiet_NaN();
+      (what == 0 ? c.u : what == 1 ? c.force : c.moment)[l].y() = bad;
+      LeapfrogCheck check;
+      leapfrog<LaneV>(c, at_search, 0, dt_over_m0, dt_over_I0, dt, check);
+      CHECK(check.non_finite);
+    }
 }
