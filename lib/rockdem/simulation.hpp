@@ -7,7 +7,7 @@
 //   3. every element gathers its pairs' forces and moments in ascending pair order (fixed,
 //      so results do not depend on the thread count), plus the walls: F_i, M_i (eqs. 18-19);
 //   4. v(t + dt/2) = v(t - dt/2) + dt F/m0,  u(t + dt) = u(t) + dt v(t + dt/2)   (eq. 1)
-//      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2);
+//      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2) (leapfrog());
 //   5. walls move at constant speed; the ledger and break events of the step are recorded;
 //   6. if any element moved more than half the skin since the last search, the contact
 //      candidates are searched again (cell list) and the gather lists rebuilt.
