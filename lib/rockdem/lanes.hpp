@@ -186,7 +186,7 @@ template <> inline LaneV load<LaneV>(const Vec3* v) { return load_lanes(v); }
 inline void store(Vec3* v, const Vec3& x) { *v = x; }
 inline void store(Vec3* v, const LaneV& x) { store_lanes(v, x); }
 
-// m = max(m, x) for each pair in lane order
+// m = max(m, x) for each lane in order
 inline void max_into(double& m, double x) { m = std::max(m, x); }
 inline void max_into(double& m, const LaneS& x) {
   for (int l = 0; l < kLanes; ++l) m = std::max(m, x[l]);
