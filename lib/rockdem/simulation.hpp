@@ -95,5 +95,10 @@ struct Observation {
   double max_rotation_deg;
 };
 Observation observe(const Simulation& sim);
+// Only the two strains of observe() (for the break events of a step)
+struct Strains {
+  double wall_gap, end_layers;
+};
+Strains strains(const Simulation& sim);
 
 }  // namespace rockdem

@@ -174,15 +174,15 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
       break;
     }
     if (!s.breaks.empty()) {
-      const Observation o = observe(s);  // strains of this step for the events
+      const Strains o = strains(s);  // strains of this step for the events
       for (const BreakEvent& b : s.breaks) {
         d.break_step[b.pair] = b.step;
         if (d.first_break < 0) d.first_break = b.step;
         ++d.broken;
         const Vec3 mid = 0.5 * (s.el.u_prev[b.i] + s.el.u_prev[b.j]);
         breaks->stream() << b.step << ',' << format_double(b.step * cfg.loading.dt) << ','
-                         << format_double(o.strain_wall_gap) << ','
-                         << format_double(o.strain_end_layers) << ',' << b.i << ',' << b.j << ','
+                         << format_double(o.wall_gap) << ','
+                         << format_double(o.end_layers) << ',' << b.i << ',' << b.j << ','
                          << format_double(mid.x()) << ',' << format_double(mid.y()) << ','
                          << format_double(mid.z()) << ',' << format_double(b.fn) << ','
                          << format_double(b.fs) << ',' << format_double(b.cohesion) << '\n';

@@ -307,7 +307,9 @@ void advance(Simulation& s) {
   // and of the pairs are contiguous and in step: pairs are in spatial order (ascending i), so
   // the pair blocks a thread gets lie mostly among its own elements, and little state moves
   // between cores. A thread that finishes its share early takes blocks from the others' (Shares).
-  Shares pair_shares(blocks_of(np)), element_shares((ne + kElementBlock - 1) / kElementBlock);
+  const long element_blocks = (ne + kElementBlock - 1) / kElementBlock;
+  Shares pair_shares(blocks_of(np)), element_shares(element_blocks);
+  std::vector<char> walls_ran(element_blocks, 0);  // whether wall_law ran in the block
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
@@ -347,6 +349,7 @@ void advance(Simulation& s) {
           const double gap = W.outward * (W.z - E.u[e].z());
           // apart now and at the last step: the contact's stored state is zero and stays so
           if (gap >= wc.r0 && C.fn[e] == 0.0) continue;
+          walls_ran[blk] = 1;
           const double dgap = W.outward * (dzw - du.z());
           const WallStep r =
               wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], wc, dt);
@@ -382,9 +385,14 @@ void advance(Simulation& s) {
   }
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
-  for (long blk = 0; blk < blocks_of(ne); ++blk) {
-    Partial& sum = elem_part[blk];
-    for (long e = blk * kBlock; e < std::min(ne, (blk + 1) * kBlock); ++e)
+  // The wall terms in element order. Where no wall law ran in a block of elements, the terms
+  // are those of a contact apart, +-0, and adding a zero changes no sum (a sum that starts
+  // at +0 is never -0): the block is passed over.
+  static_assert(kBlock % kElementBlock == 0, "element blocks nest in the blocks of the sums");
+  for (long b = 0; b < element_blocks; ++b) {
+    if (!walls_ran[b]) continue;
+    Partial& sum = elem_part[b * kElementBlock / kBlock];
+    for (long e = b * kElementBlock; e < std::min(ne, (b + 1) * kElementBlock); ++e)
       for (const WallContacts& C : s.wall_contacts) {
         sum.wall_work += C.work[e];
         sum.viscous += C.viscous[e];
@@ -421,36 +429,50 @@ void advance(Simulation& s) {
   if (!s.non_finite.found && std::sqrt(moved2) > 0.5 * s.skin) search_contacts(s);
 }
 
-Observation observe(const Simulation& s) {
-  const Material& m = s.cfg.material;
-  const PairConstants k(m);
-  Observation o{};
+Strains strains(const Simulation& s) {
   const double gap = s.walls[1].z - s.walls[0].z;
-  o.strain_wall_gap = (s.ref.gap0 - gap) / s.ref.gap0;
   double zt = 0.0, zb = 0.0;
   for (int e : s.ref.top_layer) zt += s.el.u[e].z();
   for (int e : s.ref.bottom_layer) zb += s.el.u[e].z();
   const double layers = zt / s.ref.top_layer.size() - zb / s.ref.bottom_layer.size();
-  o.strain_end_layers = (s.ref.layers0 - layers) / s.ref.layers0;
-  double max_phi = 0.0;
+  return {(s.ref.gap0 - gap) / s.ref.gap0, (s.ref.layers0 - layers) / s.ref.layers0};
+}
+
+// The sums run in element and pair order. Terms that are exactly zero (a wall contact apart)
+// are passed over: adding a zero changes no sum (a sum that starts at +0 is never -0).
+Observation observe(const Simulation& s) {
+  const Material& m = s.cfg.material;
+  const PairConstants k(m);
+  const Pairs& P = s.pairs;
+  Observation o{};
+  const Strains strain = strains(s);
+  o.strain_wall_gap = strain.wall_gap;
+  o.strain_end_layers = strain.end_layers;
+  const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
+  double max_phi2 = 0.0;  // the largest |phi|^2: sqrt of the largest is the largest |phi|
   for (std::size_t e = 0; e < s.el.size(); ++e) {
     o.force_top -= s.wall_contacts[1].f[e].z();
     o.force_bottom += s.wall_contacts[0].f[e].z();
     o.kinetic_translation += 0.5 * m.m0 * s.el.v[e].squaredNorm();
-    o.kinetic_rotation += 0.5 * m.I0() * s.el.omega[e].squaredNorm();
-    max_phi = std::max(max_phi, s.el.phi[e].norm());
-    for (const auto& C : s.wall_contacts) {
-      const double kw = s.cfg.walls.stiffness_factor;
-      o.elastic_stored += 0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
-                          0.5 * C.fs[e].squaredNorm() / (kw * m.ks);
-    }
+    o.kinetic_rotation += 0.5 * I0 * s.el.omega[e].squaredNorm();
+    max_phi2 = std::max(max_phi2, s.el.phi[e].squaredNorm());
+    for (const auto& C : s.wall_contacts)
+      if (C.fn[e] != 0.0 || C.fs[e] != Vec3::Zero())
+        o.elastic_stored += 0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
+                            0.5 * C.fs[e].squaredNorm() / (kw * m.ks);
   }
-  o.max_rotation_deg = max_phi * 180.0 / M_PI;
-  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
-    if (s.pairs.state[p] == PairState::bonded) ++o.intact_bonds;
-    else if (s.pairs.fn[p] > 0.0) ++o.contacts;
-    o.elastic_stored += elastic_energy(s.pairs.fn[p], s.pairs.fs[p], k);
+  o.max_rotation_deg = std::sqrt(max_phi2) * 180.0 / M_PI;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    if (P.state[p] == PairState::bonded) ++o.intact_bonds;
+    else if (P.fn[p] > 0.0) ++o.contacts;
   }
+  // the pairs' energies kLanes at a time (bitwise each pair's own), added in pair order
+  std::size_t p = 0;
+  for (; p + kLanes <= P.size(); p += kLanes) {
+    const LaneS energy = elastic_energy(load_lanes(&P.fn[p]), load_lanes(&P.fs[p]), k);
+    for (int l = 0; l < kLanes; ++l) o.elastic_stored += energy[l];
+  }
+  for (; p < P.size(); ++p) o.elastic_stored += elastic_energy(P.fn[p], P.fs[p], k);
   return o;
 }
 
