@@ -267,17 +267,29 @@ template <RotationSlip reading>
       P.m_on_ij[q + l] = lane(r.moment, l);
     }
   }
-  for (int l = 0; l < count; ++l) {
-    const long p = q + l;
-    sum.viscous += r.viscous[l];
-    sum.friction += r.friction[l];
-    sum.released += r.released[l];
-    if (r.broke[l]) {
-      P.state[p] = PairState::broken;
-      mine.push_back({s.step, static_cast<int>(p), P.i[p], P.j[p], r.break_fn[l],
-                      r.break_fs[l], P.cohesion[p]});
+  // The ledger in pair order, summed in registers (a store to P.state or `mine` could alias
+  // `sum`). Friction and released energy are +-0 in chunks of intact bonds: adding a zero
+  // changes no sum (one that starts at +0 is never -0), so those lanes are passed over.
+  double viscous = sum.viscous;
+  for (int l = 0; l < count; ++l) viscous += r.viscous[l];
+  sum.viscous = viscous;
+  if (any((r.friction != 0.0) | (r.released != 0.0))) {
+    double friction = sum.friction, released = sum.released;
+    for (int l = 0; l < count; ++l) {
+      friction += r.friction[l];
+      released += r.released[l];
     }
+    sum.friction = friction;
+    sum.released = released;
   }
+  if (any(r.broke))
+    for (int l = 0; l < count; ++l)
+      if (r.broke[l]) {
+        const long p = q + l;
+        P.state[p] = PairState::broken;
+        mine.push_back({s.step, static_cast<int>(p), P.i[p], P.j[p], r.break_fn[l],
+                        r.break_fs[l], P.cohesion[p]});
+      }
 }
 }  // namespace
 
