@@ -179,6 +179,17 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 
+// kLanes vectors held by component (the x of all lanes, then y, then z: 3 kLanes doubles),
+// and back: three register loads or stores, no shuffles
+inline LaneV load_components(const double* c) {
+  return {load_lanes(c), load_lanes(c + kLanes), load_lanes(c + 2 * kLanes)};
+}
+inline void store_components(double* c, const LaneV& v) {
+  store_lanes(c, v.x);
+  store_lanes(c + kLanes, v.y);
+  store_lanes(c + 2 * kLanes, v.z);
+}
+
 // the same, named by the vector type: one vector (V = Vec3) or kLanes of them (V = LaneV)
 template <class V> V load(const Vec3* v);
 template <> inline Vec3 load<Vec3>(const Vec3* v) { return *v; }

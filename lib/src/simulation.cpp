@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "rockdem/contact_search.hpp"
 #include "rockdem/leapfrog.hpp"
@@ -51,6 +52,7 @@ void rebuild_gather(Simulation& s) {
     s.gather_pair[fill[s.pairs.i[p]]++] = static_cast<int>(p) + 1;
     s.gather_pair[fill[s.pairs.j[p]]++] = -(static_cast<int>(p) + 1);
   }
+  s.last_d.clear();  // held by pair index: void for a new pair list
 }
 
 namespace {
@@ -217,12 +219,22 @@ class Shares {
 };
 constexpr long kElementBlock = 128;  // elements per block of the element loop
 
+// Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
+// in any order) into a fingerprint that changes whenever any one word changes (odd weights
+// are invertible).
+inline std::uint64_t word_print(const double* words, long k) {
+  std::uint64_t b;
+  std::memcpy(&b, words + k, sizeof b);
+  return b * (2 * static_cast<std::uint64_t>(k) + 1);
+}
+
 // kLanes pairs from q (count of them real; the last lanes of a short chunk repeat a pair):
 // gathered into lanes, pair_law<LaneV>, written back. Flattened: every law is inlined here.
+// A full chunk takes d' from s.last_d (u_prev_j - u_prev_i, advance()) and leaves its d there
+// for the next step.
 template <RotationSlip reading>
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, int count, const PairConstants& m,
-                                 double dt, Partial& sum,
-                                 std::vector<BreakEvent>& mine) {
+                                 double dt, Partial& sum, std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
   Pairs& P = s.pairs;
   LaneV d, d_prev, dphi_i, dphi_j, fs;
@@ -231,7 +243,8 @@ template <RotationSlip reading>
   if (count == kLanes) {  // a full chunk: whole registers in and out
     const int *i = &P.i[q], *j = &P.j[q];
     d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
-    d_prev = gather_lanes(E.u_prev.data(), j) - gather_lanes(E.u_prev.data(), i);
+    d_prev = load_components(&s.last_d[3 * q]);
+    store_components(&s.last_d[3 * q], d);
     dphi_i = gather_lanes(s.dphi.data(), i);
     dphi_j = gather_lanes(s.dphi.data(), j);
     fs = load_lanes(&P.fs[q]);
@@ -310,6 +323,13 @@ void advance(Simulation& s) {
   s.breaks.clear();
   std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
   s.dphi.resize(ne);
+  // d' from the last step's d where u_prev is still the u that step saw (the print of u is
+  // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes pairs
+  static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
+  const std::size_t last_d_size = 3 * static_cast<std::size_t>(np - np % kLanes);
+  bool have_last_d = s.last_d.size() == last_d_size;
+  if (!have_last_d) s.last_d.assign(last_d_size, 0.0);
+  std::uint64_t print_prev = 0, print_now = 0;
   const double dz0 = s.walls[0].vz * dt, dz1 = s.walls[1].vz * dt;
   const double dt_over_m0 = dt / s.cfg.material.m0, dt_over_I0 = dt / s.cfg.material.I0();
   bool bad = false;
@@ -327,8 +347,20 @@ void advance(Simulation& s) {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     pair_shares.init(thread, threads);
     element_shares.init(thread, threads);
+#pragma omp for schedule(static) reduction(+ : print_prev, print_now) nowait
+    for (long k = 0; k < 3 * ne; ++k) {
+      print_prev += word_print(reinterpret_cast<const double*>(E.u_prev.data()), k);
+      print_now += word_print(reinterpret_cast<const double*>(E.u.data()), k);
+    }
 #pragma omp for schedule(static)
     for (long e = 0; e < ne; ++e) s.dphi[e] = E.phi[e] - E.phi_prev[e];
+    // (after the loop's barrier every thread sees both prints)
+    if (!have_last_d || print_prev != s.last_d_key) {
+#pragma omp for schedule(static)
+      for (long q = 0; q < np - np % kLanes; q += kLanes)
+        store_components(&s.last_d[3 * q], gather_lanes(E.u_prev.data(), &P.j[q]) -
+                                               gather_lanes(E.u_prev.data(), &P.i[q]));
+    }
 
     // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each
     // thread keeps its own break events, merged in pair order below
@@ -395,6 +427,7 @@ void advance(Simulation& s) {
       moved2 = std::max(moved2, check.moved2);
     }
   }
+  s.last_d_key = print_now;  // leapfrog made u_prev the u of this step
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
   // The wall terms in element order. Where no wall law ran in a block of elements, the terms

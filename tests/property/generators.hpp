@@ -174,6 +174,7 @@ struct ClusterSpec {
   double weak = 1.0;        // cohesion range, see cluster()
   bool paper_ratios = true;
   bool random_reading = false;
+  int sites_min = 2, sites_max = 4;  // fcc sites per axis
 };
 
 // Cohesions: with weak = 1 every bond has c in [c/2, c]; with weak < 1 in [0, weak c].
@@ -182,7 +183,8 @@ inline rc::Gen<Cluster> cluster(ClusterSpec spec) {
     Cluster k;
     k.cfg.material = *material(spec.paper_ratios);
     if (spec.random_reading) k.cfg.model.rotation_slip = *rotation_reading();
-    const int nx = *rc::gen::inRange(2, 5), ny = *rc::gen::inRange(2, 5), nz = *rc::gen::inRange(2, 5);
+    const auto sites = rc::gen::inRange(spec.sites_min, spec.sites_max + 1);
+    const int nx = *sites, ny = *sites, nz = *sites;
     k.cfg.sample.grid = {nx, ny, nz};
     const Material& m = k.cfg.material;
     const FccBlock block = fcc_block(k.cfg.sample.grid, m.r0);

@@ -88,6 +88,49 @@ TEST_CASE("property 1: the step loop applies equal and opposite forces and equal
   });
 }
 
+// 1 (every pair, over steps). The step loop gives every pair exactly what pair_law gives for
+// d = u_j - u_i and d' = u_prev_j - u_prev_i, also when the state is edited between steps
+// (advance() keeps each pair's d for the next step's d', and must notice that u_prev moved).
+TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also after u_prev is edited") {
+  rc::prop("random cluster, edits between steps", [] {
+    ClusterSpec spec;
+    spec.speed = 0.02;
+    spec.random_reading = true;
+    spec.sites_min = 4;  // at least 32 elements and 84 bonds: many chunks of lanes, whatever
+    spec.sites_max = 5;  // the SIMD width, and a last chunk that may be short
+    const Cluster k = *cluster(spec);
+    Simulation s = start(k);
+    const CaseConfig& cfg = s.cfg;
+    long edits = 0;
+    for (int step = 0; step < 12; ++step) {
+      if (step > 0 && *rc::gen::arbitrary<bool>()) {  // move some u_prev by up to 1e-3 r0
+        const int e = *rc::gen::inRange<int>(0, static_cast<int>(s.el.size()));
+        s.el.u_prev[e] += *vec(1e-3 * cfg.material.r0);
+        ++edits;
+      }
+      const Pairs before = s.pairs;
+      const long searches = s.searches;
+      std::vector<PairStep> want;
+      for (std::size_t p = 0; p < before.size(); ++p) {
+        const int i = before.i[p], j = before.j[p];
+        want.push_back(pair_law(s.el.u[j] - s.el.u[i], s.el.u_prev[j] - s.el.u_prev[i],
+                                s.el.phi[i] - s.el.phi_prev[i], s.el.phi[j] - s.el.phi_prev[j],
+                                before.state[p], before.cohesion[p], before.fn[p], before.fs[p],
+                                cfg.material, cfg.model.rotation_slip, cfg.loading.dt));
+      }
+      advance(s);
+      RC_PRE(s.searches == searches);  // the pair list is the one the forces were computed for
+      for (std::size_t p = 0; p < before.size(); ++p) {  // exact: the same law, the same numbers
+        RC_ASSERT(s.pairs.f_on_i[p] == want[p].f_on_i);
+        RC_ASSERT(s.pairs.m_on_ij[p] == want[p].moment);
+        RC_ASSERT(s.pairs.fn[p] == want[p].fn);
+        RC_ASSERT(s.pairs.fs[p] == want[p].fs);
+      }
+    }
+    RC_CLASSIFY(edits > 0, "u_prev edited");
+  });
+}
+
 // 2. Momentum of an isolated cluster, 20 steps, every reading for linear momentum:
 //   linear: |P(t + dt) - P(t)| <= 64 eps (sum m0 |v| + dt * 2 sum_pairs |f|)  (the pair forces
 //   cancel exactly in exact arithmetic; only the summation order of the gather rounds);
