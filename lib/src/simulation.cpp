@@ -228,61 +228,13 @@ inline std::uint64_t word_print(const double* words, long k) {
   return b * (2 * static_cast<std::uint64_t>(k) + 1);
 }
 
-// kLanes pairs from q (count of them real; the last lanes of a short chunk repeat a pair):
-// gathered into lanes, pair_law<LaneV>, written back. Flattened: every law is inlined here.
-// A full chunk takes d' from s.last_d (u_prev_j - u_prev_i, advance()) and leaves its d there
-// for the next step.
-template <RotationSlip reading>
-[[gnu::flatten]] void pair_chunk(Simulation& s, long q, int count, const PairConstants& m,
-                                 double dt, Partial& sum, std::vector<BreakEvent>& mine) {
-  const Elements& E = s.el;
+// The ledger and the break events of a chunk's first `count` pairs, in pair order. The sums are
+// held in registers (a store to P.state or `mine` could alias `sum`). Friction and released
+// energy are +-0 in chunks of intact bonds: adding a zero changes no sum (one that starts at
+// +0 is never -0), so those lanes are passed over.
+void book(Simulation& s, long q, int count, const PairResult<LaneV>& r, Partial& sum,
+          std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
-  LaneV d, d_prev, dphi_i, dphi_j, fs;
-  LaneS fn, cohesion;
-  LaneB bonded;
-  if (count == kLanes) {  // a full chunk: whole registers in and out
-    const int *i = &P.i[q], *j = &P.j[q];
-    d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
-    d_prev = load_components(&s.last_d[3 * q]);
-    store_components(&s.last_d[3 * q], d);
-    dphi_i = gather_lanes(s.dphi.data(), i);
-    dphi_j = gather_lanes(s.dphi.data(), j);
-    fs = load_lanes(&P.fs[q]);
-    fn = load_lanes(&P.fn[q]);
-    cohesion = load_lanes(&P.cohesion[q]);
-    for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[q + l] == PairState::bonded ? -1 : 0;
-  } else {  // the last chunk: its last lanes repeat a pair
-    for (int l = 0; l < kLanes; ++l) {
-      const long p = q + std::min(l, count - 1);
-      const int i = P.i[p], j = P.j[p];
-      set_lane(d, l, E.u[j] - E.u[i]);
-      set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
-      set_lane(dphi_i, l, s.dphi[i]);
-      set_lane(dphi_j, l, s.dphi[j]);
-      set_lane(fs, l, P.fs[p]);
-      fn[l] = P.fn[p];
-      cohesion[l] = P.cohesion[p];
-      bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
-    }
-  }
-  const PairResult<LaneV> r =
-      pair_law(d, d_prev, dphi_i, dphi_j, bonded, cohesion, fn, fs, m, reading, dt);
-  if (count == kLanes) {
-    store_lanes(&P.fn[q], r.fn);
-    store_lanes(&P.fs[q], r.fs);
-    store_lanes(&P.f_on_i[q], r.f_on_i);
-    store_lanes(&P.m_on_ij[q], r.moment);
-  } else {
-    for (int l = 0; l < count; ++l) {
-      P.fn[q + l] = r.fn[l];
-      P.fs[q + l] = lane(r.fs, l);
-      P.f_on_i[q + l] = lane(r.f_on_i, l);
-      P.m_on_ij[q + l] = lane(r.moment, l);
-    }
-  }
-  // The ledger in pair order, summed in registers (a store to P.state or `mine` could alias
-  // `sum`). Friction and released energy are +-0 in chunks of intact bonds: adding a zero
-  // changes no sum (one that starts at +0 is never -0), so those lanes are passed over.
   double viscous = sum.viscous;
   for (int l = 0; l < count; ++l) viscous += r.viscous[l];
   sum.viscous = viscous;
@@ -304,17 +256,77 @@ template <RotationSlip reading>
                         r.break_fs[l], P.cohesion[p]});
       }
 }
+
+// kLanes pairs from q: gathered into lanes, pair_law<LaneV>, written back. Flattened: every
+// law is inlined here. d' comes from s.last_d (u_prev_j - u_prev_i, advance()), and the
+// chunk's d goes there for the next step.
+template <RotationSlip reading>
+[[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairConstants& m, double dt,
+                                 Partial& sum, std::vector<BreakEvent>& mine) {
+  const Elements& E = s.el;
+  Pairs& P = s.pairs;
+  const int *i = &P.i[q], *j = &P.j[q];
+  const LaneV d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
+  const LaneV d_prev = load_components(&s.last_d[3 * q]);
+  store_components(&s.last_d[3 * q], d);
+  LaneB bonded;
+  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[q + l] == PairState::bonded ? -1 : 0;
+  const PairResult<LaneV> r =
+      pair_law(d, d_prev, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
+               load_lanes(&P.cohesion[q]), load_lanes(&P.fn[q]), load_lanes(&P.fs[q]), m,
+               reading, dt);
+  store_lanes(&P.fn[q], r.fn);
+  store_lanes(&P.fs[q], r.fs);
+  store_lanes(&P.f_on_i[q], r.f_on_i);
+  store_lanes(&P.m_on_ij[q], r.moment);
+  book(s, q, kLanes, r, sum, mine);
+}
+
+// The last `count` < kLanes pairs from q, lane by lane (the last lanes repeat a pair), with d'
+// from u_prev.
+template <RotationSlip reading>
+void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double dt,
+               Partial& sum, std::vector<BreakEvent>& mine) {
+  const Elements& E = s.el;
+  Pairs& P = s.pairs;
+  LaneV d, d_prev, dphi_i, dphi_j, fs;
+  LaneS fn, cohesion;
+  LaneB bonded;
+  for (int l = 0; l < kLanes; ++l) {
+    const long p = q + std::min(l, count - 1);
+    const int i = P.i[p], j = P.j[p];
+    set_lane(d, l, E.u[j] - E.u[i]);
+    set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
+    set_lane(dphi_i, l, s.dphi[i]);
+    set_lane(dphi_j, l, s.dphi[j]);
+    set_lane(fs, l, P.fs[p]);
+    fn[l] = P.fn[p];
+    cohesion[l] = P.cohesion[p];
+    bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
+  }
+  const PairResult<LaneV> r =
+      pair_law(d, d_prev, dphi_i, dphi_j, bonded, cohesion, fn, fs, m, reading, dt);
+  for (int l = 0; l < count; ++l) {
+    P.fn[q + l] = r.fn[l];
+    P.fs[q + l] = lane(r.fs, l);
+    P.f_on_i[q + l] = lane(r.f_on_i, l);
+    P.m_on_ij[q + l] = lane(r.moment, l);
+  }
+  book(s, q, count, r, sum, mine);
+}
 }  // namespace
 
 void advance(Simulation& s) {
   const PairConstants m(s.cfg.material);
   const WallConstants wc(s.cfg.material, s.cfg.walls);
   // the reading is a constant inside the kernel, so its branches fold away
-  const auto chunk = s.cfg.model.rotation_slip == RotationSlip::contact_point
-                         ? pair_chunk<RotationSlip::contact_point>
-                     : s.cfg.model.rotation_slip == RotationSlip::unbonded_only
-                         ? pair_chunk<RotationSlip::unbonded_only>
-                         : pair_chunk<RotationSlip::relative_rotation>;
+  const RotationSlip rs = s.cfg.model.rotation_slip;
+  const auto chunk = rs == RotationSlip::contact_point   ? pair_chunk<RotationSlip::contact_point>
+                     : rs == RotationSlip::unbonded_only ? pair_chunk<RotationSlip::unbonded_only>
+                                                         : pair_chunk<RotationSlip::relative_rotation>;
+  const auto tail = rs == RotationSlip::contact_point   ? pair_tail<RotationSlip::contact_point>
+                    : rs == RotationSlip::unbonded_only ? pair_tail<RotationSlip::unbonded_only>
+                                                        : pair_tail<RotationSlip::relative_rotation>;
   const double dt = s.cfg.loading.dt;
   Elements& E = s.el;
   Pairs& P = s.pairs;
@@ -368,8 +380,9 @@ void advance(Simulation& s) {
     pair_shares.for_each(thread, threads, [&](long blk) {
       Partial sum;
       const long end = std::min(np, (blk + 1) * kBlock);
-      for (long q = blk * kBlock; q < end; q += kLanes)
-        chunk(s, q, static_cast<int>(std::min<long>(kLanes, end - q)), m, dt, sum, mine);
+      long q = blk * kBlock;
+      for (; q + kLanes <= end; q += kLanes) chunk(s, q, m, dt, sum, mine);
+      if (q < end) tail(s, q, static_cast<int>(end - q), m, dt, sum, mine);
       pair_part[blk] = sum;
     });
     if (!mine.empty()) {
