@@ -228,6 +228,26 @@ inline std::uint64_t word_print(const double* words, long k) {
   return b * (2 * static_cast<std::uint64_t>(k) + 1);
 }
 
+// Element e on wall w (gap = outward (z_wall - z_e)): the wall law, its state and energy terms
+// kept per element, and its force and moment added to F and M.
+void wall_contact(Simulation& s, long e, int w, double gap, double dzw, const WallConstants& wc,
+                  double dt, Vec3& F, Vec3& M) {
+  const Elements& E = s.el;
+  const Wall& W = s.walls[w];
+  WallContacts& C = s.wall_contacts[w];
+  const Vec3 du = E.u[e] - E.u_prev[e];
+  const double dgap = W.outward * (dzw - du.z());
+  const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, s.dphi[e], C.fs[e], wc, dt);
+  C.fn[e] = r.fn;
+  C.fs[e] = r.fs;
+  C.f[e] = r.force;
+  C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
+  C.viscous[e] = r.viscous;
+  C.friction[e] = r.friction;
+  F += r.force;
+  M += r.moment;
+}
+
 // The ledger and the break events of a chunk's first `count` pairs, in pair order. The sums are
 // held in registers (a store to P.state or `mine` could alias `sum`). Friction and released
 // energy are +-0 in chunks of intact bonds: adding a zero changes no sum (one that starts at
@@ -396,37 +416,32 @@ void advance(Simulation& s) {
     LeapfrogCheck check;
     element_shares.for_each(thread, threads, [&](long blk) {
       const long end = std::min(ne, (blk + 1) * kElementBlock);
+      // the loop's arrays and constants in locals: a store in a wall law could alias the
+      // Simulation's members, which would be reloaded for every element
+      const int* start = s.gather_start.data();
+      const int* entry = s.gather_pair.data();
+      const Vec3 *f_on_i = P.f_on_i.data(), *m_on_ij = P.m_on_ij.data(), *u = E.u.data();
+      Vec3 *force = E.force.data(), *moment = E.moment.data();
+      const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
+      const Wall walls[2] = {s.walls[0], s.walls[1]};
+      const double r0 = wc.r0;
       for (long e = blk * kElementBlock; e < end; ++e) {
-        const Vec3 du = E.u[e] - E.u_prev[e], &dphi = s.dphi[e];
         Vec3 F = Vec3::Zero(), M = Vec3::Zero();
         for (int w = 0; w < 2; ++w) {
-          const Wall& W = s.walls[w];
-          WallContacts& C = s.wall_contacts[w];
-          const double dzw = w == 0 ? dz0 : dz1;
-          const double gap = W.outward * (W.z - E.u[e].z());
+          const double gap = walls[w].outward * (walls[w].z - u[e].z());
           // apart now and at the last step: the contact's stored state is zero and stays so
-          if (gap >= wc.r0 && C.fn[e] == 0.0) continue;
+          if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
           walls_ran[blk] = 1;
-          const double dgap = W.outward * (dzw - du.z());
-          const WallStep r =
-              wall_law(gap, dgap, Vec3(0, 0, W.outward), du, dphi, C.fs[e], wc, dt);
-          C.fn[e] = r.fn;
-          C.fs[e] = r.fs;
-          C.f[e] = r.force;
-          C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
-          C.viscous[e] = r.viscous;
-          C.friction[e] = r.friction;
-          F += r.force;
-          M += r.moment;
+          wall_contact(s, e, w, gap, w == 0 ? dz0 : dz1, wc, dt, F, M);
         }
-        for (int k = s.gather_start[e]; k < s.gather_start[e + 1]; ++k) {
-          const int g = s.gather_pair[k];
+        for (int k = start[e]; k < start[e + 1]; ++k) {
+          const int g = entry[k];
           const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
-          F += (g > 0 ? 1.0 : -1.0) * P.f_on_i[p];  // -1 * f is exact: F - f, bitwise
-          M += P.m_on_ij[p];
+          F += (g > 0 ? 1.0 : -1.0) * f_on_i[p];  // -1 * f is exact: F - f, bitwise
+          M += m_on_ij[p];
         }
-        E.force[e] = F;
-        E.moment[e] = M;
+        force[e] = F;
+        moment[e] = M;
       }
       // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
       long e = blk * kElementBlock;
