@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <immintrin.h>
 
 #include "state.hpp"
 
@@ -203,13 +204,47 @@ inline void max_into(double& m, const LaneS& x) {
   for (int l = 0; l < kLanes; ++l) m = std::max(m, x[l]);
 }
 
-// v[idx[l]] in lane l (GCC loads each component straight into its lane: a masked broadcast;
-// an AVX-512 gather instruction measured no faster)
+// v[idx[l]] in lane l. With AVX-512: each vector's x y z as one masked 256-bit load (the
+// fourth double is not read), two per 512-bit register, then x and y, and z, picked out by
+// permutes: 8 loads and 11 shuffles per kLanes vectors. (With GCC's own code, a load per
+// double, the step loop is 2-9% slower; with AVX-512's gather instruction 17% slower.)
+#if defined(__AVX512F__)
+// GCC 12's headers pass an undefined vector to the masked builtins behind these intrinsics,
+// which -Wuninitialized reports at the call site
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 inline LaneV gather_lanes(const Vec3* v, const int* idx) {
+  static_assert(kLanes == 8, "one 512-bit register per component");
+  const auto two = [&](int l) {  // vectors idx[l] and idx[l + 1]: x y z 0 x y z 0
+    return _mm512_insertf64x4(
+        _mm512_castpd256_pd512(_mm256_maskz_loadu_pd(0x7, v[idx[l]].data())),
+        _mm256_maskz_loadu_pd(0x7, v[idx[l + 1]].data()), 1);
+  };
+  const __m512d p01 = two(0), p23 = two(2), p45 = two(4), p67 = two(6);
+  const __m512i pick_xy = _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0);  // x0..x3 y0..y3
+  const __m512i pick_z = _mm512_set_epi64(14, 10, 6, 2, 14, 10, 6, 2);  // z0..z3 twice
+  const __m512d xy0 = _mm512_permutex2var_pd(p01, pick_xy, p23),
+                xy4 = _mm512_permutex2var_pd(p45, pick_xy, p67),
+                z0 = _mm512_permutex2var_pd(p01, pick_z, p23),
+                z4 = _mm512_permutex2var_pd(p45, pick_z, p67);
+  const __m512d x = _mm512_shuffle_f64x2(xy0, xy4, 0x44),  // low halves: x0..x3 x4..x7
+      y = _mm512_shuffle_f64x2(xy0, xy4, 0xee),            // high halves
+      z = _mm512_shuffle_f64x2(z0, z4, 0x44);
+  LaneV r;
+  std::memcpy(&r.x, &x, sizeof x);
+  std::memcpy(&r.y, &y, sizeof y);
+  std::memcpy(&r.z, &z, sizeof z);
+  return r;
+}
+#pragma GCC diagnostic pop
+#else
+inline LaneV gather_lanes(const Vec3* v, const int* idx) {  // GCC: a masked broadcast per double
   LaneV r;
   for (int l = 0; l < kLanes; ++l) set_lane(r, l, v[idx[l]]);
   return r;
 }
+#endif
 
 }  // namespace rockdem
 

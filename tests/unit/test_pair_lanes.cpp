@@ -116,10 +116,19 @@ TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") 
       CHECK(same_bits(y[k], inside ? x[k] : 0.0));
     }
   }
-  int idx[kLanes];
-  for (int l = 0; l < kLanes; ++l) idx[l] = static_cast<int>((7 * l + 3) % v.size());
-  const LaneV g = gather_lanes(v.data(), idx);
-  for (int l = 0; l < kLanes; ++l) CHECK(same_bits(lane(g, l), v[idx[l]]));
+  // gathers: scattered, repeated, the first and the last vector of the array (whose storage
+  // ends there: nothing past its z may be read), descending
+  const int n = static_cast<int>(v.size());
+  for (int pattern = 0; pattern < 4; ++pattern) {
+    int idx[kLanes];
+    for (int l = 0; l < kLanes; ++l)
+      idx[l] = pattern == 0 ? (7 * l + 3) % n
+               : pattern == 1 ? n - 1
+               : pattern == 2 ? (l % 2 ? n - 1 : 0)
+                              : n - 1 - 3 * l;
+    const LaneV g = gather_lanes(v.data(), idx);
+    for (int l = 0; l < kLanes; ++l) CHECK(same_bits(lane(g, l), v[idx[l]]));
+  }
 }
 
 // The step loop integrates eq. (1) on kLanes elements at once (leapfrog<LaneV>) and on the
