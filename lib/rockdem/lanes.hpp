@@ -130,6 +130,17 @@ inline LaneS load_lanes(const double* x) {
 }
 inline void store_lanes(double* x, const LaneS& a) { std::memcpy(x, &a, sizeof a); }
 
+// kLanes vectors held by component (the x of all lanes, then y, then z: 3 kLanes doubles),
+// and back: three register loads or stores, no shuffles
+inline LaneV load_components(const double* c) {
+  return {load_lanes(c), load_lanes(c + kLanes), load_lanes(c + 2 * kLanes)};
+}
+inline void store_components(double* c, const LaneV& v) {
+  store_lanes(c, v.x);
+  store_lanes(c + kLanes, v.y);
+  store_lanes(c + 2 * kLanes, v.z);
+}
+
 // kLanes consecutive vectors v[0 .. kLanes) (3 kLanes doubles), and back: three register loads
 // or stores and a transpose by shuffles. Double k of the array is component k % 3 of lane k / 3.
 namespace detail {
@@ -161,16 +172,21 @@ inline LaneB mask(const std::int64_t (&m)[kLanes]) {
 }
 }  // namespace detail
 
-inline LaneV load_lanes(const Vec3* v) {
-  const LaneS a[3] = {load_lanes(v->data()), load_lanes(v->data() + kLanes),
-                      load_lanes(v->data() + 2 * kLanes)};
+// kLanes vectors as they lie in memory (x, y, z, x, ...: 3 kLanes doubles in three registers),
+// and back; for laws that act on each component alike
+inline LaneV load_as_stored(const Vec3* v) { return load_components(v->data()); }
+inline void store_as_stored(Vec3* v, const LaneV& x) { store_components(v->data(), x); }
+// kLanes vectors loaded as stored, in lanes
+inline LaneV in_lanes(const LaneV& a) {
   const auto& t = detail::kTranspose.to_lanes;
+  const LaneS c[3] = {a.x, a.y, a.z};
   LaneS r[3];
-  for (int c = 0; c < 3; ++c)
-    r[c] = __builtin_shuffle(__builtin_shuffle(a[0], a[1], detail::mask(t[c][0])), a[2],
-                             detail::mask(t[c][1]));
+  for (int k = 0; k < 3; ++k)
+    r[k] = __builtin_shuffle(__builtin_shuffle(c[0], c[1], detail::mask(t[k][0])), c[2],
+                             detail::mask(t[k][1]));
   return {r[0], r[1], r[2]};
 }
+inline LaneV load_lanes(const Vec3* v) { return in_lanes(load_as_stored(v)); }
 inline void store_lanes(Vec3* v, const LaneV& x) {
   const auto& t = detail::kTranspose.to_memory;
   LaneS a[3];
@@ -180,23 +196,14 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 
-// kLanes vectors held by component (the x of all lanes, then y, then z: 3 kLanes doubles),
-// and back: three register loads or stores, no shuffles
-inline LaneV load_components(const double* c) {
-  return {load_lanes(c), load_lanes(c + kLanes), load_lanes(c + 2 * kLanes)};
-}
-inline void store_components(double* c, const LaneV& v) {
-  store_lanes(c, v.x);
-  store_lanes(c + kLanes, v.y);
-  store_lanes(c + 2 * kLanes, v.z);
-}
-
-// the same, named by the vector type: one vector (V = Vec3) or kLanes of them (V = LaneV)
+// For a law that acts on each component alike, named by the vector type: one vector (V = Vec3)
+// or kLanes of them as stored (V = LaneV), in and out, and such a value in lanes
 template <class V> V load(const Vec3* v);
 template <> inline Vec3 load<Vec3>(const Vec3* v) { return *v; }
-template <> inline LaneV load<LaneV>(const Vec3* v) { return load_lanes(v); }
+template <> inline LaneV load<LaneV>(const Vec3* v) { return load_as_stored(v); }
 inline void store(Vec3* v, const Vec3& x) { *v = x; }
-inline void store(Vec3* v, const LaneV& x) { store_lanes(v, x); }
+inline void store(Vec3* v, const LaneV& x) { store_as_stored(v, x); }
+inline const Vec3& in_lanes(const Vec3& v) { return v; }
 
 // m = max(m, x) for each lane in order
 inline void max_into(double& m, double x) { m = std::max(m, x); }

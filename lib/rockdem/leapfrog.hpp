@@ -6,7 +6,11 @@
 //   phi(t + dt) = phi(t) + dt omega(t + dt/2), phi_prev <- phi(t)
 // From the force and moment gathered in E.force and E.moment. Run on one element (V = Vec3)
 // or on kLanes consecutive elements at once (V = LaneV), with the same operations in the same
-// order, so an element's new state is bitwise the same either way.
+// order, so an element's new state is bitwise the same either way. The update treats every
+// component alike, so on kLanes elements it runs on the doubles as they lie in memory (no
+// transposes, lanes.hpp); only the displacement's length takes each element's x, y, z into
+// one lane. The finiteness check sums squares across components: a NaN or inf anywhere
+// makes its lane's sum NaN either way.
 #pragma once
 #include "lanes.hpp"
 
@@ -35,7 +39,7 @@ void leapfrog(Elements& E, const std::vector<Vec3>& u_at_search, long e, double 
   // x - x is 0 where x is finite and NaN where it is not
   const V a = u_new - u_new, b = F - F, c = M - M;
   if (!all(S(dot(a, a) + dot(b, b) + dot(c, c)) == 0.0)) check.non_finite = true;
-  const V off = u_new - load<V>(&u_at_search[e]);
+  const V off = in_lanes(V(u_new - load<V>(&u_at_search[e])));
   max_into(check.moved2, dot(off, off));
 }
 

@@ -161,14 +161,16 @@ TEST_CASE("leapfrog on lanes gives the one-element results bit for bit", "[lanes
   CHECK_FALSE(in_lanes.non_finite);
   CHECK_FALSE(one_by_one.non_finite);
 
+  // every component of every lane (the lane update runs on the doubles as stored)
   for (int l = 0; l < kLanes; ++l)
-    for (int what = 0; what < 3; ++what) {
-      Elements c = b;
-      const double bad = what == 1 ? std::numeric_limits<double>::infinity()
-                                   : std::numeric_limits<double>::quiet_NaN();
-      (what == 0 ? c.u : what == 1 ? c.force : c.moment)[l].y() = bad;
-      LeapfrogCheck check;
-      leapfrog<LaneV>(c, at_search, 0, dt_over_m0, dt_over_I0, dt, check);
-      CHECK(check.non_finite);
-    }
+    for (int what = 0; what < 3; ++what)
+      for (int k = 0; k < 3; ++k) {
+        Elements c = b;
+        const double bad = what == 1 ? std::numeric_limits<double>::infinity()
+                                     : std::numeric_limits<double>::quiet_NaN();
+        (what == 0 ? c.u : what == 1 ? c.force : c.moment)[l][k] = bad;
+        LeapfrogCheck check;
+        leapfrog<LaneV>(c, at_search, 0, dt_over_m0, dt_over_I0, dt, check);
+        CHECK(check.non_finite);
+      }
 }
