@@ -535,9 +535,10 @@ Observation observe(const Simulation& s) {
                             0.5 * C.fs[e].squaredNorm() / (kw * m.ks);
   }
   o.max_rotation_deg = std::sqrt(max_phi2) * 180.0 / M_PI;
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    if (P.state[p] == PairState::bonded) ++o.intact_bonds;
-    else if (P.fn[p] > 0.0) ++o.contacts;
+  for (std::size_t p = 0; p < P.size(); ++p) {  // counted without branches: after fracture
+    const bool bonded = P.state[p] == PairState::bonded;  // the states are mixed at random
+    o.intact_bonds += bonded;
+    o.contacts += !bonded && P.fn[p] > 0.0;
   }
   // the pairs' energies kLanes at a time (bitwise each pair's own), added in pair order
   std::size_t p = 0;
