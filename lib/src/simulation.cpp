@@ -340,13 +340,14 @@ void advance(Simulation& s) {
   const PairConstants m(s.cfg.material);
   const WallConstants wc(s.cfg.material, s.cfg.walls);
   // the reading is a constant inside the kernel, so its branches fold away
-  const RotationSlip rs = s.cfg.model.rotation_slip;
-  const auto chunk = rs == RotationSlip::contact_point   ? pair_chunk<RotationSlip::contact_point>
-                     : rs == RotationSlip::unbonded_only ? pair_chunk<RotationSlip::unbonded_only>
-                                                         : pair_chunk<RotationSlip::relative_rotation>;
-  const auto tail = rs == RotationSlip::contact_point   ? pair_tail<RotationSlip::contact_point>
-                    : rs == RotationSlip::unbonded_only ? pair_tail<RotationSlip::unbonded_only>
-                                                        : pair_tail<RotationSlip::relative_rotation>;
+  using R = RotationSlip;
+  const R rs = s.cfg.model.rotation_slip;
+  const auto chunk = rs == R::contact_point   ? pair_chunk<R::contact_point>
+                     : rs == R::unbonded_only ? pair_chunk<R::unbonded_only>
+                                              : pair_chunk<R::relative_rotation>;
+  const auto tail = rs == R::contact_point   ? pair_tail<R::contact_point>
+                    : rs == R::unbonded_only ? pair_tail<R::unbonded_only>
+                                             : pair_tail<R::relative_rotation>;
   const double dt = s.cfg.loading.dt;
   Elements& E = s.el;
   Pairs& P = s.pairs;
