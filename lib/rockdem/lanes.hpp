@@ -172,11 +172,8 @@ inline LaneB mask(const std::int64_t (&m)[kLanes]) {
 }
 }  // namespace detail
 
-// kLanes vectors as they lie in memory (x, y, z, x, ...: 3 kLanes doubles in three registers),
-// and back; for laws that act on each component alike
-inline LaneV load_as_stored(const Vec3* v) { return load_components(v->data()); }
-inline void store_as_stored(Vec3* v, const LaneV& x) { store_components(v->data(), x); }
-// kLanes vectors loaded as stored, in lanes
+// kLanes vectors loaded as they lie in memory (load_components(v->data()): x, y, z, x, ... in
+// three registers), in lanes
 inline LaneV in_lanes(const LaneV& a) {
   const auto& t = detail::kTranspose.to_lanes;
   const LaneS c[3] = {a.x, a.y, a.z};
@@ -186,7 +183,7 @@ inline LaneV in_lanes(const LaneV& a) {
                              detail::mask(t[k][1]));
   return {r[0], r[1], r[2]};
 }
-inline LaneV load_lanes(const Vec3* v) { return in_lanes(load_as_stored(v)); }
+inline LaneV load_lanes(const Vec3* v) { return in_lanes(load_components(v->data())); }
 inline void store_lanes(Vec3* v, const LaneV& x) {
   const auto& t = detail::kTranspose.to_memory;
   LaneS a[3];
@@ -197,12 +194,12 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
 }
 
 // For a law that acts on each component alike, named by the vector type: one vector (V = Vec3)
-// or kLanes of them as stored (V = LaneV), in and out, and such a value in lanes
+// or kLanes of them as they lie in memory (V = LaneV), in and out, and such a value in lanes
 template <class V> V load(const Vec3* v);
 template <> inline Vec3 load<Vec3>(const Vec3* v) { return *v; }
-template <> inline LaneV load<LaneV>(const Vec3* v) { return load_as_stored(v); }
+template <> inline LaneV load<LaneV>(const Vec3* v) { return load_components(v->data()); }
 inline void store(Vec3* v, const Vec3& x) { *v = x; }
-inline void store(Vec3* v, const LaneV& x) { store_as_stored(v, x); }
+inline void store(Vec3* v, const LaneV& x) { store_components(v->data(), x); }
 inline const Vec3& in_lanes(const Vec3& v) { return v; }
 
 // m = max(m, x) for each lane in order
@@ -246,7 +243,7 @@ inline LaneV gather_lanes(const Vec3* v, const int* idx) {
 }
 #pragma GCC diagnostic pop
 #else
-inline LaneV gather_lanes(const Vec3* v, const int* idx) {  // GCC: a masked broadcast per double
+inline LaneV gather_lanes(const Vec3* v, const int* idx) {  // GCC: a load per double
   LaneV r;
   for (int l = 0; l < kLanes; ++l) set_lane(r, l, v[idx[l]]);
   return r;

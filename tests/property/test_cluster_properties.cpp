@@ -96,8 +96,8 @@ TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also
     ClusterSpec spec;
     spec.speed = 0.02;
     spec.random_reading = true;
-    spec.sites_min = 4;  // at least 32 elements and 84 bonds: many chunks of lanes, whatever
-    spec.sites_max = 5;  // the SIMD width, and a last chunk that may be short
+    spec.sites_min = 4;  // 32 or more elements and 108 or more bonds: many chunks of lanes,
+    spec.sites_max = 5;  // whatever the SIMD width, and a last chunk that may be short
     const Cluster k = *cluster(spec);
     Simulation s = start(k);
     const CaseConfig& cfg = s.cfg;
