@@ -61,14 +61,14 @@ void add_viscous_and_moment(PairResult<V>& out, const PairKinematics<V>& k, cons
   out.viscous = select(interacting, work, zero<S>());
 }
 
+// from the kinematics of the step (pair_kinematics(d, d'))
 template <class V>
 PairResult<V> pair_law(
-    const V& d, const V& d_prev, const V& dphi_i, const V& dphi_j, const MaskOf<V>& bonded,
+    const PairKinematics<V>& k, const V& dphi_i, const V& dphi_j, const MaskOf<V>& bonded,
     const ScalarOf<V>& cohesion, const ScalarOf<V>& fn_prev, const V& fs_prev,
     const PairConstants& m, RotationSlip reading, double dt) {
   using S = ScalarOf<V>;
   using B = MaskOf<V>;
-  const PairKinematics<V> k = pair_kinematics(d, d_prev);
   const V spin = dphi_i + dphi_j;
   const S twist = 0.5 * dot(spin, k.n);
   const V fs_turned = rotate_shear_history(fs_prev, k.n_prev, k.n, twist);
@@ -108,6 +108,16 @@ PairResult<V> pair_law(
   }
   add_viscous_and_moment(out, k, select(intact, rot_bond, rot_contact), intact || touching, m, dt);
   return out;
+}
+
+// from d and d' (eqs. 4-5)
+template <class V>
+PairResult<V> pair_law(
+    const V& d, const V& d_prev, const V& dphi_i, const V& dphi_j, const MaskOf<V>& bonded,
+    const ScalarOf<V>& cohesion, const ScalarOf<V>& fn_prev, const V& fs_prev,
+    const PairConstants& m, RotationSlip reading, double dt) {
+  return pair_law(pair_kinematics(d, d_prev), dphi_i, dphi_j, bonded, cohesion, fn_prev, fs_prev,
+                  m, reading, dt);
 }
 
 // One pair with its state (tests, verification): the law's result and the state after the

@@ -277,22 +277,29 @@ void book(Simulation& s, long q, int count, const PairResult<LaneV>& r, Partial&
       }
 }
 
-// kLanes pairs from q: gathered into lanes, pair_law<LaneV>, written back. Flattened: every
-// law is inlined here. d' comes from s.last_d (u_prev_j - u_prev_i, advance()), and the
-// chunk's d goes there for the next step.
-template <RotationSlip reading>
-[[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairConstants& m, double dt,
-                                 Partial& sum, std::vector<BreakEvent>& mine) {
+// kLanes pairs from q in lanes: their kinematics (eqs. 2-5), then pair_law<LaneV> and the results
+// written back. Flattened: every law is inlined here. d' comes from s.last_d
+// (u_prev_j - u_prev_i, advance()), and the chunk's d goes there for the next step.
+[[gnu::flatten]] PairKinematics<LaneV> chunk_kinematics(Simulation& s, long q) {
   const Elements& E = s.el;
-  Pairs& P = s.pairs;
+  const Pairs& P = s.pairs;
   const int *i = &P.i[q], *j = &P.j[q];
   const LaneV d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
   const LaneV d_prev = load_components(&s.last_d[3 * q]);
   store_components(&s.last_d[3 * q], d);
+  return pair_kinematics(d, d_prev);
+}
+
+template <RotationSlip reading>
+[[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairKinematics<LaneV>& k,
+                                 const PairConstants& m, double dt, Partial& sum,
+                                 std::vector<BreakEvent>& mine) {
+  Pairs& P = s.pairs;
+  const int *i = &P.i[q], *j = &P.j[q];
   LaneB bonded;
   for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[q + l] == PairState::bonded ? -1 : 0;
   const PairResult<LaneV> r =
-      pair_law(d, d_prev, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
+      pair_law(k, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
                load_lanes(&P.cohesion[q]), load_lanes(&P.fn[q]), load_lanes(&P.fs[q]), m,
                reading, dt);
   store_lanes(&P.fn[q], r.fn);
@@ -402,7 +409,14 @@ void advance(Simulation& s) {
       Partial sum;
       const long end = std::min(np, (blk + 1) * kBlock);
       long q = blk * kBlock;
-      for (; q + kLanes <= end; q += kLanes) chunk(s, q, m, dt, sum, mine);
+      // the block's full chunks in two passes, kinematics and then the rest of the law: each
+      // pass's body is short enough for the CPU to overlap the long chains of square roots and
+      // divisions of consecutive chunks (in one pass, 8% slower on one thread)
+      const long full = (end - q) / kLanes;
+      PairKinematics<LaneV> k[kBlock / kLanes];
+      for (long c = 0; c < full; ++c) k[c] = chunk_kinematics(s, q + c * kLanes);
+      for (long c = 0; c < full; ++c) chunk(s, q + c * kLanes, k[c], m, dt, sum, mine);
+      q += full * kLanes;
       if (q < end) tail(s, q, static_cast<int>(end - q), m, dt, sum, mine);
       pair_part[blk] = sum;
     });
