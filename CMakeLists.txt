@@ -10,6 +10,10 @@ endif()
 
 option(ROCKDEM_WERROR "Treat warnings as errors (CI)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# No FMA contraction anywhere, whatever CXXFLAGS say (-march=native, say): the one-pair laws
+# are inline functions that every file compiles, the linker keeps one copy, and the step
+# loop's lanes must round as that copy does (tests/unit/test_pair_lanes.cpp).
+add_compile_options(-ffp-contract=off)
 if(ROCKDEM_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -21,15 +21,15 @@ add_dependencies(rockdem rockdem_version)
 target_include_directories(rockdem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
                               PRIVATE toml11::toml11)
-# -ffp-contract=off: no FMA contraction, so every rounding is the source's (the pair law on
-# lanes is bitwise the one-pair law, with or without ROCKDEM_NATIVE).
-target_compile_options(rockdem PRIVATE -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3>)
+# (-ffp-contract=off for every file, top-level CMakeLists.txt: every rounding is the source's,
+# so the pair law on lanes is bitwise the one-pair law, with or without ROCKDEM_NATIVE.)
+target_compile_options(rockdem PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)
 # The step loop (simulation.cpp) for this machine's CPU, so the pair lanes run as AVX-512/AVX2.
 # Only that file: the rest need no wide SIMD (and Eigen's AVX-512 paths warn under GCC 12).
 # -Wno-psabi: GCC notes that 64-byte lane vectors pass differently between CPUs; the lane
 # code is inlined into the step loop and never called across files.
 option(ROCKDEM_NATIVE "Build the step loop for this machine's CPU (-march=native)" ON)
-set(ROCKDEM_LANE_FLAGS -fno-math-errno -ffp-contract=off -Wno-psabi
+set(ROCKDEM_LANE_FLAGS -fno-math-errno -Wno-psabi
     $<$<BOOL:${ROCKDEM_NATIVE}>:-march=native> CACHE INTERNAL "")
 set_source_files_properties(src/simulation.cpp PROPERTIES COMPILE_OPTIONS "${ROCKDEM_LANE_FLAGS}")
 

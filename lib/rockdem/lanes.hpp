@@ -193,6 +193,77 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 
+// The eight doubles of a PairForce (f_on_i, 0, m_on_ij, 0), as one value: one instruction
+// per operation where the CPU has 512-bit registers, two or four otherwise
+typedef double Record __attribute__((vector_size(64)));
+inline Record load_record(const PairForce* r) {
+  Record a;
+  std::memcpy(&a, r, sizeof a);
+  return a;
+}
+// the records of kLanes consecutive pairs from their force and moment in lanes: the eight rows
+// (x y z 0 of each) transposed in blocks of kLanes by butterfly shuffles (stage s swaps the
+// off-diagonal blocks of size 2^s), then one store per kLanes doubles
+namespace detail {
+struct ButterflyMasks {
+  std::int64_t low[3][kLanes], high[3][kLanes];
+  constexpr ButterflyMasks() : low{}, high{} {
+    for (int s = 0; (1 << s) < kLanes; ++s)
+      for (int c = 0; c < kLanes; ++c) {
+        const int h = 1 << s;
+        low[s][c] = (c & h) ? kLanes + c - h : c;
+        high[s][c] = (c & h) ? kLanes + c : c + h;
+      }
+  }
+};
+inline constexpr ButterflyMasks kButterfly{};
+}  // namespace detail
+#if defined(__AVX512F__)
+#pragma GCC diagnostic push  // GCC 12's masked intrinsics, as at gather_lanes() below
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
+  // x y z 0 of lanes 2k and 2k + 1 in h[k]
+  const auto halves = [](const LaneV& v, __m512d h[4]) {
+    __m512d x, y, z;
+    std::memcpy(&x, &v.x, sizeof x);
+    std::memcpy(&y, &v.y, sizeof y);
+    std::memcpy(&z, &v.z, sizeof z);
+    const __m512d xy0 = _mm512_permutex2var_pd(x, _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0), y),
+                  xy4 = _mm512_permutex2var_pd(x, _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4), y);
+    h[0] = _mm512_maskz_permutex2var_pd(0x77, xy0, _mm512_set_epi64(0, 9, 3, 2, 0, 8, 1, 0), z);
+    h[1] = _mm512_maskz_permutex2var_pd(0x77, xy0, _mm512_set_epi64(0, 11, 7, 6, 0, 10, 5, 4), z);
+    h[2] = _mm512_maskz_permutex2var_pd(0x77, xy4, _mm512_set_epi64(0, 13, 3, 2, 0, 12, 1, 0), z);
+    h[3] = _mm512_maskz_permutex2var_pd(0x77, xy4, _mm512_set_epi64(0, 15, 7, 6, 0, 14, 5, 4), z);
+  };
+  __m512d a[4], b[4];
+  halves(f, a);
+  halves(m, b);
+  double* d = reinterpret_cast<double*>(out);
+  for (int k = 0; k < 4; ++k) {
+    _mm512_storeu_pd(d + 16 * k, _mm512_shuffle_f64x2(a[k], b[k], 0x44));
+    _mm512_storeu_pd(d + 16 * k + 8, _mm512_shuffle_f64x2(a[k], b[k], 0xee));
+  }
+}
+#pragma GCC diagnostic pop
+#else
+inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
+  LaneS row[8] = {f.x, f.y, f.z, LaneS{}, m.x, m.y, m.z, LaneS{}};
+  for (int s = 0; (1 << s) < kLanes; ++s) {
+    const int h = 1 << s;
+    for (int a = 0; a < 8; ++a)
+      if (!((a % kLanes) & h)) {
+        const LaneS low = __builtin_shuffle(row[a], row[a + h], detail::mask(detail::kButterfly.low[s]));
+        row[a + h] = __builtin_shuffle(row[a], row[a + h], detail::mask(detail::kButterfly.high[s]));
+        row[a] = low;
+      }
+  }
+  // row b kLanes + l: doubles b kLanes .. of record l
+  double* d = reinterpret_cast<double*>(out);
+  for (int a = 0; a < 8; ++a) store_lanes(d + 8 * (a % kLanes) + kLanes * (a / kLanes), row[a]);
+}
+#endif
+
 // For a law that acts on each component alike, named by the vector type: one vector (V = Vec3)
 // or kLanes of them as they lie in memory (V = LaneV), in and out, and such a value in lanes
 template <class V> V load(const Vec3* v);

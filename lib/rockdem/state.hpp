@@ -27,6 +27,16 @@ struct Elements {
   void resize(std::size_t n);
 };
 
+// The per-step result of the pair law that its two elements gather: one 64-byte record, a
+// cache line, per pair, so an element reads each of its pairs with one load.
+struct alignas(64) PairForce {
+  Vec3 f_on_i = Vec3::Zero();   // total force on i from j (elastic + viscous), N; j gets -f_on_i
+  double pad_f = 0.0;
+  Vec3 m_on_ij = Vec3::Zero();  // moment on i and on j (equal, eq. 19), N m
+  double pad_m = 0.0;
+};
+static_assert(sizeof(PairForce) == 64 && alignof(Vec3) == 8, "f_on_i, 0, m_on_ij, 0");
+
 enum class PairState : std::uint8_t { bonded, broken, contact };
 
 struct Pairs {
@@ -35,9 +45,7 @@ struct Pairs {
   std::vector<double> cohesion;  // c of the bond, N (0 for contacts)
   std::vector<double> fn;        // normal force, compression positive, N
   std::vector<Vec3> fs;          // shear force on i from j, N (history, in the tangent plane)
-  // per-step results of the pair law, gathered onto the elements
-  std::vector<Vec3> f_on_i;      // total force on i from j (elastic + viscous), N
-  std::vector<Vec3> m_on_ij;     // moment on i and on j (equal, eq. 19), N m
+  std::vector<PairForce> force;   // this step's results of the pair law, gathered onto elements
   std::size_t bonds_initial = 0;
 
   std::size_t size() const { return i.size(); }

@@ -139,8 +139,7 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
   }
   r.pod(magic);
   r.need(magic == kMagic);
-  s.pairs.f_on_i.assign(s.pairs.size(), Vec3::Zero());
-  s.pairs.m_on_ij.assign(s.pairs.size(), Vec3::Zero());
+  s.pairs.force.assign(s.pairs.size(), PairForce{});
   rebuild_gather(s);
 }
 

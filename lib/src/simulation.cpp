@@ -27,8 +27,7 @@ void Pairs::resize(std::size_t n) {
   cohesion.resize(n, 0.0);
   fn.resize(n, 0.0);
   fs.resize(n, Vec3::Zero());
-  f_on_i.resize(n, Vec3::Zero());
-  m_on_ij.resize(n, Vec3::Zero());
+  force.resize(n);
 }
 void WallContacts::resize(std::size_t n) {
   fs.assign(n, Vec3::Zero());
@@ -218,6 +217,8 @@ class Shares {
   std::vector<Share> share_;
 };
 constexpr long kElementBlock = 128;  // elements per block of the element loop
+// a pair's record as gathered by element i (index 0) and by element j (index 1)
+constexpr Record kSideSign[2] = {{1, 1, 1, 1, 1, 1, 1, 1}, {-1, -1, -1, -1, 1, 1, 1, 1}};
 
 // Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
 // in any order) into a fingerprint that changes whenever any one word changes (odd weights
@@ -304,8 +305,7 @@ template <RotationSlip reading>
                reading, dt);
   store_lanes(&P.fn[q], r.fn);
   store_lanes(&P.fs[q], r.fs);
-  store_lanes(&P.f_on_i[q], r.f_on_i);
-  store_lanes(&P.m_on_ij[q], r.moment);
+  store_records(&P.force[q], r.f_on_i, r.moment);
   book(s, q, kLanes, r, sum, mine);
 }
 
@@ -336,8 +336,8 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
   for (int l = 0; l < count; ++l) {
     P.fn[q + l] = r.fn[l];
     P.fs[q + l] = lane(r.fs, l);
-    P.f_on_i[q + l] = lane(r.f_on_i, l);
-    P.m_on_ij[q + l] = lane(r.moment, l);
+    P.force[q + l].f_on_i = lane(r.f_on_i, l);
+    P.force[q + l].m_on_ij = lane(r.moment, l);
   }
   book(s, q, count, r, sum, mine);
 }
@@ -435,7 +435,8 @@ void advance(Simulation& s) {
       // Simulation's members, which would be reloaded for every element
       const int* start = s.gather_start.data();
       const int* entry = s.gather_pair.data();
-      const Vec3 *f_on_i = P.f_on_i.data(), *m_on_ij = P.m_on_ij.data(), *u = E.u.data();
+      const PairForce* pair_force = P.force.data();
+      const Vec3* u = E.u.data();
       Vec3 *force = E.force.data(), *moment = E.moment.data();
       const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
       const Wall walls[2] = {s.walls[0], s.walls[1]};
@@ -449,14 +450,15 @@ void advance(Simulation& s) {
           walls_ran[blk] = 1;
           wall_contact(s, e, w, gap, w == 0 ? dz0 : dz1, wc, dt, F, M);
         }
+        // F and M side by side (Record, lanes.hpp), each pair's record added whole, its force
+        // with the side's sign: -1 * f is exact, so F + -f is F - f, bitwise
+        Record sum = {F.x(), F.y(), F.z(), 0.0, M.x(), M.y(), M.z(), 0.0};
         for (int k = start[e]; k < start[e + 1]; ++k) {
           const int g = entry[k];
-          const std::size_t p = static_cast<std::size_t>(std::abs(g) - 1);
-          F += (g > 0 ? 1.0 : -1.0) * f_on_i[p];  // -1 * f is exact: F - f, bitwise
-          M += m_on_ij[p];
+          sum += kSideSign[g < 0] * load_record(&pair_force[std::abs(g) - 1]);
         }
-        force[e] = F;
-        moment[e] = M;
+        force[e] = Vec3(sum[0], sum[1], sum[2]);
+        moment[e] = Vec3(sum[4], sum[5], sum[6]);
       }
       // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
       long e = blk * kElementBlock;

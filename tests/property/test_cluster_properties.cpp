@@ -48,7 +48,7 @@ double angular_scale(const Simulation& s) {
 double max_pair_force(const Simulation& s) {
   double f = 0.0;
   for (std::size_t p = 0; p < s.pairs.size(); ++p)
-    f = std::max({f, s.pairs.f_on_i[p].norm(), std::abs(s.pairs.fn[p]), s.pairs.fs[p].norm()});
+    f = std::max({f, s.pairs.force[p].f_on_i.norm(), std::abs(s.pairs.fn[p]), s.pairs.fs[p].norm()});
   return f;
 }
 
@@ -121,8 +121,8 @@ TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also
       advance(s);
       RC_PRE(s.searches == searches);  // the pair list is the one the forces were computed for
       for (std::size_t p = 0; p < before.size(); ++p) {  // exact: the same law, the same numbers
-        RC_ASSERT(s.pairs.f_on_i[p] == want[p].f_on_i);
-        RC_ASSERT(s.pairs.m_on_ij[p] == want[p].moment);
+        RC_ASSERT(s.pairs.force[p].f_on_i == want[p].f_on_i);
+        RC_ASSERT(s.pairs.force[p].m_on_ij == want[p].moment);
         RC_ASSERT(s.pairs.fn[p] == want[p].fn);
         RC_ASSERT(s.pairs.fs[p] == want[p].fs);
       }
@@ -158,7 +158,7 @@ TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its ang
       RC_ASSERT(s.searches == 1);  // slow enough that no new pair appears: f_on_i is complete
       double gross = 0.0, speeds = 0.0;
       for (std::size_t e = 0; e < s.el.size(); ++e) speeds += m.m0 * s.el.v[e].norm();
-      for (std::size_t q = 0; q < s.pairs.size(); ++q) gross += 2.0 * s.pairs.f_on_i[q].norm();
+      for (std::size_t q = 0; q < s.pairs.size(); ++q) gross += 2.0 * s.pairs.force[q].f_on_i.norm();
       RC_ASSERT((momentum(s) - p0).norm() <= 64.0 * eps * (speeds + dt * gross));
       if (!angular) continue;
       Vec3 torque = Vec3::Zero();
@@ -166,7 +166,7 @@ TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its ang
       for (std::size_t q = 0; q < s.pairs.size(); ++q) {
         const Vec3 d = u[s.pairs.j[q]] - u[s.pairs.i[q]];
         const Vec3 n = d.normalized();
-        const Vec3 f = s.pairs.f_on_i[q];
+        const Vec3 f = s.pairs.force[q].f_on_i;
         const Vec3 ft = f - f.dot(n) * n;
         torque += (2.0 * m.r0 - d.norm()) * n.cross(ft);
         bound += std::abs(d.norm() - 2.0 * m.r0) * ft.norm();
@@ -196,7 +196,7 @@ TEST_CASE("property 2: angular momentum is conserved to round-off where every pa
     double arm_scale = 0.0;
     for (std::size_t q = 0; q < s.pairs.size(); ++q)
       arm_scale += (s.el.u_prev[s.pairs.i[q]].norm() + s.el.u_prev[s.pairs.j[q]].norm() +
-                    2.0 * k.cfg.material.r0) * s.pairs.f_on_i[q].norm();
+                    2.0 * k.cfg.material.r0) * s.pairs.force[q].f_on_i.norm();
     const double tol = 64.0 * eps * (scale0 + angular_scale(s) + k.cfg.loading.dt * arm_scale);
     RC_ASSERT((angular_momentum(s) - l0).norm() <= tol);
   });
@@ -281,7 +281,7 @@ TEST_CASE("property 3b: a rigid motion increment of a bonded cluster produces no
       const double tol = 1e3 * eps * (m.kn + m.ks + (m.an() + m.as()) / dt) * dist;
       RC_ASSERT(std::abs(s.pairs.fn[p]) <= m.kn * dn_bound + tol);
       RC_ASSERT(s.pairs.fs[p].norm() <= m.ks * slip_bound + tol);
-      RC_ASSERT(s.pairs.f_on_i[p].norm() <= m.kn * dn_bound + m.ks * slip_bound +
+      RC_ASSERT(s.pairs.force[p].f_on_i.norm() <= m.kn * dn_bound + m.ks * slip_bound +
                                                (m.an() * dn_bound + m.as() * slip_bound) / dt + tol);
     }
   });

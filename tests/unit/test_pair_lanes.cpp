@@ -91,7 +91,8 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
 }
 
 // The step loop moves pair data with load_lanes/store_lanes (consecutive pairs, a transpose by
-// shuffles) and gather_lanes (elements by index): the lanes must hold exactly the vectors
+// shuffles), gather_lanes (elements by index) and store_records/load_record (the pairs'
+// forces and moments for the element gather): the lanes must hold exactly the vectors
 // set_lane() would put there, and memory must get back exactly what lane() reads.
 TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") {
   std::mt19937_64 rng(7);
@@ -128,6 +129,23 @@ TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") 
                               : n - 1 - 3 * l;
     const LaneV g = gather_lanes(v.data(), idx);
     for (int l = 0; l < kLanes; ++l) CHECK(same_bits(lane(g, l), v[idx[l]]));
+  }
+  // records: kLanes forces and moments into PairForce records (a transpose), and a record back
+  // as one Record (f_on_i, 0, m_on_ij, 0); the records around are left as they were
+  const LaneV f = load_lanes(&v[0]), m = load_lanes(&v[2 * kLanes]);
+  std::vector<PairForce> rec(kLanes + 2);
+  for (PairForce& r : rec) r.f_on_i = r.m_on_ij = Vec3::Constant(9.0);
+  store_records(&rec[1], f, m);
+  for (int k = 0; k < kLanes + 2; ++k) {
+    const bool inside = k >= 1 && k <= kLanes;
+    const Vec3 fk = inside ? v[k - 1] : Vec3::Constant(9.0);
+    const Vec3 mk = inside ? v[2 * kLanes + k - 1] : Vec3::Constant(9.0);
+    CHECK(same_bits(rec[k].f_on_i, fk));
+    CHECK(same_bits(rec[k].m_on_ij, mk));
+    const Record r = load_record(&rec[k]);
+    CHECK((same_bits(r[0], fk.x()) && same_bits(r[1], fk.y()) && same_bits(r[2], fk.z()) &&
+           same_bits(r[3], 0.0) && same_bits(r[4], mk.x()) && same_bits(r[5], mk.y()) &&
+           same_bits(r[6], mk.z()) && same_bits(r[7], 0.0)));
   }
 }
 

@@ -131,7 +131,7 @@ double max_force(const rockdem::CaseConfig& cfg, const Init& in, int steps) {
   double f = 0.0;
   for (int n = 1; n <= steps; ++n) {
     rockdem::advance(sim);
-    f = std::max({f, sim.pairs.f_on_i[0].norm(), sim.pairs.m_on_ij[0].norm() / cfg.material.r0});
+    f = std::max({f, sim.pairs.force[0].f_on_i.norm(), sim.pairs.force[0].m_on_ij.norm() / cfg.material.r0});
   }
   return f;
 }

@@ -69,9 +69,9 @@ double cluster_identity(const rockdem::CaseConfig& cfg, int steps, double v, uns
     // the step's pair forces were computed at u_prev (t_n)
     for (std::size_t p = 0; p < sim.pairs.size(); ++p) {
       const Vec3 d = sim.el.u_prev[sim.pairs.j[p]] - sim.el.u_prev[sim.pairs.i[p]];
-      const Vec3 f = sim.pairs.f_on_i[p];  // on i; the lever-arm torque of the pair:
+      const Vec3 f = sim.pairs.force[p].f_on_i;  // on i; the lever-arm torque of the pair:
       // u_i x f + u_j x (-f) + 2 m_ij = -d x f + 2 m_ij
-      impulse += cfg.loading.dt * (-d.cross(f) + 2.0 * sim.pairs.m_on_ij[p]);
+      impulse += cfg.loading.dt * (-d.cross(f) + 2.0 * sim.pairs.force[p].m_on_ij);
     }
   }
   std::printf("cluster (%s, walls %d): |L_N - L_0| / |L_0| = %.3e, lever-arm impulse / |L_0| = %.3e\n",

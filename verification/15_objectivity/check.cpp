@@ -50,8 +50,8 @@ Measured rigid(const rockdem::CaseConfig& cfg, const Vec3& axis, double theta, c
     }
     rockdem::advance(sim);  // the pair law on (u_k, u_{k-1}, dphi = alpha axis)
     for (std::size_t p = 0; p < sim.pairs.size(); ++p) {
-      m.max_force = std::max(m.max_force, sim.pairs.f_on_i[p].norm());
-      m.max_moment = std::max(m.max_moment, sim.pairs.m_on_ij[p].norm());
+      m.max_force = std::max(m.max_force, sim.pairs.force[p].f_on_i.norm());
+      m.max_moment = std::max(m.max_moment, sim.pairs.force[p].m_on_ij.norm());
     }
   }
   const double kn = cfg.material.kn, ks = cfg.material.ks;
