@@ -9,8 +9,8 @@
 
 namespace rockdem {
 
-std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, double cutoff);
-std::vector<std::pair<int, int>> pairs_within_brute_force(const std::vector<Vec3>& u,
+std::vector<std::pair<int, int>> pairs_within_cells(const Array<Vec3>& u, double cutoff);
+std::vector<std::pair<int, int>> pairs_within_brute_force(const Array<Vec3>& u,
                                                           double cutoff);
 
 }  // namespace rockdem

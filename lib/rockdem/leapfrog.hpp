@@ -22,7 +22,7 @@ struct LeapfrogCheck {
 };
 
 template <class V>
-void leapfrog(Elements& E, const std::vector<Vec3>& u_at_search, long e, double dt_over_m0,
+void leapfrog(Elements& E, const Array<Vec3>& u_at_search, long e, double dt_over_m0,
               double dt_over_I0, double dt, LeapfrogCheck& check) {
   using S = ScalarOf<V>;
   const V F = load<V>(&E.force[e]), M = load<V>(&E.moment[e]);

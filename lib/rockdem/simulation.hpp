@@ -62,13 +62,13 @@ struct Simulation {
 
   // gather lists: entries of element e are gather_pair[gather_start[e] .. gather_start[e+1])
   std::vector<int> gather_start, gather_pair;
-  std::vector<Vec3> u_at_search;        // positions at the last contact search
-  std::vector<Vec3> dphi;               // scratch of advance(): phi - phi_prev per element
+  Array<Vec3> u_at_search;              // positions at the last contact search
+  Array<Vec3> dphi;                     // scratch of advance(): phi - phi_prev per element
   // d = u_j - u_i of the pairs at the last step, by chunks of kLanes pairs (x, y and z of
   // the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev again.
   // advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a state
   // edited between steps is never stepped from stale values; rebuild_gather() drops it.
-  std::vector<double> last_d;
+  Array<double> last_d;
   std::uint64_t last_d_key = 0;
   double skin = 0.0;                    // m
   long searches = 0;

@@ -17,8 +17,8 @@ struct Writer {
     static_assert(std::is_trivially_copyable<T>::value, "raw bytes only");
     o.write(reinterpret_cast<const char*>(&x), sizeof x);
   }
-  template <class T>
-  void vec(const std::vector<T>& v) {
+  template <class T, class A>
+  void vec(const std::vector<T, A>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
     if (!v.empty()) o.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
   }
@@ -39,8 +39,8 @@ struct Reader {
     in.read(reinterpret_cast<char*>(&x), sizeof x);
     need(true);
   }
-  template <class T>
-  void vec(std::vector<T>& v, std::uint64_t expect = UINT64_MAX) {
+  template <class T, class A>
+  void vec(std::vector<T, A>& v, std::uint64_t expect = UINT64_MAX) {
     std::uint64_t n = 0;
     pod(n);
     need(expect == UINT64_MAX || n == expect);

@@ -5,7 +5,7 @@
 
 namespace rockdem {
 
-std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, double cutoff) {
+std::vector<std::pair<int, int>> pairs_within_cells(const Array<Vec3>& u, double cutoff) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(u.size());
   if (n < 2) return out;
@@ -54,7 +54,7 @@ std::vector<std::pair<int, int>> pairs_within_cells(const std::vector<Vec3>& u, 
   return out;
 }
 
-std::vector<std::pair<int, int>> pairs_within_brute_force(const std::vector<Vec3>& u,
+std::vector<std::pair<int, int>> pairs_within_brute_force(const Array<Vec3>& u,
                                                           double cutoff) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(u.size());

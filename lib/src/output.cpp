@@ -74,7 +74,7 @@ void vtu_header(std::ostream& o, const CaseConfig& cfg, std::size_t points, std:
     << "\">\n";
 }
 
-void vec_array(std::ostream& o, const char* name, const std::vector<Vec3>& v) {
+void vec_array(std::ostream& o, const char* name, const Array<Vec3>& v) {
   o << "<DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const Vec3& x : v)
     o << format_double(x.x()) << ' ' << format_double(x.y()) << ' ' << format_double(x.z()) << '\n';
@@ -144,7 +144,7 @@ SnapshotRecord write_snapshot(const std::string& dir, int index, const Simulatio
     f.commit();
   }
   {
-    std::vector<Vec3> ends;
+    Array<Vec3> ends;
     std::vector<long> step_of;
     for (std::size_t p = 0; p < P.bonds_initial; ++p)
       if (P.state[p] == PairState::broken) {

@@ -123,8 +123,8 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
   const Material& m = cfg.material;
   const std::size_t n = positions.size();
   s.el.resize(n);
-  s.el.u = positions;
-  s.el.u_prev = positions;
+  s.el.u.assign(positions.begin(), positions.end());
+  s.el.u_prev = s.el.u;
 
   const std::size_t nb = bonds.size();
   s.pairs.resize(nb);

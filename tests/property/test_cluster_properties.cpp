@@ -153,7 +153,7 @@ TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its ang
     const bool angular = k.cfg.model.rotation_slip == RotationSlip::contact_point;
     for (int step = 0; step < 20; ++step) {
       const Vec3 p0 = momentum(s), l0 = angular_momentum(s);
-      const std::vector<Vec3> u = s.el.u;
+      const Array<Vec3> u = s.el.u;
       advance(s);
       RC_ASSERT(s.searches == 1);  // slow enough that no new pair appears: f_on_i is complete
       double gross = 0.0, speeds = 0.0;

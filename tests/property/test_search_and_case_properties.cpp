@@ -30,7 +30,7 @@ TEST_CASE("property 10: the cell list finds exactly the pairs brute force finds"
     const Vec3 origin = *vec(100.0);
     std::vector<Vec3> centres;
     for (int c = 0; c < 3; ++c) centres.push_back(*vec(1.0));
-    std::vector<Vec3> u;
+    Array<Vec3> u;
     for (int e = 0; e < n; ++e) {
       const Vec3 r = *vec(1.0);
       if (shape == 0) u.push_back(origin + r.cwiseProduct(box));

@@ -159,7 +159,7 @@ TEST_CASE("leapfrog on lanes gives the one-element results bit for bit", "[lanes
   const int n = kLanes;
   Elements a;
   a.resize(n);
-  std::vector<Vec3> at_search(n);
+  Array<Vec3> at_search(n);
   for (int e = 0; e < n; ++e) {
     for (auto* x : {&a.u, &a.u_prev, &a.v, &a.phi, &a.phi_prev, &a.omega, &a.force, &a.moment})
       (*x)[e] = Vec3(U(rng), U(rng), U(rng));

@@ -19,10 +19,11 @@ TEST_CASE("the paper's block: 4163 elements - 22372 bonds - all at 2 r0", "[samp
     REQUIRE(std::abs((b.positions[j] - b.positions[i]).norm() - 2 * r0) < 1e-14);
   }
   // every pair within 2 r0 (1 + 1e-9) is a bond: the brute-force search finds exactly them
-  const auto near = pairs_within_brute_force(b.positions, 2 * r0 * (1 + 1e-9));
+  const Array<Vec3> at(b.positions.begin(), b.positions.end());
+  const auto near = pairs_within_brute_force(at, 2 * r0 * (1 + 1e-9));
   CHECK(near == b.bonds);
   // the next shell of fcc is at 2 r0 sqrt(2)
-  CHECK(pairs_within_brute_force(b.positions, 2 * r0 * std::sqrt(2.0) * (1 - 1e-9)).size() == b.bonds.size());
+  CHECK(pairs_within_brute_force(at, 2 * r0 * std::sqrt(2.0) * (1 - 1e-9)).size() == b.bonds.size());
 }
 
 TEST_CASE("weak bonds: exactly round(f n) of them - cohesion below c - reproducible", "[sample]") {
@@ -40,7 +41,7 @@ TEST_CASE("cell list and brute force find the same pairs", "[search]") {
   std::mt19937 gen(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (double cutoff : {0.05, 0.11, 0.3}) {
-    std::vector<Vec3> p(500);
+    Array<Vec3> p(500);
     for (auto& x : p) x = Vec3(u(gen), u(gen), 2.5 * u(gen));
     CHECK(pairs_within_cells(p, cutoff) == pairs_within_brute_force(p, cutoff));
   }
