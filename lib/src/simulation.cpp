@@ -217,6 +217,7 @@ class Shares {
   std::vector<Share> share_;
 };
 constexpr long kElementBlock = 128;  // elements per block of the element loop
+constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
 // a pair's record as gathered by element i (index 0) and by element j (index 1)
 constexpr Record kSideSign[2] = {{1, 1, 1, 1, 1, 1, 1, 1}, {-1, -1, -1, -1, 1, 1, 1, 1}};
 
@@ -409,13 +410,17 @@ void advance(Simulation& s) {
       Partial sum;
       const long end = std::min(np, (blk + 1) * kBlock);
       long q = blk * kBlock;
-      // the block's full chunks in two passes, kinematics and then the rest of the law: each
-      // pass's body is short enough for the CPU to overlap the long chains of square roots and
-      // divisions of consecutive chunks (in one pass, 8% slower on one thread)
+      // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
+      // rest of the law: each pass's body is short enough for the CPU to overlap the long
+      // chains of square roots and divisions of consecutive chunks (in one pass, 8% slower
+      // on one thread; all the block's chunks in each pass, 15-25% slower at 1M elements)
       const long full = (end - q) / kLanes;
-      PairKinematics<LaneV> k[kBlock / kLanes];
-      for (long c = 0; c < full; ++c) k[c] = chunk_kinematics(s, q + c * kLanes);
-      for (long c = 0; c < full; ++c) chunk(s, q + c * kLanes, k[c], m, dt, sum, mine);
+      PairKinematics<LaneV> k[kPassChunks];
+      for (long c0 = 0; c0 < full; c0 += kPassChunks) {
+        const long n = std::min(kPassChunks, full - c0);
+        for (long c = 0; c < n; ++c) k[c] = chunk_kinematics(s, q + (c0 + c) * kLanes);
+        for (long c = 0; c < n; ++c) chunk(s, q + (c0 + c) * kLanes, k[c], m, dt, sum, mine);
+      }
       q += full * kLanes;
       if (q < end) tail(s, q, static_cast<int>(end - q), m, dt, sum, mine);
       pair_part[blk] = sum;
