@@ -201,27 +201,13 @@ inline Record load_record(const PairForce* r) {
   std::memcpy(&a, r, sizeof a);
   return a;
 }
-// the records of kLanes consecutive pairs from their force and moment in lanes: the eight rows
-// (x y z 0 of each) transposed in blocks of kLanes by butterfly shuffles (stage s swaps the
-// off-diagonal blocks of size 2^s), then one store per kLanes doubles
-namespace detail {
-struct ButterflyMasks {
-  std::int64_t low[3][kLanes], high[3][kLanes];
-  constexpr ButterflyMasks() : low{}, high{} {
-    for (int s = 0; (1 << s) < kLanes; ++s)
-      for (int c = 0; c < kLanes; ++c) {
-        const int h = 1 << s;
-        low[s][c] = (c & h) ? kLanes + c - h : c;
-        high[s][c] = (c & h) ? kLanes + c : c + h;
-      }
-  }
-};
-inline constexpr ButterflyMasks kButterfly{};
-}  // namespace detail
+// The records of kLanes consecutive pairs from their force and moment in lanes: a transpose
+// of the eight rows (x y z 0 of each), then whole-register stores.
 #if defined(__AVX512F__)
 #pragma GCC diagnostic push  // GCC 12's masked intrinsics, as at gather_lanes() below
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// AVX-512: 20 permutes (24 as a butterfly made the pair loop 8% slower)
 inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
   // x y z 0 of lanes 2k and 2k + 1 in h[k]
   const auto halves = [](const LaneV& v, __m512d h[4]) {
@@ -247,6 +233,22 @@ inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
 }
 #pragma GCC diagnostic pop
 #else
+// Otherwise: in blocks of kLanes rows by butterfly shuffles (stage s swaps the off-diagonal
+// blocks of size 2^s), one store per kLanes doubles
+namespace detail {
+struct ButterflyMasks {
+  std::int64_t low[3][kLanes], high[3][kLanes];
+  constexpr ButterflyMasks() : low{}, high{} {
+    for (int s = 0; (1 << s) < kLanes; ++s)
+      for (int c = 0; c < kLanes; ++c) {
+        const int h = 1 << s;
+        low[s][c] = (c & h) ? kLanes + c - h : c;
+        high[s][c] = (c & h) ? kLanes + c : c + h;
+      }
+  }
+};
+inline constexpr ButterflyMasks kButterfly{};
+}  // namespace detail
 inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
   LaneS row[8] = {f.x, f.y, f.z, LaneS{}, m.x, m.y, m.z, LaneS{}};
   for (int s = 0; (1 << s) < kLanes; ++s) {
