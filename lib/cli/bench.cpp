@@ -1,5 +1,5 @@
 // bench.cpp: `rockdem bench`, timings of the step loop (not a test: numbers depend on the
-// machine and its load; run it a few times and take the minimum).
+// machine and its load; each figure is the fastest of `rounds` consecutive timed windows).
 //
 //   1. the case (default cases/case_a.toml) for `steps` steps with 1 and 2 threads: wall time,
 //      ns per bond-step (wall, and wall x threads = per core), element-steps per second, and
@@ -15,6 +15,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -34,27 +35,33 @@ struct Timing {
   std::size_t pairs, elements;
 };
 
-Timing time_steps(rockdem::Simulation& s, long steps) {
+// the fastest of `rounds` consecutive windows of `steps` steps, after one warm-up step
+Timing time_steps(rockdem::Simulation& s, long steps, int rounds) {
   rockdem::advance(s);  // warm the caches and the thread pool
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) rockdem::advance(s);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {wall, s.pairs.size(), s.el.size()};
+  double best = 0.0;
+  for (int r = 0; r < rounds; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) rockdem::advance(s);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = r == 0 ? wall : std::min(best, wall);
+  }
+  return {best, s.pairs.size(), s.el.size()};
 }
 
 }  // namespace
 
 int bench_main(const rockdem::CaseConfig& cfg, long steps, bool full_run, long scale_steps,
-               int scale_threads) {
-  std::printf("rockdem bench: %s, %ld steps (timed after one warm-up step); min of repeated runs "
-              "is the figure to quote\n",
-              cfg.name.c_str(), steps);
+               int scale_threads, int rounds) {
+  std::printf("rockdem bench: %s, %ld steps (timed after one warm-up step), fastest of %d "
+              "round(s); on a loaded machine take more rounds or the minimum of repeated runs\n",
+              cfg.name.c_str(), steps, rounds);
   std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
               "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     rockdem::Simulation s = rockdem::make_simulation(cfg);
-    const Timing t = time_steps(s, steps);
+    const Timing t = time_steps(s, steps, rounds);
     const double ns = 1e9 * t.wall_s / (static_cast<double>(steps) * t.pairs);
     std::printf("%-8d %10zu %10zu %12.3f %12.2f %14.2f %18.3e\n", threads, t.elements, t.pairs,
                 t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
@@ -62,7 +69,7 @@ int bench_main(const rockdem::CaseConfig& cfg, long steps, bool full_run, long s
                 cfg.total_steps(), steps, t.wall_s / steps * cfg.total_steps());
     if (full_run) {
       rockdem::Simulation whole = rockdem::make_simulation(cfg);
-      const Timing f = time_steps(whole, cfg.total_steps() - 1);  // + the warm-up step
+      const Timing f = time_steps(whole, cfg.total_steps() - 1, 1);  // + the warm-up step
       std::printf("         full run (%ld steps), MEASURED (step loop, no output): %.1f s wall\n",
                   cfg.total_steps(), f.wall_s);
     }
@@ -70,7 +77,8 @@ int bench_main(const rockdem::CaseConfig& cfg, long steps, bool full_run, long s
   }
 
   if (scale_steps <= 0) return 0;
-  std::printf("\nscale series: %ld steps each, %d thread(s)\n", scale_steps, scale_threads);
+  std::printf("\nscale series: %ld steps each, %d thread(s), fastest of %d round(s)\n",
+              scale_steps, scale_threads, rounds);
   std::printf("%-14s %10s %10s %12s %12s %18s %12s\n", "grid", "elements", "pairs", "wall_s",
               "ns/bond-step", "elem-steps/s", "peak_rss_mb");
   omp_set_num_threads(scale_threads);
@@ -79,7 +87,7 @@ int bench_main(const rockdem::CaseConfig& cfg, long steps, bool full_run, long s
     rockdem::CaseConfig c = cfg;
     c.sample.grid = g;
     rockdem::Simulation s = rockdem::make_simulation(c);
-    const Timing t = time_steps(s, scale_steps);
+    const Timing t = time_steps(s, scale_steps, rounds);
     std::printf("%4d,%4d,%4d %10zu %10zu %12.3f %12.2f %18.3e %12.0f\n", g[0], g[1], g[2],
                 t.elements, t.pairs, t.wall_s,
                 1e9 * t.wall_s / (static_cast<double>(scale_steps) * t.pairs),

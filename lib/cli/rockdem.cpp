@@ -75,13 +75,14 @@ int main(int argc, char** argv) {
   check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
 
   long bench_steps = 2000, bench_scale_steps = 200;
-  int bench_threads = 2;
+  int bench_threads = 2, bench_rounds = 1;
   std::string bench_case = "cases/case_a.toml";
   auto* bench = app.add_subcommand("bench", "time the step loop: a case with 1 and 2 threads, and 4k..1M elements");
   bench->add_option("case", bench_case, "case file (default cases/case_a.toml)");
   bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::PositiveNumber);
   bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::PositiveNumber);
   bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
+  bench->add_option("--rounds", bench_rounds, "timed windows per figure, the fastest reported")->check(CLI::Range(1, 1000));
   bool bench_no_scale = false, bench_full = false;
   bench->add_flag("--no-scale", bench_no_scale, "only the case, no scale series");
   bench->add_flag("--full-run", bench_full, "also time the case's whole step loop (every step, no output)");
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
   if (*bench) {
     try {
       return bench_main(rockdem::read_case_file(bench_case), bench_steps, bench_full,
-                        bench_no_scale ? 0 : bench_scale_steps, bench_threads);
+                        bench_no_scale ? 0 : bench_scale_steps, bench_threads, bench_rounds);
     } catch (const rockdem::CaseError& e) {
       return bad_input(e.what());
     }

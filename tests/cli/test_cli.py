@@ -212,10 +212,12 @@ class Watchdog(unittest.TestCase):
 
     def test_bench_prints_every_figure(self):
         # the benchmark's report, not its speed: both thread counts, the extrapolated and the
-        # measured whole run (small_case: 8000 steps), ns per bond-step and element-steps/s
+        # measured whole run (small_case: 8000 steps), ns per bond-step and element-steps/s,
+        # the number of rounds each figure is the fastest of
         case = small_case(WORK / "bench.toml")
-        r = run("bench", case, "--steps", "20", "--full-run", "--no-scale")
+        r = run("bench", case, "--steps", "20", "--full-run", "--no-scale", "--rounds", "2")
         self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("fastest of 2 round(s)", r.stdout)
         rows = [l.split() for l in r.stdout.splitlines() if re.match(r"^[12] +\d", l)]
         self.assertEqual([row[0] for row in rows], ["1", "2"])
         for row in rows:
