@@ -218,7 +218,8 @@ class Shares {
 };
 constexpr long kElementBlock = 128;  // elements per block of the element loop
 constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
-// a pair's record as gathered by element i (index 0) and by element j (index 1)
+// the factor on a pair's record in the gather: element i adds it as it is (index 0), element j
+// with the force negated (index 1; the moment is the same on both, eq. 19)
 constexpr Record kSideSign[2] = {{1, 1, 1, 1, 1, 1, 1, 1}, {-1, -1, -1, -1, 1, 1, 1, 1}};
 
 // Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
