@@ -201,14 +201,14 @@ inline Record load_record(const PairForce* r) {
   std::memcpy(&a, r, sizeof a);
   return a;
 }
-// The records of kLanes consecutive pairs from their force and moment in lanes: a transpose
+// The records out[idx[l]] of kLanes pairs from their force and moment in lanes: a transpose
 // of the eight rows (x y z 0 of each), then whole-register stores.
 #if defined(__AVX512F__)
 #pragma GCC diagnostic push  // GCC 12's masked intrinsics, as at gather_lanes() below
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // AVX-512: 20 permutes (24 as a butterfly made the pair loop 8% slower)
-inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
+inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneV& m) {
   // x y z 0 of lanes 2k and 2k + 1 in h[k]
   const auto halves = [](const LaneV& v, __m512d h[4]) {
     __m512d x, y, z;
@@ -225,10 +225,9 @@ inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
   __m512d a[4], b[4];
   halves(f, a);
   halves(m, b);
-  double* d = reinterpret_cast<double*>(out);
   for (int k = 0; k < 4; ++k) {
-    _mm512_storeu_pd(d + 16 * k, _mm512_shuffle_f64x2(a[k], b[k], 0x44));
-    _mm512_storeu_pd(d + 16 * k + 8, _mm512_shuffle_f64x2(a[k], b[k], 0xee));
+    _mm512_storeu_pd(out[idx[2 * k]].f_on_i.data(), _mm512_shuffle_f64x2(a[k], b[k], 0x44));
+    _mm512_storeu_pd(out[idx[2 * k + 1]].f_on_i.data(), _mm512_shuffle_f64x2(a[k], b[k], 0xee));
   }
 }
 #pragma GCC diagnostic pop
@@ -249,7 +248,7 @@ struct ButterflyMasks {
 };
 inline constexpr ButterflyMasks kButterfly{};
 }  // namespace detail
-inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
+inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneV& m) {
   LaneS row[8] = {f.x, f.y, f.z, LaneS{}, m.x, m.y, m.z, LaneS{}};
   for (int s = 0; (1 << s) < kLanes; ++s) {
     const int h = 1 << s;
@@ -260,9 +259,9 @@ inline void store_records(PairForce* out, const LaneV& f, const LaneV& m) {
         row[a] = low;
       }
   }
-  // row b kLanes + l: doubles b kLanes .. of record l
-  double* d = reinterpret_cast<double*>(out);
-  for (int a = 0; a < 8; ++a) store_lanes(d + 8 * (a % kLanes) + kLanes * (a / kLanes), row[a]);
+  // row b kLanes + l: doubles b kLanes .. of the record of lane l
+  for (int a = 0; a < 8; ++a)
+    store_lanes(out[idx[a % kLanes]].f_on_i.data() + kLanes * (a / kLanes), row[a]);
 }
 #endif
 
@@ -322,6 +321,22 @@ inline LaneV gather_lanes(const Vec3* v, const int* idx) {  // GCC: a load per d
   return r;
 }
 #endif
+
+// x[idx[l]] in lane l, and lanes back to x[idx[l]] or v[idx[l]]: the state of pairs taken in
+// any order (simulation.cpp), a load or store per double or vector
+inline LaneS gather_lanes(const double* x, const int* idx) {
+  LaneS r;
+  for (int l = 0; l < kLanes; ++l) r[l] = x[idx[l]];
+  return r;
+}
+inline void scatter_lanes(double* x, const int* idx, const LaneS& a) {
+  for (int l = 0; l < kLanes; ++l) x[idx[l]] = a[l];
+}
+inline void scatter_lanes(Vec3* v, const int* idx, const LaneV& a) {
+  alignas(64) Vec3 row[kLanes];  // the transpose of store_lanes, then a copy per vector
+  store_lanes(row, a);
+  for (int l = 0; l < kLanes; ++l) v[idx[l]] = row[l];
+}
 
 }  // namespace rockdem
 

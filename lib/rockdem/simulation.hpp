@@ -1,8 +1,9 @@
 // simulation.hpp: the state of a run and the one step loop that advances it.
 //
 // Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md):
-//   1. every pair: pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment,
-//      new history; bonds that meet eq. (12) are flagged broken (in parallel, per pair);
+//   1. every pair but the idle ones (their law gives zero until the next search):
+//      pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment, new history;
+//      bonds that meet eq. (12) are flagged broken (in parallel, per pair);
 //   2. every element: wall_law() against both walls;
 //   3. every element gathers its pairs' forces and moments in ascending pair order (fixed,
 //      so results do not depend on the thread count), plus the walls: F_i, M_i (eqs. 18-19);
@@ -10,7 +11,7 @@
 //      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2) (leapfrog());
 //   5. walls move at constant speed; the ledger and break events of the step are recorded;
 //   6. if any element moved more than half the skin since the last search, the contact
-//      candidates are searched again (cell list) and the gather lists rebuilt.
+//      candidates are searched again (cell list) and the pair lists rebuilt.
 #pragma once
 #include <array>
 #include <string>
@@ -60,14 +61,24 @@ struct Simulation {
   std::vector<BreakEvent> breaks;       // events of the last step
   NonFinite non_finite;
 
-  // gather lists: entries of element e are gather_pair[gather_start[e] .. gather_start[e+1])
+  // The pairs evaluated, slot by slot, chosen at every contact search: the intact bonds, then
+  // the unbonded pairs, each in pair order, without the idle pairs (unbonded, no force
+  // stored, and further than 2 r0 + skin apart at the search, so apart until the next one:
+  // their law gives zero). Kept in checkpoints, so a resumed run sums in the same order.
+  std::vector<int> eval_pair;
+  // from eval_pair (rebuild_pair_lists()): the elements of each slot, and per chunk of slots
+  // whether they hold consecutive pairs p, p + 1, ...
+  std::vector<int> eval_i, eval_j;
+  std::vector<char> eval_consecutive;
+  // gather lists: entries of element e are gather_pair[gather_start[e] .. gather_start[e+1]),
+  // its pairs but the idle ones (whose records are zero), in ascending pair order
   std::vector<int> gather_start, gather_pair;
   Array<Vec3> u_at_search;              // positions at the last contact search
   Array<Vec3> dphi;                     // scratch of advance(): phi - phi_prev per element
-  // d = u_j - u_i of the pairs at the last step, by chunks of kLanes pairs (x, y and z of
-  // the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev again.
-  // advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a state
-  // edited between steps is never stepped from stale values; rebuild_gather() drops it.
+  // d = u_j - u_i of the evaluated pairs at the last step, by chunks of kLanes slots (x, y
+  // and z of the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev
+  // again. advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a
+  // state edited between steps is never stepped from stale values; rebuild_pair_lists() drops it.
   Array<double> last_d;
   std::uint64_t last_d_key = 0;
   double skin = 0.0;                    // m
@@ -90,7 +101,8 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
                            const std::vector<std::pair<int, int>>& bonds,
                            const std::vector<double>& cohesion, bool walls);
 void advance(Simulation& sim);  // one step; sets sim.non_finite if anything became NaN/inf
-void rebuild_gather(Simulation& sim);  // gather lists from the pair list (after a restore)
+// The lists advance() works from, given the pairs and eval_pair (after a restore)
+void rebuild_pair_lists(Simulation& sim);
 
 // Observables of the current state.
 struct Observation {

@@ -3,12 +3,13 @@
 #include <fstream>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 namespace rockdem {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x726f636b64656d32ULL;  // "rockdem2"
+constexpr std::uint64_t kMagic = 0x726f636b64656d33ULL;  // "rockdem3"
 
 struct Writer {
   std::ostream& o;
@@ -84,6 +85,7 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.vec(s.pairs.cohesion);
   io.vec(s.pairs.fn);
   io.vec(s.pairs.fs);
+  io.vec(s.eval_pair);
   io.vec(d.rows);
   io.vec(d.break_step);
   io.pod(d.first_break);
@@ -139,8 +141,13 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
   }
   r.pod(magic);
   r.need(magic == kMagic);
+  std::vector<char> seen(s.pairs.size(), 0);  // each slot a pair of the list, none twice
+  for (int p : s.eval_pair) {
+    r.need(p >= 0 && p < static_cast<int>(s.pairs.size()) && !seen[p]);
+    seen[p] = 1;
+  }
   s.pairs.force.assign(s.pairs.size(), PairForce{});
-  rebuild_gather(s);
+  rebuild_pair_lists(s);
 }
 
 }  // namespace rockdem

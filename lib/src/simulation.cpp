@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "rockdem/contact_search.hpp"
+#include "rockdem/lanes.hpp"
 #include "rockdem/leapfrog.hpp"
 #include "rockdem/pair_law.hpp"
 #include "rockdem/sample.hpp"
@@ -36,25 +37,75 @@ void WallContacts::resize(std::size_t n) {
   for (auto* a : {&work, &viscous, &friction}) a->assign(n, 0.0);
 }
 
-void rebuild_gather(Simulation& s) {
-  const std::size_t n = s.el.size();
-  s.gather_start.assign(n + 1, 0);
-  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
-    ++s.gather_start[s.pairs.i[p] + 1];
-    ++s.gather_start[s.pairs.j[p] + 1];
+void rebuild_pair_lists(Simulation& s) {
+  const Pairs& P = s.pairs;
+  const std::size_t n = s.el.size(), np = P.size(), slots = s.eval_pair.size();
+  std::vector<char> idle(np, 1);
+  for (int p : s.eval_pair) idle[p] = 0;
+  s.eval_i.resize(slots);
+  s.eval_j.resize(slots);
+  for (std::size_t k = 0; k < slots; ++k) {
+    s.eval_i[k] = P.i[s.eval_pair[k]];
+    s.eval_j[k] = P.j[s.eval_pair[k]];
   }
+  s.eval_consecutive.assign(slots / kLanes, 1);
+  for (std::size_t k = 0; k < slots - slots % kLanes; ++k)
+    if (s.eval_pair[k] != s.eval_pair[k - k % kLanes] + static_cast<int>(k % kLanes))
+      s.eval_consecutive[k / kLanes] = 0;
+
+  s.gather_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < np; ++p)
+    if (!idle[p]) {
+      ++s.gather_start[P.i[p] + 1];
+      ++s.gather_start[P.j[p] + 1];
+    }
   for (std::size_t e = 0; e < n; ++e) s.gather_start[e + 1] += s.gather_start[e];
   s.gather_pair.assign(s.gather_start[n], 0);
   std::vector<int> fill(s.gather_start.begin(), s.gather_start.end() - 1);
   // entry p + 1 for the i side, -(p + 1) for the j side; ascending pair order per element
-  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
-    s.gather_pair[fill[s.pairs.i[p]]++] = static_cast<int>(p) + 1;
-    s.gather_pair[fill[s.pairs.j[p]]++] = -(static_cast<int>(p) + 1);
-  }
-  s.last_d.clear();  // held by pair index: void for a new pair list
+  for (std::size_t p = 0; p < np; ++p)
+    if (!idle[p]) {
+      s.gather_pair[fill[P.i[p]]++] = static_cast<int>(p) + 1;
+      s.gather_pair[fill[P.j[p]]++] = -(static_cast<int>(p) + 1);
+    }
+  s.last_d.clear();  // held by slot: void for new lists
 }
 
 namespace {
+
+// Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
+// blocks in order: the rounding is the same whatever the number of threads.
+constexpr long kBlock = 1024;
+
+// The pairs to evaluate until the next search (Simulation::eval_pair). Idle: unbonded, no
+// force stored, and apart by more than 2 r0 + skin at the search. No element moves more than
+// skin / 2 from u_at_search before the next search (advance(), step 6), so the pair stays
+// apart and its law gives zero force, history and energy terms: they are set so here.
+void choose_pairs_to_evaluate(Simulation& s) {
+  Pairs& P = s.pairs;
+  const std::size_t np = P.size();
+  const double reach = 2.0 * s.cfg.material.r0 + 1.05 * s.skin;  // 5% to spare for round-off
+  std::vector<char> idle(np, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    const Vec3 d = s.u_at_search[P.j[p]] - s.u_at_search[P.i[p]];
+    idle[p] = P.state[p] != PairState::bonded && P.fn[p] == 0.0 && P.fs[p] == Vec3::Zero() &&
+              d.squaredNorm() > reach * reach;
+    if (idle[p]) {  // +0, as the law writes them: no sum changes by leaving them out
+      P.fn[p] = 0.0;
+      P.fs[p] = Vec3::Zero();
+      P.force[p] = PairForce{};
+    }
+  }
+  // block by block of pairs, its intact bonds and then its other pairs: chunks of intact bonds
+  // take the law's short branch, and the slots stay in the pairs' spatial order (a thread's
+  // share of slots writes a range of pairs of its own, near its own elements)
+  s.eval_pair.clear();
+  for (std::size_t b = 0; b < np; b += kBlock)
+    for (bool bonded : {true, false})
+      for (std::size_t p = b; p < std::min(np, b + static_cast<std::size_t>(kBlock)); ++p)
+        if (!idle[p] && (P.state[p] == PairState::bonded) == bonded)
+          s.eval_pair.push_back(static_cast<int>(p));
+}
 
 // Replace the contacts after the bonds by the candidates now within 2 r0 + skin,
 // keeping the history of contacts that persist.
@@ -102,7 +153,8 @@ void search_contacts(Simulation& s) {
   }
   s.u_at_search = s.el.u;
   ++s.searches;
-  rebuild_gather(s);
+  choose_pairs_to_evaluate(s);
+  rebuild_pair_lists(s);
 }
 
 }  // namespace
@@ -170,9 +222,6 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
 }
 
 namespace {
-// Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
-// blocks in order: the rounding is the same whatever the number of threads.
-constexpr long kBlock = 1024;
 struct Partial {
   double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
 };
@@ -251,11 +300,11 @@ void wall_contact(Simulation& s, long e, int w, double gap, double dzw, const Wa
   M += r.moment;
 }
 
-// The ledger and the break events of a chunk's first `count` pairs, in pair order. The sums are
-// held in registers (a store to P.state or `mine` could alias `sum`). Friction and released
-// energy are +-0 in chunks of intact bonds: adding a zero changes no sum (one that starts at
-// +0 is never -0), so those lanes are passed over.
-void book(Simulation& s, long q, int count, const PairResult<LaneV>& r, Partial& sum,
+// The ledger and the break events of a chunk's first `count` slots, in slot order (pairs
+// pair[0 ..)). The sums are held in registers (a store to P.state or `mine` could alias
+// `sum`). Friction and released energy are +-0 in chunks of intact bonds: adding a zero
+// changes no sum (one that starts at +0 is never -0), so those lanes are passed over.
+void book(Simulation& s, const int* pair, int count, const PairResult<LaneV>& r, Partial& sum,
           std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
   double viscous = sum.viscous;
@@ -273,20 +322,19 @@ void book(Simulation& s, long q, int count, const PairResult<LaneV>& r, Partial&
   if (any(r.broke))
     for (int l = 0; l < count; ++l)
       if (r.broke[l]) {
-        const long p = q + l;
+        const int p = pair[l];
         P.state[p] = PairState::broken;
-        mine.push_back({s.step, static_cast<int>(p), P.i[p], P.j[p], r.break_fn[l],
+        mine.push_back({s.step, p, P.i[p], P.j[p], r.break_fn[l],
                         r.break_fs[l], P.cohesion[p]});
       }
 }
 
-// kLanes pairs from q in lanes: their kinematics (eqs. 2-5), then pair_law<LaneV> and the results
-// written back. Flattened: every law is inlined here. d' comes from s.last_d
+// The kLanes pairs of slots q .. in lanes: their kinematics (eqs. 2-5), then pair_law<LaneV>
+// and the results written back. Flattened: every law is inlined here. d' comes from s.last_d
 // (u_prev_j - u_prev_i, advance()), and the chunk's d goes there for the next step.
 [[gnu::flatten]] PairKinematics<LaneV> chunk_kinematics(Simulation& s, long q) {
   const Elements& E = s.el;
-  const Pairs& P = s.pairs;
-  const int *i = &P.i[q], *j = &P.j[q];
+  const int *i = &s.eval_i[q], *j = &s.eval_j[q];
   const LaneV d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
   const LaneV d_prev = load_components(&s.last_d[3 * q]);
   store_components(&s.last_d[3 * q], d);
@@ -298,20 +346,29 @@ template <RotationSlip reading>
                                  const PairConstants& m, double dt, Partial& sum,
                                  std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
-  const int *i = &P.i[q], *j = &P.j[q];
+  const int *i = &s.eval_i[q], *j = &s.eval_j[q], *pair = &s.eval_pair[q];
+  // consecutive pairs (every chunk until bonds break): their state in whole registers
+  const bool consecutive = s.eval_consecutive[q / kLanes];
+  const long p = pair[0];
   LaneB bonded;
-  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[q + l] == PairState::bonded ? -1 : 0;
-  const PairResult<LaneV> r =
-      pair_law(k, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
-               load_lanes(&P.cohesion[q]), load_lanes(&P.fn[q]), load_lanes(&P.fs[q]), m,
-               reading, dt);
-  store_lanes(&P.fn[q], r.fn);
-  store_lanes(&P.fs[q], r.fs);
-  store_records(&P.force[q], r.f_on_i, r.moment);
-  book(s, q, kLanes, r, sum, mine);
+  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[pair[l]] == PairState::bonded ? -1 : 0;
+  const PairResult<LaneV> r = pair_law(
+      k, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
+      consecutive ? load_lanes(&P.cohesion[p]) : gather_lanes(P.cohesion.data(), pair),
+      consecutive ? load_lanes(&P.fn[p]) : gather_lanes(P.fn.data(), pair),
+      consecutive ? load_lanes(&P.fs[p]) : gather_lanes(P.fs.data(), pair), m, reading, dt);
+  if (consecutive) {
+    store_lanes(&P.fn[p], r.fn);
+    store_lanes(&P.fs[p], r.fs);
+  } else {
+    scatter_lanes(P.fn.data(), pair, r.fn);
+    scatter_lanes(P.fs.data(), pair, r.fs);
+  }
+  store_records(P.force.data(), pair, r.f_on_i, r.moment);
+  book(s, pair, kLanes, r, sum, mine);
 }
 
-// The last `count` < kLanes pairs from q, lane by lane (the last lanes repeat a pair), with d'
+// The last `count` < kLanes slots from q, lane by lane (the last lanes repeat a pair), with d'
 // from u_prev.
 template <RotationSlip reading>
 void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double dt,
@@ -321,8 +378,9 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
   LaneV d, d_prev, dphi_i, dphi_j, fs;
   LaneS fn, cohesion;
   LaneB bonded;
+  const int* pair = &s.eval_pair[q];
   for (int l = 0; l < kLanes; ++l) {
-    const long p = q + std::min(l, count - 1);
+    const int p = pair[std::min(l, count - 1)];
     const int i = P.i[p], j = P.j[p];
     set_lane(d, l, E.u[j] - E.u[i]);
     set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
@@ -336,12 +394,12 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
   const PairResult<LaneV> r =
       pair_law(d, d_prev, dphi_i, dphi_j, bonded, cohesion, fn, fs, m, reading, dt);
   for (int l = 0; l < count; ++l) {
-    P.fn[q + l] = r.fn[l];
-    P.fs[q + l] = lane(r.fs, l);
-    P.force[q + l].f_on_i = lane(r.f_on_i, l);
-    P.force[q + l].m_on_ij = lane(r.moment, l);
+    P.fn[pair[l]] = r.fn[l];
+    P.fs[pair[l]] = lane(r.fs, l);
+    P.force[pair[l]].f_on_i = lane(r.f_on_i, l);
+    P.force[pair[l]].m_on_ij = lane(r.moment, l);
   }
-  book(s, q, count, r, sum, mine);
+  book(s, pair, count, r, sum, mine);
 }
 }  // namespace
 
@@ -360,13 +418,13 @@ void advance(Simulation& s) {
   const double dt = s.cfg.loading.dt;
   Elements& E = s.el;
   Pairs& P = s.pairs;
-  const long np = static_cast<long>(P.size());
+  const long np = static_cast<long>(s.eval_pair.size());  // slots: pairs evaluated
   const long ne = static_cast<long>(E.size());
   s.breaks.clear();
   std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
   s.dphi.resize(ne);
   // d' from the last step's d where u_prev is still the u that step saw (the print of u is
-  // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes pairs
+  // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
   static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
   const std::size_t last_d_size = 3 * static_cast<std::size_t>(np - np % kLanes);
   bool have_last_d = s.last_d.size() == last_d_size;
@@ -400,8 +458,8 @@ void advance(Simulation& s) {
     if (!have_last_d || print_prev != s.last_d_key) {
 #pragma omp for schedule(static)
       for (long q = 0; q < np - np % kLanes; q += kLanes)
-        store_components(&s.last_d[3 * q], gather_lanes(E.u_prev.data(), &P.j[q]) -
-                                               gather_lanes(E.u_prev.data(), &P.i[q]));
+        store_components(&s.last_d[3 * q], gather_lanes(E.u_prev.data(), &s.eval_j[q]) -
+                                               gather_lanes(E.u_prev.data(), &s.eval_i[q]));
     }
 
     // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each

@@ -131,6 +131,52 @@ TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also
   });
 }
 
+// 1 (idle pairs). The step loop leaves out the unbonded pairs apart by more than 2 r0 + skin at
+// a contact search (Simulation::eval_pair): their law gives zero until the next search. A
+// cluster of weak bonds blown apart, stepped once so and once with every pair evaluated
+// (eval_pair set to the whole list before each step), must give the same positions,
+// velocities, forces, moments, pair states and histories, bit for bit (exact: the pairs left
+// out add +0, and a sum that starts at +0 is never -0). Only the viscous ledger may differ in
+// its last bits (its terms are summed in slot order).
+TEST_CASE("property 1: leaving out the idle pairs changes no force, position or pair state") {
+  rc::prop("cluster blown apart", [] {
+    ClusterSpec spec;
+    spec.weak = 0.01;  // every bond breaks within a few steps
+    spec.random_reading = true;
+    spec.sites_min = 3;
+    const Cluster k = *cluster(spec);
+    Simulation a = start(k);
+    // radial velocities (neighbours 2 r0 apart separate by r0 in 40 steps) and random ones as
+    // large (some pairs close again, across the skin, between searches)
+    const double dt = k.cfg.loading.dt, rate = 1.0 / (80.0 * dt);
+    for (std::size_t e = 0; e < a.el.size(); ++e) {
+      a.el.v[e] = rate * a.el.u[e] + *vec(2.0 * rate * k.cfg.material.r0);  // centred on 0
+      a.el.u_prev[e] = a.el.u[e] - dt * a.el.v[e];
+    }
+    Simulation b = a;
+    std::size_t most_idle = 0;
+    for (int step = 0; step < 60; ++step) {
+      b.eval_pair.resize(b.pairs.size());
+      std::iota(b.eval_pair.begin(), b.eval_pair.end(), 0);
+      rebuild_pair_lists(b);
+      most_idle = std::max(most_idle, a.pairs.size() - a.eval_pair.size());
+      advance(a);
+      advance(b);
+      RC_ASSERT(a.pairs.size() == b.pairs.size());
+      RC_ASSERT(a.el.u == b.el.u);
+      RC_ASSERT(a.el.v == b.el.v);
+      RC_ASSERT(a.el.omega == b.el.omega);
+      RC_ASSERT(a.el.force == b.el.force);
+      RC_ASSERT(a.el.moment == b.el.moment);
+      RC_ASSERT(a.pairs.state == b.pairs.state);
+      RC_ASSERT(a.pairs.fn == b.pairs.fn);
+      RC_ASSERT(a.pairs.fs == b.pairs.fs);
+    }
+    RC_ASSERT(most_idle > 0);  // the comparison covered pairs left out
+    RC_TAG(most_idle * 2 > a.pairs.size() ? "most pairs idle" : "some pairs idle");
+  });
+}
+
 // 2. Momentum of an isolated cluster, 20 steps, every reading for linear momentum:
 //   linear: |P(t + dt) - P(t)| <= 64 eps (sum m0 |v| + dt * 2 sum_pairs |f|)  (the pair forces
 //   cancel exactly in exact arithmetic; only the summation order of the gather rounds);

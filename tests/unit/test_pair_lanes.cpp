@@ -91,8 +91,8 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
 }
 
 // The step loop moves pair data with load_lanes/store_lanes (consecutive pairs, a transpose by
-// shuffles), gather_lanes (elements by index) and store_records/load_record (the pairs'
-// forces and moments for the element gather): the lanes must hold exactly the vectors
+// shuffles), gather_lanes/scatter_lanes (elements, and pairs out of order, by index) and
+// store_records/load_record (the pairs' forces and moments for the element gather): the lanes must hold exactly the vectors
 // set_lane() would put there, and memory must get back exactly what lane() reads.
 TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") {
   std::mt19937_64 rng(7);
@@ -130,16 +130,31 @@ TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") 
     const LaneV g = gather_lanes(v.data(), idx);
     for (int l = 0; l < kLanes; ++l) CHECK(same_bits(lane(g, l), v[idx[l]]));
   }
-  // records: kLanes forces and moments into PairForce records (a transpose), and a record back
-  // as one Record (f_on_i, 0, m_on_ij, 0); the records around are left as they were
+  // doubles and vectors by index, back and forth: pairs taken out of order (reversed here)
+  int reversed[kLanes];
+  for (int l = 0; l < kLanes; ++l) reversed[l] = kLanes - l;  // 1 .. kLanes
+  std::vector<double> xd(kLanes + 2), y(kLanes + 2, 9.0);
+  std::vector<Vec3> w(kLanes + 2, Vec3::Constant(9.0));
+  for (int k = 0; k < kLanes + 2; ++k) xd[k] = v[k].x();
+  const LaneS xs = gather_lanes(xd.data(), reversed);
+  scatter_lanes(y.data(), reversed, xs);
+  scatter_lanes(w.data(), reversed, load_lanes(&v[0]));
+  for (int l = 0; l < kLanes; ++l) CHECK(same_bits(xs[l], xd[kLanes - l]));
+  for (int k = 0; k < kLanes + 2; ++k) {
+    const bool inside = k >= 1 && k <= kLanes;
+    CHECK(same_bits(y[k], inside ? xd[k] : 9.0));
+    CHECK(same_bits(w[k], inside ? v[kLanes - k] : Vec3::Constant(9.0)));
+  }
+  // records: kLanes forces and moments into PairForce records by index (a transpose), and a
+  // record back as one Record (f_on_i, 0, m_on_ij, 0); the records around are left as they were
   const LaneV f = load_lanes(&v[0]), m = load_lanes(&v[2 * kLanes]);
   std::vector<PairForce> rec(kLanes + 2);
   for (PairForce& r : rec) r.f_on_i = r.m_on_ij = Vec3::Constant(9.0);
-  store_records(&rec[1], f, m);
+  store_records(rec.data(), reversed, f, m);
   for (int k = 0; k < kLanes + 2; ++k) {
-    const bool inside = k >= 1 && k <= kLanes;
-    const Vec3 fk = inside ? v[k - 1] : Vec3::Constant(9.0);
-    const Vec3 mk = inside ? v[2 * kLanes + k - 1] : Vec3::Constant(9.0);
+    const bool inside = k >= 1 && k <= kLanes;  // record k holds lane kLanes - k
+    const Vec3 fk = inside ? v[kLanes - k] : Vec3::Constant(9.0);
+    const Vec3 mk = inside ? v[2 * kLanes + kLanes - k] : Vec3::Constant(9.0);
     CHECK(same_bits(rec[k].f_on_i, fk));
     CHECK(same_bits(rec[k].m_on_ij, mk));
     const Record r = load_record(&rec[k]);
