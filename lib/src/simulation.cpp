@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "rockdem/contact_search.hpp"
 #include "rockdem/lanes.hpp"
@@ -341,30 +342,44 @@ void book(Simulation& s, const int* pair, int count, const PairResult<LaneV>& r,
   return pair_kinematics(d, d_prev);
 }
 
-template <RotationSlip reading>
+// Lane l of a chunk of consecutive pairs p, p + 1, ... holds pair p + kLaneIndex[l]
+constexpr int kLaneIndex[8] = {0, 1, 2, 3, 4, 5, 6, 7};  // the first kLanes are used
+static_assert(kLanes <= 8, "kLaneIndex covers every lane");
+
+// The chunk's state is read and written in whole registers where its slots hold consecutive
+// pairs (every chunk until bonds break), else pair by pair.
+template <RotationSlip reading, bool consecutive>
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairKinematics<LaneV>& k,
                                  const PairConstants& m, double dt, Partial& sum,
                                  std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
   const int *i = &s.eval_i[q], *j = &s.eval_j[q], *pair = &s.eval_pair[q];
-  // consecutive pairs (every chunk until bonds break): their state in whole registers
-  const bool consecutive = s.eval_consecutive[q / kLanes];
-  const long p = pair[0];
+  const long p = consecutive ? pair[0] : 0;  // lane l holds pair p + at[l]
+  const int* at = consecutive ? kLaneIndex : pair;
   LaneB bonded;
-  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[pair[l]] == PairState::bonded ? -1 : 0;
-  const PairResult<LaneV> r = pair_law(
-      k, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
-      consecutive ? load_lanes(&P.cohesion[p]) : gather_lanes(P.cohesion.data(), pair),
-      consecutive ? load_lanes(&P.fn[p]) : gather_lanes(P.fn.data(), pair),
-      consecutive ? load_lanes(&P.fs[p]) : gather_lanes(P.fs.data(), pair), m, reading, dt);
-  if (consecutive) {
+  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[p + at[l]] == PairState::bonded ? -1 : 0;
+  LaneS cohesion, fn;
+  LaneV fs;
+  if constexpr (consecutive) {
+    cohesion = load_lanes(&P.cohesion[p]);
+    fn = load_lanes(&P.fn[p]);
+    fs = load_lanes(&P.fs[p]);
+  } else {
+    cohesion = gather_lanes(P.cohesion.data(), pair);
+    fn = gather_lanes(P.fn.data(), pair);
+    fs = gather_lanes(P.fs.data(), pair);
+  }
+  const PairResult<LaneV> r =
+      pair_law(k, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
+               cohesion, fn, fs, m, reading, dt);
+  if constexpr (consecutive) {
     store_lanes(&P.fn[p], r.fn);
     store_lanes(&P.fs[p], r.fs);
   } else {
     scatter_lanes(P.fn.data(), pair, r.fn);
     scatter_lanes(P.fs.data(), pair, r.fs);
   }
-  store_records(P.force.data(), pair, r.f_on_i, r.moment);
+  store_records(&P.force[p], at, r.f_on_i, r.moment);
   book(s, pair, kLanes, r, sum, mine);
 }
 
@@ -409,9 +424,14 @@ void advance(Simulation& s) {
   // the reading is a constant inside the kernel, so its branches fold away
   using R = RotationSlip;
   const R rs = s.cfg.model.rotation_slip;
-  const auto chunk = rs == R::contact_point   ? pair_chunk<R::contact_point>
-                     : rs == R::unbonded_only ? pair_chunk<R::unbonded_only>
-                                              : pair_chunk<R::relative_rotation>;
+  const auto chunk_of = [&](auto consecutive) {
+    constexpr bool c = decltype(consecutive)::value;
+    return rs == R::contact_point   ? pair_chunk<R::contact_point, c>
+           : rs == R::unbonded_only ? pair_chunk<R::unbonded_only, c>
+                                    : pair_chunk<R::relative_rotation, c>;
+  };
+  const decltype(chunk_of(std::false_type{})) chunk[2] = {chunk_of(std::false_type{}),
+                                                           chunk_of(std::true_type{})};
   const auto tail = rs == R::contact_point   ? pair_tail<R::contact_point>
                     : rs == R::unbonded_only ? pair_tail<R::unbonded_only>
                                              : pair_tail<R::relative_rotation>;
@@ -478,7 +498,10 @@ void advance(Simulation& s) {
       for (long c0 = 0; c0 < full; c0 += kPassChunks) {
         const long n = std::min(kPassChunks, full - c0);
         for (long c = 0; c < n; ++c) k[c] = chunk_kinematics(s, q + (c0 + c) * kLanes);
-        for (long c = 0; c < n; ++c) chunk(s, q + (c0 + c) * kLanes, k[c], m, dt, sum, mine);
+        for (long c = 0; c < n; ++c) {
+          const long at = q + (c0 + c) * kLanes;
+          chunk[s.eval_consecutive[at / kLanes] != 0](s, at, k[c], m, dt, sum, mine);
+        }
       }
       q += full * kLanes;
       if (q < end) tail(s, q, static_cast<int>(end - q), m, dt, sum, mine);
