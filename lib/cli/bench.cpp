@@ -7,6 +7,10 @@
 //      it, chunks holding broken bonds take the pair law's general path and contact searches
 //      start, so a whole run takes longer); with --full-run, the whole step loop MEASURED
 //      (every step of the case, advance() only, no output);
+//      With a checkpoint (--from RUN_FOLDER, e.g. written by `rockdem run --stop-at-step N`),
+//      the same from the checkpoint's state, e.g. after fracture: microseconds per step, the
+//      pairs the loop evaluates (idle pairs are left out, MODEL.md), and the rest of the run
+//      extrapolated or (--full-run) measured;
 //   2. the scale series, fcc blocks of ~4k, 36k, 280k and 1M elements, `scale_steps` steps
 //      each with the given threads, with the peak resident memory (getrusage) after each:
 //      sizes grow, so the peak after a size is that size's (set-up included).
@@ -20,6 +24,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "rockdem/checkpoint.hpp"
 #include "rockdem/simulation.hpp"
 
 namespace {
@@ -51,27 +56,42 @@ Timing time_steps(rockdem::Simulation& s, long steps, int rounds) {
 
 }  // namespace
 
-int bench_main(const rockdem::CaseConfig& cfg, long steps, bool full_run, long scale_steps,
-               int scale_threads, int rounds) {
+int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
+               bool full_run, long scale_steps, int scale_threads, int rounds) {
+  // the case's initial state, or the checkpoint's
+  const auto start = [&] {
+    rockdem::Simulation s = rockdem::make_simulation(cfg);
+    rockdem::DriverState driver;
+    if (!checkpoint.empty()) rockdem::read_checkpoint(checkpoint, s, driver);
+    return s;
+  };
+  const rockdem::Simulation first = start();  // reads the checkpoint before anything is timed
+  const long rest = cfg.total_steps() - first.step;
   std::printf("rockdem bench: %s, %ld steps (timed after one warm-up step), fastest of %d "
               "round(s); on a loaded machine take more rounds or the minimum of repeated runs\n",
               cfg.name.c_str(), steps, rounds);
+  if (!checkpoint.empty())
+    std::printf("from step %ld (%s): %zu of %zu pairs evaluated\n", first.step,
+                checkpoint.c_str(), first.eval_pair.size(), first.pairs.size());
   std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
               "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    rockdem::Simulation s = rockdem::make_simulation(cfg);
+    rockdem::Simulation s = start();
     const Timing t = time_steps(s, steps, rounds);
     const double ns = 1e9 * t.wall_s / (static_cast<double>(steps) * t.pairs);
     std::printf("%-8d %10zu %10zu %12.3f %12.2f %14.2f %18.3e\n", threads, t.elements, t.pairs,
                 t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
-    std::printf("         full run (%ld steps), EXTRAPOLATED from %ld steps: %.1f s wall\n",
-                cfg.total_steps(), steps, t.wall_s / steps * cfg.total_steps());
-    if (full_run) {
-      rockdem::Simulation whole = rockdem::make_simulation(cfg);
-      const Timing f = time_steps(whole, cfg.total_steps() - 1, 1);  // + the warm-up step
-      std::printf("         full run (%ld steps), MEASURED (step loop, no output): %.1f s wall\n",
-                  cfg.total_steps(), f.wall_s);
+    const char* what = checkpoint.empty() ? "full run" : "rest of the run";
+    if (!checkpoint.empty())
+      std::printf("         %.1f us per step\n", 1e6 * t.wall_s / steps);
+    std::printf("         %s (%ld steps), EXTRAPOLATED from %ld steps: %.1f s wall\n", what,
+                rest, steps, t.wall_s / steps * rest);
+    if (full_run && rest > 1) {
+      rockdem::Simulation whole = start();
+      const Timing f = time_steps(whole, rest - 1, 1);  // + the warm-up step
+      std::printf("         %s (%ld steps), MEASURED (step loop, no output): %.1f s wall\n",
+                  what, rest, f.wall_s);
     }
     std::fflush(stdout);
   }

@@ -76,9 +76,13 @@ int main(int argc, char** argv) {
 
   long bench_steps = 2000, bench_scale_steps = 200;
   int bench_threads = 2, bench_rounds = 1;
-  std::string bench_case = "cases/case_a.toml";
+  std::string bench_case = "cases/case_a.toml", bench_from;
   auto* bench = app.add_subcommand("bench", "time the step loop: a case with 1 and 2 threads, and 4k..1M elements");
-  bench->add_option("case", bench_case, "case file (default cases/case_a.toml)");
+  auto* bench_case_opt = bench->add_option("case", bench_case, "case file (default cases/case_a.toml)");
+  bench->add_option("--from", bench_from,
+                    "time the case of this run folder from its checkpoint.bin (e.g. after "
+                    "fracture, written by run --stop-at-step)")
+      ->excludes(bench_case_opt);
   bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::PositiveNumber);
   bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::PositiveNumber);
   bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
@@ -96,9 +100,16 @@ int main(int argc, char** argv) {
 
   if (*bench) {
     try {
-      return bench_main(rockdem::read_case_file(bench_case), bench_steps, bench_full,
-                        bench_no_scale ? 0 : bench_scale_steps, bench_threads, bench_rounds);
+      const std::string checkpoint = bench_from.empty() ? "" : bench_from + "/checkpoint.bin";
+      if (!bench_from.empty() && !fs::exists(checkpoint))
+        return bad_input(bench_from + ": no checkpoint.bin to time from");
+      return bench_main(rockdem::read_case_file(bench_from.empty() ? bench_case
+                                                                   : bench_from + "/case.toml"),
+                        checkpoint, bench_steps, bench_full, bench_no_scale ? 0 : bench_scale_steps,
+                        bench_threads, bench_rounds);
     } catch (const rockdem::CaseError& e) {
+      return bad_input(e.what());
+    } catch (const std::runtime_error& e) {  // a corrupt checkpoint, or another sample's
       return bad_input(e.what());
     }
   }

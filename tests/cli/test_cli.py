@@ -227,6 +227,29 @@ class Watchdog(unittest.TestCase):
         self.assertEqual(len(re.findall(r"full run \(8000 steps\), MEASURED .*: [0-9.]+ s wall",
                                         r.stdout)), 2)
 
+    def test_bench_from_a_checkpoint(self):
+        # the same figures from a run's checkpoint (small_case, stopped at step 6000 of 8000),
+        # with the pairs evaluated and the rest of the run; a folder without a checkpoint is
+        # bad input that names the folder
+        case = small_case(WORK / "bench_from.toml")
+        out = WORK / "bench_from"
+        r = run("run", case, "--out", out, "--force", "--quiet", "--stop-at-step", "6000")
+        self.assertEqual(r.returncode, 4, r.stderr)
+        r = run("bench", "--from", out, "--steps", "10", "--full-run", "--no-scale")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        m = re.search(r"from step 6000 \(.*checkpoint\.bin\): (\d+) of (\d+) pairs evaluated", r.stdout)
+        self.assertIsNotNone(m, r.stdout)
+        self.assertLessEqual(int(m.group(1)), int(m.group(2)))
+        rows = [l.split() for l in r.stdout.splitlines() if re.match(r"^[12] +\d", l)]
+        self.assertEqual([row[0] for row in rows], ["1", "2"])
+        self.assertEqual(len(re.findall(r"[0-9.]+ us per step", r.stdout)), 2)
+        self.assertEqual(len(re.findall(r"rest of the run \(2000 steps\), EXTRAPOLATED", r.stdout)), 2)
+        self.assertEqual(len(re.findall(r"rest of the run \(2000 steps\), MEASURED .*: [0-9.]+ s wall",
+                                        r.stdout)), 2)
+        r = run("bench", "--from", WORK / "no_such_run", "--no-scale")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no_such_run: no checkpoint.bin to time from", r.stderr)
+
 
 if __name__ == "__main__":
     WORK.mkdir(parents=True, exist_ok=True)
