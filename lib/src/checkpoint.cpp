@@ -122,6 +122,11 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
   Reader r{in, path};
   std::uint64_t magic = 0, n = 0, nb = 0;
   r.pod(magic);
+  if ((magic & ~0xffULL) == (kMagic & ~0xffULL) && magic != kMagic)  // "rockdem" + another digit
+    throw std::runtime_error(path + ": checkpoint of another rockdem version (format " +
+                             std::string(1, static_cast<char>(magic & 0xff)) + ", this one reads " +
+                             std::string(1, static_cast<char>(kMagic & 0xff)) +
+                             "); run the case again from the start");
   r.need(magic == kMagic);
   r.pod(n);
   r.pod(nb);

@@ -249,6 +249,15 @@ class Watchdog(unittest.TestCase):
         r = run("bench", "--from", WORK / "no_such_run", "--no-scale")
         self.assertEqual(r.returncode, 2)
         self.assertIn("no_such_run: no checkpoint.bin to time from", r.stderr)
+        # a checkpoint of the previous format (its magic's last character a 2) is named so
+        old = WORK / "bench_from_old"
+        shutil.copytree(out, old, dirs_exist_ok=True)
+        data = bytearray((old / "checkpoint.bin").read_bytes())
+        data[0] = ord("2")  # little-endian: the magic's digit is its first byte
+        (old / "checkpoint.bin").write_bytes(bytes(data))
+        r = run("bench", "--from", old, "--no-scale")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 3)", r.stderr)
 
 
 if __name__ == "__main__":
