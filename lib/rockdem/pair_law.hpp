@@ -12,7 +12,8 @@
 //      no force, no damping, and the shear history is cleared;
 //   4. viscous terms (15)-(17), (20) while interacting; moment r0 n x (total shear) (19), (21).
 // Each branch is a select() per pair (lanes.hpp): both sides are computed, each pair keeps its own.
-// Work that no pair needs is skipped: branch 3 when every pair is an intact bond, the energy
+// Work that no pair needs is skipped: everything when every pair is unbonded and apart (most
+// broken bonds after fracture), branch 3 when every pair is an intact bond, the energy
 // released when no bond broke.
 #pragma once
 #include "bond_law.hpp"
@@ -69,6 +70,15 @@ PairResult<V> pair_law(
     const PairConstants& m, RotationSlip reading, double dt) {
   using S = ScalarOf<V>;
   using B = MaskOf<V>;
+  const S overlap = 2.0 * m.r0 - k.dist;
+  const B touching = overlap > 0.0;
+  PairResult<V> out;
+  if (!any(bonded) && !any(touching)) {  // every pair unbonded and apart: no force, no history
+    out.fn = out.friction = out.released = out.viscous = out.break_fn = out.break_fs = zero<S>();
+    out.fs = out.f_on_i = out.moment = zero<V>();
+    out.broke = bonded;  // none
+    return out;
+  }
   const V spin = dphi_i + dphi_j;
   const S twist = 0.5 * dot(spin, k.n);
   const V fs_turned = rotate_shear_history(fs_prev, k.n_prev, k.n, twist);
@@ -79,7 +89,6 @@ PairResult<V> pair_law(
   const B fails = bond_fails(e.fn, e.fs, cohesion, m.mu);
   const B broke = bonded && fails;
   const B intact = bonded && !fails;
-  PairResult<V> out;
   out.broke = broke;
   out.break_fn = e.fn;
   out.friction = out.released = out.break_fs = zero<S>();
@@ -91,8 +100,6 @@ PairResult<V> pair_law(
   }
   // 3. a contact, or the bond that failed now: eqs. (10), (11), (13), (14)
   const V rot_contact = rotational_slip(reading, false, dphi_i, dphi_j, k.n, m.r0);
-  const S overlap = 2.0 * m.r0 - k.dist;
-  const B touching = overlap > 0.0;
   const S fn_contact = contact_normal_force(m.kn, overlap);
   const V trial = fs_turned + m.ks * k.ds + m.ks_rot * rot_contact;  // eq. (11)
   const Slip<V> slip = coulomb_slip(trial, fn_contact, m.mu, m.ks);   // eqs. (13)-(14)

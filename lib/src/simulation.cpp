@@ -97,15 +97,18 @@ void choose_pairs_to_evaluate(Simulation& s) {
       P.force[p] = PairForce{};
     }
   }
-  // block by block of pairs, its intact bonds and then its other pairs: chunks of intact bonds
-  // take the law's short branch, and the slots stay in the pairs' spatial order (a thread's
-  // share of slots writes a range of pairs of its own, near its own elements)
+  // block by block of pairs: its intact bonds, its unbonded pairs in contact at the search, then
+  // those apart. Chunks of intact bonds and chunks of pairs all apart take the law's short
+  // branches, and the slots stay in the pairs' spatial order (a thread's share of slots writes
+  // a range of pairs of its own, near its own elements).
+  const auto kind = [&](std::size_t p) {
+    return P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+  };
   s.eval_pair.clear();
   for (std::size_t b = 0; b < np; b += kBlock)
-    for (bool bonded : {true, false})
+    for (int k : {0, 1, 2})
       for (std::size_t p = b; p < std::min(np, b + static_cast<std::size_t>(kBlock)); ++p)
-        if (!idle[p] && (P.state[p] == PairState::bonded) == bonded)
-          s.eval_pair.push_back(static_cast<int>(p));
+        if (!idle[p] && kind(p) == k) s.eval_pair.push_back(static_cast<int>(p));
 }
 
 // Replace the contacts after the bonds by the candidates now within 2 r0 + skin,
