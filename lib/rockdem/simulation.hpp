@@ -61,10 +61,11 @@ struct Simulation {
   std::vector<BreakEvent> breaks;       // events of the last step
   NonFinite non_finite;
 
-  // The pairs evaluated, slot by slot, chosen at every contact search: the intact bonds, then
-  // the unbonded pairs, each in pair order, without the idle pairs (unbonded, no force
-  // stored, and further than 2 r0 + skin apart at the search, so apart until the next one:
-  // their law gives zero). Kept in checkpoints, so a resumed run sums in the same order.
+  // The pairs evaluated, slot by slot, chosen at every contact search: block by block of 1024
+  // pairs, its intact bonds, its unbonded pairs touching at the search, then those apart, each
+  // in pair order, without the idle pairs (unbonded, no force stored, and further than
+  // 2 r0 + skin apart at the search, so apart until the next one: their law gives zero).
+  // Kept in checkpoints, so a resumed run sums in the same order (MODEL.md).
   std::vector<int> eval_pair;
   // from eval_pair (rebuild_pair_lists()): the elements of each slot, and per chunk of slots
   // whether they hold consecutive pairs p, p + 1, ...
