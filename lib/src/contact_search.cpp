@@ -1,5 +1,7 @@
 #include "rockdem/contact_search.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -35,22 +37,31 @@ std::vector<std::pair<int, int>> pairs_within_cells(const Array<Vec3>& u, double
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (int i = 0; i < n; ++i) members[fill[cell_at[i]]++] = i;  // ascending i in each cell
 
+  // each thread a contiguous range of i, its pairs in its own list; the lists joined in order
+  // give the pairs sorted, whatever the number of threads
   const double cut2 = cutoff * cutoff;
-  for (int i = 0; i < n; ++i) {
-    const std::size_t first = out.size();
-    const int ax = static_cast<int>(cell_at[i] % cx), ay = static_cast<int>(cell_at[i] / cx % cy),
-              az = static_cast<int>(cell_at[i] / cx / cy);
-    for (int z = std::max(0, az - 1); z <= std::min(cz - 1, az + 1); ++z)
-      for (int y = std::max(0, ay - 1); y <= std::min(cy - 1, ay + 1); ++y)
-        for (int x = std::max(0, ax - 1); x <= std::min(cx - 1, ax + 1); ++x) {
-          const std::size_t c = (static_cast<std::size_t>(z) * cy + y) * cx + x;
-          for (int k = start[c]; k < start[c + 1]; ++k) {
-            const int j = members[k];
-            if (j > i && (u[j] - u[i]).squaredNorm() < cut2) out.emplace_back(i, j);
+  std::vector<std::vector<std::pair<int, int>>> part(omp_get_max_threads());
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, int>>& mine = part[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const std::size_t first = mine.size();
+      const int ax = static_cast<int>(cell_at[i] % cx), ay = static_cast<int>(cell_at[i] / cx % cy),
+                az = static_cast<int>(cell_at[i] / cx / cy);
+      for (int z = std::max(0, az - 1); z <= std::min(cz - 1, az + 1); ++z)
+        for (int y = std::max(0, ay - 1); y <= std::min(cy - 1, ay + 1); ++y)
+          for (int x = std::max(0, ax - 1); x <= std::min(cx - 1, ax + 1); ++x) {
+            const std::size_t c = (static_cast<std::size_t>(z) * cy + y) * cx + x;
+            for (int k = start[c]; k < start[c + 1]; ++k) {
+              const int j = members[k];
+              if (j > i && (u[j] - u[i]).squaredNorm() < cut2) mine.emplace_back(i, j);
+            }
           }
-        }
-    std::sort(out.begin() + first, out.end());  // i ascending, so each i's run sorted is all
+      std::sort(mine.begin() + first, mine.end());  // i ascending, so each i's run sorted is all
+    }
   }
+  for (const auto& p : part) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
 

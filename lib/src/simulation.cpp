@@ -86,29 +86,33 @@ void choose_pairs_to_evaluate(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t np = P.size();
   const double reach = 2.0 * s.cfg.material.r0 + 1.05 * s.skin;  // 5% to spare for round-off
-  std::vector<char> idle(np, 0);
-  for (std::size_t p = 0; p < np; ++p) {
-    const Vec3 d = s.u_at_search[P.j[p]] - s.u_at_search[P.i[p]];
-    idle[p] = P.state[p] != PairState::bonded && P.fn[p] == 0.0 && P.fs[p] == Vec3::Zero() &&
-              d.squaredNorm() > reach * reach;
-    if (idle[p]) {  // +0, as the law writes them: no sum changes by leaving them out
-      P.fn[p] = 0.0;
-      P.fs[p] = Vec3::Zero();
-      P.force[p] = PairForce{};
-    }
-  }
+  const long blocks = (static_cast<long>(np) + kBlock - 1) / kBlock;
   // block by block of pairs: its intact bonds, its unbonded pairs in contact at the search, then
   // those apart. Chunks of intact bonds and chunks of pairs all apart take the law's short
   // branches, and the slots stay in the pairs' spatial order (a thread's share of slots writes
-  // a range of pairs of its own, near its own elements).
-  const auto kind = [&](std::size_t p) {
-    return P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
-  };
+  // a range of pairs of its own, near its own elements). Blocks in parallel, joined in order.
+  std::vector<std::vector<int>> slots(blocks);
+#pragma omp parallel for schedule(static)
+  for (long b = 0; b < blocks; ++b) {
+    const std::size_t first = b * kBlock, end = std::min(np, first + kBlock);
+    std::vector<char> kind(end - first);  // 0, 1, 2 as above; 3 idle
+    for (std::size_t p = first; p < end; ++p) {
+      const Vec3 d = s.u_at_search[P.j[p]] - s.u_at_search[P.i[p]];
+      const bool idle = P.state[p] != PairState::bonded && P.fn[p] == 0.0 &&
+                        P.fs[p] == Vec3::Zero() && d.squaredNorm() > reach * reach;
+      if (idle) {  // +0, as the law writes them: no sum changes by leaving them out
+        P.fn[p] = 0.0;
+        P.fs[p] = Vec3::Zero();
+        P.force[p] = PairForce{};
+      }
+      kind[p - first] = idle ? 3 : P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+    }
+    for (char k : {0, 1, 2})
+      for (std::size_t p = first; p < end; ++p)
+        if (kind[p - first] == k) slots[b].push_back(static_cast<int>(p));
+  }
   s.eval_pair.clear();
-  for (std::size_t b = 0; b < np; b += kBlock)
-    for (int k : {0, 1, 2})
-      for (std::size_t p = b; p < std::min(np, b + static_cast<std::size_t>(kBlock)); ++p)
-        if (!idle[p] && kind(p) == k) s.eval_pair.push_back(static_cast<int>(p));
+  for (const auto& v : slots) s.eval_pair.insert(s.eval_pair.end(), v.begin(), v.end());
 }
 
 // Replace the contacts after the bonds by the candidates now within 2 r0 + skin,

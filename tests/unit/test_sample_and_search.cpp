@@ -1,6 +1,8 @@
 // The paper's sample (4163 elements, 22,372 bonds), weak bonds, contact search.
 #include <catch2/catch.hpp>
 
+#include <omp.h>
+
 #include <random>
 
 #include "rockdem/clusters.hpp"
@@ -37,14 +39,22 @@ TEST_CASE("weak bonds: exactly round(f n) of them - cohesion below c - reproduci
   CHECK(*std::min_element(a.begin(), a.end()) >= 0.0);
 }
 
+// The cell list splits the elements between threads and joins their lists in order: the same
+// sorted list as the brute force for any number of threads (3 leaves uneven shares).
 TEST_CASE("cell list and brute force find the same pairs", "[search]") {
   std::mt19937 gen(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int threads = omp_get_max_threads();
   for (double cutoff : {0.05, 0.11, 0.3}) {
     Array<Vec3> p(500);
     for (auto& x : p) x = Vec3(u(gen), u(gen), 2.5 * u(gen));
-    CHECK(pairs_within_cells(p, cutoff) == pairs_within_brute_force(p, cutoff));
+    const auto want = pairs_within_brute_force(p, cutoff);
+    for (int t : {1, 2, 3}) {
+      omp_set_num_threads(t);
+      CHECK(pairs_within_cells(p, cutoff) == want);
+    }
   }
+  omp_set_num_threads(threads);
 }
 
 TEST_CASE("clusters of intact bonds", "[clusters]") {
