@@ -6,7 +6,7 @@
 //     (w dt)^2 + 2 c dt < 4                       (Jury criterion; MODEL.md derives it).
 // For the whole network the scheme is stable if dt^2 M^-1 K + 2 dt M^-1 C < 4 (as symmetric
 // forms); with w_max^2 and c_max the largest eigenvalues of M^-1 K and M^-1 C of the t = 0
-// bond network and wall contacts (six dofs per element, m0 and I0; Lanczos on the sparse
+// bond network and wall contacts (six dofs per element, m0 and I0; Lanczos on
 // M^-1/2 K M^-1/2 and M^-1/2 C M^-1/2), the step bound is the positive root of
 //     w_max^2 dt^2 + 2 c_max dt = 4:
 // safe in general, and the exact limit when C = r K (one ratio a/k for every damper, as in

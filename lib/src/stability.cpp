@@ -1,7 +1,6 @@
 #include "rockdem/stability.hpp"
 
 #include <Eigen/Dense>
-#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,28 +10,6 @@
 namespace rockdem {
 
 namespace {
-using Mat3 = Eigen::Matrix3d;
-using Triplets = std::vector<Eigen::Triplet<double>>;
-
-Mat3 skew(const Vec3& a) {  // skew(a) x = a x x
-  Mat3 s;
-  s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return s;
-}
-
-// Adds B^T diag(k) B, scaled on both sides by s = M^-1/2, to the rows and columns of the six
-// dofs (u, phi) of each element in `elements` (B has 6 columns per element).
-template <int Cols>
-void add_block(Triplets& t, const Eigen::Matrix<double, 4, Cols>& B, const Eigen::Vector4d& k,
-                 const int (&elements)[Cols / 6], const Eigen::Matrix<double, 6, 1>& s) {
-  Eigen::Matrix<double, Cols, 1> sc;
-  for (int e = 0; e < Cols / 6; ++e) sc.template segment<6>(6 * e) = s;
-  const Eigen::Matrix<double, Cols, Cols> a =
-      sc.asDiagonal() * (B.transpose() * k.asDiagonal() * B) * sc.asDiagonal();
-  for (int r = 0; r < Cols; ++r)
-    for (int c = 0; c < Cols; ++c)
-      if (a(r, c) != 0.0) t.emplace_back(6 * elements[r / 6] + r % 6, 6 * elements[c / 6] + c % 6, a(r, c));
-}
 
 // The four coefficients of a network matrix: per bond, along the normal stretch and the
 // slip; per wall contact, along its normal and its slip.
@@ -40,44 +17,89 @@ struct Coefficients {
   double normal, slip, wall_normal, wall_slip;
 };
 
-// M^-1/2 X M^-1/2 of the bonds and wall contacts, X = sum B^T diag(coefficients) B. Per bond,
-// rows n.(u_j - u_i) and P (u_j - u_i) + r0 n x (phi_i + phi_j) (the slip of the contact point,
-// MODEL.md); per wall contact, e toward the wall, rows e.u and P_e u - r0 e x phi (wall_law.hpp).
-Eigen::SparseMatrix<double> scaled_network(const std::vector<Vec3>& positions,
-                                           const std::vector<std::pair<int, int>>& bonds,
-                                           const std::vector<WallTouch>& walls,
-                                           const Material& m, const Coefficients& k) {
-  Eigen::Matrix<double, 6, 1> s;
-  s << Vec3::Constant(1.0 / std::sqrt(m.m0)), Vec3::Constant(1.0 / std::sqrt(m.I0()));
-  Triplets t;
-  t.reserve(144 * bonds.size() + 36 * walls.size());
-  for (const auto& [i, j] : bonds) {
-    const Vec3 n = (positions[j] - positions[i]).normalized();
-    const Mat3 P = Mat3::Identity() - n * n.transpose();
-    Eigen::Matrix<double, 4, 12> B = Eigen::Matrix<double, 4, 12>::Zero();
-    B.block<1, 3>(0, 0) = -n.transpose();
-    B.block<1, 3>(0, 6) = n.transpose();
-    B.block<3, 3>(1, 0) = -P;
-    B.block<3, 3>(1, 3) = m.r0 * skew(n);
-    B.block<3, 3>(1, 6) = P;
-    B.block<3, 3>(1, 9) = m.r0 * skew(n);
-    add_block<12>(t, B, Eigen::Vector4d(k.normal, k.slip, k.slip, k.slip), {i, j}, s);
+// A = M^-1/2 X M^-1/2 of the bonds and wall contacts, X = sum B^T diag(coefficients) B, applied
+// to a vector without forming it. Per bond, rows n.(u_j - u_i) and P (u_j - u_i) +
+// r0 n x (phi_i + phi_j) (the slip of the contact point, MODEL.md); per wall contact, e toward
+// the wall, rows e.u and P_e u - r0 e x phi (wall_law.hpp). Each bond's B^T D B z is computed
+// once (in parallel), then each element adds its bonds' terms in bond order and its wall terms:
+// the same result for any number of threads.
+class Network {
+ public:
+  Network(const std::vector<Vec3>& positions, const std::vector<std::pair<int, int>>& bonds,
+          const std::vector<WallTouch>& walls, const Material& m, const Coefficients& k)
+      : k_(k), r0_(m.r0), su_(1.0 / std::sqrt(m.m0)), sphi_(1.0 / std::sqrt(m.I0())),
+        n_elements_(static_cast<long>(positions.size())), bonds_(bonds), walls_(walls) {
+    for (const auto& [i, j] : bonds) normal_.push_back((positions[j] - positions[i]).normalized());
+    start_.assign(n_elements_ + 1, 0);
+    for (const auto& [i, j] : bonds) ++start_[i + 1], ++start_[j + 1];
+    for (long e = 0; e < n_elements_; ++e) start_[e + 1] += start_[e];
+    entry_.resize(start_[n_elements_]);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t b = 0; b < bonds.size(); ++b) {  // +(b + 1) on the i side, -(b + 1) on j
+      entry_[fill[bonds[b].first]++] = static_cast<int>(b) + 1;
+      entry_[fill[bonds[b].second]++] = -(static_cast<int>(b) + 1);
+    }
+    wall_start_.assign(n_elements_ + 1, 0);
+    for (const WallTouch& c : walls) ++wall_start_[c.element + 1];
+    for (long e = 0; e < n_elements_; ++e) wall_start_[e + 1] += wall_start_[e];
+    wall_entry_.resize(walls.size());
+    std::vector<int> wall_fill(wall_start_.begin(), wall_start_.end() - 1);
+    for (std::size_t c = 0; c < walls.size(); ++c)
+      wall_entry_[wall_fill[walls[c].element]++] = static_cast<int>(c);
+    force_.resize(bonds.size());
+    moment_.resize(bonds.size());
   }
-  for (const WallTouch& c : walls) {
-    const Vec3& e = c.normal;
-    Eigen::Matrix<double, 4, 6> B = Eigen::Matrix<double, 4, 6>::Zero();
-    B.block<1, 3>(0, 0) = e.transpose();
-    B.block<3, 3>(1, 0) = Mat3::Identity() - e * e.transpose();
-    B.block<3, 3>(1, 3) = -m.r0 * skew(e);
-    add_block<6>(t, B, Eigen::Vector4d(k.wall_normal, k.wall_slip, k.wall_slip, k.wall_slip), {c.element}, s);
-  }
-  const Eigen::Index dofs = 6 * static_cast<Eigen::Index>(positions.size());
-  Eigen::SparseMatrix<double> A(dofs, dofs);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
+  long dofs() const { return 6 * n_elements_; }
 
-// Largest eigenvalue of a symmetric positive semi-definite A by Lanczos (no reorthogonalisation:
+  // y = A x
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+    const auto u = [&](long e) { return Vec3(su_ * x.segment<3>(6 * e)); };      // M^-1/2 x
+    const auto phi = [&](long e) { return Vec3(sphi_ * x.segment<3>(6 * e + 3)); };
+    const long nb = static_cast<long>(bonds_.size());
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (long b = 0; b < nb; ++b) {  // B^T D B z of bond b: on u_i (u_j: minus), on phi_i and phi_j
+        const auto [i, j] = bonds_[b];
+        const Vec3& n = normal_[b];
+        const Vec3 du = u(j) - u(i);
+        const double stretch = k_.normal * n.dot(du);
+        const Vec3 slip = k_.slip * (du - n * n.dot(du) + r0_ * n.cross(Vec3(phi(i) + phi(j))));
+        force_[b] = -n * stretch - (slip - n * n.dot(slip));
+        moment_[b] = -r0_ * n.cross(slip);
+      }
+#pragma omp for schedule(static)
+      for (long e = 0; e < n_elements_; ++e) {
+        Vec3 f = Vec3::Zero(), m = Vec3::Zero();
+        for (int k = start_[e]; k < start_[e + 1]; ++k) {
+          const int g = entry_[k], b = std::abs(g) - 1;
+          f += g > 0 ? force_[b] : Vec3(-force_[b]);
+          m += moment_[b];
+        }
+        for (int k = wall_start_[e]; k < wall_start_[e + 1]; ++k) {
+          const Vec3& w = walls_[wall_entry_[k]].normal;
+          const double push = k_.wall_normal * w.dot(u(e));
+          const Vec3 slip = k_.wall_slip * (u(e) - w * w.dot(u(e)) - r0_ * w.cross(phi(e)));
+          f += w * push + (slip - w * w.dot(slip));
+          m += r0_ * w.cross(slip);
+        }
+        y.segment<3>(6 * e) = su_ * f;
+        y.segment<3>(6 * e + 3) = sphi_ * m;
+      }
+    }
+  }
+
+ private:
+  Coefficients k_;
+  double r0_, su_, sphi_;
+  long n_elements_;
+  const std::vector<std::pair<int, int>>& bonds_;
+  const std::vector<WallTouch>& walls_;
+  std::vector<Vec3> normal_, force_, moment_;
+  std::vector<int> start_, entry_, wall_start_, wall_entry_;
+};
+
+// Largest eigenvalue of the symmetric positive semi-definite A by Lanczos (no reorthogonalisation:
 // lost orthogonality only duplicates Ritz values). Fixed start vector (splitmix64 numbers), so
 // the result is deterministic. Every 10 steps the largest Ritz value is taken; it rises
 // monotonically to lambda_max and is accepted when it moved by less than kTol relative over
@@ -85,9 +107,9 @@ Eigen::SparseMatrix<double> scaled_network(const std::vector<Vec3>& positions,
 constexpr double kTol = 1e-7;
 constexpr int kMaxIterations = 1000;
 
-double largest_eigenvalue(const Eigen::SparseMatrix<double>& A, int& iterations) {
-  const Eigen::Index n = A.rows();
-  Eigen::VectorXd q(n), q_old = Eigen::VectorXd::Zero(n), r;
+double largest_eigenvalue(Network& A, int& iterations) {
+  const Eigen::Index n = A.dofs();
+  Eigen::VectorXd q(n), q_old = Eigen::VectorXd::Zero(n), r(n);
   std::uint64_t x = 0;
   for (Eigen::Index k = 0; k < n; ++k) {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
@@ -100,7 +122,8 @@ double largest_eigenvalue(const Eigen::SparseMatrix<double>& A, int& iterations)
   double theta = 0.0, b = 0.0;
   const int cap = static_cast<int>(std::min<Eigen::Index>(n, kMaxIterations));
   for (int k = 1; k <= cap; ++k) {
-    r = A * q - b * q_old;
+    A.apply(q, r);
+    r -= b * q_old;
     alpha.push_back(q.dot(r));
     r -= alpha.back() * q;
     b = r.norm();
@@ -138,7 +161,8 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
   const Coefficients springs{p.kn, std::max(p.ks, p.ks_rot), wc.kw, wc.ksw};
   const Coefficients dampers{p.an, std::max(p.as, p.b_over_r0), wc.an, wc.as};
   StabilityBound out{};
-  out.omega2_max = largest_eigenvalue(scaled_network(positions, bonds, walls, m, springs), out.iterations);
+  Network stiffness(positions, bonds, walls, m, springs);
+  out.omega2_max = largest_eigenvalue(stiffness, out.iterations);
   // dt^2 M^-1 K + 2 dt M^-1 C < 4 (MODEL.md) holds if w_max^2 dt^2 + 2 c_max dt < 4 with
   // c_max the largest eigenvalue of M^-1 C. With one ratio r = a/k for every damper C = r K,
   // c_max = r w_max^2 on the same mode, and the bound is the exact limit (no second solve)
@@ -150,7 +174,8 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
     out.damping_rate = r * out.omega2_max;
   } else {
     int more = 0;
-    out.damping_rate = largest_eigenvalue(scaled_network(positions, bonds, walls, m, dampers), more);
+    Network damping(positions, bonds, walls, m, dampers);
+    out.damping_rate = largest_eigenvalue(damping, more);
     out.iterations += more;
   }
   const double w2 = out.omega2_max, c = out.damping_rate;

@@ -1,6 +1,7 @@
 // Curve features on synthetic curves with known answers; the stability bound against the
 // pair's analytic modes, a dense eigen-solve of a small block, and real damped runs.
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include <Eigen/Dense>
 #include <random>
@@ -116,6 +117,17 @@ TEST_CASE("stability bound of a small block equals the dense eigen-solve of M^-1
   const StabilityBound sw = stability_bound(cfg);
   CHECK(sw.omega2_max >= s.omega2_max * (1 - 1e-6));
   CHECK(sw.dt <= s.dt * (1 + 1e-6));
+  // the operator is applied in parallel, each element summing its terms in a fixed order:
+  // the same bits for any number of threads (3 leaves uneven shares)
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 3}) {
+    omp_set_num_threads(t);
+    const StabilityBound st = stability_bound(cfg);
+    CHECK(st.omega2_max == sw.omega2_max);
+    CHECK(st.dt == sw.dt);
+    CHECK(st.iterations == sw.iterations);
+  }
+  omp_set_num_threads(threads);
 }
 
 namespace {
