@@ -11,18 +11,23 @@
 //      the same from the checkpoint's state, e.g. after fracture: microseconds per step, the
 //      pairs the loop evaluates (idle pairs are left out, MODEL.md), and the rest of the run
 //      extrapolated or (--full-run) measured;
+//      then one thread pinned to each of the first two CPUs the process may use: their rates
+//      added are the most two threads can reach on them (a check of the 2-thread figure on a
+//      machine whose CPUs differ in speed, as virtual ones do);
 //   2. the scale series, fcc blocks of ~4k, 36k, 280k and 1M elements, `scale_steps` steps
 //      each with the given threads, with the peak resident memory (getrusage) after each:
 //      sizes grow, so the peak after a size is that size's (set-up included).
 #include "bench.hpp"
 
 #include <omp.h>
+#include <sched.h>
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <vector>
 
 #include "rockdem/checkpoint.hpp"
 #include "rockdem/simulation.hpp"
@@ -54,6 +59,31 @@ Timing time_steps(rockdem::Simulation& s, long steps, int rounds) {
   return {best, s.pairs.size(), s.el.size()};
 }
 
+// ns per bond-step of one thread pinned to each of the first two CPUs the process may use
+// (none when it may use only one); the affinity is restored after.
+std::vector<std::pair<int, double>> pinned_rates(const rockdem::Simulation& start, long steps,
+                                                 int rounds) {
+  cpu_set_t all;
+  if (sched_getaffinity(0, sizeof all, &all) != 0) return {};
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE && cpus.size() < 2; ++c)
+    if (CPU_ISSET(c, &all)) cpus.push_back(c);
+  std::vector<std::pair<int, double>> out;
+  if (cpus.size() < 2) return out;
+  omp_set_num_threads(1);
+  for (int c : cpus) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(c, &one);
+    if (sched_setaffinity(0, sizeof one, &one) != 0) break;
+    rockdem::Simulation s = start;
+    const Timing t = time_steps(s, steps, rounds);
+    out.emplace_back(c, 1e9 * t.wall_s / (static_cast<double>(steps) * t.pairs));
+  }
+  sched_setaffinity(0, sizeof all, &all);
+  return out;
+}
+
 }  // namespace
 
 int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
@@ -75,11 +105,13 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
                 checkpoint.c_str(), first.eval_pair.size(), first.pairs.size());
   std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
               "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
+  double ns_two = 0.0;  // the 2-thread figure
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     rockdem::Simulation s = start();
     const Timing t = time_steps(s, steps, rounds);
     const double ns = 1e9 * t.wall_s / (static_cast<double>(steps) * t.pairs);
+    if (threads == 2) ns_two = ns;
     std::printf("%-8d %10zu %10zu %12.3f %12.2f %14.2f %18.3e\n", threads, t.elements, t.pairs,
                 t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
     const char* what = checkpoint.empty() ? "full run" : "rest of the run";
@@ -93,6 +125,15 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
       std::printf("         %s (%ld steps), MEASURED (step loop, no output): %.1f s wall\n",
                   what, rest, f.wall_s);
     }
+    std::fflush(stdout);
+  }
+  const auto pinned = pinned_rates(first, steps, rounds);
+  if (pinned.size() == 2) {
+    const double limit = 1.0 / (1.0 / pinned[0].second + 1.0 / pinned[1].second);
+    std::printf("1 thread pinned to cpu %d: %.2f ns/bond-step, to cpu %d: %.2f; two threads on "
+                "them at best %.2f (their rates added): the 2-thread figure is %.0f%% of it\n",
+                pinned[0].first, pinned[0].second, pinned[1].first, pinned[1].second, limit,
+                100.0 * limit / ns_two);
     std::fflush(stdout);
   }
 

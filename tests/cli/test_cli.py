@@ -226,6 +226,16 @@ class Watchdog(unittest.TestCase):
         self.assertEqual(len(re.findall(r"full run \(8000 steps\), EXTRAPOLATED", r.stdout)), 2)
         self.assertEqual(len(re.findall(r"full run \(8000 steps\), MEASURED .*: [0-9.]+ s wall",
                                         r.stdout)), 2)
+        # one thread pinned to each of the first two CPUs: their rates added bound the
+        # 2-thread figure, which is given as a share of that bound (2-decimal figures: 2%)
+        if len(os.sched_getaffinity(0)) >= 2:
+            m = re.search(r"1 thread pinned to cpu \d+: ([0-9.]+) ns/bond-step, to cpu \d+: "
+                          r"([0-9.]+); two threads on them at best ([0-9.]+) .*: the 2-thread "
+                          r"figure is (\d+)% of it", r.stdout)
+            self.assertIsNotNone(m, r.stdout)
+            a, b, best, share = (float(g) for g in m.groups())
+            self.assertAlmostEqual(best, 1.0 / (1.0 / a + 1.0 / b), delta=0.02 * best)
+            self.assertAlmostEqual(share, 100.0 * best / float(rows[1][4]), delta=2.0)
 
     def test_bench_from_a_checkpoint(self):
         # the same figures from a run's checkpoint (small_case, stopped at step 6000 of 8000),
