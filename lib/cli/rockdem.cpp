@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
 
   try {
     rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO), !resume_dir.empty(),
-                            stop_at_step, !allow_unstable};
+                            stop_at_step, !allow_unstable, bound};
     const rockdem::RunResult r = rockdem::run_case(cfg, opt);
     if (r.status == rockdem::RunStatus::interrupted) {
       std::cerr << "rockdem: " << r.message << "\n";

@@ -15,6 +15,9 @@ struct RunOptions {
   bool resume = false;        // continue from out_dir/checkpoint.bin
   long stop_at_step = -1;     // stop as if interrupted after this step (tests of restart)
   bool energy_watchdog = true;  // stop a run that creates energy (creates_energy below)
+  // the case's stable time step bound (stability.hpp), s, where the caller has computed it
+  // (the command line, to check the case); 0: run_case computes it for summary.json
+  double stable_time_step_bound = 0.0;
 };
 
 enum class RunStatus { completed, failed_non_finite, failed_energy, interrupted };
