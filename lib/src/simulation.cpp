@@ -77,6 +77,7 @@ namespace {
 // Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
 // blocks in order: the rounding is the same whatever the number of threads.
 constexpr long kBlock = 1024;
+long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
 
 // The pairs to evaluate until the next search (Simulation::eval_pair). Idle: unbonded, no
 // force stored, and apart by more than 2 r0 + skin at the search. No element moves more than
@@ -86,7 +87,7 @@ void choose_pairs_to_evaluate(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t np = P.size();
   const double reach = 2.0 * s.cfg.material.r0 + 1.05 * s.skin;  // 5% to spare for round-off
-  const long blocks = (static_cast<long>(np) + kBlock - 1) / kBlock;
+  const long blocks = blocks_of(static_cast<long>(np));
   // block by block of pairs: its intact bonds, its unbonded pairs in contact at the search, then
   // those apart. Chunks of intact bonds and chunks of pairs all apart take the law's short
   // branches, and the slots stay in the pairs' spatial order (a thread's share of slots writes
@@ -233,7 +234,6 @@ namespace {
 struct Partial {
   double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
 };
-long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
 
 // The blocks 0 .. n of a loop, shared out as OpenMP's static schedule does (each thread a
 // contiguous share, so it works mostly on the elements it integrates), except that a thread
