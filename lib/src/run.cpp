@@ -265,7 +265,10 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     << "  \"bonds_initial\": " << s.pairs.bonds_initial << ",\n"
     << "  \"steps\": " << s.step << ",\n"
     << "  \"time_step_s\": " << json_number(cfg.loading.dt) << ",\n"
-    << "  \"stable_time_step_bound_s\": " << json_number(opt.stable_time_step_bound > 0.0 ? opt.stable_time_step_bound : stable_time_step(cfg)) << ",\n"
+    << "  \"stable_time_step_bound_s\": "
+    << json_number(opt.stable_time_step_bound > 0.0 ? opt.stable_time_step_bound
+                                                    : stable_time_step(cfg))
+    << ",\n"
     << "  \"youngs_modulus_pa\": " << json_number(h.f.youngs_modulus) << ",\n"
     << "  \"youngs_modulus_fit\": \"least squares over pre-peak points with 10-50% of peak stress\",\n"
     << "  \"peak_stress_pa\": " << json_number(h.f.peak_stress) << ",\n"

@@ -18,7 +18,8 @@ struct Coefficients {
 };
 
 // A = M^-1/2 X M^-1/2 of the bonds and wall contacts, X = sum B^T diag(coefficients) B, applied
-// to a vector without forming it. Per bond, rows n.(u_j - u_i) and P (u_j - u_i) +
+// to a vector without forming it (the geometry is kept, the coefficients come with each call,
+// so the springs' and the dampers' solves share it). Per bond, rows n.(u_j - u_i) and P (u_j - u_i) +
 // r0 n x (phi_i + phi_j) (the slip of the contact point, MODEL.md); per wall contact, e toward
 // the wall, rows e.u and P_e u - r0 e x phi (wall_law.hpp). Each bond's B^T D B z is computed
 // once (in parallel), then each element adds its bonds' terms in bond order and its wall terms:
@@ -26,8 +27,8 @@ struct Coefficients {
 class Network {
  public:
   Network(const std::vector<Vec3>& positions, const std::vector<std::pair<int, int>>& bonds,
-          const std::vector<WallTouch>& walls, const Material& m, const Coefficients& k)
-      : k_(k), r0_(m.r0), su_(1.0 / std::sqrt(m.m0)), sphi_(1.0 / std::sqrt(m.I0())),
+          const std::vector<WallTouch>& walls, const Material& m)
+      : r0_(m.r0), su_(1.0 / std::sqrt(m.m0)), sphi_(1.0 / std::sqrt(m.I0())),
         n_elements_(static_cast<long>(positions.size())), bonds_(bonds), walls_(walls) {
     for (const auto& [i, j] : bonds) normal_.push_back((positions[j] - positions[i]).normalized());
     start_.assign(n_elements_ + 1, 0);
@@ -51,8 +52,8 @@ class Network {
   }
   long dofs() const { return 6 * n_elements_; }
 
-  // y = A x
-  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  // y = A x with the coefficients k
+  void apply(const Coefficients& k, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
     const auto u = [&](long e) { return Vec3(su_ * x.segment<3>(6 * e)); };      // M^-1/2 x
     const auto phi = [&](long e) { return Vec3(sphi_ * x.segment<3>(6 * e + 3)); };
     const long nb = static_cast<long>(bonds_.size());
@@ -63,23 +64,23 @@ class Network {
         const auto [i, j] = bonds_[b];
         const Vec3& n = normal_[b];
         const Vec3 du = u(j) - u(i);
-        const double stretch = k_.normal * n.dot(du);
-        const Vec3 slip = k_.slip * (du - n * n.dot(du) + r0_ * n.cross(Vec3(phi(i) + phi(j))));
+        const double stretch = k.normal * n.dot(du);
+        const Vec3 slip = k.slip * (du - n * n.dot(du) + r0_ * n.cross(Vec3(phi(i) + phi(j))));
         force_[b] = -n * stretch - (slip - n * n.dot(slip));
         moment_[b] = -r0_ * n.cross(slip);
       }
 #pragma omp for schedule(static)
       for (long e = 0; e < n_elements_; ++e) {
         Vec3 f = Vec3::Zero(), m = Vec3::Zero();
-        for (int k = start_[e]; k < start_[e + 1]; ++k) {
-          const int g = entry_[k], b = std::abs(g) - 1;
+        for (int q = start_[e]; q < start_[e + 1]; ++q) {
+          const int g = entry_[q], b = std::abs(g) - 1;
           f += g > 0 ? force_[b] : Vec3(-force_[b]);
           m += moment_[b];
         }
-        for (int k = wall_start_[e]; k < wall_start_[e + 1]; ++k) {
-          const Vec3& w = walls_[wall_entry_[k]].normal;
-          const double push = k_.wall_normal * w.dot(u(e));
-          const Vec3 slip = k_.wall_slip * (u(e) - w * w.dot(u(e)) - r0_ * w.cross(phi(e)));
+        for (int q = wall_start_[e]; q < wall_start_[e + 1]; ++q) {
+          const Vec3& w = walls_[wall_entry_[q]].normal;
+          const double push = k.wall_normal * w.dot(u(e));
+          const Vec3 slip = k.wall_slip * (u(e) - w * w.dot(u(e)) - r0_ * w.cross(phi(e)));
           f += w * push + (slip - w * w.dot(slip));
           m += r0_ * w.cross(slip);
         }
@@ -90,7 +91,6 @@ class Network {
   }
 
  private:
-  Coefficients k_;
   double r0_, su_, sphi_;
   long n_elements_;
   const std::vector<std::pair<int, int>>& bonds_;
@@ -107,7 +107,7 @@ class Network {
 constexpr double kTol = 1e-7;
 constexpr int kMaxIterations = 1000;
 
-double largest_eigenvalue(Network& A, int& iterations) {
+double largest_eigenvalue(Network& A, const Coefficients& coefficients, int& iterations) {
   const Eigen::Index n = A.dofs();
   Eigen::VectorXd q(n), q_old = Eigen::VectorXd::Zero(n), r(n);
   std::uint64_t x = 0;
@@ -122,7 +122,7 @@ double largest_eigenvalue(Network& A, int& iterations) {
   double theta = 0.0, b = 0.0;
   const int cap = static_cast<int>(std::min<Eigen::Index>(n, kMaxIterations));
   for (int k = 1; k <= cap; ++k) {
-    A.apply(q, r);
+    A.apply(coefficients, q, r);
     r -= b * q_old;
     alpha.push_back(q.dot(r));
     r -= alpha.back() * q;
@@ -161,8 +161,8 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
   const Coefficients springs{p.kn, std::max(p.ks, p.ks_rot), wc.kw, wc.ksw};
   const Coefficients dampers{p.an, std::max(p.as, p.b_over_r0), wc.an, wc.as};
   StabilityBound out{};
-  Network stiffness(positions, bonds, walls, m, springs);
-  out.omega2_max = largest_eigenvalue(stiffness, out.iterations);
+  Network network(positions, bonds, walls, m);
+  out.omega2_max = largest_eigenvalue(network, springs, out.iterations);
   // dt^2 M^-1 K + 2 dt M^-1 C < 4 (MODEL.md) holds if w_max^2 dt^2 + 2 c_max dt < 4 with
   // c_max the largest eigenvalue of M^-1 C. With one ratio r = a/k for every damper C = r K,
   // c_max = r w_max^2 on the same mode, and the bound is the exact limit (no second solve)
@@ -174,8 +174,7 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
     out.damping_rate = r * out.omega2_max;
   } else {
     int more = 0;
-    Network damping(positions, bonds, walls, m, dampers);
-    out.damping_rate = largest_eigenvalue(damping, more);
+    out.damping_rate = largest_eigenvalue(network, dampers, more);
     out.iterations += more;
   }
   const double w2 = out.omega2_max, c = out.damping_rate;
