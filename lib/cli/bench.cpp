@@ -11,6 +11,8 @@
 //      the same from the checkpoint's state, e.g. after fracture: microseconds per step, the
 //      pairs the loop evaluates (idle pairs are left out, MODEL.md), and the rest of the run
 //      extrapolated or (--full-run) measured;
+//      where a step's time goes, per thread (one more window of `steps` steps, timed by parts:
+//      StepPhases, simulation.hpp): the pair loop, the element loop, the waits and the rest;
 //      then one thread pinned to each of the first two CPUs the process may use: their rates
 //      added are the most two threads can reach on them (a check of the 2-thread figure on a
 //      machine whose CPUs differ in speed, as virtual ones do);
@@ -57,6 +59,27 @@ Timing time_steps(rockdem::Simulation& s, long steps, int rounds) {
     best = r == 0 ? wall : std::min(best, wall);
   }
   return {best, s.pairs.size(), s.el.size()};
+}
+
+// One more window of `steps` steps timed by parts (StepPhases), printed as microseconds per
+// step: each thread's parts, and what the step spends outside them (the region's end, the
+// serial tail: ledger, break events, contact search).
+void print_phases(rockdem::Simulation& s, long steps) {
+  rockdem::StepPhases ph;
+  for (long k = 0; k < steps; ++k) rockdem::advance(s, &ph);
+  const double us = 1e6 / static_cast<double>(ph.steps);
+  const int threads = omp_get_max_threads();
+  std::printf("         us per step by part (one more window):");
+  double slowest = 0.0;  // the largest sum of a thread's parts
+  for (int t = 0; t < threads; ++t) {
+    const auto& p = ph.thread[t];
+    std::printf("%s thread %d: start %.1f, first loops %.1f, pairs %.1f, wait %.1f, elements %.1f",
+                t ? ";" : "", t, us * p[0], us * p[1], us * p[2], us * p[3], us * p[4]);
+    double sum = 0.0;
+    for (double x : p) sum += x;
+    slowest = std::max(slowest, sum);
+  }
+  std::printf("; the rest %.1f; step %.1f\n", us * (ph.step - slowest), us * ph.step);
 }
 
 // ns per bond-step of one thread pinned to each of the first two CPUs the process may use
@@ -114,6 +137,7 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
     if (threads == 2) ns_two = ns;
     std::printf("%-8d %10zu %10zu %12.3f %12.2f %14.2f %18.3e\n", threads, t.elements, t.pairs,
                 t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
+    print_phases(s, steps);
     const char* what = checkpoint.empty() ? "full run" : "rest of the run";
     if (!checkpoint.empty())
       std::printf("         %.1f us per step\n", 1e6 * t.wall_s / steps);

@@ -101,7 +101,19 @@ Simulation make_simulation(const CaseConfig& cfg);
 Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& positions,
                            const std::vector<std::pair<int, int>>& bonds,
                            const std::vector<double>& cohesion, bool walls);
-void advance(Simulation& sim);  // one step; sets sim.non_finite if anything became NaN/inf
+// Where the steps' time goes (rockdem bench), summed over the calls of advance(sim, &phases):
+// per thread, seconds in each part of the step's parallel region, and the whole step's wall.
+struct StepPhases {
+  enum Part { enter, first_loops, pairs, wait_pairs, elements, parts };
+  // enter: from the call to the thread's start in the region; first_loops: fingerprints of
+  // u and u_prev, dphi and d' (with their barrier); pairs: the pair loop (own and taken
+  // blocks); wait_pairs: until every thread's pairs are done; elements: walls, gather, eq. (1)
+  std::vector<std::array<double, parts>> thread;
+  double step = 0.0;  // wall, from the call to the return (the serial tail and search included)
+  long steps = 0;
+};
+// one step; sets sim.non_finite if anything became NaN/inf; times its parts into `phases`
+void advance(Simulation& sim, StepPhases* phases = nullptr);
 // The lists advance() works from, given the pairs and eval_pair (after a restore)
 void rebuild_pair_lists(Simulation& sim);
 

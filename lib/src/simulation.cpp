@@ -425,7 +425,10 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
 }
 }  // namespace
 
-void advance(Simulation& s) {
+void advance(Simulation& s, StepPhases* phases) {
+  const double called = phases ? omp_get_wtime() : 0.0;
+  if (phases && phases->thread.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    phases->thread.resize(omp_get_max_threads(), {});
   const PairConstants m(s.cfg.material);
   const WallConstants wc(s.cfg.material, s.cfg.walls);
   // the reading is a constant inside the kernel, so its branches fold away
@@ -472,6 +475,14 @@ void advance(Simulation& s) {
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    double lap_start = called;  // each part's time, when asked for
+    const auto lap = [&](StepPhases::Part part) {
+      if (!phases) return;
+      const double now = omp_get_wtime();
+      phases->thread[thread][part] += now - lap_start;
+      lap_start = now;
+    };
+    lap(StepPhases::enter);
     pair_shares.init(thread, threads);
     element_shares.init(thread, threads);
 #pragma omp for schedule(static) reduction(+ : print_prev, print_now) nowait
@@ -489,6 +500,7 @@ void advance(Simulation& s) {
                                                gather_lanes(E.u_prev.data(), &s.eval_i[q]));
     }
 
+    lap(StepPhases::first_loops);
     // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each
     // thread keeps its own break events, merged in pair order below
     std::vector<BreakEvent> mine;
@@ -514,11 +526,13 @@ void advance(Simulation& s) {
       if (q < end) tail(s, q, static_cast<int>(end - q), m, dt, sum, mine);
       pair_part[blk] = sum;
     });
+    lap(StepPhases::pairs);
     if (!mine.empty()) {
 #pragma omp critical
       s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
     }
 #pragma omp barrier
+    lap(StepPhases::wait_pairs);
 
     // 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element
     // and summed in fixed blocks below
@@ -560,6 +574,7 @@ void advance(Simulation& s) {
         leapfrog<LaneV>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
       for (; e < end; ++e) leapfrog<Vec3>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
     });
+    lap(StepPhases::elements);
 #pragma omp critical
     {
       bad = bad || check.non_finite;
@@ -611,6 +626,10 @@ void advance(Simulation& s) {
 
   // 6. contact search by the displacement criterion (not on a state that holds NaN/inf)
   if (!s.non_finite.found && std::sqrt(moved2) > 0.5 * s.skin) search_contacts(s);
+  if (phases) {
+    phases->step += omp_get_wtime() - called;
+    ++phases->steps;
+  }
 }
 
 Strains strains(const Simulation& s) {

@@ -226,6 +226,21 @@ class Watchdog(unittest.TestCase):
         self.assertEqual(len(re.findall(r"full run \(8000 steps\), EXTRAPOLATED", r.stdout)), 2)
         self.assertEqual(len(re.findall(r"full run \(8000 steps\), MEASURED .*: [0-9.]+ s wall",
                                         r.stdout)), 2)
+        # where the time goes, per thread: one line per thread count, a part list per thread,
+        # the rest and the step; every figure is a time (>= 0) and the parts of a thread with
+        # the rest make up at most the step (the rest is the step less the slowest thread)
+        parts = re.findall(r"us per step by part \(one more window\):(.*)", r.stdout)
+        self.assertEqual(len(parts), 2, r.stdout)
+        for threads, line in zip((1, 2), parts):
+            per_thread = re.findall(r"thread (\d+): start ([0-9.]+), first loops ([0-9.]+), "
+                                    r"pairs ([0-9.]+), wait ([0-9.]+), elements ([0-9.]+)", line)
+            self.assertEqual([int(t[0]) for t in per_thread], list(range(threads)), line)
+            m = re.search(r"the rest (-?[0-9.]+); step ([0-9.]+)$", line)
+            self.assertIsNotNone(m, line)
+            rest, step = float(m.group(1)), float(m.group(2))
+            self.assertGreaterEqual(rest, -0.1, line)  # one-decimal figures
+            for t in per_thread:
+                self.assertLessEqual(sum(float(x) for x in t[1:]) + rest, step + 0.3, line)
         # one thread pinned to each of the first two CPUs: their rates added bound the
         # 2-thread figure, which is given as a share of that bound (2-decimal figures: 2%)
         if len(os.sched_getaffinity(0)) >= 2:

@@ -3,11 +3,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cstring>
 #include <random>
 
 #include "rockdem/clusters.hpp"
 #include "rockdem/contact_search.hpp"
 #include "rockdem/sample.hpp"
+#include "rockdem/simulation.hpp"
 
 using namespace rockdem;
 
@@ -69,4 +72,41 @@ TEST_CASE("clusters of intact bonds", "[clusters]") {
   CHECK(id[1] == 0);
   CHECK(id[2] == 0);
   CHECK(id[3] != id[4]);  // the broken bond does not join 3 and 4
+}
+
+// rockdem bench times a step's parts (StepPhases): the timing changes no bit of the state, and
+// the parts of each thread fit within the step they were timed in (one clock, omp_get_wtime:
+// a part can only overlap the step's wall, never exceed it; zero-width parts are allowed).
+TEST_CASE("a step timed by parts: the same state, and parts within the step", "[step][phases]") {
+  CaseConfig cfg;
+  cfg.sample.grid = {9, 9, 21};
+  cfg.loading.strain_rate = 0.01 / (300 * cfg.loading.dt);  // 1% in 300 steps: bonds break
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  Simulation plain = make_simulation(cfg), timed = plain;
+  StepPhases ph;
+  for (int k = 0; k < 300; ++k) {
+    advance(plain);
+    advance(timed, &ph);
+  }
+  omp_set_num_threads(threads);
+  REQUIRE(plain.pairs.size() == timed.pairs.size());
+  CHECK(std::count(plain.pairs.state.begin(), plain.pairs.state.end(), PairState::broken) > 0);
+  for (std::size_t e = 0; e < plain.el.size(); ++e) {
+    REQUIRE(std::memcmp(&plain.el.u[e], &timed.el.u[e], sizeof(Vec3)) == 0);
+    REQUIRE(std::memcmp(&plain.el.phi[e], &timed.el.phi[e], sizeof(Vec3)) == 0);
+  }
+  CHECK(std::memcmp(plain.pairs.fs.data(), timed.pairs.fs.data(),
+                    plain.pairs.size() * sizeof(Vec3)) == 0);
+  CHECK(ph.steps == 300);
+  REQUIRE(ph.thread.size() >= 2u);
+  for (int t = 0; t < 2; ++t) {
+    double sum = 0.0;
+    for (double x : ph.thread[t]) {
+      CHECK(x >= 0.0);
+      sum += x;
+    }
+    CHECK(sum <= ph.step);
+    CHECK(ph.thread[t][StepPhases::pairs] > 0.0);  // each of 2 threads had pairs to compute
+  }
 }
