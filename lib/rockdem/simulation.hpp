@@ -71,9 +71,13 @@ struct Simulation {
   // whether they hold consecutive pairs p, p + 1, ...
   std::vector<int> eval_i, eval_j;
   std::vector<char> eval_consecutive;
-  // gather lists: entries of element e are gather_pair[gather_start[e] .. gather_start[e+1]),
-  // its pairs but the idle ones (whose records are zero), in ascending pair order
-  std::vector<int> gather_start, gather_pair;
+  // gather lists: element e's pairs but the idle ones (whose records are zero), in ascending
+  // pair order, cut into runs of one side (the element is i of each pair of the run, or j of
+  // each): runs gather_run_start[e] .. gather_run_start[e + 1]; run r holds the pairs
+  // gather_pair[gather_run_first[r] .. gather_run_first[r + 1]), on side gather_run_side[r]
+  // (0: i, 1: j). Sorted bond lists give an element at most two runs of bonds and two of contacts.
+  std::vector<int> gather_run_start, gather_run_first, gather_pair;
+  std::vector<char> gather_run_side;
   Array<Vec3> u_at_search;              // positions at the last contact search
   Array<Vec3> dphi;                     // scratch of advance(): phi - phi_prev per element
   // d = u_j - u_i of the evaluated pairs at the last step, by chunks of kLanes slots (x, y

@@ -54,21 +54,35 @@ void rebuild_pair_lists(Simulation& s) {
     if (s.eval_pair[k] != s.eval_pair[k - k % kLanes] + static_cast<int>(k % kLanes))
       s.eval_consecutive[k / kLanes] = 0;
 
-  s.gather_start.assign(n + 1, 0);
+  std::vector<int> start(n + 1, 0);  // entries of element e: start[e] .. start[e + 1]
   for (std::size_t p = 0; p < np; ++p)
     if (!idle[p]) {
-      ++s.gather_start[P.i[p] + 1];
-      ++s.gather_start[P.j[p] + 1];
+      ++start[P.i[p] + 1];
+      ++start[P.j[p] + 1];
     }
-  for (std::size_t e = 0; e < n; ++e) s.gather_start[e + 1] += s.gather_start[e];
-  s.gather_pair.assign(s.gather_start[n], 0);
-  std::vector<int> fill(s.gather_start.begin(), s.gather_start.end() - 1);
-  // entry p + 1 for the i side, -(p + 1) for the j side; ascending pair order per element
-  for (std::size_t p = 0; p < np; ++p)
+  for (std::size_t e = 0; e < n; ++e) start[e + 1] += start[e];
+  s.gather_pair.assign(start[n], 0);
+  std::vector<char> side(start[n]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (std::size_t p = 0; p < np; ++p)  // ascending pair order per element
     if (!idle[p]) {
-      s.gather_pair[fill[P.i[p]]++] = static_cast<int>(p) + 1;
-      s.gather_pair[fill[P.j[p]]++] = -(static_cast<int>(p) + 1);
+      side[fill[P.i[p]]] = 0;
+      s.gather_pair[fill[P.i[p]]++] = static_cast<int>(p);
+      side[fill[P.j[p]]] = 1;
+      s.gather_pair[fill[P.j[p]]++] = static_cast<int>(p);
     }
+  s.gather_run_start.assign(1, 0);
+  s.gather_run_first.clear();
+  s.gather_run_side.clear();
+  for (std::size_t e = 0; e < n; ++e) {
+    for (int k = start[e]; k < start[e + 1]; ++k)
+      if (k == start[e] || side[k] != side[k - 1]) {  // a run starts
+        s.gather_run_first.push_back(k);
+        s.gather_run_side.push_back(side[k]);
+      }
+    s.gather_run_start.push_back(static_cast<int>(s.gather_run_first.size()));
+  }
+  s.gather_run_first.push_back(start[n]);
   s.last_d.clear();  // held by slot: void for new lists
 }
 
@@ -275,9 +289,9 @@ class Shares {
 };
 constexpr long kElementBlock = 128;  // elements per block of the element loop
 constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
-// the factor on a pair's record in the gather: element i adds it as it is (index 0), element j
-// with the force negated (index 1; the moment is the same on both, eq. 19)
-constexpr Record kSideSign[2] = {{1, 1, 1, 1, 1, 1, 1, 1}, {-1, -1, -1, -1, 1, 1, 1, 1}};
+// the factor on a pair's record in the gather where the element is j of the pair: the force
+// negated, the moment as it is (the same on both, eq. 19); element i adds the record as it is
+constexpr Record kSideJ = {-1, -1, -1, -1, 1, 1, 1, 1};
 
 // Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
 // in any order) into a fingerprint that changes whenever any one word changes (odd weights
@@ -541,7 +555,9 @@ void advance(Simulation& s, StepPhases* phases) {
       const long end = std::min(ne, (blk + 1) * kElementBlock);
       // the loop's arrays and constants in locals: a store in a wall law could alias the
       // Simulation's members, which would be reloaded for every element
-      const int* start = s.gather_start.data();
+      const int* runs = s.gather_run_start.data();
+      const int* run_first = s.gather_run_first.data();
+      const char* run_side = s.gather_run_side.data();
       const int* entry = s.gather_pair.data();
       const PairForce* pair_force = P.force.data();
       const Vec3* u = E.u.data();
@@ -558,12 +574,16 @@ void advance(Simulation& s, StepPhases* phases) {
           walls_ran[blk] = 1;
           wall_contact(s, e, w, gap, w == 0 ? dz0 : dz1, wc, dt, F, M);
         }
-        // F and M side by side (Record, lanes.hpp), each pair's record added whole, its force
-        // with the side's sign: -1 * f is exact, so F + -f is F - f, bitwise
+        // F and M side by side (Record, lanes.hpp), each pair's record added whole, in
+        // ascending pair order, run by run of one side (a loop per side: no test per pair);
+        // on the j side its force negated: -1 * f is exact, so F + -f is F - f, bitwise
         Record sum = {F.x(), F.y(), F.z(), 0.0, M.x(), M.y(), M.z(), 0.0};
-        for (int k = start[e]; k < start[e + 1]; ++k) {
-          const int g = entry[k];
-          sum += kSideSign[g < 0] * load_record(&pair_force[std::abs(g) - 1]);
+        for (int r = runs[e]; r < runs[e + 1]; ++r) {
+          const int first = run_first[r], end_run = run_first[r + 1];
+          if (run_side[r])
+            for (int k = first; k < end_run; ++k) sum += kSideJ * load_record(&pair_force[entry[k]]);
+          else
+            for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
         }
         force[e] = Vec3(sum[0], sum[1], sum[2]);
         moment[e] = Vec3(sum[4], sum[5], sum[6]);
