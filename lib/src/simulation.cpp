@@ -303,9 +303,9 @@ inline std::uint64_t word_print(const double* words, long k) {
 }
 
 // Element e on wall w (gap = outward (z_wall - z_e)): the wall law, its state and energy terms
-// kept per element, and its force and moment added to F and M.
-void wall_contact(Simulation& s, long e, int w, double gap, double dzw, const WallConstants& wc,
-                  double dt, Vec3& F, Vec3& M) {
+// kept per element; returns its force and moment on the element as a record (lanes.hpp).
+Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
+                    const WallConstants& wc, double dt) {
   const Elements& E = s.el;
   const Wall& W = s.walls[w];
   WallContacts& C = s.wall_contacts[w];
@@ -318,8 +318,7 @@ void wall_contact(Simulation& s, long e, int w, double gap, double dzw, const Wa
   C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
   C.viscous[e] = r.viscous;
   C.friction[e] = r.friction;
-  F += r.force;
-  M += r.moment;
+  return Record{r.force.x(), r.force.y(), r.force.z(), 0.0, r.moment.x(), r.moment.y(), r.moment.z(), 0.0};
 }
 
 // The ledger and the break events of a chunk's first `count` slots, in slot order (pairs
@@ -566,18 +565,19 @@ void advance(Simulation& s, StepPhases* phases) {
       const Wall walls[2] = {s.walls[0], s.walls[1]};
       const double r0 = wc.r0;
       for (long e = blk * kElementBlock; e < end; ++e) {
-        Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+        // the walls' force and moment, then the pairs': force and moment side by side (Record,
+        // lanes.hpp), from +0
+        Record sum = {};
         for (int w = 0; w < 2; ++w) {
           const double gap = walls[w].outward * (walls[w].z - u[e].z());
           // apart now and at the last step: the contact's stored state is zero and stays so
           if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
           walls_ran[blk] = 1;
-          wall_contact(s, e, w, gap, w == 0 ? dz0 : dz1, wc, dt, F, M);
+          sum += wall_contact(s, e, w, gap, w == 0 ? dz0 : dz1, wc, dt);
         }
-        // F and M side by side (Record, lanes.hpp), each pair's record added whole, in
-        // ascending pair order, run by run of one side (a loop per side: no test per pair);
-        // on the j side its force negated: -1 * f is exact, so F + -f is F - f, bitwise
-        Record sum = {F.x(), F.y(), F.z(), 0.0, M.x(), M.y(), M.z(), 0.0};
+        // each pair's record added whole, in ascending pair order, run by run of one side
+        // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
+        // exact, so F + -f is F - f, bitwise
         for (int r = runs[e]; r < runs[e + 1]; ++r) {
           const int first = run_first[r], end_run = run_first[r + 1];
           if (run_side[r])
