@@ -488,11 +488,14 @@ void advance(Simulation& s, StepPhases* phases) {
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
-    double lap_start = called;  // each part's time, when asked for
+    // each part's time, when asked for, kept by the thread and added to `phases` at the end
+    // (the threads' entries share cache lines)
+    double lap_start = called;
+    std::array<double, StepPhases::parts> laps{};
     const auto lap = [&](StepPhases::Part part) {
       if (!phases) return;
       const double now = omp_get_wtime();
-      phases->thread[thread][part] += now - lap_start;
+      laps[part] = now - lap_start;
       lap_start = now;
     };
     lap(StepPhases::enter);
@@ -595,6 +598,8 @@ void advance(Simulation& s, StepPhases* phases) {
       for (; e < end; ++e) leapfrog<Vec3>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
     });
     lap(StepPhases::elements);
+    if (phases)
+      for (int k = 0; k < StepPhases::parts; ++k) phases->thread[thread][k] += laps[k];
 #pragma omp critical
     {
       bad = bad || check.non_finite;
