@@ -318,7 +318,8 @@ Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
   C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
   C.viscous[e] = r.viscous;
   C.friction[e] = r.friction;
-  return Record{r.force.x(), r.force.y(), r.force.z(), 0.0, r.moment.x(), r.moment.y(), r.moment.z(), 0.0};
+  return Record{r.force.x(),  r.force.y(),  r.force.z(),  0.0,
+                r.moment.x(), r.moment.y(), r.moment.z(), 0.0};
 }
 
 // The ledger and the break events of a chunk's first `count` slots, in slot order (pairs
@@ -580,11 +581,12 @@ void advance(Simulation& s, StepPhases* phases) {
         }
         // each pair's record added whole, in ascending pair order, run by run of one side
         // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
-        // exact, so F + -f is F - f, bitwise
+        // exact, so sum + -f is sum - f, bitwise
         for (int r = runs[e]; r < runs[e + 1]; ++r) {
           const int first = run_first[r], end_run = run_first[r + 1];
           if (run_side[r])
-            for (int k = first; k < end_run; ++k) sum += kSideJ * load_record(&pair_force[entry[k]]);
+            for (int k = first; k < end_run; ++k)
+              sum += kSideJ * load_record(&pair_force[entry[k]]);
           else
             for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
         }

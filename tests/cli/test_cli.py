@@ -227,8 +227,10 @@ class Watchdog(unittest.TestCase):
         self.assertEqual(len(re.findall(r"full run \(8000 steps\), MEASURED .*: [0-9.]+ s wall",
                                         r.stdout)), 2)
         # where the time goes, per thread: one line per thread count, a part list per thread,
-        # the rest and the step; every figure is a time (>= 0) and the parts of a thread with
-        # the rest make up at most the step (the rest is the step less the slowest thread)
+        # the rest and the step. The step is timed around the whole call and the parts inside
+        # the threads, on one clock: the rest (the step less the slowest thread's parts) is
+        # never negative, and no thread's parts with the rest exceed the step (one-decimal
+        # figures: 0.1 each, 0.3 for a sum)
         parts = re.findall(r"us per step by part \(one more window\):(.*)", r.stdout)
         self.assertEqual(len(parts), 2, r.stdout)
         for threads, line in zip((1, 2), parts):
