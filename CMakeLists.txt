@@ -23,6 +23,8 @@ find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(Catch2 2 REQUIRED)
 find_package(rapidcheck REQUIRED)
 # Debian's interpreter: the python3 first on PATH may lack numpy.

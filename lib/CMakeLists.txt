@@ -11,8 +11,11 @@ add_library(rockdem
   src/clusters.cpp
   src/contact_search.cpp
   src/curve_analysis.cpp
+  src/digest.cpp
   src/output.cpp
+  src/resources.cpp
   src/run.cpp
+  src/run_folder.cpp
   src/sample.cpp
   src/simulation.cpp
   src/stability.cpp
@@ -20,7 +23,7 @@ add_library(rockdem
 add_dependencies(rockdem rockdem_version)
 target_include_directories(rockdem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
-                              PRIVATE toml11::toml11)
+                              PRIVATE toml11::toml11 PkgConfig::XXHASH)
 # (-ffp-contract=off for every file, top-level CMakeLists.txt: every rounding is the source's,
 # so the pair law on lanes is bitwise the one-pair law, with or without ROCKDEM_NATIVE.)
 target_compile_options(rockdem PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)

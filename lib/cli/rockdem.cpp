@@ -2,16 +2,22 @@
 // `rockdem check CASE.toml`, `rockdem bench [CASE.toml]` (timings, bench.cpp).
 // Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf,
 // 4 interrupted (SIGINT/SIGTERM; checkpoint written, continue with --resume DIR).
+#include <omp.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "bench.hpp"
 #include "rockdem/case_file.hpp"
+#include "rockdem/resources.hpp"
 #include "rockdem/run.hpp"
+#include "rockdem/run_folder.hpp"
 #include "rockdem/stability.hpp"
 #include "rockdem/version.hpp"
 
@@ -25,23 +31,39 @@ int bad_input(const std::string& msg) {
 }
 
 // Checks of a case that need more than its own values: the time step against the bound.
-int check_case(const rockdem::CaseConfig& cfg, const std::string& path, double bound,
-               bool allow_unstable) {
+int check_time_step(const rockdem::CaseConfig& cfg, const std::string& where, double bound,
+                    bool allow_unstable) {
   if (cfg.loading.dt > bound && !allow_unstable) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "%s: loading.time_step: %.4g s is above the stability bound %.4g s "
                   "(leapfrog with the lagged dampers included: w_max^2 dt^2 + 2 c_max dt < 4); "
                   "use --allow-unstable to run anyway",
-                  path.c_str(), cfg.loading.dt, bound);
+                  where.c_str(), cfg.loading.dt, bound);
     return bad_input(buf);
   }
   return 0;
 }
 
+// Every key's documented range, as the reader checks it.
+void print_keys() {
+  std::printf("%-28s %-26s %s\n", "key", "range", "meaning");
+  for (const rockdem::KeyRange& k : rockdem::key_ranges())
+    std::printf("%-28s %-26s %s\n", k.key, rockdem::describe(k).c_str(), k.meaning);
+  std::printf("%-28s %-26s %s\n", "sample.grid", "1..100000 each",
+              "fcc sites per axis, at most 1e8 elements and the memory this machine has");
+  std::printf("%-28s %-26s %s\n", "sample.weak_seed", "0..2^63-2", "seed of the weak bonds' draw");
+  std::printf("%-28s %-26s %s\n", "output.sample_every", "1..1000000", "steps between rows of stress_strain.csv");
+  std::printf("%-28s %-26s %s\n", "output.checkpoint_every", "1..1e12", "steps between checkpoints");
+  std::printf("%-28s %-26s %s\n", "name", "1 to 64 of [A-Za-z0-9._+-]", "a plain file name (the default run folder runs/<name>)");
+}
+
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+// The command line as parsed and run; main() turns what escapes it into messages.
+int run_main(int argc, char** argv) {
   CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
   app.set_version_flag("--version", rockdem::version());
   app.require_subcommand(1);
@@ -55,9 +77,10 @@ int main(int argc, char** argv) {
   auto* case_opt = run->add_option("case", case_path, "case file (TOML)");
   auto* resume_opt = run->add_option("--resume", resume_dir, "continue the interrupted run in this folder");
   case_opt->excludes(resume_opt);
+  // CLI11 clamps an integer beyond 64 bits to its limit: the ranges refuse the limit
   run->add_option("--stop-at-step", stop_at_step,
                   "stop as if interrupted after this step (to test restarts)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1L, 10000000000000L));
   run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
@@ -70,8 +93,11 @@ int main(int argc, char** argv) {
   run->add_flag("--allow-unstable", allow_unstable,
                 "run a time step above the stability bound, and on when the run creates energy");
 
+  bool print_key_table = false;
   auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
-  check->add_option("case", case_path, "case file (TOML)")->required();
+  auto* check_case_opt = check->add_option("case", case_path, "case file (TOML)");
+  check->add_flag("--keys", print_key_table, "print every key's documented range instead")
+      ->excludes(check_case_opt);
   check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
 
   long bench_steps = 2000, bench_scale_steps = 200;
@@ -83,8 +109,8 @@ int main(int argc, char** argv) {
                     "time the case of this run folder from its checkpoint.bin (e.g. after "
                     "fracture, written by run --stop-at-step)")
       ->excludes(bench_case_opt);
-  bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::PositiveNumber);
-  bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::PositiveNumber);
+  bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::Range(1L, 1000000000L));
+  bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::Range(1L, 1000000000L));
   bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
   bench->add_option("--rounds", bench_rounds, "timed windows per figure, the fastest reported")->check(CLI::Range(1, 1000));
   bool bench_no_scale = false, bench_full = false;
@@ -109,10 +135,15 @@ int main(int argc, char** argv) {
                         bench_threads, bench_rounds);
     } catch (const rockdem::CaseError& e) {
       return bad_input(e.what());
-    } catch (const std::runtime_error& e) {  // a corrupt checkpoint, or another sample's
+    } catch (const rockdem::CheckpointError& e) {
       return bad_input(e.what());
     }
   }
+  if (*check && print_key_table) {
+    print_keys();
+    return 0;
+  }
+  if (*check && case_path.empty()) return bad_input("check: give a case file, or --keys");
   if (*run && case_path.empty() && resume_dir.empty())
     return bad_input("run: give a case file, or --resume DIR");
   if (!resume_dir.empty()) {
@@ -128,21 +159,37 @@ int main(int argc, char** argv) {
   } catch (const rockdem::CaseError& e) {
     return bad_input(e.what());
   }
+  if (const std::string m = rockdem::memory_refusal(cfg); !m.empty())
+    return bad_input(rockdem::where_key(case_path, overrides, "sample.grid") + ": " + m);
   const double bound = rockdem::stable_time_step(cfg);
-  if (const int rc = check_case(cfg, case_path, bound, allow_unstable)) return rc;
+  if (!std::isfinite(bound) || !(bound > 0.0)) {
+    std::cerr << "rockdem: internal error: the stability bound of " << case_path << " is "
+              << bound << " s\n";
+    return 1;
+  }
+  if (const int rc = check_time_step(cfg, rockdem::where_key(case_path, overrides, "loading.time_step"),
+                                     bound, allow_unstable))
+    return rc;
   if (*check) {
     std::cout << case_path << ": valid; " << cfg.total_steps() << " steps; stable time step bound "
               << bound << " s\n";
     return 0;
   }
 
-  if (out_dir.empty()) out_dir = "runs/" + cfg.name;
-  std::error_code ec;
-  if (resume_dir.empty() && fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec)) {
-    if (!force) return bad_input(out_dir + ": run folder exists and is not empty (use --force to replace it)");
-    fs::remove_all(out_dir, ec);
+  // Every check before the folder is touched: a refused command changes nothing.
+  if (out_dir.empty()) out_dir = "runs/" + cfg.name;  // a plain file name (validated)
+  if (resume_dir.empty()) {
+    if (const std::string why = rockdem::why_not_usable(out_dir, force); !why.empty())
+      return bad_input(why);
   }
-  fs::create_directories(out_dir, ec);
+  if (threads > omp_get_num_procs())
+    std::cerr << "rockdem: warning: --threads " << threads << " is more than the "
+              << omp_get_num_procs() << " hardware threads: the results are the same, the run slower\n";
+  std::error_code ec;
+  if (resume_dir.empty()) {
+    if (fs::exists(out_dir, ec)) rockdem::clear_run_folder(out_dir);
+    fs::create_directories(out_dir, ec);
+  }
   if (ec || access(out_dir.c_str(), W_OK) != 0)
     return bad_input(out_dir + ": cannot create or write the run folder");
 
@@ -158,9 +205,25 @@ int main(int argc, char** argv) {
       std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << out_dir << "\n";
       return 3;
     }
-  } catch (const std::exception& e) {
-    std::cerr << "rockdem: error: " << e.what() << "\n";
-    return 1;
+  } catch (const rockdem::CheckpointError& e) {
+    return bad_input(e.what());
+  } catch (const rockdem::RunRefused& e) {
+    return bad_input(e.what());
   }
   return 0;
+}
+
+}  // namespace
+
+// No exception leaves the program: each is a message and exit code 1.
+int main(int argc, char** argv) {
+  std::signal(SIGXFSZ, SIG_IGN);  // past a file size limit, a write fails and is reported
+  try {
+    return run_main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "rockdem: error: out of memory\n";
+  } catch (const std::exception& e) {
+    std::cerr << "rockdem: error: " << e.what() << "\n";
+  }
+  return 1;
 }

@@ -22,7 +22,28 @@ struct CaseError : std::runtime_error {
 // Throws CaseError.
 CaseConfig parse_case(const std::string& text, const std::string& origin,
                       const std::vector<std::string>& overrides = {});
+// A regular file of at most 1 MiB; a directory, FIFO or device is refused before reading.
 CaseConfig read_case_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Where a key's value comes from, for messages about it: "--set KEY" when an override sets
+// it, else "FILE:LINE", or FILE when the key is left at its default.
+std::string where_key(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& key);
+
+// The documented range of every real number of a case: dimensional values within 1e-6 to
+// 1e6 times the paper's Table 2 value, so that no derived quantity (damping coefficients,
+// the stability bound, the step count) overflows or loses its precision. `rockdem check
+// --keys` prints them.
+struct KeyRange {
+  const char* key;
+  const char* unit;             // SI; "" for dimensionless
+  double lo, hi;
+  bool lo_open, hi_open;        // whether the bound itself is excluded
+  const char* meaning;
+  double (*get)(const CaseConfig&);
+};
+const std::vector<KeyRange>& key_ranges();
+std::string describe(const KeyRange& k);  // "[lo, hi] unit"
 
 // Problems of a config, each as "key: reason". Empty when valid. Does not check the
 // time step against the stability bound (see stability.hpp).

@@ -1,8 +1,11 @@
 // checkpoint.hpp: the complete state of a run, written so that a resumed run continues
 // bit for bit. Binary, native byte order (a checkpoint is resumed on the machine that wrote
-// it); a header with a magic word, the format version and the array sizes guards it.
+// it). A magic word with the format version opens it; the fingerprint of the case it belongs
+// to (the digest of the case as case_to_toml writes it) follows; a digest of every byte before
+// it closes it, so that flipped bytes, truncation and another case's checkpoint are refused.
 #pragma once
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,11 +29,19 @@ struct DriverState {
   std::uint64_t next_snap = 0;        // next of the snapshot strains
   std::uint64_t next_broken_snap = 0; // next of the broken-bond fractions
   std::uint64_t curve_bytes = 0, breaks_bytes = 0;  // lengths of the two CSVs at the checkpoint
+  std::uint64_t curve_digest = 0, breaks_digest = 0;  // and digests of those first bytes
 };
 
+// A checkpoint that cannot be used: missing, of another format or case, corrupt (bad input).
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::uint64_t case_fingerprint(const CaseConfig& cfg);
+
 void write_checkpoint(const std::string& path, const Simulation& s, const DriverState& d);
-// Restores into a simulation made from the same case; throws std::runtime_error naming the
-// file when it is missing, truncated or from another case.
+// Restores into a simulation made from the same case; throws CheckpointError naming the file
+// and the reason when it is missing, of another format, corrupt or of another case.
 void read_checkpoint(const std::string& path, Simulation& s, DriverState& d);
 
 }  // namespace rockdem

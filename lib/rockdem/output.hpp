@@ -16,11 +16,16 @@ class AtomicFile {
   // Continue a file a checkpoint left at `keep_bytes` (its temporary, or the committed file
   // when an interrupted run had closed it), dropping whatever was written after.
   AtomicFile(std::string path, std::uint64_t keep_bytes);
-  ~AtomicFile();  // an uncommitted file is removed
+  ~AtomicFile();  // an uncommitted file is removed, unless leave_partial() was called
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   std::ostream& stream() { return out_; }
+  const std::string& temp_path() const { return tmp_; }
   void commit();  // flush, close, rename into place; throws on any I/O error
+  // Close and keep the temporary as it is, for a later run to continue from a checkpoint.
+  void leave_partial();
+  // The file the second constructor would continue: the temporary when there is one.
+  static std::string continued_from(const std::string& path);
  private:
   std::string path_, tmp_;
   std::ofstream out_;

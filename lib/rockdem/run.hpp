@@ -1,6 +1,7 @@
 // run.hpp: a whole run of a case into a run folder (summary.json, stress_strain.csv,
 // breaks.csv, case.toml, snapshots). Used by the command line and by tests.
 #pragma once
+#include <stdexcept>
 #include <string>
 
 #include "case_config.hpp"
@@ -37,8 +38,16 @@ struct RunResult {
   std::string message;  // what went wrong, naming step, element and quantity
 };
 
-// The folder must exist and be empty or new (or hold the checkpoint when resuming).
-// Throws std::runtime_error on I/O errors.
+// A resume that cannot continue the folder as its checkpoint left it (a CSV missing, shorter
+// or changed, a snapshot missing): bad input, refused before any file is touched.
+struct RunRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The folder must exist and be empty or new (or hold the checkpoint when resuming). Throws
+// CheckpointError or RunRefused (nothing changed), or std::runtime_error on an I/O error
+// during the run, naming the file (the CSVs' temporaries and the last checkpoint are kept,
+// and the message says how to resume).
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);
 
 }  // namespace rockdem

@@ -1,9 +1,14 @@
 #include "rockdem/case_file.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -27,6 +32,8 @@ const char* to_string(StrainDefinition v) {
 const char* to_string(StressArea v) { return v == StressArea::envelope ? "envelope" : "centres"; }
 
 namespace {
+
+constexpr std::size_t kMaxCaseBytes = 1u << 20;  // case files are a few kB
 
 // The schema: section -> keys. Keys marked '?' are optional.
 const std::map<std::string, std::vector<std::string>>& schema() {
@@ -79,6 +86,26 @@ std::string where(const toml::value& v, const std::string& origin) {
   return origin + ":" + std::to_string(loc.line());
 }
 
+// A value as written in its file or --set (toml11 reads 1e400 as the largest double and
+// 1e-400 as zero, so a range check on the value alone cannot tell them from real input).
+std::string literal(const toml::value& v) {
+  const auto loc = v.location();
+  const std::string line = loc.line_str();
+  if (loc.column() < 1 || loc.column() - 1 >= line.size()) return "";
+  std::string t = line.substr(loc.column() - 1, loc.region());
+  t.erase(std::remove(t.begin(), t.end(), '_'), t.end());
+  return t;
+}
+bool out_of_double_range(const toml::value& v) {
+  const double x = v.as_floating();
+  if (!std::isfinite(x)) return false;  // inf and nan are TOML values: the ranges refuse them
+  if (std::fabs(x) == DBL_MAX) return true;
+  const std::string t = literal(v);
+  errno = 0;
+  std::strtod(t.c_str(), nullptr);
+  return errno == ERANGE;
+}
+
 struct Reader {
   const toml::value& root;
   std::string origin;
@@ -104,9 +131,20 @@ struct Reader {
     return *v;
   }
   double number(const toml::value& v, const std::string& k) const {
-    if (v.is_floating()) return v.as_floating();
-    if (v.is_integer()) return static_cast<double>(v.as_integer());
+    if (v.is_floating()) {
+      if (out_of_double_range(v))
+        fail(v, k, "'" + literal(v) + "' is outside the range of a double (magnitudes 2.2e-308 to 1.8e308)");
+      return v.as_floating();
+    }
+    if (v.is_integer()) return static_cast<double>(whole(v, k));
     fail(v, k, "must be a number");
+  }
+  // toml11 clamps an integer literal beyond 64 bits to the nearest limit: refuse the limits.
+  std::int64_t whole(const toml::value& v, const std::string& k) const {
+    const std::int64_t x = v.as_integer();
+    if (x == INT64_MAX || x == INT64_MIN)
+      fail(v, k, "'" + literal(v) + "' is outside the range of a 64-bit integer");
+    return x;
   }
   double real(const std::string& s, const std::string& k, const double* fallback = nullptr) const {
     const toml::value* v = find(s, k);
@@ -117,7 +155,7 @@ struct Reader {
     const toml::value* v = find(s, k);
     if (!v) return fallback;
     if (!v->is_integer()) fail(*v, full(s, k), "must be an integer");
-    return static_cast<long>(v->as_integer());
+    return static_cast<long>(whole(*v, full(s, k)));
   }
   std::string text(const std::string& s, const std::string& k, const std::string& fallback,
                    const std::vector<std::string>& allowed) const {
@@ -166,7 +204,7 @@ void check_keys(const toml::value& root, const std::string& origin) {
 // Case files are small and flat. The TOML parser recurses on nested arrays and inline
 // tables, so deep nesting (found by the fuzzer) would overflow the stack: refuse it first.
 void check_shape(const std::string& text, const std::string& origin) {
-  if (text.size() > (1u << 20)) throw CaseError(origin + ": larger than 1 MiB; not a case file");
+  if (text.size() > kMaxCaseBytes) throw CaseError(origin + ": larger than 1 MiB; not a case file");
   int depth = 0, line = 1;
   char quote = 0;
   bool comment = false;
@@ -214,7 +252,7 @@ void apply_override(toml::value& root, const std::string& item) {
   const auto dot = key.find('.');
   if (eq == std::string::npos || key.empty())
     throw CaseError("--set " + item + ": expected key=value, e.g. material.cohesion=100");
-  const std::string origin = "--set " + key;
+  const std::string origin = "--set " + item;  // messages quote the override as given
   check_shape(item, origin);
   toml::value snippet;
   try {
@@ -262,7 +300,7 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
     for (int a = 0; a < 3; ++a) {
       const toml::value& g = grid.as_array()[a];
       if (!g.is_integer()) r.fail(g, "sample.grid", "must be an array of three integers");
-      const auto gi = g.as_integer();
+      const auto gi = r.whole(g, "sample.grid");
       if (gi < 1 || gi > 100000) r.fail(g, "sample.grid", "each count must be in 1..100000");
       c.sample.grid[a] = static_cast<int>(gi);
     }
@@ -312,8 +350,8 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
       r.fail(*r.find("output", "sample_every"), "output.sample_every", "must be in 1..1000000");
     c.output.sample_every = static_cast<int>(every);
     c.output.checkpoint_every = r.integer("output", "checkpoint_every", 10000);
-    if (c.output.checkpoint_every < 1)
-      r.fail(*r.find("output", "checkpoint_every"), "output.checkpoint_every", "must be >= 1");
+    if (c.output.checkpoint_every < 1 || c.output.checkpoint_every > 1000000000000L)
+      r.fail(*r.find("output", "checkpoint_every"), "output.checkpoint_every", "must be in 1..1e12");
     if (const toml::value* snaps = r.find("output", "snapshot_strains")) {
       if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_strains", "must be an array of numbers");
       for (const auto& s : snaps->as_array()) c.output.snapshot_strains.push_back(r.number(s, "output.snapshot_strains"));
@@ -339,13 +377,113 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
   return c;
 }
 
-CaseConfig read_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+// The text of a case file, checked to be a regular file of at most 1 MiB before it is read
+// (a FIFO or /dev/zero never ends; a directory is not a case file).
+std::string case_text(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw CaseError(path + ": cannot open case file (no such file)");
+  if (fs::is_directory(st)) throw CaseError(path + ": is a directory, not a case file");
+  if (!fs::is_regular_file(st)) throw CaseError(path + ": is not a regular file (a FIFO or device?), not a case file");
+  if (fs::file_size(path, ec) > kMaxCaseBytes) throw CaseError(path + ": larger than 1 MiB; not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CaseError(path + ": cannot open case file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_case(text.str(), path, overrides);
+  std::string text(kMaxCaseBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;  // a file that grew past the limit meanwhile is refused by check_shape
 }
+}  // namespace
+
+CaseConfig read_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_case(case_text(path), path, overrides);
+}
+
+std::string where_key(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& key) {
+  for (auto o = overrides.rbegin(); o != overrides.rend(); ++o)
+    if (o->substr(0, o->find('=')) == key) return "--set " + *o;
+  try {
+    std::istringstream in(case_text(path));
+    const toml::value root = toml::parse(in, path);
+    const auto dot = key.find('.');
+    const toml::value* t = &root;
+    if (dot != std::string::npos) {
+      if (!root.contains(key.substr(0, dot))) return path;
+      t = &root.at(key.substr(0, dot));
+    }
+    const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
+    return t->is_table() && t->contains(name) ? where(t->at(name), path) : path;
+  } catch (const std::exception&) {
+    return path;
+  }
+}
+
+const std::vector<KeyRange>& key_ranges() {
+  // Dimensional values: 1e-6 to 1e6 times the paper's Table 2 value (given in the meaning).
+  static const std::vector<KeyRange> t = {
+      {"sample.radius", "m", 5e-8, 5e4, false, false, "element radius r0 (Table 2: 0.05)",
+       [](const CaseConfig& c) { return c.material.r0; }},
+      {"sample.mass", "kg", 1.12e-6, 1.12e6, false, false, "element mass m0 (Table 2: 1.12)",
+       [](const CaseConfig& c) { return c.material.m0; }},
+      {"sample.weak_fraction", "", 0.0, 1.0, false, false,
+       "fraction of bonds whose cohesion is c U[0,1) (case B: 0.01)",
+       [](const CaseConfig& c) { return c.sample.weak_fraction; }},
+      {"material.ks", "N/m", 1.0, 1e12, false, false, "shear elastic constant (Table 2: 1e6)",
+       [](const CaseConfig& c) { return c.material.ks; }},
+      {"material.kn", "N/m", 1.0, 1e12, false, false, "normal elastic constant (default: ks)",
+       [](const CaseConfig& c) { return c.material.kn; }},
+      {"material.kr", "N", 0.1, 1e11, false, false, "rotational elastic constant (default: 2 r0 ks)",
+       [](const CaseConfig& c) { return c.material.kr; }},
+      {"material.cohesion", "N", 0.0, 1.27e8, false, false, "cohesion c (Table 2: 127)",
+       [](const CaseConfig& c) { return c.material.c; }},
+      {"material.friction", "", 0.0, 10.0, false, false, "friction coefficient mu (Table 2: 0.6)",
+       [](const CaseConfig& c) { return c.material.mu; }},
+      {"material.damping_normal", "", 0.0, 1.0, false, false, "normal damping factor hn (Table 2: 0.2)",
+       [](const CaseConfig& c) { return c.material.hn; }},
+      {"material.damping_shear", "", 0.0, 1.0, false, false, "shear damping factor hs (Table 2: 0.2)",
+       [](const CaseConfig& c) { return c.material.hs; }},
+      {"material.damping_rotation", "", 0.0, 1.0, false, false,
+       "rotational damping factor hr (Table 2: 0.2)", [](const CaseConfig& c) { return c.material.hr; }},
+      {"walls.friction", "", 0.0, 10.0, false, false, "wall friction coefficient (paper: that of the elements)",
+       [](const CaseConfig& c) { return c.walls.mu; }},
+      {"walls.stiffness_factor", "", 1e-6, 1e6, false, false,
+       "wall contact stiffness / (kn, ks) (default: 1)",
+       [](const CaseConfig& c) { return c.walls.stiffness_factor; }},
+      {"loading.strain_rate", "1/s", 1e-9, 1e3, false, false, "wall-gap strain rate (Table 2: 1e-3)",
+       [](const CaseConfig& c) { return c.loading.strain_rate; }},
+      {"loading.final_strain", "", 0.0, 0.5, true, true, "strain at which the run ends (paper: 0.010)",
+       [](const CaseConfig& c) { return c.loading.final_strain; }},
+      {"loading.time_step", "s", 1e-10, 100.0, false, false,
+       "time step (Table 2: 1e-4; also below the stability bound)",
+       [](const CaseConfig& c) { return c.loading.dt; }},
+  };
+  return t;
+}
+
+std::string describe(const KeyRange& k) {
+  std::ostringstream s;
+  s << std::setprecision(6) << (k.lo_open ? "(" : "[") << k.lo << ", " << k.hi
+    << (k.hi_open ? ")" : "]") << (*k.unit ? " " : "") << k.unit;
+  return s.str();
+}
+
+namespace {
+bool plain_file_name(const std::string& n) {
+  if (n.empty() || n.size() > 64 || n[0] == '.' || n[0] == '-') return false;
+  return std::all_of(n.begin(), n.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '+' || ch == '-';
+  });
+}
+std::string printable(const std::string& n) {
+  std::string out = n.substr(0, 80);
+  for (char& ch : out)
+    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
+  return out;
+}
+}  // namespace
 
 std::vector<std::string> validation_errors(const CaseConfig& c) {
   std::vector<std::string> e;
@@ -354,30 +492,15 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
     s << std::setprecision(6) << x;
     return s.str();
   };
-  auto positive = [&](const char* key, double x) {
-    if (!(x > 0.0) || !std::isfinite(x)) e.push_back(std::string(key) + ": must be > 0 (got " + fmt(x) + ")");
-  };
-  auto unit = [&](const char* key, double x) {
-    if (!(x >= 0.0 && x <= 1.0)) e.push_back(std::string(key) + ": must be in [0, 1] (got " + fmt(x) + ")");
-  };
-  const Material& m = c.material;
-  positive("sample.radius", m.r0);
-  positive("sample.mass", m.m0);
-  positive("material.ks", m.ks);
-  positive("material.kn", m.kn);
-  positive("material.kr", m.kr);
-  if (!(m.c >= 0.0) || !std::isfinite(m.c)) e.push_back("material.cohesion: must be >= 0 (got " + fmt(m.c) + ")");
-  if (!(m.mu >= 0.0) || !std::isfinite(m.mu)) e.push_back("material.friction: must be >= 0 (got " + fmt(m.mu) + ")");
-  unit("material.damping_normal", m.hn);
-  unit("material.damping_shear", m.hs);
-  unit("material.damping_rotation", m.hr);
-  unit("sample.weak_fraction", c.sample.weak_fraction);
-  if (!(c.walls.mu >= 0.0) || !std::isfinite(c.walls.mu)) e.push_back("walls.friction: must be >= 0 (got " + fmt(c.walls.mu) + ")");
-  positive("walls.stiffness_factor", c.walls.stiffness_factor);
-  positive("loading.strain_rate", c.loading.strain_rate);
-  positive("loading.final_strain", c.loading.final_strain);
-  if (c.loading.final_strain >= 0.5) e.push_back("loading.final_strain: must be < 0.5 (got " + fmt(c.loading.final_strain) + ")");
-  positive("loading.time_step", c.loading.dt);
+  // the name builds the default run folder runs/<name> and stands in every file's header
+  if (!plain_file_name(c.name))
+    e.push_back("name: must be a plain file name of 1 to 64 letters, digits, '.', '_', '+' or "
+                "'-', not starting with '.' or '-' (got '" + printable(c.name) + "')");
+  for (const KeyRange& k : key_ranges()) {
+    const double x = k.get(c);
+    const bool ok = (k.lo_open ? x > k.lo : x >= k.lo) && (k.hi_open ? x < k.hi : x <= k.hi);
+    if (!ok) e.push_back(std::string(k.key) + ": must be in " + describe(k) + " (got " + fmt(x) + ")");
+  }
   const double cells = static_cast<double>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
   if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
   if (cells > 2e8) e.push_back("sample.grid: more than 1e8 elements (got " + fmt(cells / 2) + ")");
@@ -386,6 +509,8 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
     if (!(steps >= 0.5)) e.push_back("loading.final_strain: reached in less than one time step");
     if (steps > 1e10) e.push_back("loading.time_step: more than 1e10 steps to final_strain (got " + fmt(steps) + ")");
   }
+  if (c.output.snapshot_strains.size() + c.output.snapshot_broken.size() > 1000)
+    e.push_back("output.snapshot_strains: more than 1000 snapshots with output.snapshot_broken");
   for (double s : c.output.snapshot_strains)
     if (!(s >= 0.0 && s <= c.loading.final_strain))
       e.push_back("output.snapshot_strains: " + fmt(s) + " is outside [0, final_strain]");
@@ -410,20 +535,8 @@ std::ostream& operator<<(std::ostream& o, Shortest s) {
 std::string case_to_toml(const CaseConfig& c) {
   std::ostringstream o;
   const Material& m = c.material;
-  std::string quoted;  // a TOML basic string: quote, backslash and control characters escaped
-  for (char ch : c.name) {
-    const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      quoted += std::string("\\") + ch;
-    } else if (u < 0x20 || u == 0x7f) {
-      char esc[8];
-      std::snprintf(esc, sizeof esc, "\\u%04X", static_cast<unsigned>(u));
-      quoted += esc;
-    } else {
-      quoted += ch;
-    }
-  }
-  o << "name = \"" << quoted << "\"\n\n[sample]\n";
+  o << "name = \"" << c.name << "\"\n\n[sample]\n";  // a plain file name: no escapes
+
   o << "grid = [" << c.sample.grid[0] << ", " << c.sample.grid[1] << ", " << c.sample.grid[2] << "]\n";
   o << "radius = " << Shortest{m.r0} << "\nmass = " << Shortest{m.m0} << "\nweak_fraction = " << Shortest{c.sample.weak_fraction}
     << "\nweak_seed = " << c.sample.weak_seed << "\n\n[material]\n";

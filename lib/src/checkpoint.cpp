@@ -1,5 +1,9 @@
 #include "rockdem/checkpoint.hpp"
 
+#include "rockdem/case_file.hpp"
+#include "rockdem/digest.hpp"
+
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <type_traits>
@@ -9,23 +13,29 @@ namespace rockdem {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x726f636b64656d33ULL;  // "rockdem3"
+constexpr std::uint64_t kMagic = 0x726f636b64656d34ULL;  // "rockdem4"
 
+// Every byte written goes into the digest that closes the file.
 struct Writer {
   std::ostream& o;
+  Digest digest;
+  void bytes(const void* p, std::size_t n) {
+    o.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+    digest.add(p, n);
+  }
   template <class T>
   void pod(const T& x) {
     static_assert(std::is_trivially_copyable<T>::value, "raw bytes only");
-    o.write(reinterpret_cast<const char*>(&x), sizeof x);
+    bytes(&x, sizeof x);
   }
   template <class T, class A>
   void vec(const std::vector<T, A>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
-    if (!v.empty()) o.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+    if (!v.empty()) bytes(v.data(), sizeof(T) * v.size());
   }
   void str(const std::string& s) {
     pod(static_cast<std::uint64_t>(s.size()));
-    o.write(s.data(), static_cast<std::streamsize>(s.size()));
+    bytes(s.data(), s.size());
   }
 };
 
@@ -33,7 +43,7 @@ struct Reader {
   std::istream& in;
   const std::string& path;
   void need(bool ok) const {
-    if (!ok || !in) throw std::runtime_error(path + ": checkpoint is truncated or corrupt");
+    if (!ok || !in) throw CheckpointError(path + ": checkpoint is truncated or corrupt");
   }
   template <class T>
   void pod(T& x) {
@@ -94,16 +104,34 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.pod(d.next_broken_snap);
   io.pod(d.curve_bytes);
   io.pod(d.breaks_bytes);
+  io.pod(d.curve_digest);
+  io.pod(d.breaks_digest);
+}
+
+// The checkpoint's own digest, over every byte before its last 8, against those 8 bytes.
+void check_digest(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  std::uint64_t computed = 0, stored = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (ec || size < 16 || !file_prefix_digest(path, size - 8, computed) ||
+      !in.seekg(static_cast<std::streamoff>(size - 8)) ||
+      !in.read(reinterpret_cast<char*>(&stored), sizeof stored))
+    throw CheckpointError(path + ": checkpoint is truncated or unreadable");
+  if (computed != stored)
+    throw CheckpointError(path + ": checkpoint is corrupt (its content digest does not match: "
+                          "changed or damaged bytes); run the case again, or resume from a copy");
 }
 
 }  // namespace
 
+std::uint64_t case_fingerprint(const CaseConfig& cfg) { return digest_of(case_to_toml(cfg)); }
+
 void write_checkpoint(const std::string& path, const Simulation& s, const DriverState& d) {
   AtomicFile f(path);
-  Writer w{f.stream()};
+  Writer w{f.stream(), Digest()};
   w.pod(kMagic);
-  w.pod(static_cast<std::uint64_t>(s.el.size()));
-  w.pod(static_cast<std::uint64_t>(s.pairs.bonds_initial));
+  w.pod(case_fingerprint(s.cfg));
   fields(w, s, d);
   w.pod(static_cast<std::uint64_t>(d.snaps.size()));
   for (const auto& r : d.snaps) {
@@ -112,27 +140,30 @@ void write_checkpoint(const std::string& path, const Simulation& s, const Driver
     w.str(r.elements_file);
     w.str(r.cracks_file);
   }
-  w.pod(kMagic);
+  const std::uint64_t digest = w.digest.value();
+  f.stream().write(reinterpret_cast<const char*>(&digest), sizeof digest);
   f.commit();
 }
 
 void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": no checkpoint to resume from");
+  if (!in) throw CheckpointError(path + ": no checkpoint to resume from");
   Reader r{in, path};
-  std::uint64_t magic = 0, n = 0, nb = 0;
+  std::uint64_t magic = 0, fingerprint = 0;
   r.pod(magic);
   if ((magic & ~0xffULL) == (kMagic & ~0xffULL) && magic != kMagic)  // "rockdem" + another digit
-    throw std::runtime_error(path + ": checkpoint of another rockdem version (format " +
-                             std::string(1, static_cast<char>(magic & 0xff)) + ", this one reads " +
-                             std::string(1, static_cast<char>(kMagic & 0xff)) +
-                             "); run the case again from the start");
-  r.need(magic == kMagic);
-  r.pod(n);
-  r.pod(nb);
-  if (n != s.el.size() || nb != s.pairs.bonds_initial)
-    throw std::runtime_error(path + ": checkpoint is of another sample (" + std::to_string(n) +
-                             " elements, " + std::to_string(nb) + " bonds)");
+    throw CheckpointError(path + ": checkpoint of another rockdem version (format " +
+                          std::string(1, static_cast<char>(magic & 0xff)) + ", this one reads " +
+                          std::string(1, static_cast<char>(kMagic & 0xff)) +
+                          "); run the case again from the start");
+  if (magic != kMagic) throw CheckpointError(path + ": not a rockdem checkpoint");
+  check_digest(path);
+  r.pod(fingerprint);
+  if (fingerprint != case_fingerprint(s.cfg))
+    throw CheckpointError(path + ": checkpoint belongs to another case: its case fingerprint does "
+                          "not match the case it is resumed with (" + s.cfg.name +
+                          ", the folder's case.toml); it cannot continue this run");
+  const std::size_t n = s.el.size();
   fields(r, s, d);
   std::uint64_t ns = 0;
   r.pod(ns);
@@ -144,8 +175,8 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
     r.str(rec.elements_file);
     r.str(rec.cracks_file);
   }
-  r.pod(magic);
-  r.need(magic == kMagic);
+  r.need(s.el.u.size() == n && s.el.v.size() == n && s.el.phi.size() == n &&
+         s.pairs.j.size() == s.pairs.i.size() && d.break_step.size() == s.pairs.bonds_initial);
   std::vector<char> seen(s.pairs.size(), 0);  // each slot a pair of the list, none twice
   for (int p : s.eval_pair) {
     r.need(p >= 0 && p < static_cast<int>(s.pairs.size()) && !seen[p]);

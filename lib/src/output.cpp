@@ -28,6 +28,14 @@ AtomicFile::AtomicFile(std::string path, std::uint64_t keep_bytes)
   out_.open(tmp_, std::ios::binary | std::ios::app);
   if (!out_) throw std::runtime_error(tmp_ + ": cannot write (" + std::strerror(errno) + ")");
 }
+std::string AtomicFile::continued_from(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path + ".part", ec) ? path + ".part" : path;
+}
+void AtomicFile::leave_partial() {
+  out_.close();
+  done_ = true;
+}
 AtomicFile::~AtomicFile() {
   if (!done_) {
     out_.close();
@@ -36,7 +44,7 @@ AtomicFile::~AtomicFile() {
 }
 void AtomicFile::commit() {
   out_.flush();
-  if (!out_) throw std::runtime_error(tmp_ + ": write failed");
+  if (!out_) throw std::runtime_error(tmp_ + ": write failed (" + std::strerror(errno) + ")");
   out_.close();
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
     throw std::runtime_error(path_ + ": cannot rename into place (" + std::strerror(errno) + ")");

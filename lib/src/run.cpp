@@ -3,6 +3,8 @@
 #include <omp.h>
 
 #include <csignal>
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +17,7 @@
 #include "rockdem/case_file.hpp"
 #include "rockdem/checkpoint.hpp"
 #include "rockdem/curve_analysis.hpp"
+#include "rockdem/digest.hpp"
 #include "rockdem/output.hpp"
 #include "rockdem/simulation.hpp"
 #include "rockdem/stability.hpp"
@@ -112,6 +115,38 @@ Headline headline(const std::vector<Row>& rows, const Simulation& s, StrainDefin
   return h;
 }
 
+// Everything a resume continues must be as the checkpoint left it; checked before a byte of
+// the folder changes, so that a refused resume leaves the folder as it was.
+void check_resumable(const std::string& dir, const DriverState& d) {
+  const struct {
+    const char* name;
+    std::uint64_t bytes, digest;
+  } csvs[] = {{"stress_strain.csv", d.curve_bytes, d.curve_digest},
+              {"breaks.csv", d.breaks_bytes, d.breaks_digest}};
+  for (const auto& c : csvs) {
+    const std::string file = AtomicFile::continued_from(dir + "/" + c.name);
+    std::uint64_t digest = 0;
+    if (!std::ifstream(file).good())
+      throw RunRefused(dir + "/" + c.name + ": missing; the checkpoint continues it from byte " +
+                       std::to_string(c.bytes));
+    if (!file_prefix_digest(file, c.bytes, digest))
+      throw RunRefused(file + ": shorter than the " + std::to_string(c.bytes) +
+                       " bytes the checkpoint says it holds");
+    if (digest != c.digest)
+      throw RunRefused(file + ": its first " + std::to_string(c.bytes) +
+                       " bytes differ from those the checkpoint recorded (edited, or of another run)");
+  }
+  for (const SnapshotRecord& r : d.snaps)
+    for (const std::string& f : {r.elements_file, r.cracks_file})
+      if (!std::ifstream(dir + "/" + f).good())
+        throw RunRefused(dir + "/" + f + ": missing; the checkpoint lists it as a snapshot of the run");
+}
+
+// A stream that failed (disk full, quota, file size limit) stops the run where it failed.
+void check_written(AtomicFile& f) {
+  if (!f.stream()) throw std::runtime_error(f.temp_path() + ": write failed (" + std::strerror(errno) + ")");
+}
+
 }  // namespace
 
 bool creates_energy(const CurveRow& r) {
@@ -134,8 +169,11 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   std::sort(broken_targets.begin(), broken_targets.end());
 
   std::unique_ptr<AtomicFile> curve, breaks;
+  long checkpoint_step = -1;  // the step of the last checkpoint in the folder
   if (opt.resume) {
     read_checkpoint(checkpoint, s, d);
+    check_resumable(dir, d);
+    checkpoint_step = s.step;
     curve = std::make_unique<AtomicFile>(dir + "/stress_strain.csv", d.curve_bytes);
     breaks = std::make_unique<AtomicFile>(dir + "/breaks.csv", d.breaks_bytes);
   } else {
@@ -157,155 +195,175 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   auto save = [&]() {
     curve->stream().flush();
     breaks->stream().flush();
+    check_written(*curve);
+    check_written(*breaks);
     d.curve_bytes = static_cast<std::uint64_t>(curve->stream().tellp());
     d.breaks_bytes = static_cast<std::uint64_t>(breaks->stream().tellp());
+    if (!file_prefix_digest(curve->temp_path(), d.curve_bytes, d.curve_digest) ||
+        !file_prefix_digest(breaks->temp_path(), d.breaks_bytes, d.breaks_digest))
+      throw std::runtime_error(dir + ": cannot read back the CSVs for the checkpoint");
     write_checkpoint(checkpoint, s, d);
+    checkpoint_step = s.step;
   };
-  if (!opt.resume) record();
-  auto last_print = t0;
-  const long first_step = s.step;
-  while (s.step < steps) {
-    advance(s);
-    if (s.non_finite.found) {
-      std::ostringstream m;
-      m << "non-finite " << s.non_finite.quantity << " of element " << s.non_finite.element
-        << " at step " << s.non_finite.step << " (t = " << format_double(s.time()) << " s)";
-      result = {RunStatus::failed_non_finite, m.str()};
-      break;
-    }
-    if (!s.breaks.empty()) {
-      const Strains o = strains(s);  // strains of this step for the events
-      for (const BreakEvent& b : s.breaks) {
-        d.break_step[b.pair] = b.step;
-        if (d.first_break < 0) d.first_break = b.step;
-        ++d.broken;
-        const Vec3 mid = 0.5 * (s.el.u_prev[b.i] + s.el.u_prev[b.j]);
-        breaks->stream() << b.step << ',' << format_double(b.step * cfg.loading.dt) << ','
-                         << format_double(o.wall_gap) << ','
-                         << format_double(o.end_layers) << ',' << b.i << ',' << b.j << ','
-                         << format_double(mid.x()) << ',' << format_double(mid.y()) << ','
-                         << format_double(mid.z()) << ',' << format_double(b.fn) << ','
-                         << format_double(b.fs) << ',' << format_double(b.cohesion) << '\n';
-      }
-    }
-    if (s.step % cfg.output.sample_every == 0 || s.step == steps) {
-      record();
-      if (opt.energy_watchdog && creates_energy(rows.back())) {
-        const Row& r = rows.back();
-        const Observation& o = r.o;
+  // On an I/O error the CSVs' temporaries stay as they are: with the last checkpoint they
+  // let a resume continue the run.
+  try {
+    if (!opt.resume) record();
+    auto last_print = t0;
+    const long first_step = s.step;
+    while (s.step < steps) {
+      advance(s);
+      if (s.non_finite.found) {
         std::ostringstream m;
-        m << "energy balance violated at step " << s.step << " (strain "
-          << format_double(o.strain_wall_gap) << "): kinetic + elastic + dissipated = "
-          << format_double(held_and_lost(r)) << " J against wall work "
-          << format_double(r.l.wall_work)
-          << " J; the model is creating energy (model.rotation_slip or loading.time_step)";
-        result = {RunStatus::failed_energy, m.str()};
-        d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
-        write_pvd(dir, d.snaps, cfg);
+        m << "non-finite " << s.non_finite.quantity << " of element " << s.non_finite.element
+          << " at step " << s.non_finite.step << " (t = " << format_double(s.time()) << " s)";
+        result = {RunStatus::failed_non_finite, m.str()};
         break;
       }
-    }
-    bool snap = false;
-    while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12)
-      ++d.next_snap, snap = true;
-    while (d.next_broken_snap < broken_targets.size() &&
-           static_cast<double>(d.broken) >= broken_targets[d.next_broken_snap] * static_cast<double>(s.pairs.bonds_initial))
-      ++d.next_broken_snap, snap = true;
-    if (snap) {
-      d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
-      write_pvd(dir, d.snaps, cfg);
-    }
-    if (g_stop || s.step == opt.stop_at_step) {
-      result = {RunStatus::interrupted, "interrupted at step " + std::to_string(s.step) +
-                                            "; continue with: rockdem run --resume " + dir};
-      break;
-    }
-    if (s.step % cfg.output.checkpoint_every == 0 && s.step < steps) save();
-    if (opt.progress && s.step % 500 == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_print > std::chrono::seconds(1)) {
-        last_print = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        const Row& r = rows.back();
-        std::fprintf(stderr, "\rstrain %.5f  stress %8.1f kPa  broken %6ld  eta %5.0f s   ",
-                     r.o.strain_wall_gap, r.o.force_top / area_of(s, cfg.model.stress_area) / 1e3,
-                     d.broken, el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step));
+      if (!s.breaks.empty()) {
+        const Strains o = strains(s);  // strains of this step for the events
+        for (const BreakEvent& b : s.breaks) {
+          d.break_step[b.pair] = b.step;
+          if (d.first_break < 0) d.first_break = b.step;
+          ++d.broken;
+          const Vec3 mid = 0.5 * (s.el.u_prev[b.i] + s.el.u_prev[b.j]);
+          breaks->stream() << b.step << ',' << format_double(b.step * cfg.loading.dt) << ','
+                           << format_double(o.wall_gap) << ','
+                           << format_double(o.end_layers) << ',' << b.i << ',' << b.j << ','
+                           << format_double(mid.x()) << ',' << format_double(mid.y()) << ','
+                           << format_double(mid.z()) << ',' << format_double(b.fn) << ','
+                           << format_double(b.fs) << ',' << format_double(b.cohesion) << '\n';
+        }
+      }
+      if (s.step % cfg.output.sample_every == 0 || s.step == steps) {
+        record();
+        if (opt.energy_watchdog && creates_energy(rows.back())) {
+          const Row& r = rows.back();
+          const Observation& o = r.o;
+          std::ostringstream m;
+          m << "energy balance violated at step " << s.step << " (strain "
+            << format_double(o.strain_wall_gap) << "): kinetic + elastic + dissipated = "
+            << format_double(held_and_lost(r)) << " J against wall work "
+            << format_double(r.l.wall_work)
+            << " J; the model is creating energy (model.rotation_slip or loading.time_step)";
+          result = {RunStatus::failed_energy, m.str()};
+          d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
+          write_pvd(dir, d.snaps, cfg);
+          break;
+        }
+      }
+      bool snap = false;
+      while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12)
+        ++d.next_snap, snap = true;
+      while (d.next_broken_snap < broken_targets.size() &&
+             static_cast<double>(d.broken) >= broken_targets[d.next_broken_snap] * static_cast<double>(s.pairs.bonds_initial))
+        ++d.next_broken_snap, snap = true;
+      if (snap) {
+        d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), s, d.break_step));
+        write_pvd(dir, d.snaps, cfg);
+      }
+      if (g_stop || s.step == opt.stop_at_step) {
+        result = {RunStatus::interrupted, "interrupted at step " + std::to_string(s.step) +
+                                              "; continue with: rockdem run --resume " + dir};
+        break;
+      }
+      check_written(*curve);
+      check_written(*breaks);
+      if (s.step % cfg.output.checkpoint_every == 0 && s.step < steps) save();
+      if (opt.progress && s.step % 500 == 0) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_print > std::chrono::seconds(1)) {
+          last_print = now;
+          const double el = std::chrono::duration<double>(now - t0).count();
+          const Row& r = rows.back();
+          std::fprintf(stderr, "\rstrain %.5f  stress %8.1f kPa  broken %6ld  eta %5.0f s   ",
+                       r.o.strain_wall_gap, r.o.force_top / area_of(s, cfg.model.stress_area) / 1e3,
+                       d.broken, el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step));
+        }
       }
     }
-  }
-  if (opt.progress) std::fprintf(stderr, "\n");
-  if (result.status == RunStatus::interrupted) save();
-  curve->commit();
-  breaks->commit();
-  if (result.status == RunStatus::failed_non_finite) {
-    // the last good state: the latest checkpoint, or the start when there is none yet
-    Simulation good = make_simulation(cfg);
-    DriverState gd;
-    gd.break_step.assign(good.pairs.bonds_initial, -1);
-    if (std::ifstream(checkpoint).good()) read_checkpoint(checkpoint, good, gd);
-    d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), good, gd.break_step));
-    write_pvd(dir, d.snaps, cfg);
-    result.message += "; last good state (step " + std::to_string(good.step) + ") written as snapshot " +
-                      d.snaps.back().elements_file;
-  }
-  if (result.status == RunStatus::completed) std::remove(checkpoint.c_str());
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const long first_break = d.first_break, broken = d.broken;
-
-  const Headline h = headline(rows, s, cfg.model.strain_definition, cfg.model.stress_area, first_break);
-  AtomicFile f(dir + "/summary.json");
-  std::ostream& o = f.stream();
-  o << "{\n  \"name\": " << json_string(cfg.name) << ",\n"
-    << "  \"status\": \"" << (result.status == RunStatus::completed     ? "completed"
-                               : result.status == RunStatus::interrupted ? "interrupted"
-                                                                         : "failed") << "\",\n"
-    << "  \"message\": " << json_string(result.message) << ",\n"
-    << "  \"version\": \"" << version() << "\",\n"
-    << "  \"elements\": " << s.el.size() << ",\n"
-    << "  \"bonds_initial\": " << s.pairs.bonds_initial << ",\n"
-    << "  \"steps\": " << s.step << ",\n"
-    << "  \"time_step_s\": " << json_number(cfg.loading.dt) << ",\n"
-    << "  \"stable_time_step_bound_s\": "
-    << json_number(opt.stable_time_step_bound > 0.0 ? opt.stable_time_step_bound
-                                                    : stable_time_step(cfg))
-    << ",\n"
-    << "  \"youngs_modulus_pa\": " << json_number(h.f.youngs_modulus) << ",\n"
-    << "  \"youngs_modulus_fit\": \"least squares over pre-peak points with 10-50% of peak stress\",\n"
-    << "  \"peak_stress_pa\": " << json_number(h.f.peak_stress) << ",\n"
-    << "  \"strain_at_peak\": " << json_number(h.f.strain_at_peak) << ",\n"
-    << "  \"strain_at_drop\": " << json_number(h.f.strain_at_drop) << ",\n"
-    << "  \"first_break_strain\": " << json_number(h.first_break_strain) << ",\n"
-    << "  \"bonds_broken_final\": " << broken << ",\n"
-    << "  \"max_rotation_deg\": " << json_number(h.max_rotation_deg) << ",\n"
-    << "  \"wall_seconds\": " << json_number(wall) << ",\n"
-    << "  \"threads\": " << std::max(1, opt.threads) << ",\n"
-    << "  \"contact_searches\": " << s.searches << ",\n"
-    << "  \"seed\": " << cfg.sample.weak_seed << ",\n"
-    << "  \"weak_fraction\": " << json_number(cfg.sample.weak_fraction) << ",\n"
-    << "  \"area_envelope_m2\": " << json_number(s.ref.area_envelope) << ",\n"
-    << "  \"area_centres_m2\": " << json_number(s.ref.area_centres) << ",\n"
-    << "  \"gap0_m\": " << json_number(s.ref.gap0) << ",\n"
-    << "  \"options\": {\"rotation_slip\": \"" << to_string(cfg.model.rotation_slip)
-    << "\", \"strain_definition\": \"" << to_string(cfg.model.strain_definition)
-    << "\", \"stress_area\": \"" << to_string(cfg.model.stress_area)
-    << "\", \"wall_stiffness_factor\": " << json_number(cfg.walls.stiffness_factor)
-    << ", \"wall_friction\": " << json_number(cfg.walls.mu)
-    << ", \"integrator\": \"leapfrog\", \"moment_of_inertia\": \"2/5 m0 r0^2\"},\n"
-    << "  \"by_definition\": {";
-  bool first = true;
-  for (StrainDefinition sd : {StrainDefinition::wall_gap, StrainDefinition::end_layers})
-    for (StressArea sa : {StressArea::envelope, StressArea::centres}) {
-      const Headline hd = headline(rows, s, sd, sa, first_break);
-      o << (first ? "\n" : ",\n") << "    \"" << to_string(sd) << "/" << to_string(sa) << "\": {"
-        << "\"youngs_modulus_pa\": " << json_number(hd.f.youngs_modulus)
-        << ", \"peak_stress_pa\": " << json_number(hd.f.peak_stress)
-        << ", \"strain_at_peak\": " << json_number(hd.f.strain_at_peak)
-        << ", \"strain_at_drop\": " << json_number(hd.f.strain_at_drop)
-        << ", \"first_break_strain\": " << json_number(hd.first_break_strain) << "}";
-      first = false;
+    if (opt.progress) std::fprintf(stderr, "\n");
+    if (result.status == RunStatus::interrupted) save();
+    curve->commit();
+    breaks->commit();
+    if (result.status == RunStatus::failed_non_finite) {
+      // the last good state: the latest checkpoint, or the start when there is none yet
+      Simulation good = make_simulation(cfg);
+      DriverState gd;
+      gd.break_step.assign(good.pairs.bonds_initial, -1);
+      if (std::ifstream(checkpoint).good()) read_checkpoint(checkpoint, good, gd);
+      d.snaps.push_back(write_snapshot(dir, static_cast<int>(d.snaps.size()), good, gd.break_step));
+      write_pvd(dir, d.snaps, cfg);
+      result.message += "; last good state (step " + std::to_string(good.step) + ") written as snapshot " +
+                        d.snaps.back().elements_file;
     }
-  o << "\n  }\n}\n";
-  f.commit();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const long first_break = d.first_break, broken = d.broken;
+
+    const Headline h = headline(rows, s, cfg.model.strain_definition, cfg.model.stress_area, first_break);
+    AtomicFile f(dir + "/summary.json");
+    std::ostream& o = f.stream();
+    o << "{\n  \"name\": " << json_string(cfg.name) << ",\n"
+      << "  \"status\": \"" << (result.status == RunStatus::completed     ? "completed"
+                                 : result.status == RunStatus::interrupted ? "interrupted"
+                                                                           : "failed") << "\",\n"
+      << "  \"message\": " << json_string(result.message) << ",\n"
+      << "  \"version\": \"" << version() << "\",\n"
+      << "  \"elements\": " << s.el.size() << ",\n"
+      << "  \"bonds_initial\": " << s.pairs.bonds_initial << ",\n"
+      << "  \"steps\": " << s.step << ",\n"
+      << "  \"time_step_s\": " << json_number(cfg.loading.dt) << ",\n"
+      << "  \"stable_time_step_bound_s\": "
+      << json_number(opt.stable_time_step_bound > 0.0 ? opt.stable_time_step_bound
+                                                      : stable_time_step(cfg))
+      << ",\n"
+      << "  \"youngs_modulus_pa\": " << json_number(h.f.youngs_modulus) << ",\n"
+      << "  \"youngs_modulus_fit\": \"least squares over pre-peak points with 10-50% of peak stress\",\n"
+      << "  \"peak_stress_pa\": " << json_number(h.f.peak_stress) << ",\n"
+      << "  \"strain_at_peak\": " << json_number(h.f.strain_at_peak) << ",\n"
+      << "  \"strain_at_drop\": " << json_number(h.f.strain_at_drop) << ",\n"
+      << "  \"first_break_strain\": " << json_number(h.first_break_strain) << ",\n"
+      << "  \"bonds_broken_final\": " << broken << ",\n"
+      << "  \"max_rotation_deg\": " << json_number(h.max_rotation_deg) << ",\n"
+      << "  \"wall_seconds\": " << json_number(wall) << ",\n"
+      << "  \"threads\": " << std::max(1, opt.threads) << ",\n"
+      << "  \"contact_searches\": " << s.searches << ",\n"
+      << "  \"seed\": " << cfg.sample.weak_seed << ",\n"
+      << "  \"weak_fraction\": " << json_number(cfg.sample.weak_fraction) << ",\n"
+      << "  \"area_envelope_m2\": " << json_number(s.ref.area_envelope) << ",\n"
+      << "  \"area_centres_m2\": " << json_number(s.ref.area_centres) << ",\n"
+      << "  \"gap0_m\": " << json_number(s.ref.gap0) << ",\n"
+      << "  \"options\": {\"rotation_slip\": \"" << to_string(cfg.model.rotation_slip)
+      << "\", \"strain_definition\": \"" << to_string(cfg.model.strain_definition)
+      << "\", \"stress_area\": \"" << to_string(cfg.model.stress_area)
+      << "\", \"wall_stiffness_factor\": " << json_number(cfg.walls.stiffness_factor)
+      << ", \"wall_friction\": " << json_number(cfg.walls.mu)
+      << ", \"integrator\": \"leapfrog\", \"moment_of_inertia\": \"2/5 m0 r0^2\"},\n"
+      << "  \"by_definition\": {";
+    bool first = true;
+    for (StrainDefinition sd : {StrainDefinition::wall_gap, StrainDefinition::end_layers})
+      for (StressArea sa : {StressArea::envelope, StressArea::centres}) {
+        const Headline hd = headline(rows, s, sd, sa, first_break);
+        o << (first ? "\n" : ",\n") << "    \"" << to_string(sd) << "/" << to_string(sa) << "\": {"
+          << "\"youngs_modulus_pa\": " << json_number(hd.f.youngs_modulus)
+          << ", \"peak_stress_pa\": " << json_number(hd.f.peak_stress)
+          << ", \"strain_at_peak\": " << json_number(hd.f.strain_at_peak)
+          << ", \"strain_at_drop\": " << json_number(hd.f.strain_at_drop)
+          << ", \"first_break_strain\": " << json_number(hd.first_break_strain) << "}";
+        first = false;
+      }
+    o << "\n  }\n}\n";
+    f.commit();
+    if (result.status == RunStatus::completed) std::remove(checkpoint.c_str());
+  } catch (const std::exception& e) {
+    curve->leave_partial();
+    breaks->leave_partial();
+    throw std::runtime_error(
+        std::string(e.what()) +
+        (checkpoint_step >= 0 ? "; the run can continue from its checkpoint at step " +
+                                    std::to_string(checkpoint_step) + ": rockdem run --resume " + dir
+                              : "; no checkpoint was written yet: run the case again"));
+  }
   return result;
 }
 

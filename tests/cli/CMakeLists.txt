@@ -1,4 +1,5 @@
-# The command line and its files: errors, restart, signals, watchdog, ParaView output (label: unit).
+# The command line and its files: errors, restart, signals, watchdog, data safety, ParaView
+# output (label: unit).
 add_test(NAME cli_errors_restart_watchdog
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
@@ -9,3 +10,8 @@ add_test(NAME paraview_output_read_by_vtk
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(paraview_output_read_by_vtk PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME cli_data_safety
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_data_safety.py
+                 $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/work_safety)
+set_tests_properties(cli_data_safety PROPERTIES LABELS unit TIMEOUT 600)

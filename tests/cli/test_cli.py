@@ -16,47 +16,7 @@ import time
 import unittest
 from pathlib import Path
 
-ROCKDEM, CASE_A, WORK = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
-
-
-def edit(text, old, new):
-    """Replace the whole line that starts with `old` (comment included) by `new`."""
-    out, n = re.subn(rf"^{re.escape(old)}.*$", new, text, count=1, flags=re.M)
-    assert n == 1, old
-    return out
-
-
-def small_case(path, **changes):
-    """A 5 x 5 x 11 block with weak bonds so that it fractures within 8000 steps."""
-    t = CASE_A.read_text()
-    t = re.sub(r"^grid = .*$", "grid = [5, 5, 11]", t, flags=re.M)
-    t = re.sub(r"^cohesion = .*$", "cohesion = 5.0", t, flags=re.M)
-    t = re.sub(r"^final_strain = .*$", "final_strain = 0.0008", t, flags=re.M)
-    t = re.sub(r"^snapshot_strains = .*$", "snapshot_strains = [0.0002, 0.0005]", t, flags=re.M)
-    t = re.sub(r"^snapshot_broken = .*$", "snapshot_broken = [0.05, 0.3]", t, flags=re.M)
-    for k, v in changes.items():
-        t = re.sub(rf"^{k} = .*$", f"{k} = {v}", t, flags=re.M)
-    path.write_text(t)
-    return path
-
-
-def run(*args, **kw):
-    return subprocess.run([ROCKDEM, *map(str, args)], capture_output=True, text=True, **kw)
-
-
-def same_outputs(a, b):
-    """Every file byte for byte; summary.json without its wall-clock and thread-count lines."""
-    names_a, names_b = sorted(os.listdir(a)), sorted(os.listdir(b))
-    if names_a != names_b:
-        return f"different files: {names_a} vs {names_b}"
-    for n in names_a:
-        x, y = (Path(a) / n).read_bytes(), (Path(b) / n).read_bytes()
-        if n == "summary.json":
-            strip = lambda s: re.sub(rb'\n  "(wall_seconds|threads)": [^\n]*', b"", s)
-            x, y = strip(x), strip(y)
-        if x != y:
-            return f"{n} differs"
-    return None
+from runkit import CASE_A, ROCKDEM, WORK, edit, run, same_outputs, small_case
 
 
 class BadInput(unittest.TestCase):
@@ -78,12 +38,12 @@ class BadInput(unittest.TestCase):
 
     def test_unphysical_values(self):
         base = CASE_A.read_text()
-        for old, new, key in [("radius = 0.05", "radius = 0", "sample.radius: must be > 0"),
-                              ("mass = 1.12", "mass = -1", "sample.mass: must be > 0"),
-                              ("ks = 1.0e6", "ks = -1e6", "material.ks: must be > 0"),
-                              ("friction = 0.6        # mu", "friction = -0.1", "material.friction: must be >= 0"),
+        for old, new, key in [("radius = 0.05", "radius = 0", "sample.radius: must be in [5e-08, 50000] m (got 0)"),
+                              ("mass = 1.12", "mass = -1", "sample.mass: must be in"),
+                              ("ks = 1.0e6", "ks = -1e6", "material.ks: must be in [1, 1e+12] N/m"),
+                              ("friction = 0.6        # mu", "friction = -0.1", "material.friction: must be in [0, 10]"),
                               ("damping_normal = 0.2", "damping_normal = 1.01", "material.damping_normal: must be in [0, 1]"),
-                              ("final_strain = 0.010", "final_strain = 0", "loading.final_strain: must be > 0"),
+                              ("final_strain = 0.010", "final_strain = 0", "loading.final_strain: must be in (0, 0.5)"),
                               ("grid = [15, 15, 37]", "grid = [1, 1, 1]", "sample.grid"),
                               ("weak_fraction = 0.0", "weak_fraction = 1.5", "sample.weak_fraction: must be in [0, 1]")]:
             with self.subTest(key=key):
@@ -276,7 +236,7 @@ class Watchdog(unittest.TestCase):
         r = run("bench", "--from", WORK / "no_such_run", "--no-scale")
         self.assertEqual(r.returncode, 2)
         self.assertIn("no_such_run: no checkpoint.bin to time from", r.stderr)
-        # a checkpoint of the previous format (its magic's last character a 2) is named so
+        # a checkpoint of an earlier format (its magic's last character a 2) is named so
         old = WORK / "bench_from_old"
         shutil.copytree(out, old, dirs_exist_ok=True)
         data = bytearray((old / "checkpoint.bin").read_bytes())
@@ -284,7 +244,7 @@ class Watchdog(unittest.TestCase):
         (old / "checkpoint.bin").write_bytes(bytes(data))
         r = run("bench", "--from", old, "--no-scale")
         self.assertEqual(r.returncode, 2)
-        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 3)", r.stderr)
+        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 4)", r.stderr)
 
 
 if __name__ == "__main__":

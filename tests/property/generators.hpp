@@ -221,10 +221,17 @@ inline Simulation start(const Cluster& k) {
 
 // ---- case files ----------------------------------------------------------------------------
 
-// Printable ASCII plus the escapes TOML needs (quote, backslash, tab, newline, other controls).
+// A plain file name, as case names must be: 1 to 64 of letters, digits, '.', '_', '+', '-',
+// not starting with '.' or '-'.
 inline rc::Gen<std::string> case_name() {
-  return rc::gen::container<std::string>(
-      rc::gen::oneOf(rc::gen::inRange<char>(32, 127), rc::gen::element('"', '\\', '\t', '\n', '\x01', '\x7f')));
+  const std::string first = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_+";
+  const std::string rest = first + ".-";
+  return rc::gen::exec([first, rest] {
+    std::string n(1, first[*rc::gen::inRange<std::size_t>(0, first.size())]);
+    const int more = *rc::gen::inRange(0, 64);
+    for (int k = 0; k < more; ++k) n += rest[*rc::gen::inRange<std::size_t>(0, rest.size())];
+    return n;
+  });
 }
 
 inline void showValue(const CaseConfig& c, std::ostream& os) { os << "\n" << case_to_toml(c); }

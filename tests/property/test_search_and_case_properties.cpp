@@ -1,4 +1,4 @@
-// Properties of the contact search, the runner and the case files (issue 4: 10, 11, 12).
+// Properties of the contact search, the runner and the case files (10, 11, 12).
 // RC_PARAMS="seed=..." reproduces a failure (generators.hpp).
 #include <rapidcheck/catch.h>
 
@@ -199,6 +199,19 @@ void apply(CaseConfig& c, const Breakage& b) {
   *keys.at(b.key) = b.value;
 }
 
+// A value just outside a key's documented range (key_ranges()), below it or above it: the
+// open bound itself, or beyond a closed bound by 1e-9 to 1e9 of its scale.
+rc::Gen<Breakage> out_of_range() {
+  return rc::gen::exec([] {
+    const auto& ranges = key_ranges();
+    const KeyRange& k = ranges[*rc::gen::inRange<std::size_t>(0, ranges.size())];
+    const double beyond = *log_real(1e-9, 1e9);
+    const double below = k.lo_open ? k.lo : k.lo - beyond * std::max(std::fabs(k.lo), 1e-300) - (k.lo == 0.0 ? beyond : 0.0);
+    const double above = k.hi_open ? k.hi : k.hi * (1.0 + beyond);
+    return Breakage{k.key, *rc::gen::element(below, above)};
+  });
+}
+
 // Invalid values per key: non-positive, negative, outside [0, 1], not finite (nan, inf).
 rc::Gen<Breakage> breakage() {
   return rc::gen::exec([] {
@@ -246,7 +259,7 @@ TEST_CASE("property 12: an invalid value is rejected with an error naming the ke
   rc::prop("random invalid case", [] {
     CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());
-    const Breakage b = *breakage();
+    const Breakage b = *rc::gen::oneOf(breakage(), out_of_range());
     apply(c, b);
     const auto errors = validation_errors(c);
     RC_ASSERT(!errors.empty());
@@ -283,5 +296,42 @@ TEST_CASE("property 12: an unknown key is rejected with an error naming it") {
       const std::string what = e.what();
       RC_ASSERT(what.find(typo) != std::string::npos);
     }
+  });
+}
+
+// 12d. The documented ranges are the accepted ones: a valid case with one key set to a closed
+// bound of its range, or to a value inside it, is accepted.
+TEST_CASE("property 12: every value within its documented range is accepted") {
+  rc::prop("random key at or inside its range", [] {
+    CaseConfig c = *valid_case();
+    RC_PRE(validation_errors(c).empty());
+    const auto& ranges = key_ranges();
+    const KeyRange& k = ranges[*rc::gen::inRange<std::size_t>(0, ranges.size())];
+    const double inside = k.lo + *real(0.01, 0.99) * (k.hi - k.lo);
+    std::vector<double> values = {inside};
+    if (!k.lo_open) values.push_back(k.lo);
+    if (!k.hi_open) values.push_back(k.hi);
+    const double v = *rc::gen::elementOf(values);
+    apply(c, Breakage{k.key, v});
+    RC_ASSERT(k.get(c) == v);  // the table reads the field the key names
+    // other checks may object (a step count beyond 1e10), never the range itself
+    for (const std::string& e : validation_errors(c))
+      RC_ASSERT(e.find(std::string(k.key) + ": must be in") == std::string::npos);
+  });
+}
+
+// 12e. A name that is not a plain file name (a path, "..", a control character, too long)
+// is refused naming the key: it builds the default run folder runs/<name>.
+TEST_CASE("property 12: a case name that is not a plain file name is refused") {
+  rc::prop("random bad name", [] {
+    CaseConfig c = *valid_case();
+    RC_PRE(validation_errors(c).empty());
+    const std::string good = c.name;
+    c.name = *rc::gen::element<std::string>("", ".", "..", "../" + good, good + "/x", "/" + good,
+                                            "-" + good, "." + good, good + "\t", good + "\x01",
+                                            good + " x", good + std::string(65, 'y'));
+    const auto errors = validation_errors(c);
+    RC_ASSERT(!errors.empty());
+    RC_ASSERT(errors.front().rfind("name: must be a plain file name", 0) == 0);
   });
 }

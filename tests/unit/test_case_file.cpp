@@ -73,7 +73,21 @@ TEST_CASE("errors name file - line and key", "[case]") {
   }
   SECTION("negative radius") {
     CHECK_THAT(error_of(replace(case_a, "radius = 0.05", "radius = -0.05")),
-               Contains("t.toml:6: sample.radius: must be > 0 (got -0.05)"));
+               Contains("t.toml:6: sample.radius: must be in [5e-08, 50000] m (got -0.05)"));
+  }
+  SECTION("a literal beyond a double, read by the parser as the largest double or as zero") {
+    CHECK_THAT(error_of(replace(case_a, "ks = 1.0e6", "ks = 1e400")),
+               Contains("t.toml:12: material.ks: '1e400' is outside the range of a double"));
+    CHECK_THAT(error_of(replace(case_a, "mass = 1.12", "mass = 1_0e-4_00")),
+               Contains("t.toml:7: sample.mass: '10e-400' is outside the range of a double"));
+  }
+  SECTION("an integer beyond 64 bits, read by the parser as the limit") {
+    CHECK_THAT(error_of(replace(case_a, "weak_seed = 0", "weak_seed = 9223372036854775808")),
+               Contains("t.toml:9: sample.weak_seed: '9223372036854775808' is outside the range of a 64-bit integer"));
+  }
+  SECTION("a name that is a path") {
+    CHECK_THAT(error_of(replace(case_a, "name = \"case_a\"", "name = \"../case_a\"")),
+               Contains("t.toml:2: name: must be a plain file name"));
   }
   SECTION("damping above one") {
     CHECK_THAT(error_of(replace(case_a, "damping_shear = 0.2", "damping_shear = 1.5")),
@@ -94,4 +108,16 @@ TEST_CASE("errors name file - line and key", "[case]") {
   SECTION("not TOML") {
     CHECK_THAT(error_of("name = \n"), Contains("t.toml: not valid TOML"));
   }
+}
+
+TEST_CASE("where_key names the override, the line, or the file", "[case]") {
+  const std::string path = ROCKDEM_CASES_DIR "/case_a.toml";
+  CHECK(where_key(path, {}, "loading.time_step") == path + ":28");
+  CHECK(where_key(path, {"loading.time_step=1e-5"}, "loading.time_step") == "--set loading.time_step=1e-5");
+  CHECK(where_key(path, {}, "output.checkpoint_every") == path);  // left at its default
+}
+
+TEST_CASE("a directory or a device is not read as a case file", "[case]") {
+  CHECK_THROWS_WITH(read_case_file(ROCKDEM_CASES_DIR), Contains("is a directory"));
+  CHECK_THROWS_WITH(read_case_file("/dev/zero"), Contains("is not a regular file"));
 }

@@ -1,0 +1,22 @@
+// run_folder.hpp: what a run folder is, so that rockdem replaces only what it wrote.
+//
+// A run folder holds case.toml whose first line begins "# as run by rockdem" (a run writes it
+// before any other file) and nothing but the files a run writes: case.toml, summary.json,
+// stress_strain.csv, breaks.csv, checkpoint.bin, snapshots.pvd, elements_NNNN.vtu,
+// cracks_NNNN.vtu, pairs_NNNN.csv, each possibly as its ".part" temporary. `run --force`
+// replaces such a folder file by file; any other folder, or a file, is refused.
+#pragma once
+#include <string>
+
+namespace rockdem {
+
+bool is_run_file(const std::string& name);
+
+// Why `dir` cannot take a new run, "" when it can: it does not exist, is empty, or is a run
+// folder (with `force`).
+std::string why_not_usable(const std::string& dir, bool force);
+
+// Removes a run's files from `dir`, a folder why_not_usable() accepted; throws on I/O errors.
+void clear_run_folder(const std::string& dir);
+
+}  // namespace rockdem
