@@ -186,12 +186,14 @@ int run_main(int argc, char** argv) {
     std::cerr << "rockdem: warning: --threads " << threads << " is more than the "
               << omp_get_num_procs() << " hardware threads: the results are the same, the run slower\n";
   std::error_code ec;
-  if (resume_dir.empty()) {
-    if (fs::exists(out_dir, ec)) rockdem::clear_run_folder(out_dir);
-    fs::create_directories(out_dir, ec);
-  }
+  const bool existed = fs::exists(out_dir, ec);
+  if (!existed) fs::create_directories(out_dir, ec);
   if (ec || access(out_dir.c_str(), W_OK) != 0)
     return bad_input(out_dir + ": cannot create or write the run folder");
+  const rockdem::FolderLock lock(out_dir);  // held until the command ends
+  if (!lock.held())
+    return bad_input(out_dir + ": in use by another rockdem command (a run still running?)");
+  if (existed && resume_dir.empty()) rockdem::clear_run_folder(out_dir);
 
   try {
     rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO), !resume_dir.empty(),

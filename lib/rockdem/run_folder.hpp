@@ -19,4 +19,17 @@ std::string why_not_usable(const std::string& dir, bool force);
 // Removes a run's files from `dir`, a folder why_not_usable() accepted; throws on I/O errors.
 void clear_run_folder(const std::string& dir);
 
+// An advisory lock (flock) on a run folder for the life of a command that writes it, so that
+// a second run, --force or --resume on a folder in use is refused instead of mixing files.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);  // try once; held() says whether it was taken
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace rockdem

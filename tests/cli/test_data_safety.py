@@ -13,6 +13,7 @@ import os
 import resource
 import shutil
 import subprocess
+import time
 import unittest
 
 from runkit import (CASE_A, ROCKDEM, WORK, edit, folder_digest, run, same_outputs,
@@ -74,6 +75,26 @@ class ForceReplacesOnlyRunFolders(Refusal):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertFalse((d / "checkpoint.bin.part").exists())
         self.assertTrue((d / "summary.json").exists())
+
+    def test_a_folder_in_use_is_refused(self):
+        # a second command on the folder of a run still running would mix or delete its files
+        d = fresh("in_use")
+        case = small_case(WORK / "in_use.toml", final_strain="0.004")
+        p = subprocess.Popen([ROCKDEM, "run", str(case), "--out", str(d), "--force", "--quiet"],
+                             stderr=subprocess.PIPE, text=True)
+        try:
+            for _ in range(200):
+                if (d / "case.toml").exists() or p.poll() is not None:
+                    break
+                time.sleep(0.01)
+            r = run("run", case, "--out", d, "--force", "--quiet")
+            if p.poll() is not None:
+                self.skipTest("the run finished before the second command")
+            self.assert_refused(r, str(d), "in use by another rockdem command")
+        finally:
+            _, err = p.communicate(timeout=120)
+        self.assertEqual(p.returncode, 0, err)
+        self.assertIn('"status": "completed"', (d / "summary.json").read_text())
 
     def test_the_case_name_is_a_plain_file_name(self):
         # the name builds the default folder runs/<name>: ".." would make --force empty the
