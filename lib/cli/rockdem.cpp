@@ -141,7 +141,7 @@ int run_main(int argc, char** argv) {
   }
   if (*check && print_key_table) {
     print_keys();
-    return 0;
+    return std::fflush(stdout) == 0 ? 0 : 1;
   }
   if (*check && case_path.empty()) return bad_input("check: give a case file, or --keys");
   if (*run && case_path.empty() && resume_dir.empty())
@@ -172,8 +172,9 @@ int run_main(int argc, char** argv) {
     return rc;
   if (*check) {
     std::cout << case_path << ": valid; " << cfg.total_steps() << " steps; stable time step bound "
-              << bound << " s\n";
-    return 0;
+              << bound << " s" << std::endl;
+    if (!std::cout) std::cerr << "rockdem: error: cannot write to standard output\n";
+    return std::cout ? 0 : 1;
   }
 
   // Every check before the folder is touched: a refused command changes nothing.

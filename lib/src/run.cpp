@@ -173,6 +173,9 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   if (opt.resume) {
     read_checkpoint(checkpoint, s, d);
     check_resumable(dir, d);
+    if (opt.stop_at_step >= 0 && opt.stop_at_step <= s.step)
+      throw RunRefused("--stop-at-step " + std::to_string(opt.stop_at_step) +
+                       " is not after the checkpoint's step " + std::to_string(s.step));
     checkpoint_step = s.step;
     curve = std::make_unique<AtomicFile>(dir + "/stress_strain.csv", d.curve_bytes);
     breaks = std::make_unique<AtomicFile>(dir + "/breaks.csv", d.breaks_bytes);

@@ -156,6 +156,14 @@ class RefusedResumeChangesNothing(Refusal):
         d = self.damaged("no_snapshot", lambda d: (d / "elements_0000.vtu").unlink())
         self.assert_resume_refused(d, "elements_0000.vtu: missing")
 
+    def test_a_stop_step_not_after_the_checkpoint(self):
+        # it would never stop: the run would go on to its end
+        d = self.damaged("stop_before", lambda d: None)
+        before = folder_digest(d)
+        r = run("run", "--resume", d, "--quiet", "--stop-at-step", "2000")
+        self.assert_refused(r, "--stop-at-step 2000 is not after the checkpoint's step 3500")
+        self.assertEqual(folder_digest(d), before)
+
     def test_the_undamaged_folder_resumes(self):
         d = self.damaged("undamaged", lambda d: None)
         r = run("run", "--resume", d, "--quiet")
