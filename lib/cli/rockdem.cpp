@@ -62,6 +62,22 @@ void print_keys() {
 
 namespace {
 
+// The end of a run in a few lines, whatever became of it: the headline numbers of summary.json.
+void print_result(const rockdem::CaseConfig& cfg, const rockdem::RunResult& r, const std::string& dir) {
+  const char* status = r.status == rockdem::RunStatus::completed     ? "completed"
+                       : r.status == rockdem::RunStatus::interrupted ? "interrupted"
+                                                                     : "failed";
+  auto strain = [](double e) { return e >= 0.0 && std::isfinite(e) ? std::to_string(e).substr(0, 7) : "none"; };
+  std::fprintf(stderr, "rockdem: %s %s: %ld of %ld steps in %.1f s\n", cfg.name.c_str(), status, r.steps,
+               cfg.total_steps(), r.wall_seconds);
+  std::fprintf(stderr, "  Young's modulus %.4g MPa, peak stress %.4g kPa at strain %s, stress drop at strain %s\n",
+               r.youngs_modulus / 1e6, r.peak_stress / 1e3, strain(r.strain_at_peak).c_str(),
+               strain(r.strain_at_drop).c_str());
+  std::fprintf(stderr, "  bonds broken %ld of %ld (%.1f%%); run folder %s (summary.json)\n", r.bonds_broken,
+               r.bonds_initial, r.bonds_initial > 0 ? 100.0 * static_cast<double>(r.bonds_broken) / static_cast<double>(r.bonds_initial) : 0.0,
+               dir.c_str());
+}
+
 // The command line as parsed and run; main() turns what escapes it into messages.
 int run_main(int argc, char** argv) {
   CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
@@ -88,7 +104,7 @@ int run_main(int argc, char** argv) {
                   "override a case value, key=value in TOML syntax (repeatable), e.g. "
                   "--set model.rotation_slip='\"unbonded_only\"' --set walls.friction=0")
       ->excludes(resume_opt);
-  run->add_flag("--quiet", quiet, "no progress on stderr");
+  run->add_flag("--quiet", quiet, "nothing on stderr but errors (no progress, no result lines)");
   run->add_flag("--force", force, "replace an existing, non-empty run folder");
   run->add_flag("--allow-unstable", allow_unstable,
                 "run a time step above the stability bound, and on when the run creates energy");
@@ -197,9 +213,13 @@ int run_main(int argc, char** argv) {
   if (existed && resume_dir.empty()) rockdem::clear_run_folder(out_dir);
 
   try {
-    rockdem::RunOptions opt{out_dir, threads, !quiet && isatty(STDERR_FILENO), !resume_dir.empty(),
+    const rockdem::Progress progress = quiet                    ? rockdem::Progress::silent
+                                       : isatty(STDERR_FILENO) ? rockdem::Progress::terminal
+                                                               : rockdem::Progress::log;
+    rockdem::RunOptions opt{out_dir, threads, progress, !resume_dir.empty(),
                             stop_at_step, !allow_unstable, bound};
     const rockdem::RunResult r = rockdem::run_case(cfg, opt);
+    if (!quiet) print_result(cfg, r, out_dir);
     if (r.status == rockdem::RunStatus::interrupted) {
       std::cerr << "rockdem: " << r.message << "\n";
       return 4;

@@ -9,10 +9,17 @@
 
 namespace rockdem {
 
+// What a run tells its user on stderr while it runs.
+enum class Progress {
+  silent,    // nothing
+  terminal,  // one line rewritten in place, about every second
+  log,       // a line at every 5% of the steps and at each snapshot (a batch job's log)
+};
+
 struct RunOptions {
   std::string out_dir;
   int threads = 1;
-  bool progress = false;      // progress lines on stderr
+  Progress progress = Progress::silent;
   bool resume = false;        // continue from out_dir/checkpoint.bin
   long stop_at_step = -1;     // stop as if interrupted after this step (tests of restart)
   bool energy_watchdog = true;  // stop a run that creates energy (creates_energy below)
@@ -36,6 +43,10 @@ bool creates_energy(const CurveRow& row);
 struct RunResult {
   RunStatus status = RunStatus::completed;
   std::string message;  // what went wrong, naming step, element and quantity
+  // the headline numbers, as in summary.json (NaN where the curve has none, e.g. no peak yet)
+  long steps = 0, bonds_broken = 0, bonds_initial = 0;
+  double youngs_modulus = 0, peak_stress = 0, strain_at_peak = 0, strain_at_drop = 0;
+  double wall_seconds = 0;
 };
 
 // A resume that cannot continue the folder as its checkpoint left it (a CSV missing, shorter

@@ -273,19 +273,28 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
       check_written(*curve);
       check_written(*breaks);
       if (s.step % cfg.output.checkpoint_every == 0 && s.step < steps) save();
-      if (opt.progress && s.step % 500 == 0) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_print > std::chrono::seconds(1)) {
-          last_print = now;
-          const double el = std::chrono::duration<double>(now - t0).count();
-          const Row& r = rows.back();
+      const auto now = std::chrono::steady_clock::now();
+      const bool twentieth = s.step * 20 / steps != (s.step - 1) * 20 / steps;
+      if ((opt.progress == Progress::log && (twentieth || snap)) ||
+          (opt.progress == Progress::terminal && s.step % 500 == 0 && now - last_print > std::chrono::seconds(1))) {
+        last_print = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        const double eta = el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step);
+        const Row& r = rows.back();
+        const double kpa = r.o.force_top / area_of(s, cfg.model.stress_area) / 1e3;
+        if (opt.progress == Progress::terminal)
           std::fprintf(stderr, "\rstrain %.5f  stress %8.1f kPa  broken %6ld  eta %5.0f s   ",
-                       r.o.strain_wall_gap, r.o.force_top / area_of(s, cfg.model.stress_area) / 1e3,
-                       d.broken, el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step));
-        }
+                       r.o.strain_wall_gap, kpa, d.broken, eta);
+        else
+          std::fprintf(stderr,
+                       "rockdem: %s step %ld of %ld (%3ld%%)  strain %.5f  stress %.1f kPa  broken %ld  "
+                       "elapsed %.1f s  eta %.1f s%s\n",
+                       cfg.name.c_str(), s.step, steps, s.step * 100 / steps, r.o.strain_wall_gap, kpa,
+                       d.broken, el, eta,
+                       snap ? ("  snapshot " + d.snaps.back().elements_file).c_str() : "");
       }
     }
-    if (opt.progress) std::fprintf(stderr, "\n");
+    if (opt.progress == Progress::terminal) std::fprintf(stderr, "\n");
     if (result.status == RunStatus::interrupted) save();
     curve->commit();
     breaks->commit();
@@ -358,6 +367,14 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     o << "\n  }\n}\n";
     f.commit();
     if (result.status == RunStatus::completed) std::remove(checkpoint.c_str());
+  result.steps = s.step;
+  result.bonds_broken = broken;
+  result.bonds_initial = static_cast<long>(s.pairs.bonds_initial);
+  result.youngs_modulus = h.f.youngs_modulus;
+  result.peak_stress = h.f.peak_stress;
+  result.strain_at_peak = h.f.strain_at_peak;
+  result.strain_at_drop = h.f.strain_at_drop;
+  result.wall_seconds = wall;
   } catch (const std::exception& e) {
     curve->leave_partial();
     breaks->leave_partial();

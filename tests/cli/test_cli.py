@@ -6,7 +6,9 @@ benchmark prints every figure it promises.
 
 Usage: test_cli.py ROCKDEM CASE_A_TOML WORKDIR
 """
+import json
 import os
+import pty
 import re
 import shutil
 import signal
@@ -87,6 +89,56 @@ class BadInput(unittest.TestCase):
                 r = run("check", f)
                 self.assertEqual(r.returncode, 2, r.stderr)
                 self.assertRegex(r.stderr, r"^rockdem: error: .*regressions/" + re.escape(f.name) + r"(:\d+)?: ")
+
+
+class WhatARunSays(unittest.TestCase):
+    """A run's stderr: in a batch log a line every 5% of the steps and at each snapshot; on a
+    terminal one line rewritten in place; always the result at the end; --quiet: nothing."""
+
+    def test_a_batch_log_gets_a_line_every_5_percent_and_the_result(self):
+        case = small_case(WORK / "log.toml")
+        out = WORK / "log_run"
+        r = run("run", case, "--out", out, "--force")  # stderr is a pipe, not a terminal
+        self.assertEqual(r.returncode, 0, r.stderr)
+        percents = [int(p) for p in re.findall(r"^rockdem: case_a step \d+ of 8000 \( *(\d+)%\)", r.stderr, re.M)]
+        self.assertEqual(sorted(set(p for p in percents if p % 5 == 0)), list(range(5, 101, 5)))
+        snapshots = re.findall(r"snapshot (elements_\d{4}\.vtu)$", r.stderr, re.M)
+        self.assertEqual(snapshots, sorted(f.name for f in out.glob("elements_*.vtu")))
+        summary = json.loads((out / "summary.json").read_text())
+        m = re.search(r"case_a completed: 8000 of 8000 steps in [0-9.]+ s\n  Young's modulus ([0-9.e+]+) MPa, "
+                      r"peak stress ([0-9.e+]+) kPa at strain ([0-9.]+), stress drop at strain ([0-9.]+)\n"
+                      r"  bonds broken (\d+) of (\d+) ", r.stderr)
+        self.assertIsNotNone(m, r.stderr)
+        # four significant digits printed: 5e-4 relative
+        self.assertAlmostEqual(float(m.group(1)) * 1e6 / summary["youngs_modulus_pa"], 1.0, delta=5e-4)
+        self.assertAlmostEqual(float(m.group(2)) * 1e3 / summary["peak_stress_pa"], 1.0, delta=5e-4)
+        self.assertAlmostEqual(float(m.group(3)), summary["strain_at_peak"], delta=1e-5)
+        self.assertAlmostEqual(float(m.group(4)), summary["strain_at_drop"], delta=1e-5)
+        self.assertEqual(int(m.group(5)), summary["bonds_broken_final"])
+        self.assertEqual(int(m.group(6)), summary["bonds_initial"])
+
+    def test_quiet_says_nothing(self):
+        r = run("run", small_case(WORK / "quiet.toml"), "--out", WORK / "quiet_run", "--force", "--quiet")
+        self.assertEqual((r.returncode, r.stderr), (0, ""))
+
+    def test_a_terminal_gets_no_log_lines_and_the_result(self):
+        master, slave = pty.openpty()
+        p = subprocess.Popen([ROCKDEM, "run", str(small_case(WORK / "tty.toml")), "--out",
+                              str(WORK / "tty_run"), "--force"], stderr=slave, stdout=subprocess.DEVNULL)
+        os.close(slave)
+        said = b""
+        while True:
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:  # the run closed its end
+                break
+            if not chunk:
+                break
+            said += chunk
+        os.close(master)
+        self.assertEqual(p.wait(timeout=60), 0)
+        self.assertIn(b"case_a completed: 8000 of 8000 steps", said)
+        self.assertNotIn(b"%)  strain", said)
 
 
 class Restart(unittest.TestCase):
