@@ -10,14 +10,12 @@ endif()
 
 option(ROCKDEM_WERROR "Treat warnings as errors (CI)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
-# No FMA contraction anywhere, whatever CXXFLAGS say (-march=native, say): the one-pair laws
-# are inline functions that every file compiles, the linker keeps one copy, and the step
-# loop's lanes must round as that copy does (tests/unit/test_pair_lanes.cpp).
-add_compile_options(-ffp-contract=off)
 if(ROCKDEM_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# The library's own dependencies (Debian: libeigen3-dev libgsl-dev libtoml11-dev libcli11-dev
+# libxxhash-dev pkg-config); the tests' come below, only when tests are built.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED)
@@ -25,17 +23,21 @@ find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
-find_package(Catch2 2 REQUIRED)
-find_package(rapidcheck REQUIRED)
-# Debian's interpreter: the python3 first on PATH may lack numpy.
-set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-enable_testing()
-include(Catch)
+include(CTest)  # BUILD_TESTING, on by default
+if(BUILD_TESTING)
+  find_package(Catch2 2 REQUIRED)
+  find_package(rapidcheck REQUIRED)
+  # Debian's interpreter: the python3 first on PATH may lack numpy.
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  include(Catch)
+endif()
 
 add_subdirectory(lib)
-add_subdirectory(tests)
-add_subdirectory(verification)
-add_subdirectory(cases)
-add_subdirectory(reports)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+  add_subdirectory(verification)
+  add_subdirectory(cases)
+  add_subdirectory(reports)
+endif()

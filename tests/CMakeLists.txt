@@ -30,3 +30,9 @@ target_compile_options(property_tests PRIVATE -Werror)  # clean whatever ROCKDEM
 catch_discover_tests(property_tests PROPERTIES LABELS property ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+
+# rockdem as a CMake package, used by a project outside the tree (label: unit).
+add_test(NAME cmake_package_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package)
+set_tests_properties(cmake_package_find_package PROPERTIES LABELS unit TIMEOUT 300)

@@ -15,7 +15,7 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/verification)
 
 function(rockdem_verification_case name)
   add_executable(verify_${name} ${name}/check.cpp)
-  target_link_libraries(verify_${name} PRIVATE verification_common ${ARGN})
+  target_link_libraries(verify_${name} PRIVATE verification_common)
   add_test(NAME verification.${name}
            COMMAND verify_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}/expected.json
                    ${CMAKE_BINARY_DIR}/verification/${name}.csv)
@@ -24,21 +24,13 @@ function(rockdem_verification_case name)
                        ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 120)
 endfunction()
 
-rockdem_verification_case(01_pair_normal_oscillation)
-rockdem_verification_case(02_pair_normal_damped)
-rockdem_verification_case(08_impact_restitution)
-rockdem_verification_case(11_time_step_stability)
-rockdem_verification_case(12_convergence_order)
-rockdem_verification_case(04_chain_modes)
-rockdem_verification_case(06_bond_failure_envelope)
-rockdem_verification_case(07_friction)
-rockdem_verification_case(05_moment_rotation)
-rockdem_verification_case(15_objectivity)
-rockdem_verification_case(09_energy_conservation)
-rockdem_verification_case(10_energy_ledger)
-rockdem_verification_case(03_pair_shear_rotation)
-rockdem_verification_case(14_loading_rate)
-rockdem_verification_case(13_static_agreement)
+# every folder NN_name with a check.cpp is a case
+file(GLOB case_dirs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*)
+foreach(name IN LISTS case_dirs)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/check.cpp)
+    rockdem_verification_case(${name})
+  endif()
+endforeach()
 # the full 4163-element block to its first break (60,433 steps): ~45 s on an idle core; more
 # headroom than the default 120 s for a loaded shared machine
 set_tests_properties(verification.13_static_agreement PROPERTIES TIMEOUT 300)

@@ -1,7 +1,8 @@
 # Fuzzing the case-file parser and validator (clang libFuzzer), bounded, label unit.
 find_program(ROCKDEM_CLANGXX clang++)
 if(NOT ROCKDEM_CLANGXX)
-  message(FATAL_ERROR "clang++ is needed for the fuzz test (Debian: clang libclang-rt-14-dev)")
+  message(STATUS "clang++ not found: no fuzz test (Debian: clang libclang-rt-14-dev)")
+  return()
 endif()
 set(ROCKDEM_FUZZ_RUNS 15000 CACHE STRING "Inputs tried by the fuzz test (fixed seed: reproducible)")
 add_test(NAME fuzz_case_file_bounded

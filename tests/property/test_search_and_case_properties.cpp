@@ -122,7 +122,7 @@ TEST_CASE("property 11: the same case run twice and with 1, 2 and 3 threads writ
         // the whole path, whatever the reading: the literal readings create energy, and the
         // watchdog (run.hpp) would stop them at a step that is itself deterministic
         auto opts = [](const TempDir& d, int threads) {
-          RunOptions o{d.path.string(), threads, false};
+          RunOptions o{d.path.string(), threads};
           o.energy_watchdog = false;
           return o;
         };
