@@ -28,6 +28,7 @@ include(CTest)  # BUILD_TESTING, on by default
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
   find_package(rapidcheck REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
   # Debian's interpreter: the python3 first on PATH may lack numpy.
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

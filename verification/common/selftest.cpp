@@ -24,6 +24,11 @@ TEST_CASE("json reader: nested objects, arrays, numbers, strings", "[verify]") {
   CHECK_THROWS(parse_json("[1, 2"));
 }
 
+TEST_CASE("json reader: every escape of the JSON grammar", "[verify]") {
+  const Json j = parse_json(R"({"s": "a\"b\\c\/d\ne\tf\u00e9\ud83d\ude00"})");
+  CHECK(j.at("s").str() == "a\"b\\c/d\ne\tf\xc3\xa9\xf0\x9f\x98\x80");  // UTF-8 out
+}
+
 TEST_CASE("within is two-sided and uses max(abs_tol, rel_tol |expected|)", "[verify]") {
   const Tol t{10.0, 1e-2, 0.0};
   CHECK(within(10.0, t));

@@ -1,5 +1,7 @@
 #include "verify.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,101 +26,35 @@ const Json& Json::at(const std::string& key) const {
 }
 
 namespace {
-struct Parser {
-  const std::string& t;
-  std::size_t p = 0;
-  [[noreturn]] void fail(const char* what) const {
-    throw std::runtime_error(std::string("json: ") + what + " at offset " + std::to_string(p));
-  }
-  void ws() {
-    while (p < t.size() && (t[p] == ' ' || t[p] == '\n' || t[p] == '\t' || t[p] == '\r')) ++p;
-  }
-  bool lit(const char* w) {
-    const std::string s(w);
-    if (t.compare(p, s.size(), s) != 0) return false;
-    p += s.size();
-    return true;
-  }
-  std::string string() {
-    if (t[p] != '"') fail("expected a string");
-    ++p;
-    std::string out;
-    while (p < t.size() && t[p] != '"') {
-      if (t[p] == '\\') {
-        ++p;
-        if (p >= t.size()) fail("unterminated escape");
-        const char c = t[p];
-        out += c == 'n' ? '\n' : c == 't' ? '\t' : c;  // \" \\ \/ kept literally
-      } else {
-        out += t[p];
-      }
-      ++p;
-    }
-    if (p >= t.size()) fail("unterminated string");
-    ++p;
-    return out;
-  }
-  Json value() {
-    ws();
-    if (p >= t.size()) fail("unexpected end");
-    Json v;
-    const char c = t[p];
-    if (c == '{') {
-      v.type = Json::Type::object;
-      ++p;
-      ws();
-      if (t[p] == '}') { ++p; return v; }
-      for (;;) {
-        ws();
-        const std::string k = string();
-        ws();
-        if (t[p] != ':') fail("expected ':'");
-        ++p;
-        v.o[k] = value();
-        ws();
-        if (t[p] == ',') { ++p; continue; }
-        if (t[p] == '}') { ++p; return v; }
-        fail("expected ',' or '}'");
-      }
-    }
-    if (c == '[') {
+// The typed view of a document nlohmann::json parsed (escapes, unicode and all).
+Json view(const nlohmann::json& j) {
+  Json v;
+  switch (j.type()) {
+    case nlohmann::json::value_t::boolean: v.type = Json::Type::boolean; v.b = j.get<bool>(); break;
+    case nlohmann::json::value_t::number_integer:
+    case nlohmann::json::value_t::number_unsigned:
+    case nlohmann::json::value_t::number_float: v.type = Json::Type::number; v.x = j.get<double>(); break;
+    case nlohmann::json::value_t::string: v.type = Json::Type::string; v.s = j.get<std::string>(); break;
+    case nlohmann::json::value_t::array:
       v.type = Json::Type::array;
-      ++p;
-      ws();
-      if (t[p] == ']') { ++p; return v; }
-      for (;;) {
-        v.a.push_back(value());
-        ws();
-        if (t[p] == ',') { ++p; continue; }
-        if (t[p] == ']') { ++p; return v; }
-        fail("expected ',' or ']'");
-      }
-    }
-    if (c == '"') {
-      v.type = Json::Type::string;
-      v.s = string();
-      return v;
-    }
-    if (lit("true")) { v.type = Json::Type::boolean; v.b = true; return v; }
-    if (lit("false")) { v.type = Json::Type::boolean; return v; }
-    if (lit("null")) return v;
-    const char* begin = t.c_str() + p;
-    char* end = nullptr;
-    v.x = std::strtod(begin, &end);
-    if (end == begin) fail("bad value");
-    p += static_cast<std::size_t>(end - begin);
-    v.type = Json::Type::number;
-    return v;
+      for (const auto& x : j) v.a.push_back(view(x));
+      break;
+    case nlohmann::json::value_t::object:
+      v.type = Json::Type::object;
+      for (const auto& [k, x] : j.items()) v.o[k] = view(x);
+      break;
+    default: break;  // null
   }
-};
+  return v;
+}
 }  // namespace
 
 Json parse_json(const std::string& text) {
-  Parser ps{text};
-  Json v = ps.value();
-  ps.ws();
-  if (ps.p != text.size()) ps.fail("trailing characters");
-  return v;
+  try {
+    return view(nlohmann::json::parse(text));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(std::string("json: ") + e.what());
+  }
 }
 
 Json read_json(const std::string& path) {

@@ -1,6 +1,6 @@
 // verify.hpp: the small driver shared by the verification cases.
 //
-//   * a minimal JSON reader for expected.json (objects, arrays, numbers, strings, booleans);
+//   * expected.json read by nlohmann::json into a small typed view whose errors name the key;
 //   * the one comparison every case uses, two-sided:
 //       pass  <=>  |measured - expected| <= max(abs_tol, rel_tol * |expected|)
 //     (rel_tol a fraction of the expected value, abs_tol in the quantity's own unit);
