@@ -15,12 +15,13 @@ if(ROCKDEM_WERROR)
 endif()
 
 # The library's own dependencies (Debian: libeigen3-dev libgsl-dev libtoml11-dev libcli11-dev
-# libxxhash-dev pkg-config); the tests' come below, only when tests are built.
+# libxxhash-dev nlohmann-json3-dev pkg-config); the tests' come below, only when tests are built.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
@@ -28,7 +29,6 @@ include(CTest)  # BUILD_TESTING, on by default
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
   find_package(rapidcheck REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)
   # Debian's interpreter: the python3 first on PATH may lack numpy.
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

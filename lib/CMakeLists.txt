@@ -17,6 +17,7 @@ add_library(rockdem
   src/resources.cpp
   src/run.cpp
   src/run_folder.cpp
+  src/run_writer.cpp
   src/sample.cpp
   src/simulation.cpp
   src/stability.cpp
@@ -26,7 +27,7 @@ add_dependencies(rockdem rockdem_version)
 target_include_directories(rockdem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
-                              PRIVATE toml11::toml11 PkgConfig::XXHASH)
+                              PRIVATE toml11::toml11 PkgConfig::XXHASH nlohmann_json::nlohmann_json)
 # No FMA contraction, whatever CXXFLAGS say (-march=native, say), in the library and in every
 # file that includes its headers: the one-pair laws are inline functions that each such file
 # compiles, the linker keeps one copy, and the step loop's lanes must round as that copy does

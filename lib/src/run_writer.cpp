@@ -1,0 +1,238 @@
+#include "rockdem/run_writer.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "rockdem/case_file.hpp"
+#include "rockdem/curve_analysis.hpp"
+#include "rockdem/digest.hpp"
+#include "rockdem/stability.hpp"
+#include "rockdem/version.hpp"
+
+namespace rockdem {
+
+namespace {
+
+double area_of(const Simulation& s, StressArea a) {
+  return a == StressArea::envelope ? s.ref.area_envelope : s.ref.area_centres;
+}
+
+void csv_header(std::ostream& o, const CaseConfig& cfg) {
+  o << "# " << provenance_line(cfg) << "\n"
+    << "step,time_s,strain_wall_gap,strain_end_layers,stress_top_envelope_pa,"
+       "stress_bottom_envelope_pa,stress_top_centres_pa,stress_bottom_centres_pa,intact_bonds,"
+       "contacts,kinetic_translation_j,kinetic_rotation_j,elastic_stored_j,wall_work_j,"
+       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg\n";
+}
+
+// Everything a resume continues must be as the checkpoint left it; checked before a byte of
+// the folder changes, so that a refused resume leaves the folder as it was.
+void check_resumable(const std::string& dir, const DriverState& d) {
+  const struct {
+    const char* name;
+    std::uint64_t bytes, digest;
+  } csvs[] = {{"stress_strain.csv", d.curve_bytes, d.curve_digest},
+              {"breaks.csv", d.breaks_bytes, d.breaks_digest}};
+  for (const auto& c : csvs) {
+    const std::string file = AtomicFile::continued_from(dir + "/" + c.name);
+    std::uint64_t digest = 0;
+    if (!std::ifstream(file).good())
+      throw RunRefused(dir + "/" + c.name + ": missing; the checkpoint continues it from byte " +
+                       std::to_string(c.bytes));
+    if (!file_prefix_digest(file, c.bytes, digest))
+      throw RunRefused(file + ": shorter than the " + std::to_string(c.bytes) +
+                       " bytes the checkpoint says it holds");
+    if (digest != c.digest)
+      throw RunRefused(file + ": its first " + std::to_string(c.bytes) +
+                       " bytes differ from those the checkpoint recorded (edited, or of another run)");
+  }
+  for (const SnapshotRecord& r : d.snaps)
+    for (const std::string& f : {r.elements_file, r.cracks_file})
+      if (!std::ifstream(dir + "/" + f).good())
+        throw RunRefused(dir + "/" + f + ": missing; the checkpoint lists it as a snapshot of the run");
+}
+
+void check_stream(AtomicFile& f) {
+  if (!f.stream()) throw std::runtime_error(f.temp_path() + ": write failed (" + std::strerror(errno) + ")");
+}
+
+// The headline numbers of a curve under one strain definition and stress area.
+struct Headline {
+  CurveFeatures f;
+  double max_rotation_deg = 0.0, first_break_strain = -1.0;
+};
+
+Headline headline(const std::vector<CurveRow>& rows, const Simulation& s, StrainDefinition sd,
+                  StressArea sa, long first_break_step) {
+  std::vector<double> strain, stress;
+  const double area = area_of(s, sa);
+  for (const CurveRow& r : rows) {
+    strain.push_back(sd == StrainDefinition::wall_gap ? r.o.strain_wall_gap : r.o.strain_end_layers);
+    stress.push_back(r.o.force_top / area);
+  }
+  Headline h;
+  h.f = analyse_curve(strain, stress);
+  const double until = h.f.strain_at_drop >= 0.0 ? h.f.strain_at_drop : strain.back();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (strain[k] <= until) h.max_rotation_deg = std::max(h.max_rotation_deg, rows[k].o.max_rotation_deg);
+    if (first_break_step >= 0 && h.first_break_strain < 0.0 && rows[k].step >= first_break_step)
+      h.first_break_strain = strain[k];
+  }
+  return h;
+}
+
+}  // namespace
+
+RunWriter::RunWriter(std::string dir, const CaseConfig& cfg, const DriverState& d, bool resume)
+    : dir_(std::move(dir)), cfg_(cfg) {
+  if (resume) {
+    check_resumable(dir_, d);
+    curve_ = std::make_unique<AtomicFile>(dir_ + "/stress_strain.csv", d.curve_bytes);
+    breaks_ = std::make_unique<AtomicFile>(dir_ + "/breaks.csv", d.breaks_bytes);
+    return;
+  }
+  AtomicFile f(dir_ + "/case.toml");
+  f.stream() << "# as run by " << provenance_line(cfg) << "\n" << case_to_toml(cfg);
+  f.commit();
+  curve_ = std::make_unique<AtomicFile>(dir_ + "/stress_strain.csv");
+  breaks_ = std::make_unique<AtomicFile>(dir_ + "/breaks.csv");
+  csv_header(curve_->stream(), cfg);
+  breaks_->stream() << "# " << provenance_line(cfg) << "\n"
+                    << "step,time_s,strain_wall_gap,strain_end_layers,i,j,x,y,z,fn_n,fs_n,cohesion_n\n";
+}
+
+void RunWriter::row(const Simulation& s, const CurveRow& r) {
+  const auto& ob = r.o;
+  const double ae = s.ref.area_envelope, ac = s.ref.area_centres;
+  const double t = static_cast<double>(r.step) * s.cfg.loading.dt;
+  curve_->stream() << r.step << ',' << format_double(t) << ',' << format_double(ob.strain_wall_gap) << ','
+    << format_double(ob.strain_end_layers) << ',' << format_double(ob.force_top / ae) << ','
+    << format_double(ob.force_bottom / ae) << ',' << format_double(ob.force_top / ac) << ','
+    << format_double(ob.force_bottom / ac) << ',' << ob.intact_bonds << ',' << ob.contacts << ','
+    << format_double(ob.kinetic_translation) << ',' << format_double(ob.kinetic_rotation) << ','
+    << format_double(ob.elastic_stored) << ',' << format_double(r.l.wall_work) << ','
+    << format_double(r.l.viscous) << ',' << format_double(r.l.friction) << ','
+    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << '\n';
+}
+
+void RunWriter::breaks(const Simulation& s, DriverState& d) {
+  if (s.breaks.empty()) return;
+  const Strains o = strains(s);  // strains of this step for the events
+  for (const BreakEvent& b : s.breaks) {
+    d.break_step[b.pair] = b.step;
+    if (d.first_break < 0) d.first_break = b.step;
+    ++d.broken;
+    const Vec3 mid = 0.5 * (s.el.u_prev[b.i] + s.el.u_prev[b.j]);
+    breaks_->stream() << b.step << ',' << format_double(b.step * cfg_.loading.dt) << ','
+                      << format_double(o.wall_gap) << ',' << format_double(o.end_layers) << ','
+                      << b.i << ',' << b.j << ',' << format_double(mid.x()) << ','
+                      << format_double(mid.y()) << ',' << format_double(mid.z()) << ','
+                      << format_double(b.fn) << ',' << format_double(b.fs) << ','
+                      << format_double(b.cohesion) << '\n';
+  }
+}
+
+void RunWriter::snapshot(const Simulation& s, DriverState& d) {
+  d.snaps.push_back(write_snapshot(dir_, static_cast<int>(d.snaps.size()), s, d.break_step));
+  write_pvd(dir_, d.snaps, cfg_);
+}
+
+void RunWriter::checkpoint(const Simulation& s, DriverState& d) {
+  curve_->stream().flush();
+  breaks_->stream().flush();
+  check_written();
+  d.curve_bytes = static_cast<std::uint64_t>(curve_->stream().tellp());
+  d.breaks_bytes = static_cast<std::uint64_t>(breaks_->stream().tellp());
+  if (!file_prefix_digest(curve_->temp_path(), d.curve_bytes, d.curve_digest) ||
+      !file_prefix_digest(breaks_->temp_path(), d.breaks_bytes, d.breaks_digest))
+    throw std::runtime_error(dir_ + ": cannot read back the CSVs for the checkpoint");
+  write_checkpoint(checkpoint_path(), s, d);
+  checkpoint_step_ = s.step;
+}
+
+void RunWriter::check_written() {
+  check_stream(*curve_);
+  check_stream(*breaks_);
+}
+
+void RunWriter::commit_csvs() {
+  curve_->commit();
+  breaks_->commit();
+}
+
+void RunWriter::keep_partial() {
+  curve_->leave_partial();
+  breaks_->leave_partial();
+}
+
+void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
+                        const RunOptions& opt, double wall_seconds) {
+  const Headline h = headline(d.rows, s, cfg_.model.strain_definition, cfg_.model.stress_area, d.first_break);
+  r.steps = s.step;
+  r.bonds_broken = d.broken;
+  r.bonds_initial = static_cast<long>(s.pairs.bonds_initial);
+  r.youngs_modulus = h.f.youngs_modulus;
+  r.peak_stress = h.f.peak_stress;
+  r.strain_at_peak = h.f.strain_at_peak;
+  r.strain_at_drop = h.f.strain_at_drop;
+  r.wall_seconds = wall_seconds;
+
+  using Json = nlohmann::ordered_json;  // keys in the order written; NaN and inf as null
+  const char* status = r.status == RunStatus::completed     ? "completed"
+                       : r.status == RunStatus::interrupted ? "interrupted"
+                                                            : "failed";
+  Json by_definition = Json::object();
+  for (StrainDefinition sd : {StrainDefinition::wall_gap, StrainDefinition::end_layers})
+    for (StressArea sa : {StressArea::envelope, StressArea::centres}) {
+      const Headline hd = headline(d.rows, s, sd, sa, d.first_break);
+      by_definition[std::string(to_string(sd)) + "/" + to_string(sa)] = {
+          {"youngs_modulus_pa", hd.f.youngs_modulus}, {"peak_stress_pa", hd.f.peak_stress},
+          {"strain_at_peak", hd.f.strain_at_peak},    {"strain_at_drop", hd.f.strain_at_drop},
+          {"first_break_strain", hd.first_break_strain}};
+    }
+  const Json j = {
+      {"name", cfg_.name},
+      {"status", status},
+      {"message", r.message},
+      {"version", version()},
+      {"elements", s.el.size()},
+      {"bonds_initial", s.pairs.bonds_initial},
+      {"steps", s.step},
+      {"time_step_s", cfg_.loading.dt},
+      {"stable_time_step_bound_s",
+       opt.stable_time_step_bound > 0.0 ? opt.stable_time_step_bound : stable_time_step(cfg_)},
+      {"youngs_modulus_pa", h.f.youngs_modulus},
+      {"youngs_modulus_fit", "least squares over pre-peak points with 10-50% of peak stress"},
+      {"peak_stress_pa", h.f.peak_stress},
+      {"strain_at_peak", h.f.strain_at_peak},
+      {"strain_at_drop", h.f.strain_at_drop},
+      {"first_break_strain", h.first_break_strain},
+      {"bonds_broken_final", d.broken},
+      {"max_rotation_deg", h.max_rotation_deg},
+      {"wall_seconds", wall_seconds},
+      {"threads", std::max(1, opt.threads)},
+      {"contact_searches", s.searches},
+      {"seed", cfg_.sample.weak_seed},
+      {"weak_fraction", cfg_.sample.weak_fraction},
+      {"area_envelope_m2", s.ref.area_envelope},
+      {"area_centres_m2", s.ref.area_centres},
+      {"gap0_m", s.ref.gap0},
+      {"options",
+       {{"rotation_slip", to_string(cfg_.model.rotation_slip)},
+        {"strain_definition", to_string(cfg_.model.strain_definition)},
+        {"stress_area", to_string(cfg_.model.stress_area)},
+        {"wall_stiffness_factor", cfg_.walls.stiffness_factor},
+        {"wall_friction", cfg_.walls.mu},
+        {"integrator", "leapfrog"},
+        {"moment_of_inertia", "2/5 m0 r0^2"}}},
+      {"by_definition", by_definition}};
+  AtomicFile f(dir_ + "/summary.json");
+  f.stream() << j.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
+  f.commit();
+}
+
+}  // namespace rockdem
