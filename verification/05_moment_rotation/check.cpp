@@ -3,7 +3,6 @@
 // (README.md).
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "rockdem/sample.hpp"
@@ -50,11 +49,10 @@ double cluster_identity(const rockdem::CaseConfig& cfg, int steps, double v, uns
   const rockdem::FccBlock b = rockdem::fcc_block({3, 3, 3}, r0);
   rockdem::Simulation sim = rockdem::make_simulation(
       cfg, b.positions, b.bonds, std::vector<double>(b.bonds.size(), 1e12), walls);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
+  verif::Gaussian g(seed);
   for (std::size_t e = 0; e < b.positions.size(); ++e) {
-    verif::set_velocity(sim, static_cast<int>(e), v * Vec3(g(rng), g(rng), g(rng)));
-    verif::set_angular_velocity(sim, static_cast<int>(e), v / r0 * Vec3(g(rng), g(rng), g(rng)));
+    verif::set_velocity(sim, static_cast<int>(e), v * Vec3(g(), g(), g()));
+    verif::set_angular_velocity(sim, static_cast<int>(e), v / r0 * Vec3(g(), g(), g()));
   }
   verif::bonds_at_rest_at_t(sim);
   // L_{n} = sum m u_n x v_{n+1/2} + I0 omega_{n+1/2}; before the first step that is L_{-1}

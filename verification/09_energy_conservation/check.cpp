@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "rockdem/sample.hpp"
@@ -24,18 +23,17 @@ Measured run(const rockdem::CaseConfig& cfg, int grid, long steps, int windows, 
   const rockdem::FccBlock b = rockdem::fcc_block({grid, grid, grid}, r0);
   rockdem::Simulation sim = rockdem::make_simulation(
       cfg, b.positions, b.bonds, std::vector<double>(b.bonds.size(), 1e12), false);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
+  verif::Gaussian g(seed);
   const std::size_t ne = b.positions.size();
   std::vector<Vec3> vel(ne);
   Vec3 mean = Vec3::Zero();
   for (auto& x : vel) {
-    x = v * Vec3(g(rng), g(rng), g(rng));
+    x = v * Vec3(g(), g(), g());
     mean += x / static_cast<double>(ne);
   }
   for (std::size_t e = 0; e < ne; ++e) {
     verif::set_velocity(sim, static_cast<int>(e), vel[e] - mean);  // zero momentum
-    verif::set_angular_velocity(sim, static_cast<int>(e), v / r0 * Vec3(g(rng), g(rng), g(rng)));
+    verif::set_angular_velocity(sim, static_cast<int>(e), v / r0 * Vec3(g(), g(), g()));
   }
   verif::bonds_at_rest_at_t(sim);
   const long per = steps / windows;

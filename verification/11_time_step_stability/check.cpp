@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -61,10 +60,9 @@ double largest_dense(const Eigen::SparseMatrix<double>& A) {
 // Lanczos (no reorthogonalisation: lost orthogonality makes copies of Ritz values, not wrong
 // extreme ones) from a seeded random start; the largest Ritz value of the tridiagonal.
 double largest_lanczos(const Eigen::SparseMatrix<double>& A, int iterations, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
+  verif::Gaussian g(seed);
   Eigen::VectorXd q(A.rows()), q_old = Eigen::VectorXd::Zero(A.rows());
-  for (Eigen::Index k = 0; k < q.size(); ++k) q[k] = g(rng);
+  for (Eigen::Index k = 0; k < q.size(); ++k) q[k] = g();
   q.normalize();
   std::vector<double> alpha, beta;
   double b = 0.0;
@@ -97,11 +95,10 @@ bool stable(const rockdem::CaseConfig& base, const Arrangement& a, double dt, in
   cfg.loading.dt = dt;
   std::vector<double> coh(a.bonds.size(), 1e12);
   rockdem::Simulation sim = rockdem::make_simulation(cfg, a.positions, a.bonds, coh, false);
-  std::mt19937_64 rng(12345);
-  std::normal_distribution<double> g;
+  verif::Gaussian g(12345);
   for (std::size_t e = 0; e < a.positions.size(); ++e) {
-    verif::set_velocity(sim, static_cast<int>(e), 1e-3 * Vec3(g(rng), g(rng), g(rng)));
-    verif::set_angular_velocity(sim, static_cast<int>(e), 1e-3 / cfg.material.r0 * Vec3(g(rng), g(rng), g(rng)));
+    verif::set_velocity(sim, static_cast<int>(e), 1e-3 * Vec3(g(), g(), g()));
+    verif::set_angular_velocity(sim, static_cast<int>(e), 1e-3 / cfg.material.r0 * Vec3(g(), g(), g()));
   }
   const rockdem::Observation o0 = rockdem::observe(sim);
   const double ke0 = o0.kinetic_translation + o0.kinetic_rotation;

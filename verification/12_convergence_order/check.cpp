@@ -1,7 +1,6 @@
 // Case 12: convergence order of the step: error against dt over five halvings.
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "rockdem/sample.hpp"
@@ -40,11 +39,10 @@ Eigen::VectorXd cluster_state(rockdem::CaseConfig cfg, double dt, double T) {
   const rockdem::FccBlock b = rockdem::fcc_block({3, 3, 3}, cfg.material.r0);
   rockdem::Simulation sim = rockdem::make_simulation(
       cfg, b.positions, b.bonds, std::vector<double>(b.bonds.size(), 1e12), false);
-  std::mt19937_64 rng(2024);
-  std::normal_distribution<double> g;
+  verif::Gaussian g(2024);
   for (std::size_t e = 0; e < b.positions.size(); ++e) {
-    verif::set_velocity(sim, static_cast<int>(e), 1e-2 * Vec3(g(rng), g(rng), g(rng)));
-    verif::set_angular_velocity(sim, static_cast<int>(e), 1e-2 / cfg.material.r0 * Vec3(g(rng), g(rng), g(rng)));
+    verif::set_velocity(sim, static_cast<int>(e), 1e-2 * Vec3(g(), g(), g()));
+    verif::set_angular_velocity(sim, static_cast<int>(e), 1e-2 / cfg.material.r0 * Vec3(g(), g(), g()));
   }
   verif::bonds_at_rest_at_t(sim);
   const long steps = std::lround(T / dt);

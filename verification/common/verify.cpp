@@ -1,5 +1,7 @@
 #include "verify.hpp"
 
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -188,4 +190,10 @@ void bonds_at_rest_at_t(rockdem::Simulation& sim) {
     P.fs[p] = -(m.ks * k.ds + m.ks_rot() * ds_rot);  // fs(t) = fs(t - dt) + ks ds + ... = 0
   }
 }
+Gaussian::Gaussian(unsigned long seed)
+    : rng_(gsl_rng_alloc(gsl_rng_mt19937), [](void* r) { gsl_rng_free(static_cast<gsl_rng*>(r)); }) {
+  gsl_rng_set(static_cast<gsl_rng*>(rng_.get()), seed);
+}
+double Gaussian::operator()() { return gsl_ran_gaussian_ziggurat(static_cast<gsl_rng*>(rng_.get()), 1.0); }
+
 }  // namespace verif

@@ -85,6 +85,16 @@ void set_angular_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& 
 // Call after the set_velocity calls.
 void bonds_at_rest_at_t(rockdem::Simulation& sim);
 
+// Standard normal draws with the same bits on every platform (GSL's mt19937 and
+// gsl_ran_gaussian_ziggurat; std::normal_distribution differs between standard libraries).
+class Gaussian {
+ public:
+  explicit Gaussian(unsigned long seed);
+  double operator()();
+ private:
+  std::shared_ptr<void> rng_;  // gsl_rng, freed with gsl_rng_free
+};
+
 }  // namespace verif
 
 namespace verif {
