@@ -11,6 +11,7 @@ add_executable(unit_tests
   unit/test_pair_lanes.cpp
   unit/test_sample_and_search.cpp
   unit/test_case_file.cpp
+  unit/test_rotation_constraint.cpp
   unit/test_curve_and_stability.cpp)
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)
 # the lane test is built as the step loop is (lib/CMakeLists.txt), so it checks that code

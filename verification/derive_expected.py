@@ -402,6 +402,12 @@ def case10():
             "the friction excess ks |ds|^2 / 2 per sliding step dominates, O(dt); the break "
             "sequence differs slightly between the steps (first-order coefficient varies by a "
             "few %), hence 0.1")
+    for held in ["held_while_bonded", "held_until_first_break"]:
+        qs[f"closure_pre_break_{held}"] = q(0.0, 0.0, theta / 2,
+            f"rotation_constraint = {held}, dt: as closure_pre_break_dt1 (held elements' moments "
+            "do no work, their spin energy is zero: no further term)")
+        qs[f"closure_through_break_{held}"] = q(0.0, 0.0, 1e-4,
+            f"rotation_constraint = {held}, dt: as closure_through_break_dt1")
     write("10_energy_ledger", p, qs)
 
 
@@ -571,6 +577,39 @@ def case15():
             "increment, vanishing as the increments shrink"),
         rotation_max_force_ratio_halved_increment=q(0.5, 0.02, 0.0,
             "the artifact is Theta alpha: halving alpha halves it (to O(alpha))"),
+    ))
+
+
+def case16():
+    p = dict(PAPER, hn=0.0, hs=0.0, hr=0.0, dt=1.0e-5, v=1.0e-3, shear_steps=20000,
+             omega0=2.0, spin_steps=1000)
+    w = math.sqrt(2 * p["ks"] / p["m0"])   # relative tangential coordinate, reduced mass m0/2
+    wdt = w * p["dt"]
+    periods = p["shear_steps"] * wdt / (2 * math.pi)
+    turn = p["v"] / w / (2 * p["r0"])       # largest tilt of the pair axis, rad
+    spin = p["omega0"] * p["spin_steps"] * p["dt"]
+    eps = p["spin_steps"] * 2.0 ** -52
+    why_period = (f"held: the slip is the relative tangential displacement alone, a spring ks on "
+                  f"the reduced mass m0/2; Verlet's frequency error (w dt)^2/24 = {wdt**2/24:.1e}, the "
+                  f"axis tilt {turn:.1e} rad enters at its square, interpolated crossings over "
+                  f"{periods:.0f} periods")
+    write("16_held_rotation", p, dict(
+        held_shear_period=q(2 * math.pi / w, 1e-4, 0.0, why_period),
+        held_shear_period_until_first_break=q(2 * math.pi / w, 1e-4, 0.0,
+            "no bond broken: held as in held_while_bonded; " + why_period),
+        held_pair_max_rotation=q(0.0, 0.0, 0.0,
+            "a held element keeps phi(t + dt) = phi(t) = 0: exactly zero"),
+        while_bonded_partly_broken_rotation=q(0.0, 0.0, 0.0,
+            "one intact bond left: held, phi stays exactly 0 whatever its spin at t - dt/2"),
+        until_first_break_partly_broken_spin=q(spin, 1e-12, 0.0,
+            f"one bond broken: free; spin about its intact bond's axis moves no contact point, no "
+            f"moment: phi_x = omega0 N dt = {spin:g} rad, round-off of N additions <= N eps = {eps:.1e}"),
+        while_bonded_fully_broken_spin=q(spin, 1e-12, 0.0,
+            f"no intact bond and no contact: free, no moment: phi_y = omega0 N dt; round-off {eps:.1e}"),
+        until_first_break_fully_broken_spin=q(spin, 1e-12, 0.0,
+            f"its only bond broken: free, no moment: phi_y = omega0 N dt; round-off {eps:.1e}"),
+        while_bonded_intact_rotation=q(0.0, 0.0, 0.0, "all bonds intact: held, phi exactly 0"),
+        until_first_break_intact_rotation=q(0.0, 0.0, 0.0, "all bonds intact: held, phi exactly 0"),
     ))
 
 
@@ -746,5 +785,5 @@ def case13():
 
 if __name__ == "__main__":
     for f in [case01, case02, case03, case04, case05, case06, case07, case08, case09, case10, case11, case12,
-              case13, case14, case15]:
+              case13, case14, case15, case16]:
         f()

@@ -17,12 +17,20 @@ enum class RotationSlip {
   unbonded_only,      // "connected -> no rotation": bonds ignore rotations, contacts use contact_point
   relative_rotation,  // eq. 6 literally: -r0 (dphi_j - dphi_i) x n, contacts only
 };
+// Whether a bonded element may rotate (MODEL.md, "constrained rotation"): the paper's
+// "Provided that elements are connected to each other, no rotation occurs".
+enum class RotationConstraint {
+  none,                    // every element rotates under its moment (eq. 1)
+  held_while_bonded,       // an element with at least one intact bond does not rotate
+  held_until_first_break,  // an element rotates once any of its bonds has broken
+};
 // Which strain the headline numbers use (both are always recorded).
 enum class StrainDefinition { wall_gap, end_layers };
 // Which area divides the wall force for the headline numbers (both are always recorded).
 enum class StressArea { envelope, centres };
 
 const char* to_string(RotationSlip v);
+const char* to_string(RotationConstraint v);
 const char* to_string(StrainDefinition v);
 const char* to_string(StressArea v);
 
@@ -82,6 +90,7 @@ struct Loading {
 
 struct ModelOptions {
   RotationSlip rotation_slip = RotationSlip::contact_point;
+  RotationConstraint rotation_constraint = RotationConstraint::none;
   StrainDefinition strain_definition = StrainDefinition::wall_gap;
   StressArea stress_area = StressArea::envelope;
 };

@@ -9,6 +9,8 @@
 //      so results do not depend on the thread count), plus the walls: F_i, M_i (eqs. 18-19);
 //   4. v(t + dt/2) = v(t - dt/2) + dt F/m0,  u(t + dt) = u(t) + dt v(t + dt/2)   (eq. 1)
 //      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2) (leapfrog());
+//      an element whose rotation is held (model.rotation_constraint, with the bond states
+//      after this step's breaks) keeps omega = 0 and phi(t + dt) = phi(t);
 //   5. walls move at constant speed; the ledger and break events of the step are recorded;
 //   6. if any element moved more than half the skin since the last search, the contact
 //      candidates are searched again (cell list) and the pair lists rebuilt.
@@ -78,6 +80,11 @@ struct Simulation {
   // (0: i, 1: j). Sorted bond lists give an element at most two runs of bonds and two of contacts.
   std::vector<int> gather_run_start, gather_run_first, gather_pair;
   std::vector<char> gather_run_side;
+  // per element, from the pair states: its intact and its broken t = 0 bonds, and whether its
+  // rotation is held (model.rotation_constraint, rotation_constraint.hpp). Counted from the
+  // states by rebuild_pair_lists() (at every search and restore), then updated by each break.
+  std::vector<int> bonds_intact_of, bonds_broken_of;
+  std::vector<char> rotation_held;
   Array<Vec3> u_at_search;              // positions at the last contact search
   Array<Vec3> dphi;                     // scratch of advance(): phi - phi_prev per element
   // d = u_j - u_i of the evaluated pairs at the last step, by chunks of kLanes slots (x, y

@@ -21,6 +21,14 @@ const char* to_string(RotationSlip v) {
   }
   return "?";
 }
+const char* to_string(RotationConstraint v) {
+  switch (v) {
+    case RotationConstraint::none: return "none";
+    case RotationConstraint::held_while_bonded: return "held_while_bonded";
+    case RotationConstraint::held_until_first_break: return "held_until_first_break";
+  }
+  return "?";
+}
 const char* to_string(StrainDefinition v) {
   return v == StrainDefinition::wall_gap ? "wall_gap" : "end_layers";
 }
@@ -37,7 +45,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
                     "damping_shear", "damping_rotation"}},
       {"walls", {"friction", "stiffness_factor?"}},
       {"loading", {"strain_rate", "final_strain", "time_step"}},
-      {"model", {"rotation_slip?", "strain_definition?", "stress_area?"}},
+      {"model", {"rotation_slip?", "rotation_constraint?", "strain_definition?", "stress_area?"}},
       {"output", {"sample_every?", "checkpoint_every?", "snapshot_strains?", "snapshot_broken?"}},
   };
   return s;
@@ -298,6 +306,12 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
     c.model.rotation_slip = rot == "contact_point"   ? RotationSlip::contact_point
                             : rot == "unbonded_only" ? RotationSlip::unbonded_only
                                                      : RotationSlip::relative_rotation;
+    const std::string held = r.text("model", "rotation_constraint", "none",
+                                    {"none", "held_while_bonded", "held_until_first_break"});
+    c.model.rotation_constraint = held == "none" ? RotationConstraint::none
+                                  : held == "held_while_bonded"
+                                      ? RotationConstraint::held_while_bonded
+                                      : RotationConstraint::held_until_first_break;
     c.model.strain_definition =
         r.text("model", "strain_definition", "wall_gap", {"wall_gap", "end_layers"}) == "wall_gap"
             ? StrainDefinition::wall_gap
@@ -433,7 +447,8 @@ std::string case_to_toml(const CaseConfig& c) {
   o << "friction = " << Shortest{c.walls.mu} << "\nstiffness_factor = " << Shortest{c.walls.stiffness_factor} << "\n\n[loading]\n";
   o << "strain_rate = " << Shortest{c.loading.strain_rate} << "\nfinal_strain = " << Shortest{c.loading.final_strain}
     << "\ntime_step = " << Shortest{c.loading.dt} << "\n\n[model]\n";
-  o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nstrain_definition = \""
+  o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nrotation_constraint = \""
+    << to_string(c.model.rotation_constraint) << "\"\nstrain_definition = \""
     << to_string(c.model.strain_definition) << "\"\nstress_area = \"" << to_string(c.model.stress_area)
     << "\"\n\n[output]\nsample_every = " << c.output.sample_every
     << "\ncheckpoint_every = " << c.output.checkpoint_every << "\nsnapshot_strains = [";

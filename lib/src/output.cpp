@@ -53,6 +53,7 @@ std::string provenance_line(const CaseConfig& c) {
   return std::string("rockdem ") + version() + "; case=" + c.name +
          "; weak_seed=" + std::to_string(c.sample.weak_seed) +
          "; rotation_slip=" + to_string(c.model.rotation_slip) +
+         "; rotation_constraint=" + to_string(c.model.rotation_constraint) +
          "; strain_definition=" + to_string(c.model.strain_definition) +
          "; stress_area=" + to_string(c.model.stress_area) +
          "; wall_stiffness_factor=" + format_double(c.walls.stiffness_factor) +

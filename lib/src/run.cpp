@@ -286,6 +286,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
     << "  \"area_centres_m2\": " << json_number(s.ref.area_centres) << ",\n"
     << "  \"gap0_m\": " << json_number(s.ref.gap0) << ",\n"
     << "  \"options\": {\"rotation_slip\": \"" << to_string(cfg.model.rotation_slip)
+    << "\", \"rotation_constraint\": \"" << to_string(cfg.model.rotation_constraint)
     << "\", \"strain_definition\": \"" << to_string(cfg.model.strain_definition)
     << "\", \"stress_area\": \"" << to_string(cfg.model.stress_area)
     << "\", \"wall_stiffness_factor\": " << json_number(cfg.walls.stiffness_factor)

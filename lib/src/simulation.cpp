@@ -13,6 +13,7 @@
 #include "rockdem/lanes.hpp"
 #include "rockdem/leapfrog.hpp"
 #include "rockdem/pair_law.hpp"
+#include "rockdem/rotation_constraint.hpp"
 #include "rockdem/sample.hpp"
 #include "rockdem/wall_law.hpp"
 
@@ -84,6 +85,16 @@ void rebuild_pair_lists(Simulation& s) {
   }
   s.gather_run_first.push_back(start[n]);
   s.last_d.clear();  // held by slot: void for new lists
+
+  s.bonds_intact_of.assign(n, 0);
+  s.bonds_broken_of.assign(n, 0);
+  for (std::size_t p = 0; p < P.bonds_initial; ++p)
+    for (int e : {P.i[p], P.j[p]})
+      ++(P.state[p] == PairState::bonded ? s.bonds_intact_of : s.bonds_broken_of)[e];
+  s.rotation_held.resize(n);
+  for (std::size_t e = 0; e < n; ++e)
+    s.rotation_held[e] =
+        rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
 }
 
 namespace {
@@ -460,6 +471,7 @@ void advance(Simulation& s, StepPhases* phases) {
                     : rs == R::unbonded_only ? pair_tail<R::unbonded_only>
                                              : pair_tail<R::relative_rotation>;
   const double dt = s.cfg.loading.dt;
+  const bool holds = s.cfg.model.rotation_constraint != RotationConstraint::none;
   Elements& E = s.el;
   Pairs& P = s.pairs;
   const long np = static_cast<long>(s.eval_pair.size());  // slots: pairs evaluated
@@ -549,6 +561,17 @@ void advance(Simulation& s, StepPhases* phases) {
       s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
     }
 #pragma omp barrier
+    // the bond counts of this step's broken bonds' elements, and whether they are held now
+    if (holds && !s.breaks.empty()) {
+#pragma omp single
+      for (const BreakEvent& b : s.breaks)
+        for (int e : {b.i, b.j}) {
+          --s.bonds_intact_of[e];
+          ++s.bonds_broken_of[e];
+          s.rotation_held[e] = rotation_held(s.cfg.model.rotation_constraint,
+                                             s.bonds_intact_of[e], s.bonds_broken_of[e]);
+        }
+    }
     lap(StepPhases::wait_pairs);
 
     // 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element
@@ -598,6 +621,13 @@ void advance(Simulation& s, StepPhases* phases) {
       for (; e + kLanes <= end; e += kLanes)
         leapfrog<LaneV>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
       for (; e < end; ++e) leapfrog<Vec3>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
+      // held rotations: omega = 0 and phi(t + dt) = phi(t) (rotation_constraint.hpp)
+      if (holds)
+        for (e = blk * kElementBlock; e < end; ++e)
+          if (s.rotation_held[e]) {
+            E.omega[e] = Vec3::Zero();
+            E.phi[e] = E.phi_prev[e];
+          }
     });
     lap(StepPhases::elements);
     if (phases)

@@ -84,6 +84,10 @@ inline rc::Gen<Material> material(bool paper_ratios) {
   });
 }
 
+inline rc::Gen<RotationConstraint> rotation_constraint() {
+  return rc::gen::element(RotationConstraint::none, RotationConstraint::held_while_bonded,
+                          RotationConstraint::held_until_first_break);
+}
 inline rc::Gen<RotationSlip> rotation_reading() {
   return rc::gen::element(RotationSlip::contact_point, RotationSlip::unbonded_only,
                           RotationSlip::relative_rotation);
@@ -247,6 +251,7 @@ inline rc::Gen<CaseConfig> valid_case() {
     c.loading.final_strain = std::min(0.49, std::max(steps, 1.0) * c.loading.strain_rate * c.loading.dt);
     if (c.total_steps() < 1) c.loading.final_strain = 0.49;
     c.model.rotation_slip = *rotation_reading();
+    c.model.rotation_constraint = *rotation_constraint();
     c.model.strain_definition = *rc::gen::element(StrainDefinition::wall_gap, StrainDefinition::end_layers);
     c.model.stress_area = *rc::gen::element(StressArea::envelope, StressArea::centres);
     c.output.sample_every = *rc::gen::inRange(1, 1000001);

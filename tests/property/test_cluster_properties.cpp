@@ -11,6 +11,7 @@
 
 #include "generators.hpp"
 #include "rockdem/pair_law.hpp"
+#include "rockdem/rotation_constraint.hpp"
 
 using namespace rockdem;
 using namespace rockdem::prop;
@@ -466,5 +467,49 @@ TEST_CASE("property 9: in the step loop a bond survives exactly when its forces 
       }
     }
     RC_CLASSIFY(breaks > 0, "some bonds broke");
+  });
+}
+
+// 13. Held rotation (model.rotation_constraint, rotation_constraint.hpp) in the step loop, on
+// the eventful cluster: after every step each element's counts of intact and broken bonds are
+// those of the pair states (so a restore, which counts them from the states, continues with the
+// same ones); an element held by its counts has omega = 0 and phi(t + dt) = phi(t) exactly; one
+// that is not got the unconstrained update omega + (dt / I0) M from the omega it had (zero
+// where it was held); and no element is held again once released (bonds never heal).
+TEST_CASE("property 13: held elements do not turn, released ones follow eq. (1), as the bond states say") {
+  rc::prop("eventful cluster", [] {
+    Cluster k = *eventful();
+    const RotationConstraint c = *rc::gen::element(RotationConstraint::held_while_bonded,
+                                                   RotationConstraint::held_until_first_break);
+    k.cfg.model.rotation_constraint = c;
+    Simulation s = start(k);
+    const std::size_t n = s.el.size(), nb = s.pairs.bonds_initial;
+    const double dt_over_I0 = k.cfg.loading.dt / k.cfg.material.I0();
+    std::vector<char> released(n, 0);
+    long free_turns = 0;
+    for (int step = 0; step < 60; ++step) {
+      const Array<Vec3> omega = s.el.omega;
+      advance(s);
+      std::vector<int> intact(n, 0), broken(n, 0);
+      for (std::size_t p = 0; p < nb; ++p)
+        for (int e : {s.pairs.i[p], s.pairs.j[p]})
+          ++(s.pairs.state[p] == PairState::bonded ? intact : broken)[e];
+      for (std::size_t e = 0; e < n; ++e) {
+        RC_ASSERT(s.bonds_intact_of[e] == intact[e]);
+        RC_ASSERT(s.bonds_broken_of[e] == broken[e]);
+        const bool held = rotation_held(c, intact[e], broken[e]);
+        RC_ASSERT(static_cast<bool>(s.rotation_held[e]) == held);
+        if (held) {
+          RC_ASSERT(!released[e]);
+          RC_ASSERT(s.el.omega[e] == Vec3::Zero());
+          RC_ASSERT(s.el.phi[e] == s.el.phi_prev[e]);
+        } else {
+          released[e] = 1;
+          RC_ASSERT(s.el.omega[e] == Vec3(omega[e] + dt_over_I0 * s.el.moment[e]));
+          free_turns += s.el.omega[e] != Vec3::Zero();
+        }
+      }
+    }
+    RC_CLASSIFY(free_turns > 0, "released elements turned");
   });
 }

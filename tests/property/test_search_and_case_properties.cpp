@@ -105,6 +105,7 @@ TEST_CASE("property 11: the same case run twice and with 1, 2 and 3 threads writ
     c.sample.weak_seed = static_cast<std::uint64_t>(*rc::gen::inRange(0, 1000000));
     c.material = *material(true);
     c.model.rotation_slip = *rotation_reading();
+    c.model.rotation_constraint = *rotation_constraint();
     c.loading.dt = 0.5 * stable_time_step(c);
     c.loading.strain_rate = 0.02 / (200 * c.loading.dt);  // 2% strain in 200 steps
     c.loading.final_strain = 0.02;
@@ -171,6 +172,7 @@ void require_same(const CaseConfig& a, const CaseConfig& b) {
   RC_ASSERT(a.loading.final_strain == b.loading.final_strain);
   RC_ASSERT(a.loading.dt == b.loading.dt);
   RC_ASSERT(a.model.rotation_slip == b.model.rotation_slip);
+  RC_ASSERT(a.model.rotation_constraint == b.model.rotation_constraint);
   RC_ASSERT(a.model.strain_definition == b.model.strain_definition);
   RC_ASSERT(a.model.stress_area == b.model.stress_area);
   RC_ASSERT(a.output.sample_every == b.output.sample_every);

@@ -207,6 +207,19 @@ int main(int argc, char** argv) {
     check.compare("ledger_order_pre_break" + s, std::log2(r[k].raw_at_probe / r[k + 1].raw_at_probe));
     check.compare("ledger_order_through_break" + s, std::log2(r[k].raw / r[k + 1].raw));
   }
+  // held rotations (case 16): the held elements' moments do no work and their rotational
+  // kinetic energy is zero, so the same derived terms close the ledger
+  for (const auto held : {rockdem::RotationConstraint::held_while_bonded,
+                          rockdem::RotationConstraint::held_until_first_break}) {
+    rockdem::CaseConfig c = cfg;
+    c.model.rotation_constraint = held;
+    const Energies h = run(c, grid, T, t_probe);
+    const std::string s = std::string("_") + rockdem::to_string(held);
+    std::printf("%s: W %.5g ledger residual %.4e, rest %.4e; first break step %ld\n",
+                rockdem::to_string(held), h.wall_work, h.raw, h.exact(), h.first_break);
+    check.compare("closure_pre_break" + s, h.exact_at_probe / h.W_at_probe);
+    check.compare("closure_through_break" + s, h.exact() / h.wall_work);
+  }
   // negative controls on the finest run: the friction term 1% too large, or left out; the
   // damper term 1% too large before any break
   const Energies& f = r[2];
