@@ -20,5 +20,6 @@ set_tests_properties(report_generate PROPERTIES LABELS unit TIMEOUT 120
                      FIXTURES_REQUIRED report_runs FIXTURES_SETUP report_out)
 
 add_test(NAME report_check
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_report.py ${REPORT_TEST_DIR}/out)
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_report.py ${REPORT_TEST_DIR}/out
+                 ${REPORT_TEST_DIR}/runs)
 set_tests_properties(report_check PROPERTIES LABELS unit TIMEOUT 30 FIXTURES_REQUIRED report_out)

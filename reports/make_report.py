@@ -24,6 +24,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from rockdem_report import analysis as an  # noqa: E402
 from rockdem_report import figures as fg  # noqa: E402
+from rockdem_report import localisation as lo  # noqa: E402
 from rockdem_report import sweep as sw  # noqa: E402
 from rockdem_report.runio import Run  # noqa: E402
 
@@ -127,6 +128,43 @@ def pattern(run, a, upto_step=None):
     axis = (0.5 * (p0[:, 0].min() + p0[:, 0].max()), 0.5 * (p0[:, 1].min() + p0[:, 1].max()))
     m = an.pattern_metrics(P, axis, p0[:, 2].min(), p0[:, 2].max())
     return m
+
+
+_LOCALISATION = {}
+
+
+def localisation(run, a):
+    """[(stage label, strain, numbers, pattern class)] per stage of the fracture
+    (rockdem_report/localisation.py); computed once per run folder."""
+    key = str(run.folder.resolve())
+    if key in _LOCALISATION:
+        return _LOCALISATION[key]
+    b = run.breaks
+    grid = run.case.get("sample", {}).get("grid")
+    out = []
+    if grid and len(b["step"]):
+        r0 = run.radius()
+        pos, bonds = lo.fcc_block(grid, r0)
+        which = lo.bond_indices(bonds, len(pos), b["i"].astype(np.int64), b["j"].astype(np.int64))
+        dt = float(run.summary.get("time_step_s", 1e-4))
+        for label, step in lo.stage_steps(b["step"], a.drop_end_step, int(run.summary["steps"])):
+            m = pattern(run, a, step)
+            out.append((label, run.strain_rate() * dt * step,
+                        lo.stage_numbers(pos, bonds, which, b["step"], step, r0), an.classify_pattern(m)))
+    _LOCALISATION[key] = out
+    return out
+
+
+def localisation_rows(name, stages):
+    rows = []
+    for label, e, x, cls in stages:
+        band = x["band"]
+        h = x["damage_histogram"]
+        rows.append([name, label, f"{e:.5f}", x["breaks"], x["units"], f"{x['largest_share']:.3f}",
+                     " / ".join(f"{100 * v:.0f}" for v in h),
+                     band["surface"] if band else "n/a", fmt(x["w50_r0"], 3),
+                     f"{band['element_share']:.3f}" if band else "n/a", cls])
+    return rows
 
 
 def correlations(run):
@@ -541,6 +579,24 @@ def main(argv=None):
     md.append(table(["run", "breaks", "n", "tilt (deg)", "planarity", "off-axis", "x-y anisotropy",
                      "bottom/middle/top", "class", "paper"], rows))
     md.append("")
+    md.append("### Localisation per stage of the fracture\n")
+    md.append("At each stage (the breaks up to the step when 5, 20 and 50% of the run's breaks have happened, "
+              "at the end of the stress drop, i.e. the first sample below 10% of the peak, and at the end of the "
+              "run): *units* of more than four elements connected by intact bonds (the Fig. 3 analogue's units; "
+              "the paper shows the rock split into separate units) and the *largest* unit's share of the elements; "
+              "*damage*: the percentage of elements with 0, (0, 1/4], (1/4, 1/2], (1/2, 3/4] and (3/4, 1] of "
+              "their t = 0 bonds broken; *band*: a fault surface fitted to the t = 0 midpoints of the broken bonds "
+              "(a plane, a cone about the sample's axis, or two end cones mirrored about mid-height, each placed "
+              "where the band around it that holds half of the breaks is thinnest), *w50* that band's half-width in "
+              "r0, and *in band* the share of the sample's elements inside it (the surface with the smallest share "
+              "is shown): about 0.5 for damage spread through the volume, small for a fault (`reports/rockdem_report/localisation.py`). *Class*: the "
+              "pattern class above, on the breaks up to the stage.\n")
+    rows = []
+    for n, r in runs.items():
+        rows += localisation_rows(n, localisation(r, an_[n]))
+    md.append(table(["run", "stage", "strain", "breaks", "units > 4", "largest", "damage % (0/<=1/4/<=1/2/<=3/4/<=1)",
+                     "surface", "w50 (r0)", "in band", "class"], rows))
+    md.append("")
     if not args.no_figures:
         for n, r in runs.items():
             md.append(f"### {n}\n")
@@ -569,7 +625,12 @@ def main(argv=None):
         def pattern_of(p):
             m = pattern(Run(p), None)
             return m["offaxis_index"] if m else None
-        md.append(sw.section(args.runs, args.sweep, figdir, rel, paper, fmt, table, fg.fig_sweep_curves, pattern_of))
+        def localisation_of(p):
+            r = Run(p)
+            a = Analysis(r)
+            return localisation(r, a), a.rot_drop
+        md.append(sw.section(args.runs, args.sweep, figdir, rel, paper, fmt, table, fg.fig_sweep_curves, pattern_of,
+                             localisation_of))
 
     md.append("\n## 7. Verification summary\n")
     md.append(verification_section(args.verification, figdir, rel))

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis as an
+from . import localisation as lo
 from .runio import Run
 
 QUANTITIES = ("E", "peak", "drop")  # modulus, peak stress, strain at drop
@@ -94,7 +95,20 @@ def load(runs_dir, sweep_file):
     return sweep, rows
 
 
-def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pattern_of):
+def localisation_cells(stages):
+    """One cell per stage: units of more than four elements / largest unit's share / share of
+    the elements in the band holding half of the breaks (rockdem_report/localisation.py)."""
+    by = {label: x for label, e, x, cls in stages}
+    cells = []
+    for label in lo.STAGE_LABELS:
+        x = by.get(label)
+        band = x["band"] if x else None
+        cells.append("n/a" if x is None else f"{x['units']} / {x['largest_share']:.2f} / "
+                     + (f"{band['element_share']:.2f}" if band else "n/a"))
+    return cells
+
+
+def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pattern_of, localisation_of=None):
     sweep, rows = load(runs_dir, sweep_file)
     done = [r for r in rows if r["a"] or r["b"] or r["status"]]
     if not done:
@@ -133,6 +147,27 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
                    ". Their rows have no headline numbers: that reading or step is not a usable model.\n")
     out.append("\n*Off-axis*: the fracture-pattern index of section 3 (0 cone-like, towards 1 one oblique plane). "
                "*Misfit*: mean |relative deviation| from the paper's modulus, both drop strains and B/A.\n")
+    if localisation_of:
+        lrows = []
+        for r in rows:
+            if r["variant"].get("recorded"):
+                continue
+            for case, path in r["runs"].items():
+                stages, rotation = localisation_of(path)
+                if not stages:
+                    continue
+                cls = next((c for label, e, x, c in stages if label == lo.STAGE_LABELS[3]), "n/a")
+                lrows.append([r["variant"]["name"], case] + localisation_cells(stages)
+                             + [fmt(rotation, 3), cls])
+        if lrows:
+            out.append("Localisation per stage of the fracture (section 3): *units of more than four elements / "
+                       "largest unit's share / share of the elements in the band holding half of the breaks*, after "
+                       "5, 20, 50% of the breaks, at the end of the drop (n/a where the stress never falls below 10% "
+                       "of the peak) and at the end of the run; *max rotation*: the largest |phi| from the peak to the end of "
+                       "the drop (degrees; the paper: 20-30); *class*: the "
+                       "pattern class at the end of the drop.\n")
+            out.append(table(["variant", "case", "5%", "20%", "50%", "end of drop", "end", "max rotation (deg)",
+                              "class at end of drop"], lrows))
 
     # curves per ambiguity
     groups = {}

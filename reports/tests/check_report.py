@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Checks a generated report folder: comparison.md with every section, its figures exist and
-are non-empty PNGs, and every image the report links exists."""
+are non-empty PNGs, and every image the report links exists. With the runs folder as a second
+argument, also that the report's units (rockdem_report/localisation.py, from breaks.csv) are
+those the runner wrote into each snapshot of case A and B (lib/src/clusters.cpp, unit_id)."""
 import re
 import sys
 from pathlib import Path
@@ -28,6 +30,28 @@ if "n/a" in md.split("## 1. Headline")[1].split("#### Which")[0].split("\n| Youn
     errors.append("headline modulus is n/a")
 if "2 runs of case B" not in md:
     errors.append("ensemble section did not pick up the two seed runs")
+if "### Localisation per stage" not in md or "| case_a | 50% of breaks |" not in md:
+    errors.append("section 3 has no localisation table")
+if "| variant | case | 5% | 20% | 50% | end of drop | end |" not in sweep:
+    errors.append("sweep section has no localisation table")
+if len(sys.argv) > 2:
+    import numpy as np
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from rockdem_report import localisation as lo
+    from rockdem_report.runio import Run
+    for case in ("case_a", "case_b"):
+        run = Run(Path(sys.argv[2]) / case)
+        pos, bonds = lo.fcc_block(run.case["sample"]["grid"], run.radius())
+        b = run.breaks
+        which = lo.bond_indices(bonds, len(pos), b["i"].astype(np.int64), b["j"].astype(np.int64))
+        dt = run.summary["time_step_s"]
+        for k, t, e in run.snapshots():
+            broken = np.zeros(len(bonds), bool)
+            broken[which[b["step"] <= round(t / dt)]] = True
+            py = lo.unit_numbers(lo.units(len(pos), bonds, ~broken))[0]
+            cpp = len(set(run.elements(k)["unit_id"].tolist()) - {-1})
+            if py != cpp:
+                errors.append(f"{case} snapshot {k}: {py} units from breaks.csv, {cpp} in the snapshot")
 if not (out / "comparison.html").exists():
     errors.append("no comparison.html")
 for e in errors:
