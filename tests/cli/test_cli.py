@@ -194,13 +194,14 @@ class Watchdog(unittest.TestCase):
         self.assertTrue((out / "snapshots.pvd").exists())
 
     def test_a_reading_that_creates_energy_is_stopped(self):
-        # relative_rotation leaves a bond's moments r0 n x fs unresisted by any slip: the
-        # elements spin up from nothing, and within a few hundred steps the sample holds more
-        # than twice the work the walls did (defaults: within ~4% of it, verification/10)
+        # relative_rotation leaves a bond's moments r0 n x fs unresisted by any slip: where
+        # bonded elements may rotate (rotation_constraint none), they spin up from nothing, and
+        # within a few hundred steps the sample holds more than twice the work the walls did
+        # (defaults: within ~4% of it, verification/10)
         case = small_case(WORK / "pumping.toml", final_strain="0.001")
         out = WORK / "pumping"
         r = run("run", case, "--out", out, "--force", "--quiet", "--set",
-                'model.rotation_slip="relative_rotation"')
+                'model.rotation_slip="relative_rotation"', "--set", 'model.rotation_constraint="none"')
         self.assertEqual(r.returncode, 3, r.stderr)
         self.assertRegex(r.stderr, r"energy balance violated at step \d+ \(strain [0-9.e-]+\)")
         self.assertIn("model.rotation_slip", r.stderr)

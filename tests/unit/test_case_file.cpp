@@ -45,7 +45,7 @@ TEST_CASE("case A holds Table 2", "[case]") {
   CHECK(c.loading.strain_rate == 1e-3);
   CHECK(c.total_steps() == 100000);  // e = 0.010 at t = 10 s
   CHECK(c.model.rotation_slip == RotationSlip::contact_point);
-  CHECK(c.model.rotation_constraint == RotationConstraint::none);
+  CHECK(c.model.rotation_constraint == RotationConstraint::held_while_bonded);  // MODEL.md
 }
 
 TEST_CASE("case B differs from A only in the weak bonds", "[case]") {
@@ -64,8 +64,8 @@ TEST_CASE("a written case reads back the same", "[case]") {
 }
 
 TEST_CASE("the rotation constraint is read, written and read back", "[case]") {
-  const std::string base = replace(case_a, "rotation_slip = \"contact_point\"",
-                                   "rotation_slip = \"contact_point\"\nrotation_constraint = \"X\"");
+  const std::string base = replace(case_a, "rotation_constraint = \"held_while_bonded\"",
+                                   "rotation_constraint = \"X\"");
   for (const auto c : {RotationConstraint::none, RotationConstraint::held_while_bonded,
                        RotationConstraint::held_until_first_break}) {
     const CaseConfig k = parse_case(replace(base, "\"X\"", std::string("\"") + to_string(c) + "\""), "a");
