@@ -86,6 +86,7 @@ void rebuild_pair_lists(Simulation& s) {
   s.gather_run_first.push_back(start[n]);
   s.last_d.clear();  // held by slot: void for new lists
 
+  // each element's intact and broken t = 0 bonds, and whether its rotation is held
   s.bonds_intact_of.assign(n, 0);
   s.bonds_broken_of.assign(n, 0);
   for (std::size_t p = 0; p < P.bonds_initial; ++p)
