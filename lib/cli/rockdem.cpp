@@ -50,6 +50,15 @@ void print_keys() {
   std::printf("%-28s %-26s %s\n", "key", "range", "meaning");
   for (const rockdem::KeyRange& k : rockdem::key_ranges())
     std::printf("%-28s %-26s %s\n", k.key, rockdem::describe(k).c_str(), k.meaning);
+  for (const rockdem::ChoiceKey& k : rockdem::choice_keys()) {
+    std::string words;
+    for (const char* c : k.choices) words += (words.empty() ? "" : " | ") + std::string(c);
+    std::printf("%-28s %-26s %s; one of %s (default %s)\n", k.key, "a word", k.meaning, words.c_str(), k.choices[0]);
+  }
+  std::printf("%-28s %-26s %s\n", "output.snapshot_strains", "[0, final_strain] each",
+              "nominal strains of the VTK snapshots");
+  std::printf("%-28s %-26s %s\n", "output.snapshot_broken", "(0, 1] each",
+              "fractions of broken bonds that also take a snapshot");
   std::printf("%-28s %-26s %s\n", "sample.grid", "1..100000 each",
               "fcc sites per axis, at most 1e8 elements and the memory this machine has");
   std::printf("%-28s %-26s %s\n", "sample.weak_seed", "0..2^63-2", "seed of the weak bonds' draw");

@@ -43,6 +43,15 @@ struct KeyRange {
   double (*get)(const CaseConfig&);
 };
 const std::vector<KeyRange>& key_ranges();
+
+// The keys whose value is one of a list of words: the readings of the paper's ambiguities.
+// The choices are in the order of the enum they set; the first is the default.
+struct ChoiceKey {
+  const char* key;
+  std::vector<const char*> choices;
+  const char* meaning;
+};
+const std::vector<ChoiceKey>& choice_keys();
 std::string describe(const KeyRange& k);  // "[lo, hi] unit"
 
 // Problems of a config, each as "key: reason". Empty when valid. Does not check the

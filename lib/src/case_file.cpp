@@ -18,18 +18,36 @@
 
 namespace rockdem {
 
-const char* to_string(RotationSlip v) {
-  switch (v) {
-    case RotationSlip::contact_point: return "contact_point";
-    case RotationSlip::unbonded_only: return "unbonded_only";
-    case RotationSlip::relative_rotation: return "relative_rotation";
-  }
+const std::vector<ChoiceKey>& choice_keys() {
+  static const std::vector<ChoiceKey> t = {
+      {"model.rotation_slip", {"contact_point", "unbonded_only", "relative_rotation"},
+       "how rotations enter the shear slip (eqs. 6, 9, 11; MODEL.md)"},
+      {"model.rotation_constraint", {"none", "held_while_bonded", "held_until_first_break"},
+       "whether a bonded element rotates (\"constrained rotation\"; MODEL.md)"},
+      {"model.strain_definition", {"wall_gap", "end_layers"},
+       "the strain of the headline numbers (both are recorded)"},
+      {"model.stress_area", {"envelope", "centres"},
+       "the area of the headline stress (both are recorded)"},
+  };
+  return t;
+}
+
+namespace {
+const char* choice_name(const char* key, int index) {
+  for (const ChoiceKey& k : choice_keys())
+    if (std::string(k.key) == key) return k.choices.at(static_cast<std::size_t>(index));
   return "?";
 }
-const char* to_string(StrainDefinition v) {
-  return v == StrainDefinition::wall_gap ? "wall_gap" : "end_layers";
+}  // namespace
+
+const char* to_string(RotationSlip v) { return choice_name("model.rotation_slip", static_cast<int>(v)); }
+const char* to_string(RotationConstraint v) {
+  return choice_name("model.rotation_constraint", static_cast<int>(v));
 }
-const char* to_string(StressArea v) { return v == StressArea::envelope ? "envelope" : "centres"; }
+const char* to_string(StrainDefinition v) {
+  return choice_name("model.strain_definition", static_cast<int>(v));
+}
+const char* to_string(StressArea v) { return choice_name("model.stress_area", static_cast<int>(v)); }
 
 namespace {
 
@@ -44,7 +62,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
                     "damping_shear", "damping_rotation"}},
       {"walls", {"friction", "stiffness_factor?"}},
       {"loading", {"strain_rate", "final_strain", "time_step"}},
-      {"model", {"rotation_slip?", "strain_definition?", "stress_area?"}},
+      {"model", {"rotation_slip?", "rotation_constraint?", "strain_definition?", "stress_area?"}},
       {"output", {"sample_every?", "checkpoint_every?", "snapshot_strains?", "snapshot_broken?"}},
   };
   return s;
@@ -157,19 +175,23 @@ struct Reader {
     if (!v->is_integer()) fail(*v, full(s, k), "must be an integer");
     return static_cast<long>(whole(*v, full(s, k)));
   }
-  std::string text(const std::string& s, const std::string& k, const std::string& fallback,
-                   const std::vector<std::string>& allowed) const {
-    const toml::value* v = find(s, k);
-    if (!v) return fallback;
-    if (!v->is_string()) fail(*v, full(s, k), "must be a string");
+  // The index of a choice key's value among its choices (choice_keys()); 0 when absent.
+  int choice(const std::string& key) const {
+    const auto dot = key.find('.');
+    const toml::value* v = find(key.substr(0, dot), key.substr(dot + 1));
+    if (!v) return 0;
+    if (!v->is_string()) fail(*v, key, "must be a string");
     const std::string got = v->as_string().str;
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), got) == allowed.end()) {
+    for (const ChoiceKey& c : choice_keys()) {
+      if (c.key != key) continue;
+      const std::vector<std::string> allowed(c.choices.begin(), c.choices.end());
+      const auto at = std::find(allowed.begin(), allowed.end(), got);
+      if (at != allowed.end()) return static_cast<int>(at - allowed.begin());
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(*v, full(s, k), "unknown value '" + got + "'; one of: " + list +
-                               suggestion(got, allowed));
+      fail(*v, key, "unknown value '" + got + "'; one of: " + list + suggestion(got, allowed));
     }
-    return got;
+    fail(*v, key, "not a choice key");
   }
 };
 
@@ -331,19 +353,10 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
     c.loading.final_strain = r.real("loading", "final_strain");
     c.loading.dt = r.real("loading", "time_step");
 
-    const std::string rot = r.text("model", "rotation_slip", "contact_point",
-                                   {"contact_point", "unbonded_only", "relative_rotation"});
-    c.model.rotation_slip = rot == "contact_point"   ? RotationSlip::contact_point
-                            : rot == "unbonded_only" ? RotationSlip::unbonded_only
-                                                     : RotationSlip::relative_rotation;
-    c.model.strain_definition =
-        r.text("model", "strain_definition", "wall_gap", {"wall_gap", "end_layers"}) == "wall_gap"
-            ? StrainDefinition::wall_gap
-            : StrainDefinition::end_layers;
-    c.model.stress_area =
-        r.text("model", "stress_area", "envelope", {"envelope", "centres"}) == "envelope"
-            ? StressArea::envelope
-            : StressArea::centres;
+    c.model.rotation_slip = static_cast<RotationSlip>(r.choice("model.rotation_slip"));
+    c.model.rotation_constraint = static_cast<RotationConstraint>(r.choice("model.rotation_constraint"));
+    c.model.strain_definition = static_cast<StrainDefinition>(r.choice("model.strain_definition"));
+    c.model.stress_area = static_cast<StressArea>(r.choice("model.stress_area"));
 
     const long every = r.integer("output", "sample_every", 10);
     if (every < 1 || every > 1000000)
@@ -546,7 +559,8 @@ std::string case_to_toml(const CaseConfig& c) {
   o << "friction = " << Shortest{c.walls.mu} << "\nstiffness_factor = " << Shortest{c.walls.stiffness_factor} << "\n\n[loading]\n";
   o << "strain_rate = " << Shortest{c.loading.strain_rate} << "\nfinal_strain = " << Shortest{c.loading.final_strain}
     << "\ntime_step = " << Shortest{c.loading.dt} << "\n\n[model]\n";
-  o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nstrain_definition = \""
+  o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nrotation_constraint = \""
+    << to_string(c.model.rotation_constraint) << "\"\nstrain_definition = \""
     << to_string(c.model.strain_definition) << "\"\nstress_area = \"" << to_string(c.model.stress_area)
     << "\"\n\n[output]\nsample_every = " << c.output.sample_every
     << "\ncheckpoint_every = " << c.output.checkpoint_every << "\nsnapshot_strains = [";

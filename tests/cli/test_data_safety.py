@@ -274,9 +274,7 @@ class ExtremeNumbers(Refusal):
                 section = line.strip("[]") + "."
             elif "=" in line:
                 keys.add(section + line.split("=")[0].strip())
-        texts = {"model.rotation_slip", "model.strain_definition", "model.stress_area",
-                 "output.snapshot_strains", "output.snapshot_broken"}  # checked by value lists
-        self.assertEqual(keys - texts - listed, set())
+        self.assertEqual(keys - listed, set())
 
 
 class MemoryBeforeValidation(Refusal):
