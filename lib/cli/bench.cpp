@@ -125,7 +125,7 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
               cfg.name.c_str(), steps, rounds);
   if (!checkpoint.empty())
     std::printf("from step %ld (%s): %zu of %zu pairs evaluated\n", first.step,
-                checkpoint.c_str(), first.eval_pair.size(), first.pairs.size());
+                checkpoint.c_str(), first.schedule.eval_pair.size(), first.pairs.size());
   std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
               "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
   double ns_two = 0.0;  // the 2-thread figure

@@ -1,6 +1,9 @@
 // simulation.hpp: the state of a run and the one step loop that advances it.
 //
-// Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md):
+// Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md), each part a
+// named phase of advance() (simulation.cpp: prepare_increments, evaluate_pairs, merge_breaks,
+// integrate_elements, finish_step):
+//   0. the rotation increments phi(t) - phi(t - dt) and d' of each pair evaluated;
 //   1. every pair but the idle ones (their law gives zero until the next search):
 //      pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment, new history;
 //      bonds that meet eq. (12) are flagged broken (in parallel, per pair);
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "case_config.hpp"
+#include "pair_schedule.hpp"
 #include "state.hpp"
 
 namespace rockdem {
@@ -63,39 +67,12 @@ struct Simulation {
   std::vector<BreakEvent> breaks;       // events of the last step
   NonFinite non_finite;
 
-  // The pairs evaluated, slot by slot, chosen at every contact search: block by block of 1024
-  // pairs, its intact bonds, its unbonded pairs touching at the search, then those apart, each
-  // in pair order, without the idle pairs (unbonded, no force stored, and further than
-  // 2 r0 + skin apart at the search, so apart until the next one: their law gives zero).
-  // Kept in checkpoints, so a resumed run sums in the same order (MODEL.md).
-  std::vector<int> eval_pair;
-  // from eval_pair (rebuild_pair_lists()): the elements of each slot, and per chunk of slots
-  // whether they hold consecutive pairs p, p + 1, ...
-  std::vector<int> eval_i, eval_j;
-  std::vector<char> eval_consecutive;
-  // gather lists: element e's pairs but the idle ones (whose records are zero), in ascending
-  // pair order, cut into runs of one side (the element is i of each pair of the run, or j of
-  // each): runs gather_run_start[e] .. gather_run_start[e + 1]; run r holds the pairs
-  // gather_pair[gather_run_first[r] .. gather_run_first[r + 1]), on side gather_run_side[r]
-  // (0: i, 1: j). Sorted bond lists give an element at most two runs of bonds and two of contacts.
-  std::vector<int> gather_run_start, gather_run_first, gather_pair;
-  std::vector<char> gather_run_side;
   // per element, from the pair states: its intact and its broken t = 0 bonds, and whether its
   // rotation is held (model.rotation_constraint, rotation_constraint.hpp). Counted from the
   // states by rebuild_pair_lists() (at every search and restore), then updated by each break.
   std::vector<int> bonds_intact_of, bonds_broken_of;
   std::vector<char> rotation_held;
-  Array<Vec3> u_at_search;              // positions at the last contact search
-  Array<Vec3> dphi;                     // scratch of advance(): phi - phi_prev per element
-  // d = u_j - u_i of the evaluated pairs at the last step, by chunks of kLanes slots (x, y
-  // and z of the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev
-  // again. advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a
-  // state edited between steps is never stepped from stale values; rebuild_pair_lists() drops it.
-  Array<double> last_d;
-  std::uint64_t last_d_key = 0;
-  double skin = 0.0;                    // m
-  long searches = 0;
-
+  PairSchedule schedule;  // which pairs are evaluated, in which order (pair_schedule.hpp)
   double time() const { return static_cast<double>(step) * cfg.loading.dt; }
   double nominal_strain() const { return cfg.loading.strain_rate * time(); }
 };

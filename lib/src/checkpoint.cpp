@@ -73,8 +73,8 @@ struct Reader {
 template <class IO, class Sim, class Drv>
 void fields(IO& io, Sim& s, Drv& d) {
   io.pod(s.step);
-  io.pod(s.searches);
-  io.pod(s.skin);
+  io.pod(s.schedule.searches);
+  io.pod(s.schedule.skin);
   io.pod(s.ledger);
   for (auto& w : s.walls) io.pod(w);
   io.vec(s.el.u);
@@ -83,7 +83,7 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.vec(s.el.phi);
   io.vec(s.el.phi_prev);
   io.vec(s.el.omega);
-  io.vec(s.u_at_search);
+  io.vec(s.schedule.u_at_search);
   for (auto& c : s.wall_contacts) {
     io.vec(c.fs);
     io.vec(c.fn);
@@ -95,7 +95,7 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.vec(s.pairs.cohesion);
   io.vec(s.pairs.fn);
   io.vec(s.pairs.fs);
-  io.vec(s.eval_pair);
+  io.vec(s.schedule.eval_pair);
   io.vec(d.rows);
   io.vec(d.break_step);
   io.pod(d.first_break);
@@ -178,7 +178,7 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
   r.need(s.el.u.size() == n && s.el.v.size() == n && s.el.phi.size() == n &&
          s.pairs.j.size() == s.pairs.i.size() && d.break_step.size() == s.pairs.bonds_initial);
   std::vector<char> seen(s.pairs.size(), 0);  // each slot a pair of the list, none twice
-  for (int p : s.eval_pair) {
+  for (int p : s.schedule.eval_pair) {
     r.need(p >= 0 && p < static_cast<int>(s.pairs.size()) && !seen[p]);
     seen[p] = 1;
   }

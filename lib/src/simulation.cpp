@@ -41,19 +41,19 @@ void WallContacts::resize(std::size_t n) {
 
 void rebuild_pair_lists(Simulation& s) {
   const Pairs& P = s.pairs;
-  const std::size_t n = s.el.size(), np = P.size(), slots = s.eval_pair.size();
+  const std::size_t n = s.el.size(), np = P.size(), slots = s.schedule.eval_pair.size();
   std::vector<char> idle(np, 1);
-  for (int p : s.eval_pair) idle[p] = 0;
-  s.eval_i.resize(slots);
-  s.eval_j.resize(slots);
+  for (int p : s.schedule.eval_pair) idle[p] = 0;
+  s.schedule.eval_i.resize(slots);
+  s.schedule.eval_j.resize(slots);
   for (std::size_t k = 0; k < slots; ++k) {
-    s.eval_i[k] = P.i[s.eval_pair[k]];
-    s.eval_j[k] = P.j[s.eval_pair[k]];
+    s.schedule.eval_i[k] = P.i[s.schedule.eval_pair[k]];
+    s.schedule.eval_j[k] = P.j[s.schedule.eval_pair[k]];
   }
-  s.eval_consecutive.assign(slots / kLanes, 1);
+  s.schedule.eval_consecutive.assign(slots / kLanes, 1);
   for (std::size_t k = 0; k < slots - slots % kLanes; ++k)
-    if (s.eval_pair[k] != s.eval_pair[k - k % kLanes] + static_cast<int>(k % kLanes))
-      s.eval_consecutive[k / kLanes] = 0;
+    if (s.schedule.eval_pair[k] != s.schedule.eval_pair[k - k % kLanes] + static_cast<int>(k % kLanes))
+      s.schedule.eval_consecutive[k / kLanes] = 0;
 
   std::vector<int> start(n + 1, 0);  // entries of element e: start[e] .. start[e + 1]
   for (std::size_t p = 0; p < np; ++p)
@@ -62,29 +62,29 @@ void rebuild_pair_lists(Simulation& s) {
       ++start[P.j[p] + 1];
     }
   for (std::size_t e = 0; e < n; ++e) start[e + 1] += start[e];
-  s.gather_pair.assign(start[n], 0);
+  s.schedule.gather_pair.assign(start[n], 0);
   std::vector<char> side(start[n]);
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (std::size_t p = 0; p < np; ++p)  // ascending pair order per element
     if (!idle[p]) {
       side[fill[P.i[p]]] = 0;
-      s.gather_pair[fill[P.i[p]]++] = static_cast<int>(p);
+      s.schedule.gather_pair[fill[P.i[p]]++] = static_cast<int>(p);
       side[fill[P.j[p]]] = 1;
-      s.gather_pair[fill[P.j[p]]++] = static_cast<int>(p);
+      s.schedule.gather_pair[fill[P.j[p]]++] = static_cast<int>(p);
     }
-  s.gather_run_start.assign(1, 0);
-  s.gather_run_first.clear();
-  s.gather_run_side.clear();
+  s.schedule.gather_run_start.assign(1, 0);
+  s.schedule.gather_run_first.clear();
+  s.schedule.gather_run_side.clear();
   for (std::size_t e = 0; e < n; ++e) {
     for (int k = start[e]; k < start[e + 1]; ++k)
       if (k == start[e] || side[k] != side[k - 1]) {  // a run starts
-        s.gather_run_first.push_back(k);
-        s.gather_run_side.push_back(side[k]);
+        s.schedule.gather_run_first.push_back(k);
+        s.schedule.gather_run_side.push_back(side[k]);
       }
-    s.gather_run_start.push_back(static_cast<int>(s.gather_run_first.size()));
+    s.schedule.gather_run_start.push_back(static_cast<int>(s.schedule.gather_run_first.size()));
   }
-  s.gather_run_first.push_back(start[n]);
-  s.last_d.clear();  // held by slot: void for new lists
+  s.schedule.gather_run_first.push_back(start[n]);
+  s.schedule.last_d.clear();  // held by slot: void for new lists
 
   // each element's intact and broken t = 0 bonds, and whether its rotation is held
   s.bonds_intact_of.assign(n, 0);
@@ -105,14 +105,14 @@ namespace {
 constexpr long kBlock = 1024;
 long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
 
-// The pairs to evaluate until the next search (Simulation::eval_pair). Idle: unbonded, no
+// The pairs to evaluate until the next search (PairSchedule::eval_pair). Idle: unbonded, no
 // force stored, and apart by more than 2 r0 + skin at the search. No element moves more than
 // skin / 2 from u_at_search before the next search (advance(), step 6), so the pair stays
 // apart and its law gives zero force, history and energy terms: they are set so here.
 void choose_pairs_to_evaluate(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t np = P.size();
-  const double reach = 2.0 * s.cfg.material.r0 + 1.05 * s.skin;  // 5% to spare for round-off
+  const double reach = 2.0 * s.cfg.material.r0 + 1.05 * s.schedule.skin;  // 5% to spare for round-off
   const long blocks = blocks_of(static_cast<long>(np));
   // block by block of pairs: its intact bonds, its unbonded pairs in contact at the search, then
   // those apart. Chunks of intact bonds and chunks of pairs all apart take the law's short
@@ -124,7 +124,7 @@ void choose_pairs_to_evaluate(Simulation& s) {
     const std::size_t first = b * kBlock, end = std::min(np, first + kBlock);
     std::vector<char> kind(end - first);  // 0, 1, 2 as above; 3 idle
     for (std::size_t p = first; p < end; ++p) {
-      const Vec3 d = s.u_at_search[P.j[p]] - s.u_at_search[P.i[p]];
+      const Vec3 d = s.schedule.u_at_search[P.j[p]] - s.schedule.u_at_search[P.i[p]];
       const bool idle = P.state[p] != PairState::bonded && P.fn[p] == 0.0 &&
                         P.fs[p] == Vec3::Zero() && d.squaredNorm() > reach * reach;
       if (idle) {  // +0, as the law writes them: no sum changes by leaving them out
@@ -138,8 +138,8 @@ void choose_pairs_to_evaluate(Simulation& s) {
       for (std::size_t p = first; p < end; ++p)
         if (kind[p - first] == k) slots[b].push_back(static_cast<int>(p));
   }
-  s.eval_pair.clear();
-  for (const auto& v : slots) s.eval_pair.insert(s.eval_pair.end(), v.begin(), v.end());
+  s.schedule.eval_pair.clear();
+  for (const auto& v : slots) s.schedule.eval_pair.insert(s.schedule.eval_pair.end(), v.begin(), v.end());
 }
 
 // Replace the contacts after the bonds by the candidates now within 2 r0 + skin,
@@ -147,7 +147,7 @@ void choose_pairs_to_evaluate(Simulation& s) {
 void search_contacts(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t nb = P.bonds_initial;
-  const auto cand = pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.skin);
+  const auto cand = pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.schedule.skin);
   std::size_t keep = 0, old = nb;  // merge the sorted candidates with the old sorted contacts
   std::vector<std::size_t> from;   // old index for each new contact, or SIZE_MAX
   std::vector<std::pair<int, int>> fresh;
@@ -186,8 +186,8 @@ void search_contacts(Simulation& s) {
     P.fn[nb + k] = fn[k];
     P.fs[nb + k] = fs[k];
   }
-  s.u_at_search = s.el.u;
-  ++s.searches;
+  s.schedule.u_at_search = s.el.u;
+  ++s.schedule.searches;
   choose_pairs_to_evaluate(s);
   rebuild_pair_lists(s);
 }
@@ -251,7 +251,7 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
   }
   for (auto& wc : s.wall_contacts) wc.resize(n);
 
-  s.skin = 0.2 * m.r0;
+  s.schedule.skin = 0.2 * m.r0;
   search_contacts(s);
   return s;
 }
@@ -323,7 +323,7 @@ Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
   WallContacts& C = s.wall_contacts[w];
   const Vec3 du = E.u[e] - E.u_prev[e];
   const double dgap = W.outward * (dzw - du.z());
-  const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, s.dphi[e], C.fs[e], wc, dt);
+  const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, s.schedule.dphi[e], C.fs[e], wc, dt);
   C.fn[e] = r.fn;
   C.fs[e] = r.fs;
   C.f[e] = r.force;
@@ -364,14 +364,14 @@ void book(Simulation& s, const int* pair, int count, const PairResult<LaneV>& r,
 }
 
 // The kLanes pairs of slots q .. in lanes: their kinematics (eqs. 2-5), then pair_law<LaneV>
-// and the results written back. Flattened: every law is inlined here. d' comes from s.last_d
+// and the results written back. Flattened: every law is inlined here. d' comes from s.schedule.last_d
 // (u_prev_j - u_prev_i, advance()), and the chunk's d goes there for the next step.
 [[gnu::flatten]] PairKinematics<LaneV> chunk_kinematics(Simulation& s, long q) {
   const Elements& E = s.el;
-  const int *i = &s.eval_i[q], *j = &s.eval_j[q];
+  const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q];
   const LaneV d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
-  const LaneV d_prev = load_components(&s.last_d[3 * q]);
-  store_components(&s.last_d[3 * q], d);
+  const LaneV d_prev = load_components(&s.schedule.last_d[3 * q]);
+  store_components(&s.schedule.last_d[3 * q], d);
   return pair_kinematics(d, d_prev);
 }
 
@@ -386,7 +386,7 @@ template <RotationSlip reading, bool consecutive>
                                  const PairConstants& m, double dt, Partial& sum,
                                  std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
-  const int *i = &s.eval_i[q], *j = &s.eval_j[q], *pair = &s.eval_pair[q];
+  const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q], *pair = &s.schedule.eval_pair[q];
   const long p = consecutive ? pair[0] : 0;  // lane l holds pair p + at[l]
   const int* at = consecutive ? kLaneIndex : pair;
   LaneB bonded;
@@ -403,7 +403,7 @@ template <RotationSlip reading, bool consecutive>
     fs = gather_lanes(P.fs.data(), pair);
   }
   const PairResult<LaneV> r =
-      pair_law(k, gather_lanes(s.dphi.data(), i), gather_lanes(s.dphi.data(), j), bonded,
+      pair_law(k, gather_lanes(s.schedule.dphi.data(), i), gather_lanes(s.schedule.dphi.data(), j), bonded,
                cohesion, fn, fs, m, reading, dt);
   if constexpr (consecutive) {
     store_lanes(&P.fn[p], r.fn);
@@ -426,14 +426,14 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
   LaneV d, d_prev, dphi_i, dphi_j, fs;
   LaneS fn, cohesion;
   LaneB bonded;
-  const int* pair = &s.eval_pair[q];
+  const int* pair = &s.schedule.eval_pair[q];
   for (int l = 0; l < kLanes; ++l) {
     const int p = pair[std::min(l, count - 1)];
     const int i = P.i[p], j = P.j[p];
     set_lane(d, l, E.u[j] - E.u[i]);
     set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
-    set_lane(dphi_i, l, s.dphi[i]);
-    set_lane(dphi_j, l, s.dphi[j]);
+    set_lane(dphi_i, l, s.schedule.dphi[i]);
+    set_lane(dphi_j, l, s.schedule.dphi[j]);
     set_lane(fs, l, P.fs[p]);
     fn[l] = P.fn[p];
     cohesion[l] = P.cohesion[p];
@@ -449,228 +449,267 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
   }
   book(s, pair, count, r, sum, mine);
 }
-}  // namespace
 
-void advance(Simulation& s, StepPhases* phases) {
-  const double called = phases ? omp_get_wtime() : 0.0;
-  if (phases && phases->thread.size() < static_cast<std::size_t>(omp_get_max_threads()))
-    phases->thread.resize(omp_get_max_threads(), {});
-  const PairConstants m(s.cfg.material);
-  const WallConstants wc(s.cfg.material, s.cfg.walls);
+// What the threads of one step share: its constants, the kernels of the case's reading, the
+// shares of work, the block sums and what the threads report back.
+struct Step {
+  using Chunk = void (*)(Simulation&, long, const PairKinematics<LaneV>&, const PairConstants&,
+                         double, Partial&, std::vector<BreakEvent>&);
+  using Tail = void (*)(Simulation&, long, int, const PairConstants&, double, Partial&,
+                        std::vector<BreakEvent>&);
+  Simulation& s;
+  StepPhases* phases;
+  double called;  // when advance() was called (for phases)
+  PairConstants m;
+  WallConstants wc;
+  Chunk chunk[2];  // by chunk of slots not holding / holding consecutive pairs
+  Tail tail;
+  double dt, dz0, dz1, dt_over_m0, dt_over_I0;
+  bool holds;  // some element's rotation may be held (model.rotation_constraint)
+  long np, ne, element_blocks;  // slots (pairs evaluated), elements, blocks of elements
+  std::vector<Partial> pair_part, elem_part;  // energy terms by block, added in block order
+  bool have_last_d;
+  std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
+  Shares pair_shares, element_shares;
+  std::vector<char> walls_ran;  // whether wall_law ran in the block of elements
+  bool bad = false;             // a thread met a non-finite value
+  double moved2 = 0.0;          // largest squared displacement since the last contact search
+
   // the reading is a constant inside the kernel, so its branches fold away
-  using R = RotationSlip;
-  const R rs = s.cfg.model.rotation_slip;
-  const auto chunk_of = [&](auto consecutive) {
-    constexpr bool c = decltype(consecutive)::value;
-    return rs == R::contact_point   ? pair_chunk<R::contact_point, c>
-           : rs == R::unbonded_only ? pair_chunk<R::unbonded_only, c>
-                                    : pair_chunk<R::relative_rotation, c>;
-  };
-  const decltype(chunk_of(std::false_type{})) chunk[2] = {chunk_of(std::false_type{}),
-                                                           chunk_of(std::true_type{})};
-  const auto tail = rs == R::contact_point   ? pair_tail<R::contact_point>
-                    : rs == R::unbonded_only ? pair_tail<R::unbonded_only>
-                                             : pair_tail<R::relative_rotation>;
-  const double dt = s.cfg.loading.dt;
-  const bool holds = s.cfg.model.rotation_constraint != RotationConstraint::none;
-  Elements& E = s.el;
-  Pairs& P = s.pairs;
-  const long np = static_cast<long>(s.eval_pair.size());  // slots: pairs evaluated
-  const long ne = static_cast<long>(E.size());
-  s.breaks.clear();
-  std::vector<Partial> pair_part(blocks_of(np)), elem_part(blocks_of(ne));
-  s.dphi.resize(ne);
-  // d' from the last step's d where u_prev is still the u that step saw (the print of u is
-  // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
-  static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
-  const std::size_t last_d_size = 3 * static_cast<std::size_t>(np - np % kLanes);
-  bool have_last_d = s.last_d.size() == last_d_size;
-  if (!have_last_d) s.last_d.assign(last_d_size, 0.0);
-  std::uint64_t print_prev = 0, print_now = 0;
-  const double dz0 = s.walls[0].vz * dt, dz1 = s.walls[1].vz * dt;
-  const double dt_over_m0 = dt / s.cfg.material.m0, dt_over_I0 = dt / s.cfg.material.I0();
-  bool bad = false;
-  double moved2 = 0.0;  // largest squared displacement since the last contact search
-
-  // One parallel region per step. Each thread's shares of the elements (both element loops)
-  // and of the pairs are contiguous and in step: pairs are in spatial order (ascending i), so
-  // the pair blocks a thread gets lie mostly among its own elements, and little state moves
-  // between cores. A thread that finishes its share early takes blocks from the others' (Shares).
-  const long element_blocks = (ne + kElementBlock - 1) / kElementBlock;
-  Shares pair_shares(blocks_of(np)), element_shares(element_blocks);
-  std::vector<char> walls_ran(element_blocks, 0);  // whether wall_law ran in the block
-#pragma omp parallel
-  {
-    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
-    // each part's time, when asked for, kept by the thread and added to `phases` at the end
-    // (the threads' entries share cache lines)
-    double lap_start = called;
-    std::array<double, StepPhases::parts> laps{};
-    const auto lap = [&](StepPhases::Part part) {
-      if (!phases) return;
-      const double now = omp_get_wtime();
-      laps[part] = now - lap_start;
-      lap_start = now;
-    };
-    lap(StepPhases::enter);
-    pair_shares.init(thread, threads);
-    element_shares.init(thread, threads);
-#pragma omp for schedule(static) reduction(+ : print_prev, print_now) nowait
-    for (long k = 0; k < 3 * ne; ++k) {
-      print_prev += word_print(reinterpret_cast<const double*>(E.u_prev.data()), k);
-      print_now += word_print(reinterpret_cast<const double*>(E.u.data()), k);
-    }
-#pragma omp for schedule(static)
-    for (long e = 0; e < ne; ++e) s.dphi[e] = E.phi[e] - E.phi_prev[e];
-    // (after the loop's barrier every thread sees both prints)
-    if (!have_last_d || print_prev != s.last_d_key) {
-#pragma omp for schedule(static)
-      for (long q = 0; q < np - np % kLanes; q += kLanes)
-        store_components(&s.last_d[3 * q], gather_lanes(E.u_prev.data(), &s.eval_j[q]) -
-                                               gather_lanes(E.u_prev.data(), &s.eval_i[q]));
-    }
-
-    lap(StepPhases::first_loops);
-    // 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); each
-    // thread keeps its own break events, merged in pair order below
-    std::vector<BreakEvent> mine;
-    pair_shares.for_each(thread, threads, [&](long blk) {
-      Partial sum;
-      const long end = std::min(np, (blk + 1) * kBlock);
-      long q = blk * kBlock;
-      // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
-      // rest of the law: each pass's body is short enough for the CPU to overlap the long
-      // chains of square roots and divisions of consecutive chunks (in one pass, 8% slower
-      // on one thread; all the block's chunks in each pass, 15-25% slower at 1M elements)
-      const long full = (end - q) / kLanes;
-      PairKinematics<LaneV> k[kPassChunks];
-      for (long c0 = 0; c0 < full; c0 += kPassChunks) {
-        const long n = std::min(kPassChunks, full - c0);
-        for (long c = 0; c < n; ++c) k[c] = chunk_kinematics(s, q + (c0 + c) * kLanes);
-        for (long c = 0; c < n; ++c) {
-          const long at = q + (c0 + c) * kLanes;
-          chunk[s.eval_consecutive[at / kLanes] != 0](s, at, k[c], m, dt, sum, mine);
-        }
-      }
-      q += full * kLanes;
-      if (q < end) tail(s, q, static_cast<int>(end - q), m, dt, sum, mine);
-      pair_part[blk] = sum;
-    });
-    lap(StepPhases::pairs);
-    if (!mine.empty()) {
-#pragma omp critical
-      s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
-    }
-#pragma omp barrier
-    // the bond counts of this step's broken bonds' elements, and whether they are held now
-    if (holds && !s.breaks.empty()) {
-#pragma omp single
-      for (const BreakEvent& b : s.breaks)
-        for (int e : {b.i, b.j}) {
-          --s.bonds_intact_of[e];
-          ++s.bonds_broken_of[e];
-          s.rotation_held[e] = rotation_held(s.cfg.model.rotation_constraint,
-                                             s.bonds_intact_of[e], s.bonds_broken_of[e]);
-        }
-    }
-    lap(StepPhases::wait_pairs);
-
-    // 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element
-    // and summed in fixed blocks below
-    LeapfrogCheck check;
-    element_shares.for_each(thread, threads, [&](long blk) {
-      const long end = std::min(ne, (blk + 1) * kElementBlock);
-      // the loop's arrays and constants in locals: a store in a wall law could alias the
-      // Simulation's members, which would be reloaded for every element
-      const int* runs = s.gather_run_start.data();
-      const int* run_first = s.gather_run_first.data();
-      const char* run_side = s.gather_run_side.data();
-      const int* entry = s.gather_pair.data();
-      const PairForce* pair_force = P.force.data();
-      const Vec3* u = E.u.data();
-      Vec3 *force = E.force.data(), *moment = E.moment.data();
-      const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
-      const Wall walls[2] = {s.walls[0], s.walls[1]};
-      const double r0 = wc.r0;
-      for (long e = blk * kElementBlock; e < end; ++e) {
-        // the walls' force and moment, then the pairs': force and moment side by side (Record,
-        // lanes.hpp), from +0
-        Record sum = {};
-        for (int w = 0; w < 2; ++w) {
-          const double gap = walls[w].outward * (walls[w].z - u[e].z());
-          // apart now and at the last step: the contact's stored state is zero and stays so
-          if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
-          walls_ran[blk] = 1;
-          sum += wall_contact(s, e, w, gap, w == 0 ? dz0 : dz1, wc, dt);
-        }
-        // each pair's record added whole, in ascending pair order, run by run of one side
-        // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
-        // exact, so sum + -f is sum - f, bitwise
-        for (int r = runs[e]; r < runs[e + 1]; ++r) {
-          const int first = run_first[r], end_run = run_first[r + 1];
-          if (run_side[r])
-            for (int k = first; k < end_run; ++k)
-              sum += kSideJ * load_record(&pair_force[entry[k]]);
-          else
-            for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
-        }
-        force[e] = Vec3(sum[0], sum[1], sum[2]);
-        moment[e] = Vec3(sum[4], sum[5], sum[6]);
-      }
-      // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
-      long e = blk * kElementBlock;
-      for (; e + kLanes <= end; e += kLanes)
-        leapfrog<LaneV>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
-      for (; e < end; ++e) leapfrog<Vec3>(E, s.u_at_search, e, dt_over_m0, dt_over_I0, dt, check);
-      // held rotations: omega = 0 and phi(t + dt) = phi(t) (rotation_constraint.hpp)
-      if (holds)
-        for (e = blk * kElementBlock; e < end; ++e)
-          if (s.rotation_held[e]) {
-            E.omega[e] = Vec3::Zero();
-            E.phi[e] = E.phi_prev[e];
-          }
-    });
-    lap(StepPhases::elements);
-    if (phases)
-      for (int k = 0; k < StepPhases::parts; ++k) phases->thread[thread][k] += laps[k];
-#pragma omp critical
-    {
-      bad = bad || check.non_finite;
-      moved2 = std::max(moved2, check.moved2);
-    }
+  template <bool consecutive>
+  static Chunk chunk_for(RotationSlip r) {
+    return r == RotationSlip::contact_point   ? pair_chunk<RotationSlip::contact_point, consecutive>
+           : r == RotationSlip::unbonded_only ? pair_chunk<RotationSlip::unbonded_only, consecutive>
+                                              : pair_chunk<RotationSlip::relative_rotation, consecutive>;
   }
-  s.last_d_key = print_now;  // leapfrog made u_prev the u of this step
+  static Tail tail_for(RotationSlip r) {
+    return r == RotationSlip::contact_point   ? pair_tail<RotationSlip::contact_point>
+           : r == RotationSlip::unbonded_only ? pair_tail<RotationSlip::unbonded_only>
+                                              : pair_tail<RotationSlip::relative_rotation>;
+  }
+  Step(Simulation& sim, StepPhases* ph)
+      : s(sim), phases(ph), called(ph ? omp_get_wtime() : 0.0), m(sim.cfg.material),
+        wc(sim.cfg.material, sim.cfg.walls),
+        chunk{chunk_for<false>(sim.cfg.model.rotation_slip), chunk_for<true>(sim.cfg.model.rotation_slip)},
+        tail(tail_for(sim.cfg.model.rotation_slip)), dt(sim.cfg.loading.dt),
+        dz0(sim.walls[0].vz * dt), dz1(sim.walls[1].vz * dt), dt_over_m0(dt / sim.cfg.material.m0),
+        dt_over_I0(dt / sim.cfg.material.I0()),
+        holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
+        np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
+        element_blocks((ne + kElementBlock - 1) / kElementBlock), pair_part(blocks_of(np)),
+        elem_part(blocks_of(ne)), pair_shares(blocks_of(np)), element_shares(element_blocks),
+        walls_ran(element_blocks, 0) {
+    if (phases && phases->thread.size() < static_cast<std::size_t>(omp_get_max_threads()))
+      phases->thread.resize(omp_get_max_threads(), {});
+    s.breaks.clear();
+    s.schedule.dphi.resize(ne);
+    // d' from the last step's d where u_prev is still the u that step saw (the print of u is
+    // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
+    static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
+    const std::size_t last_d_size = 3 * static_cast<std::size_t>(np - np % kLanes);
+    have_last_d = s.schedule.last_d.size() == last_d_size;
+    if (!have_last_d) s.schedule.last_d.assign(last_d_size, 0.0);
+  }
+};
+
+// Each thread's time in each part of the step, when asked for (StepPhases), kept by the
+// thread and added to the step's record at the end (the threads' entries share cache lines).
+struct ThreadLaps {
+  const Step& c;
+  int thread;
+  double start;
+  std::array<double, StepPhases::parts> laps{};
+  void operator()(StepPhases::Part part) {
+    if (!c.phases) return;
+    const double now = omp_get_wtime();
+    laps[part] = now - start;
+    start = now;
+  }
+  void add() const {
+    if (c.phases)
+      for (int k = 0; k < StepPhases::parts; ++k) c.phases->thread[thread][k] += laps[k];
+  }
+};
+
+// The phases of a step run by every thread of the step's parallel region, in this order.
+
+// 0. the fingerprints of u_prev and u (sums mod 2^64: the same in any order), the rotation
+// increments dphi, and d' of the pairs where the last step's d cannot be reused
+void prepare_increments(Step& c) {
+  Simulation& s = c.s;
+  const Elements& E = s.el;
+  std::uint64_t print_prev = 0, print_now = 0;
+#pragma omp for schedule(static) nowait
+  for (long k = 0; k < 3 * c.ne; ++k) {
+    print_prev += word_print(reinterpret_cast<const double*>(E.u_prev.data()), k);
+    print_now += word_print(reinterpret_cast<const double*>(E.u.data()), k);
+  }
+#pragma omp atomic
+  c.print_prev += print_prev;
+#pragma omp atomic
+  c.print_now += print_now;
+#pragma omp for schedule(static)
+  for (long e = 0; e < c.ne; ++e) s.schedule.dphi[e] = E.phi[e] - E.phi_prev[e];
+  // (after the loop's barrier every thread sees both prints)
+  if (!c.have_last_d || c.print_prev != s.schedule.last_d_key) {
+    const long full = c.np - c.np % kLanes;
+#pragma omp for schedule(static)
+    for (long q = 0; q < full; q += kLanes)
+      store_components(&s.schedule.last_d[3 * q],
+                       gather_lanes(E.u_prev.data(), &s.schedule.eval_j[q]) -
+                           gather_lanes(E.u_prev.data(), &s.schedule.eval_i[q]));
+  }
+}
+
+// 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); the thread
+// keeps its own break events in `mine`
+void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& mine) {
+  Simulation& s = c.s;
+  c.pair_shares.for_each(thread, threads, [&](long blk) {
+    Partial sum;
+    const long end = std::min(c.np, (blk + 1) * kBlock);
+    long q = blk * kBlock;
+    // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
+    // rest of the law: each pass's body is short enough for the CPU to overlap the long
+    // chains of square roots and divisions of consecutive chunks
+    const long full = (end - q) / kLanes;
+    PairKinematics<LaneV> k[kPassChunks];
+    for (long c0 = 0; c0 < full; c0 += kPassChunks) {
+      const long n = std::min(kPassChunks, full - c0);
+      for (long ch = 0; ch < n; ++ch) k[ch] = chunk_kinematics(s, q + (c0 + ch) * kLanes);
+      for (long ch = 0; ch < n; ++ch) {
+        const long at = q + (c0 + ch) * kLanes;
+        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.m, c.dt, sum, mine);
+      }
+    }
+    q += full * kLanes;
+    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.m, c.dt, sum, mine);
+    c.pair_part[blk] = sum;
+  });
+}
+
+// The threads' break events in one list (sorted by pair after the region); then, with every
+// thread's pairs done, the bond counts of the broken bonds' elements and whether they are held
+void merge_breaks(Step& c, const std::vector<BreakEvent>& mine) {
+  Simulation& s = c.s;
+  if (!mine.empty()) {
+#pragma omp critical
+    s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
+  }
+#pragma omp barrier
+  if (c.holds && !s.breaks.empty()) {
+#pragma omp single
+    for (const BreakEvent& b : s.breaks)
+      for (int e : {b.i, b.j}) {
+        --s.bonds_intact_of[e];
+        ++s.bonds_broken_of[e];
+        s.rotation_held[e] =
+            rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
+      }
+  }
+}
+
+// 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element and
+// summed in fixed blocks after the region
+void integrate_elements(Step& c, int thread, int threads) {
+  Simulation& s = c.s;
+  Elements& E = s.el;
+  const Pairs& P = s.pairs;
+  LeapfrogCheck check;
+  c.element_shares.for_each(thread, threads, [&](long blk) {
+    const long end = std::min(c.ne, (blk + 1) * kElementBlock);
+    // the loop's arrays and constants in locals: a store in a wall law could alias the
+    // Simulation's members, which would be reloaded for every element
+    const int* runs = s.schedule.gather_run_start.data();
+    const int* run_first = s.schedule.gather_run_first.data();
+    const char* run_side = s.schedule.gather_run_side.data();
+    const int* entry = s.schedule.gather_pair.data();
+    const PairForce* pair_force = P.force.data();
+    const Vec3* u = E.u.data();
+    Vec3 *force = E.force.data(), *moment = E.moment.data();
+    const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
+    const Wall walls[2] = {s.walls[0], s.walls[1]};
+    const double r0 = c.wc.r0;
+    for (long e = blk * kElementBlock; e < end; ++e) {
+      // the walls' force and moment, then the pairs': force and moment side by side (Record,
+      // lanes.hpp), from +0
+      Record sum = {};
+      for (int w = 0; w < 2; ++w) {
+        const double gap = walls[w].outward * (walls[w].z - u[e].z());
+        // apart now and at the last step: the contact's stored state is zero and stays so
+        if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
+        c.walls_ran[blk] = 1;
+        sum += wall_contact(s, e, w, gap, w == 0 ? c.dz0 : c.dz1, c.wc, c.dt);
+      }
+      // each pair's record added whole, in ascending pair order, run by run of one side
+      // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
+      // exact, so sum + -f is sum - f, bitwise
+      for (int r = runs[e]; r < runs[e + 1]; ++r) {
+        const int first = run_first[r], end_run = run_first[r + 1];
+        if (run_side[r])
+          for (int k = first; k < end_run; ++k) sum += kSideJ * load_record(&pair_force[entry[k]]);
+        else
+          for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
+      }
+      force[e] = Vec3(sum[0], sum[1], sum[2]);
+      moment[e] = Vec3(sum[4], sum[5], sum[6]);
+    }
+    // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
+    long e = blk * kElementBlock;
+    for (; e + kLanes <= end; e += kLanes)
+      leapfrog<LaneV>(E, s.schedule.u_at_search, e, c.dt_over_m0, c.dt_over_I0, c.dt, check);
+    for (; e < end; ++e)
+      leapfrog<Vec3>(E, s.schedule.u_at_search, e, c.dt_over_m0, c.dt_over_I0, c.dt, check);
+    // held rotations: omega = 0 and phi(t + dt) = phi(t) (rotation_constraint.hpp)
+    if (c.holds)
+      for (e = blk * kElementBlock; e < end; ++e)
+        if (s.rotation_held[e]) {
+          E.omega[e] = Vec3::Zero();
+          E.phi[e] = E.phi_prev[e];
+        }
+  });
+#pragma omp critical
+  {
+    c.bad = c.bad || check.non_finite;
+    c.moved2 = std::max(c.moved2, check.moved2);
+  }
+}
+
+// 5-6, after the region: the break events in pair order, the ledger from the block sums in
+// order, the walls moved, a non-finite value located, and the contact search when due
+void finish_step(Step& c) {
+  Simulation& s = c.s;
+  const Elements& E = s.el;
+  s.schedule.last_d_key = c.print_now;  // leapfrog made u_prev the u of this step
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
   // The wall terms in element order. Where no wall law ran in a block of elements, the terms
   // are those of a contact apart, +-0, and adding a zero changes no sum (a sum that starts
   // at +0 is never -0): the block is passed over.
   static_assert(kBlock % kElementBlock == 0, "element blocks nest in the blocks of the sums");
-  for (long b = 0; b < element_blocks; ++b) {
-    if (!walls_ran[b]) continue;
-    Partial& sum = elem_part[b * kElementBlock / kBlock];
-    for (long e = b * kElementBlock; e < std::min(ne, (b + 1) * kElementBlock); ++e)
+  for (long b = 0; b < c.element_blocks; ++b) {
+    if (!c.walls_ran[b]) continue;
+    Partial& sum = c.elem_part[b * kElementBlock / kBlock];
+    for (long e = b * kElementBlock; e < std::min(c.ne, (b + 1) * kElementBlock); ++e)
       for (const WallContacts& C : s.wall_contacts) {
         sum.wall_work += C.work[e];
         sum.viscous += C.viscous[e];
         sum.friction += C.friction[e];
       }
   }
-
-  // 5. walls, ledger (block sums in order)
-  for (const auto* parts : {&pair_part, &elem_part})
+  for (const auto* parts : {&c.pair_part, &c.elem_part})
     for (const Partial& q : *parts) {
       s.ledger.wall_work += q.wall_work;
       s.ledger.viscous += q.viscous;
       s.ledger.friction += q.friction;
       s.ledger.released += q.released;
     }
-  s.walls[0].z += dz0;
-  s.walls[1].z += dz1;
+  s.walls[0].z += c.dz0;
+  s.walls[1].z += c.dz1;
   ++s.step;
 
-  if (bad && !s.non_finite.found) {
-    for (long e = 0; e < ne; ++e) {
+  if (c.bad && !s.non_finite.found) {
+    for (long e = 0; e < c.ne; ++e) {
       const char* what = !E.force[e].allFinite()    ? "force"
                          : !E.moment[e].allFinite() ? "moment"
                          : !E.u[e].allFinite()      ? "position"
@@ -681,11 +720,40 @@ void advance(Simulation& s, StepPhases* phases) {
       }
     }
   }
+  // the contact search by the displacement criterion (not on a state that holds NaN/inf)
+  if (!s.non_finite.found && std::sqrt(c.moved2) > 0.5 * s.schedule.skin) search_contacts(s);
+}
 
-  // 6. contact search by the displacement criterion (not on a state that holds NaN/inf)
-  if (!s.non_finite.found && std::sqrt(moved2) > 0.5 * s.skin) search_contacts(s);
+}  // namespace
+
+// One step in the order written at the top of simulation.hpp. One parallel region: each
+// thread's shares of the elements and of the pairs are contiguous and in step (pairs are in
+// spatial order, ascending i), so the pair blocks a thread gets lie mostly among its own
+// elements and little state moves between cores; a thread that finishes its share early
+// takes blocks from the others' (Shares).
+void advance(Simulation& s, StepPhases* phases) {
+  Step c(s, phases);
+#pragma omp parallel
+  {
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    ThreadLaps lap{c, thread, c.called};
+    lap(StepPhases::enter);
+    c.pair_shares.init(thread, threads);
+    c.element_shares.init(thread, threads);
+    prepare_increments(c);  // (its loops' barriers also order the shares' init before use)
+    lap(StepPhases::first_loops);
+    std::vector<BreakEvent> mine;
+    evaluate_pairs(c, thread, threads, mine);
+    lap(StepPhases::pairs);
+    merge_breaks(c, mine);
+    lap(StepPhases::wait_pairs);
+    integrate_elements(c, thread, threads);
+    lap(StepPhases::elements);
+    lap.add();
+  }
+  finish_step(c);
   if (phases) {
-    phases->step += omp_get_wtime() - called;
+    phases->step += omp_get_wtime() - c.called;
     ++phases->steps;
   }
 }

@@ -110,7 +110,7 @@ TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also
         ++edits;
       }
       const Pairs before = s.pairs;
-      const long searches = s.searches;
+      const long searches = s.schedule.searches;
       std::vector<PairStep> want;
       for (std::size_t p = 0; p < before.size(); ++p) {
         const int i = before.i[p], j = before.j[p];
@@ -120,7 +120,7 @@ TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also
                                 cfg.material, cfg.model.rotation_slip, cfg.loading.dt));
       }
       advance(s);
-      RC_PRE(s.searches == searches);  // the pair list is the one the forces were computed for
+      RC_PRE(s.schedule.searches == searches);  // the pair list is the one the forces were computed for
       for (std::size_t p = 0; p < before.size(); ++p) {  // exact: the same law, the same numbers
         RC_ASSERT(s.pairs.force[p].f_on_i == want[p].f_on_i);
         RC_ASSERT(s.pairs.force[p].m_on_ij == want[p].moment);
@@ -157,10 +157,10 @@ TEST_CASE("property 1: leaving out the idle pairs changes no force, position or 
     Simulation b = a;
     std::size_t most_idle = 0;
     for (int step = 0; step < 60; ++step) {
-      b.eval_pair.resize(b.pairs.size());
-      std::iota(b.eval_pair.begin(), b.eval_pair.end(), 0);
+      b.schedule.eval_pair.resize(b.pairs.size());
+      std::iota(b.schedule.eval_pair.begin(), b.schedule.eval_pair.end(), 0);
       rebuild_pair_lists(b);
-      most_idle = std::max(most_idle, a.pairs.size() - a.eval_pair.size());
+      most_idle = std::max(most_idle, a.pairs.size() - a.schedule.eval_pair.size());
       advance(a);
       advance(b);
       RC_ASSERT(a.pairs.size() == b.pairs.size());
@@ -202,7 +202,7 @@ TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its ang
       const Vec3 p0 = momentum(s), l0 = angular_momentum(s);
       const Array<Vec3> u = s.el.u;
       advance(s);
-      RC_ASSERT(s.searches == 1);  // slow enough that no new pair appears: f_on_i is complete
+      RC_ASSERT(s.schedule.searches == 1);  // slow enough that no new pair appears: f_on_i is complete
       double gross = 0.0, speeds = 0.0;
       for (std::size_t e = 0; e < s.el.size(); ++e) speeds += m.m0 * s.el.v[e].norm();
       for (std::size_t q = 0; q < s.pairs.size(); ++q) gross += 2.0 * s.pairs.force[q].f_on_i.norm();
@@ -272,7 +272,7 @@ TEST_CASE("property 3a: a rigidly moved and turned cluster feels forces of the s
       b.el.phi[e] = Q * a.el.phi[e];
       b.el.phi_prev[e] = Q * a.el.phi_prev[e];
       b.el.omega[e] = Q * a.el.omega[e];
-      b.u_at_search[e] = Q * a.u_at_search[e] + T;
+      b.schedule.u_at_search[e] = Q * a.schedule.u_at_search[e] + T;
     }
     for (std::size_t p = 0; p < b.pairs.size(); ++p) b.pairs.fs[p] = Q * a.pairs.fs[p];
     for (int step = 0; step < 10; ++step) {

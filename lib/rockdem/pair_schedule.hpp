@@ -1,0 +1,44 @@
+// pair_schedule.hpp: which pairs the step loop evaluates, in which order, and what it keeps
+// between steps to go faster: chosen at every contact search (simulation.cpp), it changes no
+// physics and no bit of a result (MODEL.md, "Contact detection").
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "state.hpp"
+
+namespace rockdem {
+
+struct PairSchedule {
+  // The contact search: positions at the last one, the skin its candidates reach beyond
+  // contact, and how many there have been.
+  Array<Vec3> u_at_search;
+  double skin = 0.0;  // m
+  long searches = 0;
+  // The pairs evaluated, slot by slot, chosen at every contact search: block by block of 1024
+  // pairs, its intact bonds, its unbonded pairs touching at the search, then those apart, each
+  // in pair order, without the idle pairs (unbonded, no force stored, and further than
+  // 2 r0 + skin apart at the search, so apart until the next one: their law gives zero).
+  // Kept in checkpoints, so a resumed run sums in the same order (MODEL.md).
+  std::vector<int> eval_pair;
+  // from eval_pair (rebuild_pair_lists()): the elements of each slot, and per chunk of slots
+  // whether they hold consecutive pairs p, p + 1, ...
+  std::vector<int> eval_i, eval_j;
+  std::vector<char> eval_consecutive;
+  // gather lists: element e's pairs but the idle ones (whose records are zero), in ascending
+  // pair order, cut into runs of one side (the element is i of each pair of the run, or j of
+  // each): runs gather_run_start[e] .. gather_run_start[e + 1]; run r holds the pairs
+  // gather_pair[gather_run_first[r] .. gather_run_first[r + 1]), on side gather_run_side[r]
+  // (0: i, 1: j). Sorted bond lists give an element at most two runs of bonds and two of contacts.
+  std::vector<int> gather_run_start, gather_run_first, gather_pair;
+  std::vector<char> gather_run_side;
+  Array<Vec3> dphi;  // scratch of advance(): phi - phi_prev per element
+  // d = u_j - u_i of the evaluated pairs at the last step, by chunks of kLanes slots (x, y
+  // and z of the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev
+  // again. advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a
+  // state edited between steps is never stepped from stale values; rebuild_pair_lists() drops it.
+  Array<double> last_d;
+  std::uint64_t last_d_key = 0;
+};
+
+}  // namespace rockdem
