@@ -1,7 +1,6 @@
 # The paper's cases, run in full, and checks of their results against the paper (label: cases).
 # One thread each: ctest -j runs A and B side by side with the other tests, and OpenMP threads
-# that spin-wait on a shared core are slow (2 threads each on this 2-core machine: 656 s per
-# case in CI, against 55-61 s with one). The bits do not depend on it.
+# that spin-wait on a core another run shares are many times slower. The bits do not depend on it.
 set(ROCKDEM_CASE_THREADS 1 CACHE STRING "Threads for the case runs under ctest")
 foreach(c a b)
   add_test(NAME case_${c}_run

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 PAPER_E = 2.0e7            # Pa, Table 2
-E_REL_TOL = 0.15           # issue 2: within 15%
+E_REL_TOL = 0.15           # the case's requirement: E within 15% of Table 2's
 PEAK_RANGE = (5.0e4, 2.5e5)  # Pa, "an order of 100 kPa"
 DROP_TO = 0.20             # fraction of the peak
 DROP_WITHIN = 5.0e-4       # strain

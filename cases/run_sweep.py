@@ -71,7 +71,7 @@ def main():
 
     # independent runs side by side: each run's files are its own and its bits do not depend
     # on what else runs; on a 2-core machine two 1-thread runs do ~1.7x the work of one, two
-    # threads of one run ~1.1x (issue 6 note)
+    # threads of one run ~1.1x
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         list(pool.map(run, jobs))
     if not args.no_report:

@@ -533,7 +533,7 @@ def case14():
     Ta, share, n = axial_period(p, p["grid"])
     Tc_small, Tc_paper = chain_axial_period(p, p["grid"][2]), chain_axial_period(p, 37)
     w0 = math.sqrt(p["kn"] / p["m0"])
-    why = (f"requirement (issue 3): the quasi-static regime is a change below 2% when the rate "
+    why = (f"requirement: the quasi-static regime is a change below 2% when the rate "
            f"halves. Derived size of the rate effect (README): the wall keeps loading while the "
            f"failure's unloading wave crosses the block, delta ~ T_a / (2 t_peak) at the rate and "
            f"half that at half the rate; T_a = {Ta*1e3:.2f} ms (lowest excited period of the "
@@ -746,7 +746,7 @@ def case13():
             f"{s['beta'][m]:.4f}, largest beta in the set {b:.4f}; levels down to {1 - tau:.4f} of "
             "the max qualify): an integer")
         qs[f"slope_ratio_{tag}"] = q(1.0, 0.005, 0.0,
-            "requirement (issue 3): 0.5%; expected deviations are far smaller (damping offsets "
+            "requirement: 0.5%; expected deviations are far smaller (damping offsets "
             "are constant in the fit window, wave transients decay in ~0.05 s, geometric "
             "terms O(strain) mostly cancel in the wall force)")
         qs[f"bottom_over_top_static_{tag}"] = q(1.0, 1e-9, 0.0,

@@ -207,7 +207,7 @@ inline Record load_record(const PairForce* r) {
 #pragma GCC diagnostic push  // GCC 12's masked intrinsics, as at gather_lanes() below
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// AVX-512: 20 permutes (24 as a butterfly made the pair loop 8% slower)
+// AVX-512: 20 permutes (fewer than the 24 of a butterfly)
 inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneV& m) {
   // x y z 0 of lanes 2k and 2k + 1 in h[k]
   const auto halves = [](const LaneV& v, __m512d h[4]) {
@@ -282,8 +282,8 @@ inline void max_into(double& m, const LaneS& x) {
 
 // v[idx[l]] in lane l. With AVX-512: each vector's x y z as one masked 256-bit load (the
 // fourth double is not read), two per 512-bit register, then x and y, and z, picked out by
-// permutes: 8 loads and 11 shuffles per kLanes vectors. (With GCC's own code, a load per
-// double, the step loop is 2-9% slower; with AVX-512's gather instruction 17% slower.)
+// permutes: 8 loads and 11 shuffles per kLanes vectors, fewer instructions than GCC's own
+// code (a load per double) and faster than AVX-512's gather instruction.
 #if defined(__AVX512F__)
 // GCC 12's headers pass an undefined vector to the masked builtins behind these intrinsics,
 // which -Wuninitialized reports at the call site

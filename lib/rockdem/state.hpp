@@ -17,8 +17,8 @@ namespace rockdem {
 using Vec3 = Eigen::Vector3d;
 
 // Storage of the arrays the step loop moves a register's worth at a time: 64-byte aligned, so
-// that a chunk of kLanes elements or pairs never straddles two cache lines (3% faster than
-// malloc's 16-byte alignment, which varies from run to run).
+// that a chunk of kLanes elements or pairs never straddles two cache lines (malloc's 16-byte
+// alignment varies from run to run, and the loop's speed with it).
 template <class T>
 struct CacheAligned {
   using value_type = T;

@@ -1,4 +1,4 @@
-// Properties of the step loop over small random clusters (issue 4: 1, 2, 3, 5, 6, 7, 9).
+// Properties of the step loop over small random clusters.
 // Clusters are fcc blocks of 2..4 sites per axis, jittered, all touching pairs bonded, moving
 // with random velocities and spins, no walls (generators.hpp). A failure prints the shrunk
 // Cluster; RC_PARAMS="seed=..." reproduces it.
@@ -58,7 +58,7 @@ double max_pair_force(const Simulation& s) {
 // 1 (in the loop). Action and reaction through the gather: for a two-element system the
 // force on j is exactly minus the force on i, the moments are the same vector, and both are
 // what pair_law gives for that geometry (exact: the gather adds the same numbers).
-TEST_CASE("property 1: the step loop applies equal and opposite forces and equal moments") {
+TEST_CASE("the step loop applies equal and opposite forces and equal moments") {
   rc::prop("two elements", [] {
     const PairCase p = *pair_case(false);
     CaseConfig cfg;
@@ -92,7 +92,7 @@ TEST_CASE("property 1: the step loop applies equal and opposite forces and equal
 // 1 (every pair, over steps). The step loop gives every pair exactly what pair_law gives for
 // d = u_j - u_i and d' = u_prev_j - u_prev_i, also when the state is edited between steps
 // (advance() keeps each pair's d for the next step's d', and must notice that u_prev moved).
-TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also after u_prev is edited") {
+TEST_CASE("every pair gets pair_law's forces from u and u_prev, also after u_prev is edited") {
   rc::prop("random cluster, edits between steps", [] {
     ClusterSpec spec;
     spec.speed = 0.02;
@@ -139,7 +139,7 @@ TEST_CASE("property 1: every pair gets pair_law's forces from u and u_prev, also
 // velocities, forces, moments, pair states and histories, bit for bit (exact: the pairs left
 // out add +0, and a sum that starts at +0 is never -0). Only the viscous ledger may differ in
 // its last bits (its terms are summed in slot order).
-TEST_CASE("property 1: leaving out the idle pairs changes no force, position or pair state") {
+TEST_CASE("leaving out the idle pairs changes no force, position or pair state") {
   rc::prop("cluster blown apart", [] {
     ClusterSpec spec;
     spec.weak = 0.01;  // every bond breaks within a few steps
@@ -178,7 +178,7 @@ TEST_CASE("property 1: leaving out the idle pairs changes no force, position or 
   });
 }
 
-// 2. Momentum of an isolated cluster, 20 steps, every reading for linear momentum:
+// Momentum of an isolated cluster, 20 steps, every reading for linear momentum:
 //   linear: |P(t + dt) - P(t)| <= 64 eps (sum m0 |v| + dt * 2 sum_pairs |f|)  (the pair forces
 //   cancel exactly in exact arithmetic; only the summation order of the gather rounds);
 //   angular (contact_point reading only; the other two leave eq. 19's moment unopposed by
@@ -186,7 +186,7 @@ TEST_CASE("property 1: leaving out the idle pairs changes no force, position or 
 //   arm is r0, the centres are |d|/2 from the contact), so
 //     L(t + dt) - L(t) = dt sum_pairs (2 r0 - |d|) n x f_t        to round-off, and
 //     |L(t + dt) - L(t)| <= dt sum_pairs | |d| - 2 r0 | |f_t|    (O(overlap / r0) of the torques).
-TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its angular momentum to the r0 lever arm") {
+TEST_CASE("an isolated cluster keeps its linear momentum and its angular momentum to the r0 lever arm") {
   rc::prop("random cluster", [] {
     ClusterSpec spec;
     spec.speed = 0.02;
@@ -229,7 +229,7 @@ TEST_CASE("property 2: an isolated cluster keeps its linear momentum and its ang
 
 // 2 (exact case). An unperturbed fcc cluster has every bond at |d| = 2 r0 (to round-off of the
 // sites), so in its first step the lever-arm torque vanishes and L is conserved to round-off.
-TEST_CASE("property 2: angular momentum is conserved to round-off where every pair has |d| = 2 r0") {
+TEST_CASE("angular momentum is conserved to round-off where every pair has |d| = 2 r0") {
   rc::prop("unperturbed cluster", [] {
     ClusterSpec spec;
     spec.jitter = 0.0;
@@ -253,7 +253,7 @@ TEST_CASE("property 2: angular momentum is conserved to round-off where every pa
 // t - dt, velocities, rotation vectors and spins as axial vectors, shear histories) changes no
 // force magnitude over 10 steps, every reading. Tolerance 1e-9 of the largest pair force:
 // round-off of the transformed inputs (|d| differs in the last bits) carried through 10 steps.
-TEST_CASE("property 3a: a rigidly moved and turned cluster feels forces of the same magnitude") {
+TEST_CASE("a rigidly moved and turned cluster feels forces of the same magnitude") {
   rc::prop("random cluster", [] {
     ClusterSpec spec;
     spec.speed = 0.2;
@@ -296,10 +296,10 @@ TEST_CASE("property 3a: a rigidly moved and turned cluster feels forces of the s
 
 // 3b (in the loop). A bonded cluster at rest without history, given a rigid increment over one
 // step (translation dt V, rotation theta = dt W about its centre, every element spun by theta),
-// gets from each pair no more than the lever-arm bound of property 3b of the pair law
+// gets from each pair no more than the lever-arm bound of the pair law's lever-arm property
 // (test_pair_properties.cpp): |fn| <= kn |d| th^2/2, |fs| <= ks (| |d| - 2 r0 | th + |d| th^2),
 // viscous force the same increments over dt. Contact-point reading, kr = 2 r0 ks, hr = hs.
-TEST_CASE("property 3b: a rigid motion increment of a bonded cluster produces no force beyond the r0 lever arm") {
+TEST_CASE("a rigid motion increment of a bonded cluster produces no force beyond the r0 lever arm") {
   rc::prop("random cluster", [] {
     ClusterSpec spec;
     spec.speed = 0.0;
@@ -334,7 +334,7 @@ TEST_CASE("property 3b: a rigid motion increment of a bonded cluster produces no
   });
 }
 
-// 5. Relabelling: elements numbered by a random permutation pi (bonds mapped in their given
+// Relabelling: elements numbered by a random permutation pi (bonds mapped in their given
 // order, so the pair list is in a different order and some pairs have i and j exchanged) give
 // the same trajectory, mapped, over 40 eventful steps (bonds break, contacts form), for the
 // readings contact_point and unbonded_only (relative_rotation is not exchange-symmetric, so its
@@ -342,7 +342,7 @@ TEST_CASE("property 3b: a rigid motion increment of a bonded cluster produces no
 // bit: each element sums its pairs in a different order. Tolerance 1e-10 r0 on positions and
 // 1e-10 rad on rotations: summation round-off (~eps of the forces) carried through 40 steps
 // is many orders of magnitude smaller; any wrong pair or sign is of order the displacement.
-TEST_CASE("property 5: relabelling the elements gives the mapped trajectory") {
+TEST_CASE("relabelling the elements gives the mapped trajectory") {
   rc::prop("random cluster", [] {
     ClusterSpec spec;
     spec.speed = 0.5;
@@ -392,10 +392,10 @@ rc::Gen<Cluster> eventful() {
 }
 }  // namespace
 
-// 6. Friction cap: after every step every unbonded pair (broken bond or contact) has fn >= 0
+// Friction cap: after every step every unbonded pair (broken bond or contact) has fn >= 0
 // (a contact never pulls) and |fs| <= mu fn (eq. 14 scales to exactly mu fn; tolerance 4 eps
 // relative for that scaling).
-TEST_CASE("property 6: every unbonded contact obeys |fs| <= mu fn and fn >= 0 after every step") {
+TEST_CASE("every unbonded contact obeys |fs| <= mu fn and fn >= 0 after every step") {
   rc::prop("eventful cluster", [] {
     const Cluster k = *eventful();
     Simulation s = start(k);
@@ -414,10 +414,10 @@ TEST_CASE("property 6: every unbonded contact obeys |fs| <= mu fn and fn >= 0 af
   });
 }
 
-// 7. Irreversibility: a pair that is not bonded after a step is never bonded again; the intact
+// Irreversibility: a pair that is not bonded after a step is never bonded again; the intact
 // count never grows and falls by exactly the number of break events of the step, each of which
 // names a pair that was bonded before the step and is broken after it.
-TEST_CASE("property 7: a broken bond never returns and the intact count never grows") {
+TEST_CASE("a broken bond never returns and the intact count never grows") {
   rc::prop("eventful cluster", [] {
     const Cluster k = *eventful();
     Simulation s = start(k);
@@ -449,7 +449,7 @@ TEST_CASE("property 7: a broken bond never returns and the intact count never gr
 // 9 (in the loop). Mohr-Coulomb in the step loop: after every step each intact bond's stored
 // forces satisfy |fs| < c + mu fn, and each break event's trial forces satisfy
 // |fs| >= c + mu fn, with the bond's own cohesion (the break tests the forces of this step).
-TEST_CASE("property 9: in the step loop a bond survives exactly when its forces are inside the envelope") {
+TEST_CASE("in the step loop a bond survives exactly when its forces are inside the envelope") {
   rc::prop("eventful cluster", [] {
     const Cluster k = *eventful();
     Simulation s = start(k);
@@ -470,13 +470,13 @@ TEST_CASE("property 9: in the step loop a bond survives exactly when its forces 
   });
 }
 
-// 13. Held rotation (model.rotation_constraint, rotation_constraint.hpp) in the step loop, on
+// Held rotation (model.rotation_constraint, rotation_constraint.hpp) in the step loop, on
 // the eventful cluster: after every step each element's counts of intact and broken bonds are
 // those of the pair states (so a restore, which counts them from the states, continues with the
 // same ones); an element held by its counts has omega = 0 and phi(t + dt) = phi(t) exactly; one
 // that is not got the unconstrained update omega + (dt / I0) M from the omega it had (zero
 // where it was held); and no element is held again once released (bonds never heal).
-TEST_CASE("property 13: held elements do not turn, released ones follow eq. (1), as the bond states say") {
+TEST_CASE("held elements do not turn, released ones follow eq. (1), as the bond states say") {
   rc::prop("eventful cluster", [] {
     Cluster k = *eventful();
     const RotationConstraint c = *rc::gen::element(RotationConstraint::held_while_bonded,

@@ -1,4 +1,4 @@
-// Properties of the pair law over random valid pair states (issue 4: 1, 3, 4, 8, 9).
+// Properties of the pair law over random valid pair states.
 // A failure prints the shrunk PairCase; RC_PARAMS="seed=..." reproduces it (generators.hpp).
 #include <rapidcheck/catch.h>
 
@@ -33,10 +33,10 @@ bool near(const Vec3& a, const Vec3& b, double tol) { return (a - b).norm() <= t
 
 }  // namespace
 
-// 1. Action and reaction, eq. (19): the simulation applies f_on_i to i and -f_on_i to j; the
+// Action and reaction, eq. (19): the simulation applies f_on_i to i and -f_on_i to j; the
 // moment is the same vector on both, r0 n x (shear part of the force on i), and it has no
 // component along n. Checked on the law's output for every reading and parameter set.
-TEST_CASE("property 1: moment of a pair is r0 n x shear and the same on i and j") {
+TEST_CASE("moment of a pair is r0 n x shear and the same on i and j") {
   rc::prop("pair law", [] {
     const PairCase p = *pair_case(false);
     const RotationSlip reading = *rotation_reading();
@@ -50,11 +50,11 @@ TEST_CASE("property 1: moment of a pair is r0 n x shear and the same on i and j"
   });
 }
 
-// 3a. Objectivity (frame covariance): rotating every vector of the state by Q (positions,
+// Objectivity (frame covariance): rotating every vector of the state by Q (positions,
 // rotation increments as axial vectors, history) rotates the forces and moment by Q and leaves
 // fn, the state and the ledger terms unchanged. Holds for every reading. Tolerance: round-off
 // of the rotated inputs (force_roundoff); cases within that of the failure envelope discarded.
-TEST_CASE("property 3a: rotating a pair state rotates its forces and keeps their magnitudes") {
+TEST_CASE("rotating a pair state rotates its forces and keeps their magnitudes") {
   rc::prop("pair law", [] {
     const PairCase p = *pair_case(false);
     const RotationSlip reading = *rotation_reading();
@@ -80,7 +80,7 @@ TEST_CASE("property 3a: rotating a pair state rotates its forces and keeps their
   });
 }
 
-// 3b. Objectivity (rigid increment), contact-point reading with the paper's kr = 2 r0 ks and
+// Objectivity (rigid increment), contact-point reading with the paper's kr = 2 r0 ks and
 // hr = hs: if the pair moves as a rigid body during the step (d = R d', dphi_i = dphi_j =
 // theta, R the rotation by theta), the stored forces are only turned, no force is produced.
 // Not exactly: the rotation slip acts at the arm r0 while the pair's centres are |d|/2 from
@@ -92,7 +92,7 @@ TEST_CASE("property 3a: rotating a pair state rotates its forces and keeps their
 //   |fn - fn'| <= kn |d| th^2 / 2,   |fs - R fs'| <= ks (| |d| - 2 r0 | th + |d| th^2) + th^2 |fs'|,
 // and the viscous force by the same increments over dt. At |d| = 2 r0 only the O(th^2) terms
 // remain (one case in five of the generator).
-TEST_CASE("property 3b: a rigid motion increment of a pair produces no force beyond the r0 lever arm") {
+TEST_CASE("a rigid motion increment of a pair produces no force beyond the r0 lever arm") {
   rc::prop("pair law", [] {
     PairCase p = *pair_case(true);
     const Vec3 theta = *vec(1e-2);
@@ -123,12 +123,12 @@ TEST_CASE("property 3b: a rigid motion increment of a pair produces no force bey
   });
 }
 
-// 4. Order of a pair: the law called with i and j exchanged (d -> -d, dphi_i <-> dphi_j,
+// Order of a pair: the law called with i and j exchanged (d -> -d, dphi_i <-> dphi_j,
 // history fs -> -fs, the force on j from i) gives the same fn, state and ledger terms, the
 // opposite force and history, and the same moment. Exact: every operation of the law either
 // commutes with negation or sums the same terms in the same order. Readings contact_point and
 // unbonded_only only; relative_rotation is not exchange-symmetric (next test).
-TEST_CASE("property 4: exchanging i and j gives the same physics - bit for bit") {
+TEST_CASE("exchanging i and j gives the same physics - bit for bit") {
   rc::prop("pair law", [] {
     const PairCase p = *pair_case(false);
     const RotationSlip reading = *rc::gen::element(RotationSlip::contact_point, RotationSlip::unbonded_only);
@@ -180,12 +180,12 @@ TEST_CASE("relative_rotation reading: a rolling contact is not exchange-symmetri
   CHECK((f_cp - f_cp.dot(n) * n).norm() <= 1e-12 * s_ij.norm());
 }
 
-// 8. Dissipation: with the paper's kr = 2 r0 ks and hr = hs (any hn, hs in [0, 1]) the
+// Dissipation: with the paper's kr = 2 r0 ks and hr = hs (any hn, hs in [0, 1]) the
 // dampers of eqs. (15)-(17), (20) do non-positive work on the elements in every step, for
 // every reading: the ledger's viscous term is a_n dn^2/dt + a_s |ds + ds_rot|^2/dt >= 0. For the
 // contact-point reading it is also checked against the work of the viscous force and moment
 // on the elements' own increments (du_j - du_i = d - d', rotations dphi_i, dphi_j).
-TEST_CASE("property 8: viscous work of a pair step is never negative when hs = hr") {
+TEST_CASE("viscous work of a pair step is never negative when hs = hr") {
   rc::prop("pair law", [] {
     const PairCase p = *pair_case(true);
     const RotationSlip reading = *rotation_reading();
@@ -223,11 +223,11 @@ TEST_CASE("eq 20 with hs != hr: the viscous power can be positive - explicit cou
   CHECK(std::abs(r.viscous - expected) <= 1e-6 * std::abs(expected));
 }
 
-// 9. Mohr-Coulomb, eq. (12): a bond survives the step exactly when its updated forces satisfy
+// Mohr-Coulomb, eq. (12): a bond survives the step exactly when its updated forces satisfy
 // |fs| < c + mu fn; when it fails, the trial forces reported met |fs| >= c + mu fn. The normal
 // force is checked against eq. (7), (10) computed here from the geometry: fn' - kn dn with
 // dn = |d| - d'.d/|d|. Tolerance on fn: round-off of dn times kn.
-TEST_CASE("property 9: a bond survives exactly when its updated forces are inside the envelope") {
+TEST_CASE("a bond survives exactly when its updated forces are inside the envelope") {
   rc::prop("pair law", [] {
     PairCase p = *pair_case(false);
     p.state = PairState::bonded;

@@ -18,11 +18,11 @@ using namespace rockdem;
 using namespace rockdem::prop;
 namespace fs = std::filesystem;
 
-// 10. Contact search: the cell list returns exactly the pairs of the brute-force search, for
+// Contact search: the cell list returns exactly the pairs of the brute-force search, for
 // random clouds (uniform in a box of random aspect, clustered around a few centres, or on a
 // line) and cutoffs from 1e-3 to 2 times the cloud's extent. Exact: both test the same
 // squared distance against the same cutoff.
-TEST_CASE("property 10: the cell list finds exactly the pairs brute force finds") {
+TEST_CASE("the cell list finds exactly the pairs brute force finds") {
   rc::prop("random cloud", [] {
     const int n = *rc::gen::inRange(0, 300);
     const Vec3 box(*log_real(1e-3, 10.0), *log_real(1e-3, 10.0), *log_real(1e-3, 10.0));
@@ -88,7 +88,7 @@ struct TempDir {
 
 }  // namespace
 
-// 11. Determinism: a small case (200 steps, strain rate high enough that bonds break, one
+// Determinism: a small case (200 steps, strain rate high enough that bonds break, one
 // snapshot) run twice with 1 thread, once with 2 and once with 3 gives byte-identical run
 // folders (every file; summary.json less its wall_seconds and threads lines). With 3 threads on
 // this 2-core machine, threads finish their shares at different times and take blocks from
@@ -96,7 +96,7 @@ struct TempDir {
 // (one block of the loop's fixed 1024-pair blocks) or an [8, 8, 10] block (two blocks, so the
 // two threads really split the pairs and the ordered block sums are exercised). Random
 // material, weak bonds and reading; 5 cases (each is three runs; RC_PARAMS max_success caps it).
-TEST_CASE("property 11: the same case run twice and with 1, 2 and 3 threads writes identical files") {
+TEST_CASE("the same case run twice and with 1, 2 and 3 threads writes identical files") {
   auto tiny_case = rc::gen::exec([] {
     CaseConfig c;
     c.name = "determinism";
@@ -244,9 +244,9 @@ rc::Gen<Breakage> breakage() {
 
 }  // namespace
 
-// 12a. Round trip: any valid config written by case_to_toml parses back to the same config,
+// Round trip: any valid config written by case_to_toml parses back to the same config,
 // field by field and exactly (17 significant digits round-trip a double).
-TEST_CASE("property 12: a valid case written and read back is the same case") {
+TEST_CASE("a valid case written and read back is the same case") {
   rc::prop("random valid case", [] {
     const CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());
@@ -254,10 +254,10 @@ TEST_CASE("property 12: a valid case written and read back is the same case") {
   });
 }
 
-// 12b. Rejection: one invalid value in an otherwise valid config is reported by
+// Rejection: one invalid value in an otherwise valid config is reported by
 // validation_errors and by parse_case (the config written and parsed), and both messages
 // name the key.
-TEST_CASE("property 12: an invalid value is rejected with an error naming the key") {
+TEST_CASE("an invalid value is rejected with an error naming the key") {
   rc::prop("random invalid case", [] {
     CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());
@@ -276,8 +276,8 @@ TEST_CASE("property 12: an invalid value is rejected with an error naming the ke
   });
 }
 
-// 12c. A misspelt key (one letter changed) is rejected naming the key as written.
-TEST_CASE("property 12: an unknown key is rejected with an error naming it") {
+// A misspelt key (one letter changed) is rejected naming the key as written.
+TEST_CASE("an unknown key is rejected with an error naming it") {
   rc::prop("random misspelling", [] {
     const CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());
@@ -301,9 +301,9 @@ TEST_CASE("property 12: an unknown key is rejected with an error naming it") {
   });
 }
 
-// 12d. The documented ranges are the accepted ones: a valid case with one key set to a closed
+// The documented ranges are the accepted ones: a valid case with one key set to a closed
 // bound of its range, or to a value inside it, is accepted.
-TEST_CASE("property 12: every value within its documented range is accepted") {
+TEST_CASE("every value within its documented range is accepted") {
   rc::prop("random key at or inside its range", [] {
     CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());
@@ -322,9 +322,9 @@ TEST_CASE("property 12: every value within its documented range is accepted") {
   });
 }
 
-// 12e. A name that is not a plain file name (a path, "..", a control character, too long)
+// A name that is not a plain file name (a path, "..", a control character, too long)
 // is refused naming the key: it builds the default run folder runs/<name>.
-TEST_CASE("property 12: a case name that is not a plain file name is refused") {
+TEST_CASE("a case name that is not a plain file name is refused") {
   rc::prop("random bad name", [] {
     CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());

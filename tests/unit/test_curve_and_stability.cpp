@@ -172,7 +172,7 @@ TEST_CASE("stability bound is sharp for a damped block run: 0.98 x stays bounded
   const double above = energy_growth(cfg, b, 600);
   CHECK(above > 1e6);
   INFO("damped bound " << bound << " s");
-  // the undamped 2 / w_max, the kind of bound the check used before, accepts this blow-up
+  // the undamped 2 / w_max, a bound that leaves the dampers out, accepts this blow-up
   CHECK(1.05 * bound < stability_bound(b.positions, b.bonds, cfg.material, cfg.walls, {}).undamped_dt);
 
   // unequal dampers: w_max and c_max on different modes, so the bound is safe (not sharp)

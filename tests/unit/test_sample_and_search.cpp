@@ -18,7 +18,7 @@ TEST_CASE("the paper's block: 4163 elements - 22372 bonds - all at 2 r0", "[samp
   const double r0 = 0.05;
   const FccBlock b = fcc_block({15, 15, 37}, r0);
   CHECK(b.positions.size() == 4163);  // paper, Table 2
-  CHECK(b.bonds.size() == 22372);     // issue 2: all touching pairs
+  CHECK(b.bonds.size() == 22372);     // the paper: every touching pair bonded
   for (const auto& [i, j] : b.bonds) {
     REQUIRE(i < j);
     REQUIRE(std::abs((b.positions[j] - b.positions[i]).norm() - 2 * r0) < 1e-14);
