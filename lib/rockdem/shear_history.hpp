@@ -3,8 +3,9 @@
 // The paper accumulates f_s (eq. 11) without saying in which frame. Adding increments to a
 // vector that stays fixed in space while the pair turns would leave a normal component in
 // f_s and make forces depend on rigid rotations. Before each increment the stored f_s is
-// therefore turned with the pair, by two exact rotations (magnitude kept to round-off):
-//   1. the smallest rotation taking n' = d'/|d'| to n = d/|d|   (Rodrigues, axis n' x n);
+// therefore turned with the pair, by two rotations:
+//   1. the smallest rotation taking n' = d'/|d'| to n = d/|d|, exact (Rodrigues, axis n' x n;
+//      magnitude kept to round-off);
 //   2. a twist about n by the mean spin of the two elements, t = (dphi_i + dphi_j).n / 2,
 //      to second order, f (1 - t^2/2) + t n x f: the angle is right to O(t^3) and the
 //      magnitude to O(t^4) (t ~ 1e-6 rad per step here), with no trigonometric call.
