@@ -31,8 +31,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "rockdem/checkpoint.hpp"
-#include "rockdem/simulation.hpp"
+#include "rockdem/io/checkpoint.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace {
 

@@ -14,12 +14,12 @@
 #include <new>
 
 #include "bench.hpp"
-#include "rockdem/case_file.hpp"
-#include "rockdem/resources.hpp"
-#include "rockdem/run.hpp"
-#include "rockdem/run_folder.hpp"
-#include "rockdem/stability.hpp"
-#include "rockdem/version.hpp"
+#include "rockdem/io/case_file.hpp"
+#include "rockdem/io/resources.hpp"
+#include "rockdem/io/run.hpp"
+#include "rockdem/io/run_folder.hpp"
+#include "rockdem/kernel/stability.hpp"
+#include "rockdem/io/version.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "rockdem/case_file.hpp"
+#include "rockdem/io/case_file.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -1,7 +1,7 @@
-#include "rockdem/checkpoint.hpp"
+#include "rockdem/io/checkpoint.hpp"
 
-#include "rockdem/case_file.hpp"
-#include "rockdem/digest.hpp"
+#include "rockdem/io/case_file.hpp"
+#include "rockdem/io/digest.hpp"
 
 #include <filesystem>
 #include <fstream>

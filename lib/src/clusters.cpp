@@ -1,4 +1,4 @@
-#include "rockdem/clusters.hpp"
+#include "rockdem/analysis/clusters.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -1,4 +1,4 @@
-#include "rockdem/contact_search.hpp"
+#include "rockdem/kernel/contact_search.hpp"
 
 #include <omp.h>
 

@@ -1,4 +1,4 @@
-#include "rockdem/curve_analysis.hpp"
+#include "rockdem/analysis/curve_analysis.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "rockdem/digest.hpp"
+#include "rockdem/io/digest.hpp"
 
 #include <xxhash.h>
 

@@ -1,4 +1,4 @@
-#include "rockdem/output.hpp"
+#include "rockdem/io/output.hpp"
 
 #include <cerrno>
 #include <charconv>
@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "rockdem/clusters.hpp"
-#include "rockdem/version.hpp"
+#include "rockdem/analysis/clusters.hpp"
+#include "rockdem/io/version.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "rockdem/resources.hpp"
+#include "rockdem/io/resources.hpp"
 
 #include <algorithm>
 #include <cstdio>

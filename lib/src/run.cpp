@@ -1,4 +1,4 @@
-#include "rockdem/run.hpp"
+#include "rockdem/io/run.hpp"
 
 #include <omp.h>
 
@@ -10,10 +10,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "rockdem/checkpoint.hpp"
-#include "rockdem/output.hpp"
-#include "rockdem/run_writer.hpp"
-#include "rockdem/simulation.hpp"
+#include "rockdem/io/checkpoint.hpp"
+#include "rockdem/io/output.hpp"
+#include "rockdem/io/run_writer.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
 

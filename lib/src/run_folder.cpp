@@ -1,4 +1,4 @@
-#include "rockdem/run_folder.hpp"
+#include "rockdem/io/run_folder.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -1,4 +1,4 @@
-#include "rockdem/run_writer.hpp"
+#include "rockdem/io/run_writer.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "rockdem/case_file.hpp"
-#include "rockdem/curve_analysis.hpp"
-#include "rockdem/digest.hpp"
-#include "rockdem/stability.hpp"
-#include "rockdem/version.hpp"
+#include "rockdem/io/case_file.hpp"
+#include "rockdem/analysis/curve_analysis.hpp"
+#include "rockdem/io/digest.hpp"
+#include "rockdem/kernel/stability.hpp"
+#include "rockdem/io/version.hpp"
 
 namespace rockdem {
 

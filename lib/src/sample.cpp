@@ -1,4 +1,4 @@
-#include "rockdem/sample.hpp"
+#include "rockdem/kernel/sample.hpp"
 
 #include <gsl/gsl_rng.h>
 

@@ -1,4 +1,4 @@
-#include "rockdem/simulation.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 #include <omp.h>
 
@@ -9,13 +9,13 @@
 #include <cstring>
 #include <type_traits>
 
-#include "rockdem/contact_search.hpp"
-#include "rockdem/lanes.hpp"
-#include "rockdem/leapfrog.hpp"
-#include "rockdem/pair_law.hpp"
-#include "rockdem/rotation_constraint.hpp"
-#include "rockdem/sample.hpp"
-#include "rockdem/wall_law.hpp"
+#include "rockdem/kernel/contact_search.hpp"
+#include "rockdem/kernel/lanes.hpp"
+#include "rockdem/laws/leapfrog.hpp"
+#include "rockdem/laws/pair_law.hpp"
+#include "rockdem/laws/rotation_constraint.hpp"
+#include "rockdem/kernel/sample.hpp"
+#include "rockdem/laws/wall_law.hpp"
 
 namespace rockdem {
 

@@ -1,11 +1,11 @@
-#include "rockdem/stability.hpp"
+#include "rockdem/kernel/stability.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-#include "rockdem/sample.hpp"
+#include "rockdem/kernel/sample.hpp"
 
 namespace rockdem {
 

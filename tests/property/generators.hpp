@@ -18,12 +18,12 @@
 #include <utility>
 #include <vector>
 
-#include "rockdem/case_config.hpp"
-#include "rockdem/case_file.hpp"
-#include "rockdem/sample.hpp"
-#include "rockdem/simulation.hpp"
-#include "rockdem/stability.hpp"
-#include "rockdem/state.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/io/case_file.hpp"
+#include "rockdem/kernel/sample.hpp"
+#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/kernel/stability.hpp"
+#include "rockdem/kernel/state.hpp"
 
 namespace rockdem::prop {
 

@@ -10,8 +10,8 @@
 #include <numeric>
 
 #include "generators.hpp"
-#include "rockdem/pair_law.hpp"
-#include "rockdem/rotation_constraint.hpp"
+#include "rockdem/laws/pair_law.hpp"
+#include "rockdem/laws/rotation_constraint.hpp"
 
 using namespace rockdem;
 using namespace rockdem::prop;

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "generators.hpp"
-#include "rockdem/pair_law.hpp"
+#include "rockdem/laws/pair_law.hpp"
 
 using namespace rockdem;
 using namespace rockdem::prop;

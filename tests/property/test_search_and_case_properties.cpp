@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "generators.hpp"
-#include "rockdem/case_file.hpp"
-#include "rockdem/contact_search.hpp"
-#include "rockdem/run.hpp"
+#include "rockdem/io/case_file.hpp"
+#include "rockdem/kernel/contact_search.hpp"
+#include "rockdem/io/run.hpp"
 
 using namespace rockdem;
 using namespace rockdem::prop;

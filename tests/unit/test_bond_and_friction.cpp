@@ -1,8 +1,8 @@
 // Eqs. (7)-(14): increments, the Mohr-Coulomb envelope and the Coulomb slip.
 #include <catch2/catch.hpp>
 
-#include "rockdem/bond_law.hpp"
-#include "rockdem/friction_law.hpp"
+#include "rockdem/laws/bond_law.hpp"
+#include "rockdem/laws/friction_law.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::WithinRel;

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "rockdem/case_file.hpp"
+#include "rockdem/io/case_file.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::Contains;

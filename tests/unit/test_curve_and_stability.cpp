@@ -6,10 +6,10 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "rockdem/curve_analysis.hpp"
-#include "rockdem/sample.hpp"
-#include "rockdem/simulation.hpp"
-#include "rockdem/stability.hpp"
+#include "rockdem/analysis/curve_analysis.hpp"
+#include "rockdem/kernel/sample.hpp"
+#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/kernel/stability.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::WithinRel;

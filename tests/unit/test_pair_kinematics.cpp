@@ -1,7 +1,7 @@
 // Eqs. (2)-(6): increments of hand-built pair motions against their closed forms.
 #include <catch2/catch.hpp>
 
-#include "rockdem/pair_kinematics.hpp"
+#include "rockdem/laws/pair_kinematics.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::WithinAbs;

@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "rockdem/leapfrog.hpp"
-#include "rockdem/pair_law.hpp"
+#include "rockdem/laws/leapfrog.hpp"
+#include "rockdem/laws/pair_law.hpp"
 
 using namespace rockdem;
 

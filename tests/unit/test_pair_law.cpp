@@ -1,7 +1,7 @@
 // The composed pair law: failure, fall-back to friction, no pull, moments (eq. 19).
 #include <catch2/catch.hpp>
 
-#include "rockdem/pair_law.hpp"
+#include "rockdem/laws/pair_law.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::WithinRel;

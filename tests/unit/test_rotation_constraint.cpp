@@ -3,8 +3,8 @@
 // "After breaking connections, the elements are allowed to rotate freely".
 #include <catch2/catch.hpp>
 
-#include "rockdem/rotation_constraint.hpp"
-#include "rockdem/simulation.hpp"
+#include "rockdem/laws/rotation_constraint.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 using namespace rockdem;
 

@@ -7,10 +7,10 @@
 #include <cstring>
 #include <random>
 
-#include "rockdem/clusters.hpp"
-#include "rockdem/contact_search.hpp"
-#include "rockdem/sample.hpp"
-#include "rockdem/simulation.hpp"
+#include "rockdem/analysis/clusters.hpp"
+#include "rockdem/kernel/contact_search.hpp"
+#include "rockdem/kernel/sample.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 using namespace rockdem;
 

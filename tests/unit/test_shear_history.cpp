@@ -1,7 +1,7 @@
 // The shear history turns with the pair: exact rotations, magnitude kept.
 #include <catch2/catch.hpp>
 
-#include "rockdem/shear_history.hpp"
+#include "rockdem/laws/shear_history.hpp"
 
 using namespace rockdem;
 

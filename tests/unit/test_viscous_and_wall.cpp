@@ -1,8 +1,8 @@
 // Eqs. (15)-(17), (20) and the wall contact on hand-built inputs.
 #include <catch2/catch.hpp>
 
-#include "rockdem/viscous_law.hpp"
-#include "rockdem/wall_law.hpp"
+#include "rockdem/laws/viscous_law.hpp"
+#include "rockdem/laws/wall_law.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::WithinRel;

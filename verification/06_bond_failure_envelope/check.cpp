@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/pair_law.hpp"
+#include "rockdem/laws/pair_law.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

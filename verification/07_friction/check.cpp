@@ -5,8 +5,8 @@
 #include <functional>
 #include <string>
 
-#include "rockdem/pair_law.hpp"
-#include "rockdem/wall_law.hpp"
+#include "rockdem/laws/pair_law.hpp"
+#include "rockdem/laws/wall_law.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/sample.hpp"
-#include "rockdem/stability.hpp"
+#include "rockdem/kernel/sample.hpp"
+#include "rockdem/kernel/stability.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "rockdem/sample.hpp"
+#include "rockdem/kernel/sample.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/sample.hpp"
+#include "rockdem/kernel/sample.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

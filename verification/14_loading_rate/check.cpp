@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "rockdem/sample.hpp"
+#include "rockdem/kernel/sample.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

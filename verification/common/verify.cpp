@@ -172,7 +172,7 @@ rockdem::Simulation make_pair(const rockdem::CaseConfig& cfg, const rockdem::Vec
 }
 }  // namespace verif
 
-#include "rockdem/pair_kinematics.hpp"
+#include "rockdem/laws/pair_kinematics.hpp"
 
 namespace verif {
 void bonds_at_rest_at_t(rockdem::Simulation& sim) {

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/case_config.hpp"
-#include "rockdem/simulation.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace verif {
 

@@ -2,8 +2,8 @@
 // (kr = 2 r0 ks, I0 = 2/5 m0 r0^2) and the case's stability bound.
 #include <cstdio>
 
-#include "rockdem/case_file.hpp"
-#include "rockdem/stability.hpp"
+#include "rockdem/io/case_file.hpp"
+#include "rockdem/kernel/stability.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

@@ -16,11 +16,11 @@
 // broken bonds after fracture), branch 3 when every pair is an intact bond, the energy
 // released when no bond broke.
 #pragma once
-#include "bond_law.hpp"
-#include "friction_law.hpp"
-#include "pair_kinematics.hpp"
-#include "shear_history.hpp"
-#include "viscous_law.hpp"
+#include "rockdem/laws/bond_law.hpp"
+#include "rockdem/laws/friction_law.hpp"
+#include "rockdem/laws/pair_kinematics.hpp"
+#include "rockdem/laws/shear_history.hpp"
+#include "rockdem/laws/viscous_law.hpp"
 
 namespace rockdem {
 

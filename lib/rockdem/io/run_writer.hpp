@@ -6,11 +6,11 @@
 #include <memory>
 #include <string>
 
-#include "case_config.hpp"
-#include "checkpoint.hpp"
-#include "output.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/io/checkpoint.hpp"
+#include "rockdem/io/output.hpp"
+#include "rockdem/io/run.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
 

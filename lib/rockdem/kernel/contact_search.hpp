@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "state.hpp"
+#include "rockdem/kernel/state.hpp"
 
 namespace rockdem {
 

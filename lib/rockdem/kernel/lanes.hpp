@@ -19,7 +19,7 @@
 #include <cstring>
 #include <immintrin.h>
 
-#include "state.hpp"
+#include "rockdem/kernel/state.hpp"
 
 // Only the files built with ROCKDEM_LANE_FLAGS (simulation.cpp and its lane test, CMake) use
 // the lane types, so all of them agree on kLanes; the other files see

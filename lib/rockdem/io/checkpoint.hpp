@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "output.hpp"
-#include "simulation.hpp"
+#include "rockdem/io/output.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
 

@@ -12,7 +12,7 @@
 // one lane. The finiteness check sums squares across components: a NaN or inf anywhere
 // makes its lane's sum NaN either way.
 #pragma once
-#include "lanes.hpp"
+#include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
 

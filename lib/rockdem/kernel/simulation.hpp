@@ -23,9 +23,9 @@
 #include <utility>
 #include <vector>
 
-#include "case_config.hpp"
-#include "pair_schedule.hpp"
-#include "state.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/kernel/pair_schedule.hpp"
+#include "rockdem/kernel/state.hpp"
 
 namespace rockdem {
 

@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-#include "case_config.hpp"
-#include "state.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/kernel/state.hpp"
 
 namespace rockdem {
 

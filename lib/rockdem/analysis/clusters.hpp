@@ -3,7 +3,7 @@
 #pragma once
 #include <vector>
 
-#include "state.hpp"
+#include "rockdem/kernel/state.hpp"
 
 namespace rockdem {
 

@@ -12,7 +12,7 @@
 // Any residual normal component from round-off is removed. (YADE's ScGeom does the same to
 // first order.) One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
-#include "lanes.hpp"
+#include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
 

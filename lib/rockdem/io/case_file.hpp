@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "case_config.hpp"
+#include "rockdem/kernel/case_config.hpp"
 
 namespace rockdem {
 

@@ -10,7 +10,7 @@
 // vanishes with dt (verification/10 derives it).
 // One contact (V = Vec3) or kLanes contacts (V = LaneV), lanes.hpp.
 #pragma once
-#include "lanes.hpp"
+#include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
 

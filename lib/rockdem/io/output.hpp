@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "simulation.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
 

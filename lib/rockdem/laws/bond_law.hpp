@@ -9,8 +9,8 @@
 // Sign convention: fn > 0 in compression (as the paper); fs is the shear force on i from j.
 // One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
-#include "case_config.hpp"
-#include "lanes.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
 

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "case_config.hpp"
-#include "checkpoint.hpp"
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/io/checkpoint.hpp"
 
 namespace rockdem {
 
