@@ -28,6 +28,24 @@ def fresh(name):
     return d
 
 
+def stopped_run(name, step, **changes):
+    """The folder of a small case stopped at `step` (so holding a checkpoint of that step)."""
+    case = small_case(WORK / f"{name}.toml", checkpoint_every="1000", **changes)
+    out = WORK / name
+    r = run("run", case, "--out", out, "--force", "--quiet", "--stop-at-step", step)
+    assert r.returncode == 4, r.stderr
+    return out
+
+
+def copy_of(folder, name, damage=lambda d: None):
+    """A copy of a run folder under WORK, then damaged by `damage`."""
+    d = WORK / name
+    shutil.rmtree(d, ignore_errors=True)
+    shutil.copytree(folder, d)
+    damage(d)
+    return d
+
+
 class Refusal(unittest.TestCase):
     def assert_refused(self, r, *needles):
         self.assertEqual(r.returncode, 2, r.stderr)
@@ -116,17 +134,10 @@ class RefusedResumeChangesNothing(Refusal):
 
     @classmethod
     def setUpClass(cls):
-        cls.case = small_case(WORK / "resume.toml", checkpoint_every="1000")
-        cls.stopped = WORK / "stopped"
-        r = run("run", cls.case, "--out", cls.stopped, "--force", "--quiet", "--stop-at-step", "3500")
-        assert r.returncode == 4, r.stderr
+        cls.stopped = stopped_run("stopped", 3500)
 
     def damaged(self, name, damage):
-        d = WORK / name
-        shutil.rmtree(d, ignore_errors=True)
-        shutil.copytree(self.stopped, d)
-        damage(d)
-        return d
+        return copy_of(self.stopped, name, damage)
 
     def assert_resume_refused(self, d, *needles):
         before = folder_digest(d)
@@ -175,21 +186,12 @@ class CorruptOrForeignCheckpoint(Refusal):
 
     @classmethod
     def setUpClass(cls):
-        cls.case = small_case(WORK / "ckpt.toml", checkpoint_every="1000")
-        cls.stopped = WORK / "ckpt_stopped"
-        r = run("run", cls.case, "--out", cls.stopped, "--force", "--quiet", "--stop-at-step", "3000")
-        assert r.returncode == 4, r.stderr
+        cls.stopped = stopped_run("ckpt_stopped", 3000)
         # the same block with another cohesion: the same sizes, another case
-        cls.other = WORK / "ckpt_other"
-        other = small_case(WORK / "ckpt_other.toml", checkpoint_every="1000", cohesion="6.0")
-        r = run("run", other, "--out", cls.other, "--force", "--quiet", "--stop-at-step", "3000")
-        assert r.returncode == 4, r.stderr
+        cls.other = stopped_run("ckpt_other", 3000, cohesion="6.0")
 
     def copy(self, name):
-        d = WORK / name
-        shutil.rmtree(d, ignore_errors=True)
-        shutil.copytree(self.stopped, d)
-        return d
+        return copy_of(self.stopped, name)
 
     def test_flipped_bytes_in_the_middle_are_refused(self):
         d = self.copy("ckpt_flipped")
