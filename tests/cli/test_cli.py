@@ -168,9 +168,15 @@ class Restart(unittest.TestCase):
     def test_sigterm_checkpoints_and_resumes(self):
         out = WORK / "term"
         case = small_case(WORK / "long.toml", final_strain="0.004")
+        shutil.rmtree(out, ignore_errors=True)
         p = subprocess.Popen([ROCKDEM, "run", str(case), "--out", str(out), "--force", "--quiet"],
                              stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0)
+        # the run has begun stepping (its handlers are in place) once its curve is being written
+        for _ in range(3000):
+            if (out / "stress_strain.csv.part").exists() or p.poll() is not None:
+                break
+            time.sleep(0.01)
+        time.sleep(0.2)
         p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=60)
         if p.returncode == 0:
