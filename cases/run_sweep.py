@@ -7,10 +7,10 @@ energy watchdog or a non-finite state) is not run again, so an interrupted sweep
 where it stopped. Usage:
     /usr/bin/python3 cases/run_sweep.py [--runs runs] [--jobs N] [--threads N] [--skip-expensive] [--only NAME ...]
 Runs go side by side, one per core (--jobs), one thread each (--threads). Measured on this
-2-core machine, one thread per run, two at a time: ~1-1.2 min per case and variant at the
-paper's resolution (~2 min at dt 5e-5 s or rate 5e-4 /s); the sweep without the finer sample
-(27 runs) 14.5 min. The finer sample took 11-16 min per case with 2 threads with the previous
-kernel.
+2-core machine, one thread per run, two at a time, with another job sharing the cores: ~1.7 min
+per case and variant at the paper's resolution (~2.5-3 min at dt 5e-5 s or rate 5e-4 /s); the
+sweep without the finer sample (31 runs) 28 min; the finer sample ~45 min for both cases side by
+side, one thread each.
 """
 import argparse
 import json
