@@ -168,6 +168,7 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
                        "pattern class at the end of the drop.\n")
             out.append(table(["variant", "case", "5%", "20%", "50%", "end of drop", "end", "max rotation (deg)",
                               "class at end of drop"], lrows))
+            out.append("")
 
     # curves per ambiguity
     groups = {}
