@@ -148,7 +148,7 @@ def localisation(run, a):
         which = lo.bond_indices(bonds, len(pos), b["i"].astype(np.int64), b["j"].astype(np.int64))
         dt = float(run.summary.get("time_step_s", 1e-4))
         for label, step in lo.stage_steps(b["step"], a.drop_end_step, int(run.summary["steps"])):
-            m = pattern(run, a, step)
+            m = pattern(run, a, step - 1)  # the breaks before the state at `step`
             out.append((label, run.strain_rate() * dt * step,
                         lo.stage_numbers(pos, bonds, which, b["step"], step, r0), an.classify_pattern(m)))
     _LOCALISATION[key] = out

@@ -189,13 +189,15 @@ STAGE_LABELS = tuple(f"{q:.0%} of breaks" for q in STAGE_FRACTIONS) + ("end of d
 
 
 def stage_steps(break_steps, drop_end_step, final_step):
-    """[(label, step)] of the stages: after the first 5, 20 and 50% of the breaks, at the end of
-    the drop (when known) and at the end of the run."""
+    """[(label, step)] of the stages, each the step count of the state it is (as in
+    stress_strain.csv; a break of breaks.csv's step n happens in the step from n to n + 1):
+    after the first 5, 20 and 50% of the breaks, at the end of the drop (when known) and at
+    the end of the run."""
     s = np.sort(np.asarray(break_steps))
     out = []
     if len(s):
         for label, q in zip(STAGE_LABELS, STAGE_FRACTIONS):
-            out.append((label, int(s[max(0, int(math.ceil(q * len(s))) - 1)])))
+            out.append((label, int(s[max(0, int(math.ceil(q * len(s))) - 1)]) + 1))
     if drop_end_step is not None:
         out.append((STAGE_LABELS[3], int(drop_end_step)))
     out.append((STAGE_LABELS[4], int(final_step)))
@@ -203,9 +205,10 @@ def stage_steps(break_steps, drop_end_step, final_step):
 
 
 def stage_numbers(pos, bonds, bond_of_break, break_steps, step, r0):
-    """Localisation numbers with the breaks up to `step` (see the module's docstring)."""
+    """Localisation numbers of the state after `step` steps, i.e. with the breaks of
+    breaks.csv's steps before it (see the module's docstring)."""
     n = len(pos)
-    sel = (np.asarray(break_steps) <= step) & (bond_of_break >= 0)
+    sel = (np.asarray(break_steps) < step) & (bond_of_break >= 0)
     broken = np.zeros(len(bonds), bool)
     broken[bond_of_break[sel]] = True
     nu, largest = unit_numbers(units(n, bonds, ~broken))

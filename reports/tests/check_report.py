@@ -47,7 +47,7 @@ if len(sys.argv) > 2:
         dt = run.summary["time_step_s"]
         for k, t, e in run.snapshots():
             broken = np.zeros(len(bonds), bool)
-            broken[which[b["step"] <= round(t / dt)]] = True
+            broken[which[b["step"] < round(t / dt)]] = True  # break step n: from n to n + 1
             py = lo.unit_numbers(lo.units(len(pos), bonds, ~broken))[0]
             cpp = len(set(run.elements(k)["unit_id"].tolist()) - {-1})
             if py != cpp:

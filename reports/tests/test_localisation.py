@@ -120,9 +120,10 @@ class FaultBand(unittest.TestCase):
 
 
 class Stages(unittest.TestCase):
-    def test_stage_steps_are_the_steps_of_the_kth_break(self):
+    def test_stage_steps_are_the_states_just_after_the_kth_break(self):
+        # breaks.csv's step n is the step from n to n + 1: the k-th break is in the state n + 1
         s = lo.stage_steps(np.arange(100, 0, -1), drop_end_step=70, final_step=500)
-        self.assertEqual([x[1] for x in s], [5, 20, 50, 70, 500])
+        self.assertEqual([x[1] for x in s], [6, 21, 51, 70, 500])
 
     def test_stage_numbers_on_a_cut_block(self):
         # a [5, 5, 11] block with every bond between its layers 4 and 5 broken: two units, and
@@ -138,7 +139,7 @@ class Stages(unittest.TestCase):
         self.assertEqual(st["band"]["surface"], "plane")
         self.assertLess(st["w50_r0"], 1e-9)  # every midpoint on the plane z = zc
         # a stage before any break: one unit, nothing damaged
-        st0 = lo.stage_numbers(pos, bonds, cut, steps, step=-1, r0=0.05)
+        st0 = lo.stage_numbers(pos, bonds, cut, steps, step=0, r0=0.05)
         self.assertEqual((st0["units"], st0["largest_share"], st0["damage_histogram"][0]), (1, 1.0, 1.0))
 
 
