@@ -8,7 +8,8 @@
 #   options for a quick test of the code path (not the paper's case):
 #   bash cases/run_ensemble.sh --runs /tmp/ens --seeds 2 --grid 5,5,11 --final-strain 0.002 --no-report
 #
-# Each full run takes about 36 s with 2 threads on a 2-core machine (measured 2026-12-13).
+# Each full run takes about 1-2 min with 1 thread on a 2-core machine shared with other jobs
+# (held rotation, measured 2026-12-20).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seeds=10 first=1 threads=2 runs=runs base=cases/case_b.toml rockdem=./build/lib/rockdem
