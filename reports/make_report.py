@@ -10,7 +10,6 @@ from reports/paper_values.json (the paper's stated values, each with its citatio
 import argparse
 import csv
 import datetime
-import html
 import json
 import platform
 import re
@@ -18,6 +17,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import markdown
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
@@ -447,56 +447,19 @@ def provenance(runs):
     for name, r in runs.items():
         p = r.folder / "case.toml"
         if p.exists():
-            out.append(f"\n<details><summary>{name}: case.toml as run</summary>\n\n```toml\n{p.read_text().strip()}\n```\n</details>")
+            out.append(f"\n<details markdown=\"1\"><summary>{name}: case.toml as run</summary>\n\n```toml\n{p.read_text().strip()}\n```\n</details>")
     return "\n".join(out)
 
 
 # ------------------------------------------------------------------------- html
 
-IMG = re.compile(r"^!\[.*\]\((.*)\)$")
-
-
 def md_to_html(md):
-    """Just enough Markdown for this report: headings, tables, images, paragraphs, code."""
-    lines = md.split("\n")
-    out = ["<!doctype html><meta charset='utf-8'><title>rockdem vs Matsuda & Iwase (2002)</title>",
-           "<style>body{font-family:sans-serif;max-width:1200px;margin:auto}table{border-collapse:collapse;font-size:13px}"
-           "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}</style>"]
-    i = 0
-    inline = lambda s: re.sub(r"`([^`]*)`", r"<code>\1</code>", re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", html.escape(s, quote=False)))  # noqa: E731
-    while i < len(lines):
-        ln = lines[i]
-        if ln.startswith("```"):
-            j = i + 1
-            while j < len(lines) and not lines[j].startswith("```"):
-                j += 1
-            out.append("<pre>" + html.escape("\n".join(lines[i + 1:j])) + "</pre>")
-            i = j + 1
-            continue
-        m = re.match(r"^(#+) (.*)", ln)
-        if m:
-            n = len(m.group(1))
-            out.append(f"<h{n}>{inline(m.group(2))}</h{n}>")
-        elif ln.startswith("|"):
-            rows = []
-            while i < len(lines) and lines[i].startswith("|"):
-                if not re.match(r"^\|(---\|)+$", lines[i]):
-                    rows.append([c.strip() for c in lines[i].strip("|").split(" | ")])
-                i += 1
-            out.append("<table>" + "".join(
-                "<tr>" + "".join(f"<{'th' if k == 0 else 'td'}>{inline(c)}</{'th' if k == 0 else 'td'}>" for c in r) + "</tr>"
-                for k, r in enumerate(rows)) + "</table>")
-            continue
-        elif IMG.match(ln.strip()):
-            out.append("<p><img src='" + IMG.match(ln.strip()).group(1) + "'></p>")
-        elif ln.startswith("    "):
-            out.append("<pre>" + html.escape(ln[4:]) + "</pre>")
-        elif ln.startswith("<details>") or ln.startswith("</details>"):
-            out.append(ln.replace("```toml", ""))
-        elif ln.strip():
-            out.append("<p>" + inline(ln) + "</p>")
-        i += 1
-    return "\n".join(out)
+    """The report as one HTML page (Debian's python3-markdown: tables, fenced code, and the
+    case files inside <details markdown="1">)."""
+    body = markdown.markdown(md, extensions=["tables", "fenced_code", "md_in_html"])
+    return ("<!doctype html><meta charset='utf-8'><title>rockdem vs Matsuda & Iwase (2002)</title>\n"
+            "<style>body{font-family:sans-serif;max-width:1200px;margin:auto}table{border-collapse:collapse;"
+            "font-size:13px}td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}</style>\n" + body + "\n")
 
 
 # ------------------------------------------------------------------------- main
