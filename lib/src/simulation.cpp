@@ -383,7 +383,7 @@ static_assert(kLanes <= 8, "kLaneIndex covers every lane");
 // pairs (every chunk until bonds break), else pair by pair.
 template <RotationSlip reading, bool consecutive>
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairKinematics<LaneV>& k,
-                                 const PairConstants& m, double dt, Partial& sum,
+                                 const PairConstants& pc, double dt, Partial& sum,
                                  std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
   const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q], *pair = &s.schedule.eval_pair[q];
@@ -403,8 +403,8 @@ template <RotationSlip reading, bool consecutive>
     fs = gather_lanes(P.fs.data(), pair);
   }
   const PairResult<LaneV> r =
-      pair_law(k, gather_lanes(s.schedule.dphi.data(), i), gather_lanes(s.schedule.dphi.data(), j), bonded,
-               cohesion, fn, fs, m, reading, dt);
+      pair_law(k, {gather_lanes(s.schedule.dphi.data(), i), gather_lanes(s.schedule.dphi.data(), j)},
+               {bonded, cohesion, fn, fs}, pc, reading, dt);
   if constexpr (consecutive) {
     store_lanes(&P.fn[p], r.fn);
     store_lanes(&P.fs[p], r.fs);
@@ -419,7 +419,7 @@ template <RotationSlip reading, bool consecutive>
 // The last `count` < kLanes slots from q, lane by lane (the last lanes repeat a pair), with d'
 // from u_prev.
 template <RotationSlip reading>
-void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double dt,
+void pair_tail(Simulation& s, long q, int count, const PairConstants& pc, double dt,
                Partial& sum, std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
   Pairs& P = s.pairs;
@@ -440,7 +440,7 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& m, double 
     bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
   }
   const PairResult<LaneV> r =
-      pair_law(d, d_prev, dphi_i, dphi_j, bonded, cohesion, fn, fs, m, reading, dt);
+      pair_law(d, d_prev, {dphi_i, dphi_j}, {bonded, cohesion, fn, fs}, pc, reading, dt);
   for (int l = 0; l < count; ++l) {
     P.fn[pair[l]] = r.fn[l];
     P.fs[pair[l]] = lane(r.fs, l);
@@ -460,7 +460,7 @@ struct Step {
   Simulation& s;
   StepPhases* phases;
   double called;  // when advance() was called (for phases)
-  PairConstants m;
+  PairConstants pc;
   WallConstants wc;
   Chunk chunk[2];  // by chunk of slots not holding / holding consecutive pairs
   Tail tail;
@@ -488,7 +488,7 @@ struct Step {
                                               : pair_tail<RotationSlip::relative_rotation>;
   }
   Step(Simulation& sim, StepPhases* ph)
-      : s(sim), phases(ph), called(ph ? omp_get_wtime() : 0.0), m(sim.cfg.material),
+      : s(sim), phases(ph), called(ph ? omp_get_wtime() : 0.0), pc(sim.cfg.material),
         wc(sim.cfg.material, sim.cfg.walls),
         chunk{chunk_for<false>(sim.cfg.model.rotation_slip), chunk_for<true>(sim.cfg.model.rotation_slip)},
         tail(tail_for(sim.cfg.model.rotation_slip)), dt(sim.cfg.loading.dt),
@@ -579,11 +579,11 @@ void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& m
       for (long ch = 0; ch < n; ++ch) k[ch] = chunk_kinematics(s, q + (c0 + ch) * kLanes);
       for (long ch = 0; ch < n; ++ch) {
         const long at = q + (c0 + ch) * kLanes;
-        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.m, c.dt, sum, mine);
+        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.pc, c.dt, sum, mine);
       }
     }
     q += full * kLanes;
-    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.m, c.dt, sum, mine);
+    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, sum, mine);
     c.pair_part[blk] = sum;
   });
 }

@@ -78,9 +78,10 @@ TEST_CASE("the step loop applies equal and opposite forces and equal moments") {
     s.pairs.fn[0] = p.fn_prev;
     s.pairs.fs[0] = p.fs_prev;
     const Vec3 d = s.el.u[1] - s.el.u[0], d_prev = s.el.u_prev[1] - s.el.u_prev[0];
-    const PairStep r = pair_law(d, d_prev, s.el.phi[0] - s.el.phi_prev[0], s.el.phi[1] - s.el.phi_prev[1],
-                                p.state, p.cohesion, p.fn_prev, p.fs_prev, cfg.material,
-                                cfg.model.rotation_slip, cfg.loading.dt);
+    const PairStep r =
+        pair_law(d, d_prev, {s.el.phi[0] - s.el.phi_prev[0], s.el.phi[1] - s.el.phi_prev[1]},
+                 {p.state, p.cohesion, p.fn_prev, p.fs_prev}, cfg.material, cfg.model.rotation_slip,
+                 cfg.loading.dt);
     advance(s);
     RC_ASSERT(s.el.force[0] == -s.el.force[1]);
     RC_ASSERT(s.el.moment[0] == s.el.moment[1]);
@@ -114,10 +115,7 @@ TEST_CASE("every pair gets pair_law's forces from u and u_prev, also after u_pre
       std::vector<PairStep> want;
       for (std::size_t p = 0; p < before.size(); ++p) {
         const int i = before.i[p], j = before.j[p];
-        want.push_back(pair_law(s.el.u[j] - s.el.u[i], s.el.u_prev[j] - s.el.u_prev[i],
-                                s.el.phi[i] - s.el.phi_prev[i], s.el.phi[j] - s.el.phi_prev[j],
-                                before.state[p], before.cohesion[p], before.fn[p], before.fs[p],
-                                cfg.material, cfg.model.rotation_slip, cfg.loading.dt));
+        want.push_back(pair_law(s.el.u[j] - s.el.u[i], s.el.u_prev[j] - s.el.u_prev[i], {s.el.phi[i] - s.el.phi_prev[i], s.el.phi[j] - s.el.phi_prev[j]}, {before.state[p], before.cohesion[p], before.fn[p], before.fs[p]}, cfg.material, cfg.model.rotation_slip, cfg.loading.dt));
       }
       advance(s);
       RC_PRE(s.schedule.searches == searches);  // the pair list is the one the forces were computed for

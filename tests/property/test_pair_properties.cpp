@@ -15,7 +15,7 @@ namespace {
 constexpr double eps = std::numeric_limits<double>::epsilon();
 
 PairStep run(const PairCase& p, RotationSlip reading) {
-  return pair_law(p.d, p.d_prev, p.dphi_i, p.dphi_j, p.state, p.cohesion, p.fn_prev, p.fs_prev,
+  return pair_law(p.d, p.d_prev, {p.dphi_i, p.dphi_j}, {p.state, p.cohesion, p.fn_prev, p.fs_prev},
                   p.m, reading, p.dt);
 }
 
@@ -162,7 +162,7 @@ TEST_CASE("relative_rotation reading: a rolling contact is not exchange-symmetri
   const double a = 2.0 * m.r0 - 1e-4;  // overlapping contact
   const Vec3 d(a, 0, 0), w(0, 0, 1e-4);
   auto force_on_i = [&](const Vec3& dd, const Vec3& wi, const Vec3& wj) {
-    return pair_law(dd, dd, wi, wj, PairState::contact, 0.0, 0.0, Vec3::Zero(), m,
+    return pair_law(dd, dd, {wi, wj}, {PairState::contact, 0.0, 0.0, Vec3::Zero()}, m,
                     RotationSlip::relative_rotation, 1e-4)
         .f_on_i;
   };
@@ -174,7 +174,7 @@ TEST_CASE("relative_rotation reading: a rolling contact is not exchange-symmetri
   CHECK(s_ij.norm() > 0.0);
   CHECK((s_ij - s_ji).norm() <= 1e-12 * s_ij.norm());
   // the contact-point reading on the same motion: rolling moves no contact point, no shear
-  const Vec3 f_cp = pair_law(d, d, w, -w, PairState::contact, 0.0, 0.0, Vec3::Zero(), m,
+  const Vec3 f_cp = pair_law(d, d, {w, -w}, {PairState::contact, 0.0, 0.0, Vec3::Zero()}, m,
                              RotationSlip::contact_point, 1e-4)
                         .f_on_i;
   CHECK((f_cp - f_cp.dot(n) * n).norm() <= 1e-12 * s_ij.norm());
@@ -216,8 +216,7 @@ TEST_CASE("eq 20 with hs != hr: the viscous power can be positive - explicit cou
   const Vec3 dphi(0, 0, w);  // both elements spin about z: ds_rot = -r0 (2 w z) x x = -2 r0 w y
   const Vec3 ds_rot(0, -2.0 * m.r0 * w, 0), ds = -2.0 * ds_rot;
   const Vec3 d(a, 0, 0);
-  const PairStep r = pair_law(d, d - ds, dphi, dphi, PairState::bonded, 1e9, 0.0, Vec3::Zero(), m,
-                              RotationSlip::contact_point, dt);
+  const PairStep r = pair_law(d, d - ds, {dphi, dphi}, {PairState::bonded, 1e9, 0.0, Vec3::Zero()}, m, RotationSlip::contact_point, dt);
   const double expected = -(m.b() / m.r0) * ds_rot.squaredNorm() / dt;
   CHECK(r.viscous < 0.0);
   CHECK(std::abs(r.viscous - expected) <= 1e-6 * std::abs(expected));

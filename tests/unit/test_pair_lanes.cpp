@@ -57,11 +57,11 @@ TEST_CASE("pair_law on lanes gives the one-pair results bit for bit", "[pair][la
         C[l] = strong ? 1e6 * mat.c : mat.c * (1.0 + U(rng));  // 0 to 2 c: many bonds fail
         BONDED[l] = st[l] == PairState::bonded ? -1 : 0;
       }
-      const PairResult<LaneV> r = pair_law(D, DP, AI, AJ, BONDED, C, FN, FS, m, reading, dt);
+      const PairResult<LaneV> r = pair_law(D, DP, {AI, AJ}, {BONDED, C, FN, FS}, m, reading, dt);
       bool all_intact = true;
       for (int l = 0; l < kLanes; ++l) {
         const PairStep one =
-            pair_law(d[l], dp[l], ai[l], aj[l], st[l], C[l], FN[l], fs[l], m, reading, dt);
+            pair_law(d[l], dp[l], {ai[l], aj[l]}, {st[l], C[l], FN[l], fs[l]}, m, reading, dt);
         bonds += st[l] == PairState::bonded;
         failing += one.broke;
         all_intact = all_intact && st[l] == PairState::bonded && !one.broke;

@@ -11,7 +11,7 @@ const Material mat{};
 const double dt = 1e-4;
 PairStep step(const Vec3& d, const Vec3& dp, PairState st, double fn, const Vec3& fs,
               const Vec3& dphi_i = Vec3::Zero(), const Vec3& dphi_j = Vec3::Zero()) {
-  return pair_law(d, dp, dphi_i, dphi_j, st, mat.c, fn, fs, mat, RotationSlip::contact_point, dt);
+  return pair_law(d, dp, {dphi_i, dphi_j}, {st, mat.c, fn, fs}, mat, RotationSlip::contact_point, dt);
 }
 }  // namespace
 

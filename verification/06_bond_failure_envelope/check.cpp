@@ -27,8 +27,8 @@ struct Drive {
   Vec3 d_prev = Vec3::Zero();
   // one step of the law with j (relative to i) moved to d, no rotations; true on the break
   bool to(const Vec3& d, Break& b) {
-    const rockdem::PairStep r = rockdem::pair_law(d, d_prev, Vec3::Zero(), Vec3::Zero(), state,
-                                                  cohesion, fn, fs, m, reading, dt);
+    const rockdem::PairStep r = rockdem::pair_law(d, d_prev, {Vec3::Zero(), Vec3::Zero()},
+                                                  {state, cohesion, fn, fs}, m, reading, dt);
     state = r.state;
     fn = r.fn;
     fs = r.fs;

@@ -73,8 +73,8 @@ Result run(const std::string& where, const rockdem::CaseConfig& law,
       Vec3 d = d_prev, dphi = Vec3::Zero();
       if (spin) dphi = Vec3(0, 0, ds / (2 * r0));  // both elements: contact slip 2 r0 dphi
       else d = a * Vec3(std::cos(n * ds / a), std::sin(n * ds / a), 0);  // |d| constant
-      const rockdem::PairStep s = rockdem::pair_law(d, d_prev, dphi, dphi, state, 0.0, fn_hist,
-                                                    fs, pc, law.model.rotation_slip, dt);
+      const rockdem::PairStep s = rockdem::pair_law(
+          d, d_prev, {dphi, dphi}, {state, 0.0, fn_hist, fs}, pc, law.model.rotation_slip, dt);
       const Vec3 nrm = d.normalized(), g = d - d_prev;
       const double slip = spin ? 2 * r0 * dphi.norm() : (g - g.dot(nrm) * nrm).norm();
       state = s.state;

@@ -23,9 +23,9 @@ struct ElasticForces {
 template <class V>
 ElasticForces<V> elastic_increment(const ScalarOf<V>& fn_prev, const V& fs_turned,
                                    const ScalarOf<V>& dn, const V& ds, const V& ds_rot,
-                                   const PairConstants& m) {
-  return {fn_prev - m.kn * dn,                               // eqs. (7), (10)
-          fs_turned + m.ks * ds + m.ks_rot * ds_rot};        // eqs. (8), (9), (11)
+                                   const PairConstants& pc) {
+  return {fn_prev - pc.kn * dn,                               // eqs. (7), (10)
+          fs_turned + pc.ks * ds + pc.ks_rot * ds_rot};        // eqs. (8), (9), (11)
 }
 
 template <class V>

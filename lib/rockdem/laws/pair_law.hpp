@@ -26,9 +26,24 @@ namespace rockdem {
 
 // Elastic energy held by a pair's springs, J (the ledger's "stored" term).
 template <class V>
-ScalarOf<V> elastic_energy(const ScalarOf<V>& fn, const V& fs, const PairConstants& m) {
-  return 0.5 * fn * fn / m.kn + 0.5 * dot(fs, fs) / m.ks;
+ScalarOf<V> elastic_energy(const ScalarOf<V>& fn, const V& fs, const PairConstants& pc) {
+  return 0.5 * fn * fn / pc.kn + 0.5 * dot(fs, fs) / pc.ks;
 }
+
+// The two elements' rotation increments of the step, phi(t) - phi(t - dt), rad.
+template <class V>
+struct PairSpins {
+  V dphi_i, dphi_j;
+};
+
+// What a pair carries from t - dt: whether its bond is intact, its cohesion (eq. 12), N, and
+// its stored forces, N (fn compression positive; fs in the tangent plane of n(t - dt)).
+template <class V>
+struct PairHistory {
+  MaskOf<V> bonded;
+  ScalarOf<V> cohesion, fn;
+  V fs;
+};
 
 template <class V>
 struct PairResult {
@@ -49,12 +64,12 @@ struct PairResult {
 // that interact; `rot` is the rotational slip of each pair's branch.
 template <class V>
 void add_viscous_and_moment(PairResult<V>& out, const PairKinematics<V>& k, const V& rot,
-                            const MaskOf<V>& interacting, const PairConstants& m, double dt) {
+                            const MaskOf<V>& interacting, const PairConstants& pc, double dt) {
   using S = ScalarOf<V>;
-  const ViscousForces<V> v = viscous_forces(k.dn, k.ds, rot, k.n, m, dt);
+  const ViscousForces<V> v = viscous_forces(k.dn, k.ds, rot, k.n, pc, dt);
   const V shear = out.fs + v.shear;
   const V force = scale(S(-out.fn), k.n) + v.normal + shear;  // eq. (18), viscous force (20)
-  const V moment = m.r0 * cross(k.n, shear);                   // eqs. (19), (21)
+  const V moment = pc.r0 * cross(k.n, shear);                   // eqs. (19), (21)
   const V slip_total = k.ds + rot;
   const S work = dot(v.normal, V(scale(k.dn, k.n))) + dot(v.shear, slip_total);
   out.f_on_i = select(interacting, force, zero<V>());
@@ -64,13 +79,16 @@ void add_viscous_and_moment(PairResult<V>& out, const PairKinematics<V>& k, cons
 
 // from the kinematics of the step (pair_kinematics(d, d'))
 template <class V>
-PairResult<V> pair_law(
-    const PairKinematics<V>& k, const V& dphi_i, const V& dphi_j, const MaskOf<V>& bonded,
-    const ScalarOf<V>& cohesion, const ScalarOf<V>& fn_prev, const V& fs_prev,
-    const PairConstants& m, RotationSlip reading, double dt) {
+PairResult<V> pair_law(const PairKinematics<V>& k, const PairSpins<V>& spins,
+                       const PairHistory<V>& history, const PairConstants& pc, RotationSlip reading,
+                       double dt) {
   using S = ScalarOf<V>;
   using B = MaskOf<V>;
-  const S overlap = 2.0 * m.r0 - k.dist;
+  const V &dphi_i = spins.dphi_i, &dphi_j = spins.dphi_j;
+  const B& bonded = history.bonded;
+  const S &cohesion = history.cohesion, &fn_prev = history.fn;
+  const V& fs_prev = history.fs;
+  const S overlap = 2.0 * pc.r0 - k.dist;
   const B touching = overlap > 0.0;
   PairResult<V> out;
   if (!any(bonded) && !any(touching)) {  // every pair unbonded and apart: no force, no history
@@ -82,11 +100,11 @@ PairResult<V> pair_law(
   const V spin = dphi_i + dphi_j;
   const S twist = 0.5 * dot(spin, k.n);
   const V fs_turned = rotate_shear_history(fs_prev, k.n_prev, k.n, twist);
-  const V rot_bond = rotational_slip(reading, true, dphi_i, dphi_j, k.n, m.r0);
+  const V rot_bond = rotational_slip(reading, true, dphi_i, dphi_j, k.n, pc.r0);
 
   // 2. an intact bond: eqs. (7)-(12)
-  const ElasticForces<V> e = elastic_increment(fn_prev, fs_turned, k.dn, k.ds, rot_bond, m);
-  const B fails = bond_fails(e.fn, e.fs, cohesion, m.mu);
+  const ElasticForces<V> e = elastic_increment(fn_prev, fs_turned, k.dn, k.ds, rot_bond, pc);
+  const B fails = bond_fails(e.fn, e.fs, cohesion, pc.mu);
   const B broke = bonded && fails;
   const B intact = bonded && !fails;
   out.broke = broke;
@@ -95,36 +113,33 @@ PairResult<V> pair_law(
   if (all(intact)) {  // every pair an intact bond (the usual case): no pair takes branch 3
     out.fn = e.fn;
     out.fs = e.fs;
-    add_viscous_and_moment(out, k, rot_bond, intact, m, dt);
+    add_viscous_and_moment(out, k, rot_bond, intact, pc, dt);
     return out;
   }
   // 3. a contact, or the bond that failed now: eqs. (10), (11), (13), (14)
-  const V rot_contact = rotational_slip(reading, false, dphi_i, dphi_j, k.n, m.r0);
-  const S fn_contact = contact_normal_force(m.kn, overlap);
-  const V trial = fs_turned + m.ks * k.ds + m.ks_rot * rot_contact;  // eq. (11)
-  const Slip<V> slip = coulomb_slip(trial, fn_contact, m.mu, m.ks);   // eqs. (13)-(14)
+  const V rot_contact = rotational_slip(reading, false, dphi_i, dphi_j, k.n, pc.r0);
+  const S fn_contact = contact_normal_force(pc.kn, overlap);
+  const V trial = fs_turned + pc.ks * k.ds + pc.ks_rot * rot_contact;  // eq. (11)
+  const Slip<V> slip = coulomb_slip(trial, fn_contact, pc.mu, pc.ks);   // eqs. (13)-(14)
   const B sliding = !intact && touching;
   out.fn = select(intact, e.fn, select(touching, fn_contact, zero<S>()));
   out.fs = select(intact, e.fs, select(touching, slip.fs, zero<V>()));
   out.friction = select(sliding, slip.dissipated, zero<S>());
   if (any(broke)) {
-    const S lost = elastic_energy(e.fn, e.fs, m) -
-                   select(touching, elastic_energy(fn_contact, trial, m), zero<S>());
+    const S lost = elastic_energy(e.fn, e.fs, pc) -
+                   select(touching, elastic_energy(fn_contact, trial, pc), zero<S>());
     out.released = select(broke, lost, zero<S>());
     out.break_fs = sqrt(dot(e.fs, e.fs));
   }
-  add_viscous_and_moment(out, k, select(intact, rot_bond, rot_contact), intact || touching, m, dt);
+  add_viscous_and_moment(out, k, select(intact, rot_bond, rot_contact), intact || touching, pc, dt);
   return out;
 }
 
-// from d and d' (eqs. 4-5)
-template <class V>
-PairResult<V> pair_law(
-    const V& d, const V& d_prev, const V& dphi_i, const V& dphi_j, const MaskOf<V>& bonded,
-    const ScalarOf<V>& cohesion, const ScalarOf<V>& fn_prev, const V& fs_prev,
-    const PairConstants& m, RotationSlip reading, double dt) {
-  return pair_law(pair_kinematics(d, d_prev), dphi_i, dphi_j, bonded, cohesion, fn_prev, fs_prev,
-                  m, reading, dt);
+// kLanes pairs from d and d' (eqs. 4-5)
+inline PairResult<LaneV> pair_law(const LaneV& d, const LaneV& d_prev, const PairSpins<LaneV>& spins,
+                                  const PairHistory<LaneV>& history, const PairConstants& pc,
+                                  RotationSlip reading, double dt) {
+  return pair_law(pair_kinematics(d, d_prev), spins, history, pc, reading, dt);
 }
 
 // One pair with its state (tests, verification): the law's result and the state after the
@@ -133,13 +148,19 @@ struct PairStep : PairResult<Vec3> {
   PairState state;
 };
 
-inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const Vec3& dphi_i,
-                         const Vec3& dphi_j, PairState state, double cohesion, double fn_prev,
-                         const Vec3& fs_prev, const PairConstants& m, RotationSlip reading,
+// A single pair's history with its state (bonded, broken or contact) in place of the mask.
+struct PairStateHistory {
+  PairState state;
+  double cohesion, fn;
+  Vec3 fs;
+};
+
+inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const PairSpins<Vec3>& spins,
+                         const PairStateHistory& h, const PairConstants& pc, RotationSlip reading,
                          double dt) {
-  PairStep out{pair_law<Vec3>(d, d_prev, dphi_i, dphi_j, state == PairState::bonded, cohesion,
-                              fn_prev, fs_prev, m, reading, dt),
-               state};
+  PairStep out{pair_law<Vec3>(pair_kinematics(d, d_prev), spins,
+                              {h.state == PairState::bonded, h.cohesion, h.fn, h.fs}, pc, reading, dt),
+               h.state};
   if (out.broke)
     out.state = PairState::broken;
   else

@@ -24,10 +24,10 @@ struct ViscousForces {
 
 template <class V>
 ViscousForces<V> viscous_forces(const ScalarOf<V>& dn, const V& ds, const V& ds_rot, const V& n,
-                                const PairConstants& m, double dt) {
+                                const PairConstants& pc, double dt) {
   using S = ScalarOf<V>;
-  return {scale(S(m.an * dn / dt), n),                          // eqs. (15), (20)
-          (m.as * ds + m.b_over_r0 * ds_rot) / dt};             // eqs. (16), (17), (20)
+  return {scale(S(pc.an * dn / dt), n),                          // eqs. (15), (20)
+          (pc.as * ds + pc.b_over_r0 * ds_rot) / dt};             // eqs. (16), (17), (20)
 }
 
 }  // namespace rockdem
