@@ -214,8 +214,10 @@ int run_main(int argc, char** argv) {
   std::error_code ec;
   const bool existed = fs::exists(out_dir, ec);
   if (!existed) fs::create_directories(out_dir, ec);
-  if (ec || access(out_dir.c_str(), W_OK) != 0)
+  if (ec || access(out_dir.c_str(), W_OK) != 0) {
+    if (!existed) fs::remove(out_dir, ec);  // the empty folder this command made, if any
     return bad_input(out_dir + ": cannot create or write the run folder");
+  }
   const rockdem::FolderLock lock(out_dir);  // held until the command ends
   if (!lock.held())
     return bad_input(out_dir + ": in use by another rockdem command (a run still running?)");

@@ -41,9 +41,6 @@ struct StopSignals {
   }
 };
 
-double area_of(const Simulation& s, StressArea a) {
-  return a == StressArea::envelope ? s.ref.area_envelope : s.ref.area_centres;
-}
 
 }  // namespace
 
@@ -126,15 +123,18 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
       }
       out.check_written();
       if (s.step % cfg.output.checkpoint_every == 0 && s.step < steps) out.checkpoint(s, d);
-      const auto now = std::chrono::steady_clock::now();
+      // a line of progress: in a log at every 5% of the steps and at each snapshot, on a
+      // terminal at most once a second
       const bool twentieth = s.step * 20 / steps != (s.step - 1) * 20 / steps;
-      if ((opt.progress == Progress::log && (twentieth || snap)) ||
-          (opt.progress == Progress::terminal && s.step % 500 == 0 && now - last_print > std::chrono::seconds(1))) {
+      const bool due = opt.progress == Progress::log ? twentieth || snap
+                                                     : opt.progress == Progress::terminal && s.step % 500 == 0;
+      const auto now = due ? std::chrono::steady_clock::now() : last_print;
+      if (due && (opt.progress == Progress::log || now - last_print > std::chrono::seconds(1))) {
         last_print = now;
         const double el = std::chrono::duration<double>(now - t0).count();
         const double eta = el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step);
         const Row& r = d.rows.back();
-        const double kpa = r.o.force_top / area_of(s, cfg.model.stress_area) / 1e3;
+        const double kpa = r.o.force_top / stress_area(s, cfg.model.stress_area) / 1e3;
         if (opt.progress == Progress::terminal)
           std::fprintf(stderr, "\rstrain %.5f  stress %8.1f kPa  broken %6ld  eta %5.0f s   ",
                        r.o.strain_wall_gap, kpa, d.broken, eta);

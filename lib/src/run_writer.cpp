@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <tuple>
 
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/analysis/curve_analysis.hpp"
@@ -17,9 +18,6 @@ namespace rockdem {
 
 namespace {
 
-double area_of(const Simulation& s, StressArea a) {
-  return a == StressArea::envelope ? s.ref.area_envelope : s.ref.area_centres;
-}
 
 void csv_header(std::ostream& o, const CaseConfig& cfg) {
   o << "# " << provenance_line(cfg) << "\n"
@@ -30,23 +28,24 @@ void csv_header(std::ostream& o, const CaseConfig& cfg) {
 }
 
 // Everything a resume continues must be as the checkpoint left it; checked before a byte of
-// the folder changes, so that a refused resume leaves the folder as it was.
-void check_resumable(const std::string& dir, const DriverState& d) {
+// the folder changes, so that a refused resume leaves the folder as it was. `hashed` gets
+// each CSV's digest of the bytes the checkpoint covers.
+void check_resumable(const std::string& dir, const DriverState& d, Digest* hashed[2]) {
   const struct {
     const char* name;
     std::uint64_t bytes, digest;
   } csvs[] = {{"stress_strain.csv", d.curve_bytes, d.curve_digest},
               {"breaks.csv", d.breaks_bytes, d.breaks_digest}};
-  for (const auto& c : csvs) {
+  for (int k = 0; k < 2; ++k) {
+    const auto& c = csvs[k];
     const std::string file = AtomicFile::continued_from(dir + "/" + c.name);
-    std::uint64_t digest = 0;
     if (!std::ifstream(file).good())
       throw RunRefused(dir + "/" + c.name + ": missing; the checkpoint continues it from byte " +
                        std::to_string(c.bytes));
-    if (!file_prefix_digest(file, c.bytes, digest))
+    if (!add_file_bytes(file, 0, c.bytes, *hashed[k]))
       throw RunRefused(file + ": shorter than the " + std::to_string(c.bytes) +
                        " bytes the checkpoint says it holds");
-    if (digest != c.digest)
+    if (hashed[k]->value() != c.digest)
       throw RunRefused(file + ": its first " + std::to_string(c.bytes) +
                        " bytes differ from those the checkpoint recorded (edited, or of another run)");
   }
@@ -69,7 +68,7 @@ struct Headline {
 Headline headline(const std::vector<CurveRow>& rows, const Simulation& s, StrainDefinition sd,
                   StressArea sa, long first_break_step) {
   std::vector<double> strain, stress;
-  const double area = area_of(s, sa);
+  const double area = stress_area(s, sa);
   for (const CurveRow& r : rows) {
     strain.push_back(sd == StrainDefinition::wall_gap ? r.o.strain_wall_gap : r.o.strain_end_layers);
     stress.push_back(r.o.force_top / area);
@@ -90,7 +89,10 @@ Headline headline(const std::vector<CurveRow>& rows, const Simulation& s, Strain
 RunWriter::RunWriter(std::string dir, const CaseConfig& cfg, const DriverState& d, bool resume)
     : dir_(std::move(dir)), cfg_(cfg) {
   if (resume) {
-    check_resumable(dir_, d);
+    Digest* hashed[2] = {&curve_hashed_.digest, &breaks_hashed_.digest};
+    check_resumable(dir_, d, hashed);
+    curve_hashed_.bytes = d.curve_bytes;
+    breaks_hashed_.bytes = d.breaks_bytes;
     curve_ = std::make_unique<AtomicFile>(dir_ + "/stress_strain.csv", d.curve_bytes);
     breaks_ = std::make_unique<AtomicFile>(dir_ + "/breaks.csv", d.breaks_bytes);
     return;
@@ -147,9 +149,14 @@ void RunWriter::checkpoint(const Simulation& s, DriverState& d) {
   check_written();
   d.curve_bytes = static_cast<std::uint64_t>(curve_->stream().tellp());
   d.breaks_bytes = static_cast<std::uint64_t>(breaks_->stream().tellp());
-  if (!file_prefix_digest(curve_->temp_path(), d.curve_bytes, d.curve_digest) ||
-      !file_prefix_digest(breaks_->temp_path(), d.breaks_bytes, d.breaks_digest))
-    throw std::runtime_error(dir_ + ": cannot read back the CSVs for the checkpoint");
+  for (auto [file, h, bytes, digest] :
+       {std::tuple{curve_.get(), &curve_hashed_, d.curve_bytes, &d.curve_digest},
+        std::tuple{breaks_.get(), &breaks_hashed_, d.breaks_bytes, &d.breaks_digest}}) {
+    if (!add_file_bytes(file->temp_path(), h->bytes, bytes, h->digest))
+      throw std::runtime_error(file->temp_path() + ": cannot read it back for the checkpoint");
+    h->bytes = bytes;
+    *digest = h->digest.value();
+  }
   write_checkpoint(checkpoint_path(), s, d);
   checkpoint_step_ = s.step;
 }

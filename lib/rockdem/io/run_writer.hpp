@@ -8,6 +8,7 @@
 
 #include "rockdem/kernel/case_config.hpp"
 #include "rockdem/io/checkpoint.hpp"
+#include "rockdem/io/digest.hpp"
 #include "rockdem/io/output.hpp"
 #include "rockdem/io/run.hpp"
 #include "rockdem/kernel/simulation.hpp"
@@ -32,9 +33,16 @@ class RunWriter {
   long checkpoint_step() const { return checkpoint_step_; }  // -1: none in the folder
 
  private:
+  // A CSV's running digest and how many of its bytes it covers: a checkpoint reads back only
+  // the bytes written since the last one.
+  struct Hashed {
+    Digest digest;
+    std::uint64_t bytes = 0;
+  };
   std::string dir_;
   const CaseConfig& cfg_;
   std::unique_ptr<AtomicFile> curve_, breaks_;
+  Hashed curve_hashed_, breaks_hashed_;
   long checkpoint_step_ = -1;
 };
 

@@ -114,6 +114,10 @@ struct Observation {
   double max_rotation_deg;
 };
 Observation observe(const Simulation& sim);
+// The area that divides a wall force into a stress under either definition, m^2.
+inline double stress_area(const Simulation& sim, StressArea a) {
+  return a == StressArea::envelope ? sim.ref.area_envelope : sim.ref.area_centres;
+}
 // Only the two strains of observe() (for the break events of a step)
 struct Strains {
   double wall_gap, end_layers;
