@@ -21,10 +21,21 @@ def q(expected, rel_tol, abs_tol, why):
     return dict(expected=float(expected), rel_tol=rel_tol, abs_tol=abs_tol, why=why)
 
 
+# The case-file key of each symbol above (`rockdem check --keys`): a check builds its
+# configuration from expected.json's "case" entries, the study's own numbers stay "parameters".
+CASE_KEYS = dict(r0="sample.radius", m0="sample.mass", kn="material.kn", ks="material.ks",
+                 kr="material.kr", c="material.cohesion", mu="material.friction",
+                 hn="material.damping_normal", hs="material.damping_shear",
+                 hr="material.damping_rotation", dt="loading.time_step", mu_wall="walls.friction",
+                 wall_factor="walls.stiffness_factor")
+
+
 def write(case, parameters, quantities):
     path = os.path.join(HERE, case, "expected.json")
+    keys = {CASE_KEYS[k]: v for k, v in parameters.items() if k in CASE_KEYS}
+    study = {k: v for k, v in parameters.items() if k not in CASE_KEYS}
     with open(path, "w") as f:
-        json.dump(dict(case=case, parameters=parameters, quantities=quantities), f, indent=2)
+        json.dump({"case": case, "case_keys": keys, "parameters": study, "quantities": quantities}, f, indent=2)
         f.write("\n")
 
 

@@ -46,25 +46,12 @@ int check_time_step(const rockdem::CaseConfig& cfg, const std::string& where, do
 }
 
 // Every key's documented range, as the reader checks it.
+// The key table of the case file (case_file.hpp), as --keys shows it.
 void print_keys() {
-  std::printf("%-28s %-26s %s\n", "key", "range", "meaning");
-  for (const rockdem::KeyRange& k : rockdem::key_ranges())
-    std::printf("%-28s %-26s %s\n", k.key, rockdem::describe(k).c_str(), k.meaning);
-  for (const rockdem::ChoiceKey& k : rockdem::choice_keys()) {
-    std::string words;
-    for (const char* c : k.choices) words += (words.empty() ? "" : " | ") + std::string(c);
-    std::printf("%-28s %-26s %s; one of %s (default %s)\n", k.key, "a word", k.meaning, words.c_str(), k.choices[0]);
-  }
-  std::printf("%-28s %-26s %s\n", "output.snapshot_strains", "[0, final_strain] each",
-              "nominal strains of the VTK snapshots");
-  std::printf("%-28s %-26s %s\n", "output.snapshot_broken", "(0, 1] each",
-              "fractions of broken bonds that also take a snapshot");
-  std::printf("%-28s %-26s %s\n", "sample.grid", "1..100000 each",
-              "fcc sites per axis, at most 1e8 elements and the memory this machine has");
-  std::printf("%-28s %-26s %s\n", "sample.weak_seed", "0..2^63-2", "seed of the weak bonds' draw");
-  std::printf("%-28s %-26s %s\n", "output.sample_every", "1..1000000", "steps between rows of stress_strain.csv");
-  std::printf("%-28s %-26s %s\n", "output.checkpoint_every", "1..1e12", "steps between checkpoints");
-  std::printf("%-28s %-26s %s\n", "name", "1 to 64 of [A-Za-z0-9._+-]", "a plain file name (the default run folder runs/<name>)");
+  std::printf("%-27s %-48s %-16s %s\n", "key", "range", "default", "meaning");
+  for (const rockdem::CaseKey& k : rockdem::case_keys())
+    std::printf("%-27s %-48s %-16s %s\n", k.key, rockdem::describe(k).c_str(), rockdem::default_text(k).c_str(),
+                k.meaning);
 }
 
 }  // namespace

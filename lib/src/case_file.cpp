@@ -18,54 +18,165 @@
 
 namespace rockdem {
 
-const std::vector<ChoiceKey>& choice_keys() {
-  static const std::vector<ChoiceKey> t = {
-      {"model.rotation_slip", {"contact_point", "unbonded_only", "relative_rotation"},
-       "how rotations enter the shear slip (eqs. 6, 9, 11; MODEL.md)"},
-      {"model.rotation_constraint", {"none", "held_while_bonded", "held_until_first_break"},
-       "whether a bonded element rotates (\"constrained rotation\"; MODEL.md)"},
-      {"model.strain_definition", {"wall_gap", "end_layers"},
-       "the strain of the headline numbers (both are recorded)"},
-      {"model.stress_area", {"envelope", "centres"},
-       "the area of the headline stress (both are recorded)"},
+namespace {
+template <class T>
+KeyField at(T& member) {
+  return KeyField(&member);
+}
+}  // namespace
+
+// Dimensional ranges: 1e-6 to 1e6 times the paper's Table 2 value (given in the meaning).
+const std::vector<CaseKey>& case_keys() {
+  using K = KeyType;
+  const double unbounded = 0.0;
+  static const std::vector<CaseKey> t = {
+      {"name", K::name, "", true, unbounded, unbounded, false, false, {},
+       "a plain file name: 1 to 64 of [A-Za-z0-9._+-], not starting with '.' or '-' (the default run folder runs/<name>)",
+       [](CaseConfig& c) { return at(c.name); }},
+      {"sample.grid", K::grid, "", true, 1, 100000, false, false, {},
+       "fcc sites per axis [nx, ny, nz] (sites with even index sum; at most 1e8 elements and the memory this machine has)",
+       [](CaseConfig& c) { return at(c.sample.grid); }},
+      {"sample.radius", K::real, "m", true, 5e-8, 5e4, false, false, {},
+       "element radius r0 (Table 2: 0.05)", [](CaseConfig& c) { return at(c.material.r0); }},
+      {"sample.mass", K::real, "kg", true, 1.12e-6, 1.12e6, false, false, {},
+       "element mass m0 (Table 2: 1.12)", [](CaseConfig& c) { return at(c.material.m0); }},
+      {"sample.weak_fraction", K::real, "", false, 0.0, 1.0, false, false, {},
+       "fraction of bonds whose cohesion is c U[0,1) (case B: 0.01)",
+       [](CaseConfig& c) { return at(c.sample.weak_fraction); }},
+      {"sample.weak_seed", K::integer, "", false, 0, 9e18, false, false, {},
+       "gsl_rng_mt19937 seed of the weak bonds' draw", [](CaseConfig& c) { return at(c.sample.weak_seed); }},
+      {"material.ks", K::real, "N/m", true, 1.0, 1e12, false, false, {},
+       "shear elastic constant (Table 2: 1e6)", [](CaseConfig& c) { return at(c.material.ks); }},
+      {"material.kn", K::real, "N/m", false, 1.0, 1e12, false, false, {},
+       "normal elastic constant (the text: kn = ks)", [](CaseConfig& c) { return at(c.material.kn); },
+       [](const CaseConfig& c) { return c.material.ks; }, "= ks"},
+      {"material.kr", K::real, "N", false, 0.1, 1e11, false, false, {},
+       "rotational elastic constant (the text: kr = 2 r0 ks)", [](CaseConfig& c) { return at(c.material.kr); },
+       [](const CaseConfig& c) { return 2.0 * c.material.r0 * c.material.ks; }, "= 2 radius ks"},
+      {"material.cohesion", K::real, "N", true, 0.0, 1.27e8, false, false, {},
+       "cohesion c (Table 2: 127)", [](CaseConfig& c) { return at(c.material.c); }},
+      {"material.friction", K::real, "", true, 0.0, 10.0, false, false, {},
+       "friction coefficient mu (Table 2: 0.6)", [](CaseConfig& c) { return at(c.material.mu); }},
+      {"material.damping_normal", K::real, "", true, 0.0, 1.0, false, false, {},
+       "normal damping factor hn (Table 2: 0.2)", [](CaseConfig& c) { return at(c.material.hn); }},
+      {"material.damping_shear", K::real, "", true, 0.0, 1.0, false, false, {},
+       "shear damping factor hs (Table 2: 0.2)", [](CaseConfig& c) { return at(c.material.hs); }},
+      {"material.damping_rotation", K::real, "", true, 0.0, 1.0, false, false, {},
+       "rotational damping factor hr (Table 2: 0.2)", [](CaseConfig& c) { return at(c.material.hr); }},
+      {"walls.friction", K::real, "", true, 0.0, 10.0, false, false, {},
+       "wall friction coefficient (the text: that of the elements)", [](CaseConfig& c) { return at(c.walls.mu); }},
+      {"walls.stiffness_factor", K::real, "", false, 1e-6, 1e6, false, false, {},
+       "wall contact stiffness / (kn, ks)", [](CaseConfig& c) { return at(c.walls.stiffness_factor); }},
+      {"loading.strain_rate", K::real, "1/s", true, 1e-9, 1e3, false, false, {},
+       "wall-gap strain rate (Table 2: 1e-3)", [](CaseConfig& c) { return at(c.loading.strain_rate); }},
+      {"loading.final_strain", K::real, "", true, 0.0, 0.5, true, true, {},
+       "strain at which the run ends (the text: 0.010)", [](CaseConfig& c) { return at(c.loading.final_strain); }},
+      {"loading.time_step", K::real, "s", true, 1e-10, 100.0, false, false, {},
+       "time step (Table 2: 1e-4; also below the stability bound)", [](CaseConfig& c) { return at(c.loading.dt); }},
+      {"model.rotation_slip", K::word, "", false, unbounded, unbounded, false, false,
+       {"contact_point", "unbonded_only", "relative_rotation"},
+       "how rotations enter the shear slip (eqs. 6, 9, 11; MODEL.md)",
+       [](CaseConfig& c) { return at(c.model.rotation_slip); }},
+      {"model.rotation_constraint", K::word, "", false, unbounded, unbounded, false, false,
+       {"none", "held_while_bonded", "held_until_first_break"},
+       "whether a bonded element rotates (\"constrained rotation\"; MODEL.md)",
+       [](CaseConfig& c) { return at(c.model.rotation_constraint); }},
+      {"model.strain_definition", K::word, "", false, unbounded, unbounded, false, false,
+       {"wall_gap", "end_layers"}, "the strain of the headline numbers (both are recorded)",
+       [](CaseConfig& c) { return at(c.model.strain_definition); }},
+      {"model.stress_area", K::word, "", false, unbounded, unbounded, false, false, {"envelope", "centres"},
+       "the area of the headline stress (both are recorded)", [](CaseConfig& c) { return at(c.model.stress_area); }},
+      {"output.sample_every", K::integer, "", false, 1, 1e6, false, false, {},
+       "steps between rows of stress_strain.csv", [](CaseConfig& c) { return at(c.output.sample_every); }},
+      {"output.checkpoint_every", K::integer, "", false, 1, 1e12, false, false, {},
+       "steps between checkpoints", [](CaseConfig& c) { return at(c.output.checkpoint_every); }},
+      {"output.snapshot_strains", K::reals, "", false, 0.0, 0.5, false, true, {},
+       "nominal strains of the VTK snapshots (each at most loading.final_strain)",
+       [](CaseConfig& c) { return at(c.output.snapshot_strains); }},
+      {"output.snapshot_broken", K::reals, "", false, 0.0, 1.0, true, false, {},
+       "fractions of broken bonds that also take a snapshot", [](CaseConfig& c) { return at(c.output.snapshot_broken); }},
   };
   return t;
 }
 
+const CaseKey* find_case_key(const std::string& key) {
+  for (const CaseKey& k : case_keys())
+    if (key == k.key) return &k;
+  return nullptr;
+}
+
 namespace {
-const char* choice_name(const char* key, int index) {
-  for (const ChoiceKey& k : choice_keys())
-    if (std::string(k.key) == key) return k.choices.at(static_cast<std::size_t>(index));
-  return "?";
+// The field of a key in a config that is only read.
+KeyField field_of(const CaseKey& k, const CaseConfig& c) { return k.field(const_cast<CaseConfig&>(c)); }
+
+const char* word_of(const char* key, int index) {
+  return find_case_key(key)->words.at(static_cast<std::size_t>(index));
+}
+
+bool in_range(const CaseKey& k, double x) {
+  return (k.lo_open ? x > k.lo : x >= k.lo) && (k.hi_open ? x < k.hi : x <= k.hi);
 }
 }  // namespace
 
-const char* to_string(RotationSlip v) { return choice_name("model.rotation_slip", static_cast<int>(v)); }
+const char* to_string(RotationSlip v) { return word_of("model.rotation_slip", static_cast<int>(v)); }
 const char* to_string(RotationConstraint v) {
-  return choice_name("model.rotation_constraint", static_cast<int>(v));
+  return word_of("model.rotation_constraint", static_cast<int>(v));
 }
 const char* to_string(StrainDefinition v) {
-  return choice_name("model.strain_definition", static_cast<int>(v));
+  return word_of("model.strain_definition", static_cast<int>(v));
 }
-const char* to_string(StressArea v) { return choice_name("model.stress_area", static_cast<int>(v)); }
+const char* to_string(StressArea v) { return word_of("model.stress_area", static_cast<int>(v)); }
+
+double number_of(const CaseKey& k, const CaseConfig& c) {
+  return std::visit(
+      [&](auto* p) -> double {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(*p);
+        else throw CaseError(std::string(k.key) + ": not a number key");
+      },
+      field_of(k, c));
+}
+
+void set_number(CaseConfig& c, const std::string& key, double value) {
+  const CaseKey* k = find_case_key(key);
+  if (!k) throw CaseError(key + ": unknown key");
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_integral_v<T>) {
+          if (!(value == std::floor(value) && in_range(*k, value)))
+            throw CaseError(key + ": must be a whole number in " + describe(*k));
+        }
+        if constexpr (std::is_arithmetic_v<T>) *p = static_cast<T>(value);
+        else throw CaseError(key + ": not a number key");
+      },
+      k->field(c));
+}
 
 namespace {
 
 constexpr std::size_t kMaxCaseBytes = 1u << 20;  // case files are a few kB
 
-// The schema: section -> keys. Keys marked '?' are optional.
-const std::map<std::string, std::vector<std::string>>& schema() {
-  static const std::map<std::string, std::vector<std::string>> s = {
-      {"", {"name"}},
-      {"sample", {"grid", "radius", "mass", "weak_fraction?", "weak_seed?"}},
-      {"material", {"ks", "kn?", "kr?", "cohesion", "friction", "damping_normal",
-                    "damping_shear", "damping_rotation"}},
-      {"walls", {"friction", "stiffness_factor?"}},
-      {"loading", {"strain_rate", "final_strain", "time_step"}},
-      {"model", {"rotation_slip?", "rotation_constraint?", "strain_definition?", "stress_area?"}},
-      {"output", {"sample_every?", "checkpoint_every?", "snapshot_strains?", "snapshot_broken?"}},
-  };
-  return s;
+// The keys of a section of a case file ("" for the top level), and the sections.
+std::vector<std::string> keys_of(const std::string& section) {
+  std::vector<std::string> names;
+  for (const CaseKey& k : case_keys()) {
+    const std::string key = k.key;
+    const auto dot = key.find('.');
+    if ((dot == std::string::npos ? "" : key.substr(0, dot)) == section)
+      names.push_back(dot == std::string::npos ? key : key.substr(dot + 1));
+  }
+  return names;
+}
+std::vector<std::string> sections() {
+  std::vector<std::string> names;
+  for (const CaseKey& k : case_keys()) {
+    const std::string key = k.key;
+    const auto dot = key.find('.');
+    if (dot != std::string::npos && std::find(names.begin(), names.end(), key.substr(0, dot)) == names.end())
+      names.push_back(key.substr(0, dot));
+  }
+  return names;
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -83,16 +194,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-std::string strip(const std::string& key) {
-  return key.back() == '?' ? key.substr(0, key.size() - 1) : key;
-}
-
 std::string suggestion(const std::string& word, const std::vector<std::string>& choices) {
   std::string best;
   std::size_t best_d = 3;  // suggest only close matches
   for (const auto& c : choices) {
-    const std::size_t d = edit_distance(word, strip(c));
-    if (d < best_d) best_d = d, best = strip(c);
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
   }
   return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
@@ -164,60 +271,77 @@ struct Reader {
       fail(v, k, "'" + literal(v) + "' is outside the range of a 64-bit integer");
     return x;
   }
-  double real(const std::string& s, const std::string& k, const double* fallback = nullptr) const {
-    const toml::value* v = find(s, k);
-    if (!v && fallback) return *fallback;
-    return number(v ? *v : need(s, k), full(s, k));
-  }
-  long integer(const std::string& s, const std::string& k, long fallback) const {
-    const toml::value* v = find(s, k);
-    if (!v) return fallback;
-    if (!v->is_integer()) fail(*v, full(s, k), "must be an integer");
-    return static_cast<long>(whole(*v, full(s, k)));
-  }
-  // The index of a choice key's value among its choices (choice_keys()); 0 when absent.
-  int choice(const std::string& key) const {
+  // The value of key k, read into its field of c as its type says; an absent optional key
+  // keeps c's value or takes its derived default.
+  void read(const CaseKey& k, CaseConfig& c) const {
+    const std::string key = k.key;
     const auto dot = key.find('.');
-    const toml::value* v = find(key.substr(0, dot), key.substr(dot + 1));
-    if (!v) return 0;
-    if (!v->is_string()) fail(*v, key, "must be a string");
-    const std::string got = v->as_string().str;
-    for (const ChoiceKey& c : choice_keys()) {
-      if (c.key != key) continue;
-      const std::vector<std::string> allowed(c.choices.begin(), c.choices.end());
-      const auto at = std::find(allowed.begin(), allowed.end(), got);
-      if (at != allowed.end()) return static_cast<int>(at - allowed.begin());
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(*v, key, "unknown value '" + got + "'; one of: " + list + suggestion(got, allowed));
+    const toml::value* v = dot == std::string::npos ? find("", key) : find(key.substr(0, dot), key.substr(dot + 1));
+    if (!v) {
+      if (k.required) throw CaseError(origin + ": " + key + ": required value is missing");
+      if (k.derived) set_number(c, key, k.derived(c));
+      return;
     }
-    fail(*v, key, "not a choice key");
+    std::visit([&](auto* p) { read_into(k, *v, *p); }, k.field(c));
+  }
+  void read_into(const CaseKey& k, const toml::value& v, std::string& out) const {
+    if (!v.is_string()) fail(v, k.key, "must be a string");
+    out = v.as_string().str;
+  }
+  void read_into(const CaseKey& k, const toml::value& v, std::array<int, 3>& out) const {
+    if (!v.is_array() || v.as_array().size() != 3)
+      fail(v, k.key, "must be an array of three integers [nx, ny, nz]");
+    for (int a = 0; a < 3; ++a) out[a] = static_cast<int>(counted(k, v.as_array()[a]));
+  }
+  void read_into(const CaseKey& k, const toml::value& v, double& out) const { out = number(v, k.key); }
+  template <class T, std::enable_if_t<std::is_integral_v<T>, int> = 0>
+  void read_into(const CaseKey& k, const toml::value& v, T& out) const {
+    out = static_cast<T>(counted(k, v));
+  }
+  void read_into(const CaseKey& k, const toml::value& v, std::vector<double>& out) const {
+    if (!v.is_array()) fail(v, k.key, "must be an array of numbers");
+    out.clear();
+    for (const auto& x : v.as_array()) out.push_back(number(x, k.key));
+  }
+  template <class T, std::enable_if_t<std::is_enum_v<T>, int> = 0>
+  void read_into(const CaseKey& k, const toml::value& v, T& out) const {
+    if (!v.is_string()) fail(v, k.key, "must be a string");
+    const std::string got = v.as_string().str;
+    const std::vector<std::string> allowed(k.words.begin(), k.words.end());
+    const auto hit = std::find(allowed.begin(), allowed.end(), got);
+    if (hit != allowed.end()) {
+      out = static_cast<T>(hit - allowed.begin());
+      return;
+    }
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(v, k.key, "unknown value '" + got + "'; one of: " + list + suggestion(got, allowed));
+  }
+  // A whole number within its key's range, checked before it is narrowed to its field.
+  std::int64_t counted(const CaseKey& k, const toml::value& v) const {
+    if (!v.is_integer()) fail(v, k.key, k.type == KeyType::grid ? "must be an array of three integers" : "must be an integer");
+    const std::int64_t x = whole(v, k.key);
+    if (!in_range(k, static_cast<double>(x))) fail(v, k.key, "must be in " + describe(k) + " (got " + std::to_string(x) + ")");
+    return x;
   }
 };
 
 void check_keys(const toml::value& root, const std::string& origin) {
-  const auto& sch = schema();
-  std::vector<std::string> sections;
-  for (const auto& kv : sch)
-    if (!kv.first.empty()) sections.push_back(kv.first);
+  const std::vector<std::string> tables = sections(), top = keys_of("");
   for (const auto& kv : root.as_table()) {
     const std::string& key = kv.first;
     const toml::value& val = kv.second;
-    if (sch.count(key) && !key.empty()) {
+    if (std::find(tables.begin(), tables.end(), key) != tables.end()) {
       if (!val.is_table()) throw CaseError(where(val, origin) + ": " + key + ": must be a table [" + key + "]");
-      const auto& known = sch.at(key);
-      for (const auto& sub : val.as_table()) {
-        const bool ok = std::any_of(known.begin(), known.end(),
-                                    [&](const std::string& k) { return strip(k) == sub.first; });
-        if (!ok)
+      const std::vector<std::string> known = keys_of(key);
+      for (const auto& sub : val.as_table())
+        if (std::find(known.begin(), known.end(), sub.first) == known.end())
           throw CaseError(where(sub.second, origin) + ": " + key + "." + sub.first +
                           ": unknown key" + suggestion(sub.first, known));
-      }
       continue;
     }
-    const auto& top = sch.at("");
     if (std::find(top.begin(), top.end(), key) != top.end()) continue;
-    std::vector<std::string> all = sections;
+    std::vector<std::string> all = tables;
     all.insert(all.end(), top.begin(), top.end());
     throw CaseError(where(val, origin) + ": " + key + ": unknown key" + suggestion(key, all));
   }
@@ -312,67 +436,7 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
   Reader r{root, origin};
   CaseConfig c;
   try {
-    const toml::value& name = r.need("", "name");
-    if (!name.is_string()) r.fail(name, "name", "must be a string");
-    c.name = name.as_string().str;
-
-    const toml::value& grid = r.need("sample", "grid");
-    if (!grid.is_array() || grid.as_array().size() != 3)
-      r.fail(grid, "sample.grid", "must be an array of three integers [nx, ny, nz]");
-    for (int a = 0; a < 3; ++a) {
-      const toml::value& g = grid.as_array()[a];
-      if (!g.is_integer()) r.fail(g, "sample.grid", "must be an array of three integers");
-      const auto gi = r.whole(g, "sample.grid");
-      if (gi < 1 || gi > 100000) r.fail(g, "sample.grid", "each count must be in 1..100000");
-      c.sample.grid[a] = static_cast<int>(gi);
-    }
-    Material& m = c.material;
-    m.r0 = r.real("sample", "radius");
-    m.m0 = r.real("sample", "mass");
-    const double zero = 0.0;
-    c.sample.weak_fraction = r.real("sample", "weak_fraction", &zero);
-    const long seed = r.integer("sample", "weak_seed", 0);
-    if (seed < 0) r.fail(*r.find("sample", "weak_seed"), "sample.weak_seed", "must be >= 0");
-    c.sample.weak_seed = static_cast<std::uint64_t>(seed);
-
-    m.ks = r.real("material", "ks");
-    m.kn = r.real("material", "kn", &m.ks);                 // paper: kn = ks
-    const double kr_paper = 2.0 * m.r0 * m.ks;             // paper: kr = 2 r0 ks
-    m.kr = r.real("material", "kr", &kr_paper);
-    m.c = r.real("material", "cohesion");
-    m.mu = r.real("material", "friction");
-    m.hn = r.real("material", "damping_normal");
-    m.hs = r.real("material", "damping_shear");
-    m.hr = r.real("material", "damping_rotation");
-
-    c.walls.mu = r.real("walls", "friction");
-    const double one = 1.0;
-    c.walls.stiffness_factor = r.real("walls", "stiffness_factor", &one);
-
-    c.loading.strain_rate = r.real("loading", "strain_rate");
-    c.loading.final_strain = r.real("loading", "final_strain");
-    c.loading.dt = r.real("loading", "time_step");
-
-    c.model.rotation_slip = static_cast<RotationSlip>(r.choice("model.rotation_slip"));
-    c.model.rotation_constraint = static_cast<RotationConstraint>(r.choice("model.rotation_constraint"));
-    c.model.strain_definition = static_cast<StrainDefinition>(r.choice("model.strain_definition"));
-    c.model.stress_area = static_cast<StressArea>(r.choice("model.stress_area"));
-
-    const long every = r.integer("output", "sample_every", 10);
-    if (every < 1 || every > 1000000)
-      r.fail(*r.find("output", "sample_every"), "output.sample_every", "must be in 1..1000000");
-    c.output.sample_every = static_cast<int>(every);
-    c.output.checkpoint_every = r.integer("output", "checkpoint_every", 10000);
-    if (c.output.checkpoint_every < 1 || c.output.checkpoint_every > 1000000000000L)
-      r.fail(*r.find("output", "checkpoint_every"), "output.checkpoint_every", "must be in 1..1e12");
-    if (const toml::value* snaps = r.find("output", "snapshot_strains")) {
-      if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_strains", "must be an array of numbers");
-      for (const auto& s : snaps->as_array()) c.output.snapshot_strains.push_back(r.number(s, "output.snapshot_strains"));
-    }
-    if (const toml::value* snaps = r.find("output", "snapshot_broken")) {
-      if (!snaps->is_array()) r.fail(*snaps, "output.snapshot_broken", "must be an array of numbers");
-      for (const auto& s : snaps->as_array()) c.output.snapshot_broken.push_back(r.number(s, "output.snapshot_broken"));
-    }
+    for (const CaseKey& k : case_keys()) r.read(k, c);
   } catch (const toml::exception& e) {
     throw CaseError(origin + ": " + e.what());
   }
@@ -434,52 +498,22 @@ std::string where_key(const std::string& path, const std::vector<std::string>& o
   }
 }
 
-const std::vector<KeyRange>& key_ranges() {
-  // Dimensional values: 1e-6 to 1e6 times the paper's Table 2 value (given in the meaning).
-  static const std::vector<KeyRange> t = {
-      {"sample.radius", "m", 5e-8, 5e4, false, false, "element radius r0 (Table 2: 0.05)",
-       [](const CaseConfig& c) { return c.material.r0; }},
-      {"sample.mass", "kg", 1.12e-6, 1.12e6, false, false, "element mass m0 (Table 2: 1.12)",
-       [](const CaseConfig& c) { return c.material.m0; }},
-      {"sample.weak_fraction", "", 0.0, 1.0, false, false,
-       "fraction of bonds whose cohesion is c U[0,1) (case B: 0.01)",
-       [](const CaseConfig& c) { return c.sample.weak_fraction; }},
-      {"material.ks", "N/m", 1.0, 1e12, false, false, "shear elastic constant (Table 2: 1e6)",
-       [](const CaseConfig& c) { return c.material.ks; }},
-      {"material.kn", "N/m", 1.0, 1e12, false, false, "normal elastic constant (default: ks)",
-       [](const CaseConfig& c) { return c.material.kn; }},
-      {"material.kr", "N", 0.1, 1e11, false, false, "rotational elastic constant (default: 2 r0 ks)",
-       [](const CaseConfig& c) { return c.material.kr; }},
-      {"material.cohesion", "N", 0.0, 1.27e8, false, false, "cohesion c (Table 2: 127)",
-       [](const CaseConfig& c) { return c.material.c; }},
-      {"material.friction", "", 0.0, 10.0, false, false, "friction coefficient mu (Table 2: 0.6)",
-       [](const CaseConfig& c) { return c.material.mu; }},
-      {"material.damping_normal", "", 0.0, 1.0, false, false, "normal damping factor hn (Table 2: 0.2)",
-       [](const CaseConfig& c) { return c.material.hn; }},
-      {"material.damping_shear", "", 0.0, 1.0, false, false, "shear damping factor hs (Table 2: 0.2)",
-       [](const CaseConfig& c) { return c.material.hs; }},
-      {"material.damping_rotation", "", 0.0, 1.0, false, false,
-       "rotational damping factor hr (Table 2: 0.2)", [](const CaseConfig& c) { return c.material.hr; }},
-      {"walls.friction", "", 0.0, 10.0, false, false, "wall friction coefficient (paper: that of the elements)",
-       [](const CaseConfig& c) { return c.walls.mu; }},
-      {"walls.stiffness_factor", "", 1e-6, 1e6, false, false,
-       "wall contact stiffness / (kn, ks) (default: 1)",
-       [](const CaseConfig& c) { return c.walls.stiffness_factor; }},
-      {"loading.strain_rate", "1/s", 1e-9, 1e3, false, false, "wall-gap strain rate (Table 2: 1e-3)",
-       [](const CaseConfig& c) { return c.loading.strain_rate; }},
-      {"loading.final_strain", "", 0.0, 0.5, true, true, "strain at which the run ends (paper: 0.010)",
-       [](const CaseConfig& c) { return c.loading.final_strain; }},
-      {"loading.time_step", "s", 1e-10, 100.0, false, false,
-       "time step (Table 2: 1e-4; also below the stability bound)",
-       [](const CaseConfig& c) { return c.loading.dt; }},
-  };
-  return t;
-}
-
-std::string describe(const KeyRange& k) {
+std::string describe(const CaseKey& k) {
   std::ostringstream s;
-  s << std::setprecision(6) << (k.lo_open ? "(" : "[") << k.lo << ", " << k.hi
-    << (k.hi_open ? ")" : "]") << (*k.unit ? " " : "") << k.unit;
+  switch (k.type) {
+    case KeyType::name: return "a plain file name";
+    case KeyType::word: {
+      std::string words;
+      for (const char* w : k.words) words += (words.empty() ? "" : " | ") + std::string(w);
+      return words;
+    }
+    case KeyType::grid:
+    case KeyType::integer: s << std::fixed << std::setprecision(0) << k.lo << ".." << k.hi; break;
+    case KeyType::real:
+    case KeyType::reals:
+      s << std::setprecision(6) << (k.lo_open ? "(" : "[") << k.lo << ", " << k.hi << (k.hi_open ? ")" : "]")
+        << (*k.unit ? " " : "") << k.unit;
+  }
   return s.str();
 }
 
@@ -505,14 +539,28 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
     s << std::setprecision(6) << x;
     return s.str();
   };
-  // the name builds the default run folder runs/<name> and stands in every file's header
-  if (!plain_file_name(c.name))
-    e.push_back("name: must be a plain file name of 1 to 64 letters, digits, '.', '_', '+' or "
-                "'-', not starting with '.' or '-' (got '" + printable(c.name) + "')");
-  for (const KeyRange& k : key_ranges()) {
-    const double x = k.get(c);
-    const bool ok = (k.lo_open ? x > k.lo : x >= k.lo) && (k.hi_open ? x < k.hi : x <= k.hi);
-    if (!ok) e.push_back(std::string(k.key) + ": must be in " + describe(k) + " (got " + fmt(x) + ")");
+  for (const CaseKey& k : case_keys()) {
+    const std::string key = k.key;
+    switch (k.type) {
+      case KeyType::name:  // it builds the default run folder runs/<name> and heads every file
+        if (!plain_file_name(c.name))
+          e.push_back(key + ": must be a plain file name of 1 to 64 letters, digits, '.', '_', '+' or "
+                      "'-', not starting with '.' or '-' (got '" + printable(c.name) + "')");
+        break;
+      case KeyType::grid:
+        for (int n : c.sample.grid)
+          if (!in_range(k, n)) e.push_back(key + ": each count must be in " + describe(k) + " (got " + std::to_string(n) + ")");
+        break;
+      case KeyType::real:
+      case KeyType::integer:
+        if (!in_range(k, number_of(k, c))) e.push_back(key + ": must be in " + describe(k) + " (got " + fmt(number_of(k, c)) + ")");
+        break;
+      case KeyType::reals:
+        for (double x : *std::get<std::vector<double>*>(field_of(k, c)))
+          if (!in_range(k, x)) e.push_back(key + ": " + fmt(x) + " is outside " + describe(k));
+        break;
+      case KeyType::word: break;  // an enum holds one of its words
+    }
   }
   const double cells = static_cast<double>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
   if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
@@ -525,10 +573,8 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
   if (c.output.snapshot_strains.size() + c.output.snapshot_broken.size() > 1000)
     e.push_back("output.snapshot_strains: more than 1000 snapshots with output.snapshot_broken");
   for (double s : c.output.snapshot_strains)
-    if (!(s >= 0.0 && s <= c.loading.final_strain))
-      e.push_back("output.snapshot_strains: " + fmt(s) + " is outside [0, final_strain]");
-  for (double f : c.output.snapshot_broken)
-    if (!(f > 0.0 && f <= 1.0)) e.push_back("output.snapshot_broken: " + fmt(f) + " is outside (0, 1]");
+    if (s > c.loading.final_strain)
+      e.push_back("output.snapshot_strains: " + fmt(s) + " is beyond loading.final_strain");
   return e;
 }
 
@@ -545,31 +591,50 @@ std::ostream& operator<<(std::ostream& o, Shortest s) {
 }
 }  // namespace
 
+namespace {
+// A key's value as TOML text.
+std::string toml_text(const CaseKey& k, const CaseConfig& c) {
+  std::ostringstream o;
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, std::string>) o << '"' << *p << '"';  // a plain file name: no escapes
+        else if constexpr (std::is_same_v<T, double>) o << Shortest{*p};
+        else if constexpr (std::is_integral_v<T>) o << *p;
+        else if constexpr (std::is_enum_v<T>) o << '"' << k.words.at(static_cast<std::size_t>(*p)) << '"';
+        else {
+          o << '[';
+          for (std::size_t n = 0; n < p->size(); ++n) {
+            o << (n ? ", " : "");
+            if constexpr (std::is_same_v<T, std::vector<double>>) o << Shortest{(*p)[n]};
+            else o << (*p)[n];
+          }
+          o << ']';
+        }
+      },
+      field_of(k, c));
+  return o.str();
+}
+}  // namespace
+
+std::string default_text(const CaseKey& k) {
+  if (k.required) return "required";
+  if (k.derived) return k.derived_text;
+  return toml_text(k, CaseConfig{});
+}
+
 std::string case_to_toml(const CaseConfig& c) {
   std::ostringstream o;
-  const Material& m = c.material;
-  o << "name = \"" << c.name << "\"\n\n[sample]\n";  // a plain file name: no escapes
-
-  o << "grid = [" << c.sample.grid[0] << ", " << c.sample.grid[1] << ", " << c.sample.grid[2] << "]\n";
-  o << "radius = " << Shortest{m.r0} << "\nmass = " << Shortest{m.m0} << "\nweak_fraction = " << Shortest{c.sample.weak_fraction}
-    << "\nweak_seed = " << c.sample.weak_seed << "\n\n[material]\n";
-  o << "ks = " << Shortest{m.ks} << "\nkn = " << Shortest{m.kn} << "\nkr = " << Shortest{m.kr} << "\ncohesion = " << Shortest{m.c}
-    << "\nfriction = " << Shortest{m.mu} << "\ndamping_normal = " << Shortest{m.hn} << "\ndamping_shear = " << Shortest{m.hs}
-    << "\ndamping_rotation = " << Shortest{m.hr} << "\n\n[walls]\n";
-  o << "friction = " << Shortest{c.walls.mu} << "\nstiffness_factor = " << Shortest{c.walls.stiffness_factor} << "\n\n[loading]\n";
-  o << "strain_rate = " << Shortest{c.loading.strain_rate} << "\nfinal_strain = " << Shortest{c.loading.final_strain}
-    << "\ntime_step = " << Shortest{c.loading.dt} << "\n\n[model]\n";
-  o << "rotation_slip = \"" << to_string(c.model.rotation_slip) << "\"\nrotation_constraint = \""
-    << to_string(c.model.rotation_constraint) << "\"\nstrain_definition = \""
-    << to_string(c.model.strain_definition) << "\"\nstress_area = \"" << to_string(c.model.stress_area)
-    << "\"\n\n[output]\nsample_every = " << c.output.sample_every
-    << "\ncheckpoint_every = " << c.output.checkpoint_every << "\nsnapshot_strains = [";
-  for (std::size_t k = 0; k < c.output.snapshot_strains.size(); ++k)
-    o << (k ? ", " : "") << Shortest{c.output.snapshot_strains[k]};
-  o << "]\nsnapshot_broken = [";
-  for (std::size_t k = 0; k < c.output.snapshot_broken.size(); ++k)
-    o << (k ? ", " : "") << Shortest{c.output.snapshot_broken[k]};
-  o << "]\n";
+  std::string section;
+  for (const CaseKey& k : case_keys()) {
+    const std::string key = k.key;
+    const auto dot = key.find('.');
+    if (dot != std::string::npos && key.substr(0, dot) != section) {
+      section = key.substr(0, dot);
+      o << "\n[" << section << "]\n";
+    }
+    o << key.substr(dot == std::string::npos ? 0 : dot + 1) << " = " << toml_text(k, c) << "\n";
+  }
   return o.str();
 }
 

@@ -201,12 +201,20 @@ void apply(CaseConfig& c, const Breakage& b) {
   *keys.at(b.key) = b.value;
 }
 
-// A value just outside a key's documented range (key_ranges()), below it or above it: the
+// The real keys of the key table (case_keys()), whose ranges the properties below probe.
+std::vector<const CaseKey*> real_keys() {
+  std::vector<const CaseKey*> keys;
+  for (const CaseKey& k : case_keys())
+    if (k.type == KeyType::real) keys.push_back(&k);
+  return keys;
+}
+
+// A value just outside a real key's documented range, below it or above it: the
 // open bound itself, or beyond a closed bound by 1e-9 to 1e9 of its scale.
 rc::Gen<Breakage> out_of_range() {
   return rc::gen::exec([] {
-    const auto& ranges = key_ranges();
-    const KeyRange& k = ranges[*rc::gen::inRange<std::size_t>(0, ranges.size())];
+    const auto ranges = real_keys();
+    const CaseKey& k = *ranges[*rc::gen::inRange<std::size_t>(0, ranges.size())];
     const double beyond = *log_real(1e-9, 1e9);
     const double below = k.lo_open ? k.lo : k.lo - beyond * std::max(std::fabs(k.lo), 1e-300) - (k.lo == 0.0 ? beyond : 0.0);
     const double above = k.hi_open ? k.hi : k.hi * (1.0 + beyond);
@@ -307,15 +315,15 @@ TEST_CASE("every value within its documented range is accepted") {
   rc::prop("random key at or inside its range", [] {
     CaseConfig c = *valid_case();
     RC_PRE(validation_errors(c).empty());
-    const auto& ranges = key_ranges();
-    const KeyRange& k = ranges[*rc::gen::inRange<std::size_t>(0, ranges.size())];
+    const auto ranges = real_keys();
+    const CaseKey& k = *ranges[*rc::gen::inRange<std::size_t>(0, ranges.size())];
     const double inside = k.lo + *real(0.01, 0.99) * (k.hi - k.lo);
     std::vector<double> values = {inside};
     if (!k.lo_open) values.push_back(k.lo);
     if (!k.hi_open) values.push_back(k.hi);
     const double v = *rc::gen::elementOf(values);
     apply(c, Breakage{k.key, v});
-    RC_ASSERT(k.get(c) == v);  // the table reads the field the key names
+    RC_ASSERT(number_of(k, c) == v);  // the table reads the field the key names
     // other checks may object (a step count beyond 1e10), never the range itself
     for (const std::string& e : validation_errors(c))
       RC_ASSERT(e.find(std::string(k.key) + ": must be in") == std::string::npos);

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "rockdem/io/case_file.hpp"
@@ -121,6 +122,52 @@ TEST_CASE("errors name file - line and key", "[case]") {
   }
   SECTION("not TOML") {
     CHECK_THAT(error_of("name = \n"), Contains("t.toml: not valid TOML"));
+  }
+}
+
+// The key table drives the reader: a required key left out is named as missing; an
+// optional one takes the default the table documents (the paper's kn = ks and kr = 2 r0 ks,
+// else CaseConfig's), and a value set by --set reaches the field the key names.
+TEST_CASE("the key table: required keys, documented defaults, --set on every number key", "[case]") {
+  const CaseConfig a = parse_case(case_a, "a");
+  std::string minimal = "name = \"m\"\n";
+  std::string section;
+  for (const CaseKey& k : case_keys()) {
+    const std::string key = k.key;
+    const auto dot = key.find('.');
+    if (dot == std::string::npos || !k.required) continue;
+    if (key.substr(0, dot) != section) minimal += "[" + (section = key.substr(0, dot)) + "]\n";
+    const std::string line = key.substr(dot + 1) + " = ";
+    const auto at = case_a.find("\n" + line, case_a.find("[" + section + "]"));
+    REQUIRE(at != std::string::npos);
+    minimal += case_a.substr(at + 1, case_a.find('\n', at + 1) - at);
+  }
+  const CaseConfig m = parse_case(minimal, "m.toml");
+  CHECK(m.material.kn == m.material.ks);                              // the text: kn = ks
+  CHECK(m.material.kr == 2.0 * m.material.r0 * m.material.ks);        // the text: kr = 2 r0 ks
+  CHECK(m.model.rotation_constraint == RotationConstraint::none);     // MODEL.md: the default reading
+  CHECK(m.walls.stiffness_factor == 1.0);
+  CHECK(m.output.sample_every == 10);
+  CHECK(default_text(*find_case_key("material.kn")) == "= ks");
+  CHECK(default_text(*find_case_key("output.checkpoint_every")) == "10000");
+  for (const CaseKey& k : case_keys()) {
+    if (!k.required) continue;
+    const std::string key = k.key;
+    const auto dot = key.find('.');
+    const std::string line = key.substr(dot + 1) + " = ";
+    const auto at = dot == std::string::npos ? minimal.find(line)
+                                             : minimal.find("\n" + line, minimal.find("[" + key.substr(0, dot) + "]")) + 1;
+    REQUIRE(at != std::string::npos);
+    const std::string without = minimal.substr(0, at) + minimal.substr(minimal.find('\n', at) + 1);
+    CHECK_THAT(error_of(without), Contains(key + ": required value is missing"));
+  }
+  for (const CaseKey& k : case_keys()) {  // a value next to case A's, valid with the others
+    if (k.type != KeyType::real && k.type != KeyType::integer) continue;
+    const double x = number_of(k, a);
+    const double v = k.type == KeyType::integer ? x + 1 : x == 0.0 ? 0.5 * (k.lo + k.hi) : 1.01 * x;
+    std::ostringstream item;
+    item << k.key << "=" << std::setprecision(17) << v << (k.type == KeyType::real ? "e0" : "");
+    CHECK(number_of(k, parse_case(case_a, "a", {item.str()})) == v);
   }
 }
 

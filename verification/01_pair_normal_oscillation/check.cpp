@@ -48,7 +48,7 @@ Measured run(const rockdem::CaseConfig& cfg, double v_rel, int steps) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("01_pair_normal_oscillation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double v_rel = check.param("v_rel");
   const int steps = static_cast<int>(check.param("steps"));
 

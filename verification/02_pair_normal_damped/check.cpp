@@ -54,7 +54,7 @@ int sign_changes(const std::vector<double>& x) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("02_pair_normal_damped", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double dt = cfg.loading.dt, v_rel = check.param("v_rel");
   const double under[] = {0.05, 0.2, 0.5};
   const int periods[] = {4, 2, 1};

@@ -143,7 +143,7 @@ const char* name(RotationSlip r) { return rockdem::to_string(r); }
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("03_pair_shear_rotation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const int steps = static_cast<int>(check.param("steps"));
   const double v = check.param("v"), g = check.param("gear");
   // the generic start of the README: element 1 moving in y, a gear (rolling) spin on top

@@ -92,7 +92,7 @@ Freqs measure(const rockdem::CaseConfig& cfg, double v, int samples) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("04_chain_modes", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double v = check.param("v"), dt = cfg.loading.dt;
   const int samples = static_cast<int>(check.param("samples"));
   const double bin = 1.0 / (samples * dt);

@@ -83,7 +83,7 @@ double cluster_identity(const rockdem::CaseConfig& cfg, int steps, double v, uns
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("05_moment_rotation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double overlap = check.param("overlap"), omega0 = check.param("omega0");
   const int n1 = static_cast<int>(check.param("n1")), n2 = static_cast<int>(check.param("n2"));
 

@@ -72,7 +72,7 @@ Break tension(const rockdem::CaseConfig& cfg, double dn) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("06_bond_failure_envelope", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const int preload = static_cast<int>(check.param("preload_steps"));
   const double ds = check.param("ds_per_step"), dn = check.param("dn_per_step");
   const auto& targets = check.params().at("fn_targets").a;

@@ -101,7 +101,7 @@ Result run(const std::string& where, const rockdem::CaseConfig& law,
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("07_friction", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double fn = check.param("fn"), ds = check.param("ds_per_step"),
                travel = check.param("travel_over_elastic");
   rockdem::CaseConfig wrong = cfg;  // negative control: mu (elements and wall) 1% high

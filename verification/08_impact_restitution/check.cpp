@@ -57,7 +57,7 @@ std::string tag(double h) { return std::to_string(h).substr(0, 4); }
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("08_impact_restitution", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double v = check.param("v"), gap = check.param("gap");
   const int max_steps = static_cast<int>(check.param("max_steps"));
   for (double h : {0.05, 0.2, 0.5}) {

@@ -64,7 +64,7 @@ Measured run(const rockdem::CaseConfig& cfg, int grid, long steps, int windows, 
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("09_energy_conservation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const int grid = static_cast<int>(check.param("grid"));
   const long steps = static_cast<long>(check.param("steps"));
   const int windows = static_cast<int>(check.param("windows"));

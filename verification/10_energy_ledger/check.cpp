@@ -176,7 +176,7 @@ Energies run(rockdem::CaseConfig cfg, const std::array<int, 3>& grid, double T, 
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("10_energy_ledger", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.params());
+  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   cfg.loading.strain_rate = check.param("strain_rate");
   const auto& g = check.params().at("grid").a;
   const std::array<int, 3> grid{static_cast<int>(g[0].num()), static_cast<int>(g[1].num()),

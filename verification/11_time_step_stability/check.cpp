@@ -138,7 +138,7 @@ Arrangement line(int n, double r0) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("11_time_step_stability", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.params());
+  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const rockdem::Material& m = cfg.material;
   const double I0 = 0.4 * m.m0 * m.r0 * m.r0;  // solid sphere, as MODEL.md states
   const int steps = static_cast<int>(check.param("steps"));

@@ -62,7 +62,8 @@ struct Orders {
 Orders measure(const verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double dt0 = check.param("dt0"), T = check.param("T"), v_rel = check.param("v_rel");
   const int halvings = static_cast<int>(check.param("halvings"));
-  const double w = std::sqrt(2.0 * check.param("kn") / check.param("m0"));  // README
+  const double kn = check.case_keys().at("material.kn").num(), m0 = check.case_keys().at("sample.mass").num();
+  const double w = std::sqrt(2.0 * kn / m0);  // README
   std::vector<double> dts, e_pair, e_damped, e_cluster;
   rockdem::CaseConfig damped = cfg;
   damped.material.hn = check.param("hn_damped");
@@ -88,7 +89,7 @@ Orders measure(const verif::Check& check, const rockdem::CaseConfig& cfg) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("12_convergence_order", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const Orders o = measure(check, cfg);
   check.compare("order_pair_undamped", o.pair);
   check.compare("order_pair_damped", o.pair_damped);

@@ -388,15 +388,16 @@ std::array<int, 3> grid_of(const verif::Json& j) {
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("13_static_agreement", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.params());
+  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   cfg.loading.strain_rate = check.param("strain_rate");
   // the static model's constants, straight from expected.json
-  const Springs k{check.param("r0"), check.param("kn"), check.param("ks"),
-                  check.param("wall_factor") * check.param("kn"),
-                  check.param("wall_factor") * check.param("ks"), check.param("mu"),
-                  check.param("mu_wall"), check.param("c")};
+  auto key = [&](const char* name) { return check.case_keys().at(name).num(); };
+  const double wall_factor = key("walls.stiffness_factor");
+  const Springs k{key("sample.radius"), key("material.kn"), key("material.ks"),
+                  wall_factor * key("material.kn"), wall_factor * key("material.ks"),
+                  key("material.friction"), key("walls.friction"), key("material.cohesion")};
   // the energy form needs the rotational slip stiffness kr / (2 r0) to equal ks (MODEL.md)
-  if (std::fabs(check.param("kr") / (2 * k.r0) - k.ks) > 1e-12 * k.ks)
+  if (std::fabs(key("material.kr") / (2 * k.r0) - k.ks) > 1e-12 * k.ks)
     throw std::runtime_error("kr != 2 r0 ks: the static model assumes the paper's kr");
   const int every = static_cast<int>(check.param("sample_every"));
   const double lo = check.param("fit_lo"), hi = check.param("fit_hi");

@@ -76,7 +76,7 @@ Measured rigid(const rockdem::CaseConfig& cfg, const Vec3& axis, double theta, c
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("15_objectivity", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.params());
+  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const Vec3 axis = Vec3(check.param("axis_x"), check.param("axis_y"), check.param("axis_z")).normalized();
   const Vec3 shift(check.param("shift_x"), check.param("shift_y"), check.param("shift_z"));
   const double theta = check.param("theta");

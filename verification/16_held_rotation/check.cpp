@@ -70,7 +70,7 @@ Spins spins(rockdem::CaseConfig cfg, RotationConstraint c, double w0, long steps
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("16_held_rotation", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.params());
+  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const double v = check.param("v"), w0 = check.param("omega0");
   const long steps = static_cast<long>(check.param("shear_steps"));
   const long spin_steps = static_cast<long>(check.param("spin_steps"));

@@ -1,5 +1,7 @@
 #include "verify.hpp"
 
+#include "rockdem/io/case_file.hpp"
+
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <nlohmann/json.hpp>
@@ -123,26 +125,10 @@ int Check::finish() {
   return all ? 0 : 1;
 }
 
-rockdem::CaseConfig config_from(const Json& p) {
+rockdem::CaseConfig config_from(const Json& case_keys) {
   rockdem::CaseConfig cfg;
-  rockdem::Material& m = cfg.material;
-  auto set = [&](const char* key, double& field) {
-    if (p.has(key)) field = p.at(key).num();
-  };
-  set("r0", m.r0);
-  set("m0", m.m0);
-  set("kn", m.kn);
-  set("ks", m.ks);
-  set("kr", m.kr);
-  set("c", m.c);
-  set("mu", m.mu);
-  set("hn", m.hn);
-  set("hs", m.hs);
-  set("hr", m.hr);
-  set("dt", cfg.loading.dt);
-  set("mu_wall", cfg.walls.mu);
-  set("wall_factor", cfg.walls.stiffness_factor);
   cfg.loading.strain_rate = 0.0;
+  for (const auto& [key, value] : case_keys.o) rockdem::set_number(cfg, key, value.num());
   return cfg;
 }
 

@@ -53,6 +53,7 @@ class Check {
  public:
   Check(std::string case_name, const std::string& expected_path, std::string csv_path);
   const Json& params() const { return doc_.at("parameters"); }
+  const Json& case_keys() const { return doc_.at("case_keys"); }
   double param(const std::string& key) const { return params().at(key).num(); }
   Tol tol(const std::string& quantity) const;  // from expected.json "quantities"
   // Compare with expected.json's entry for `quantity` (or an explicit Tol); records a row.
@@ -70,10 +71,10 @@ class Check {
   int controls_ = 0;
 };
 
-// The case's material and numerics from expected.json "parameters" (missing keys keep the
-// library defaults; the keys used are r0, m0, kn, ks, kr, c, mu, hn, hs, hr, dt, mu_wall,
-// wall_factor). Strain rate zero: walls do not move.
-rockdem::CaseConfig config_from(const Json& params);
+// The case's material and numerics from expected.json "case_keys": values of case-file keys
+// (rockdem check --keys), set through the key table; keys left out keep the library's
+// defaults. Strain rate zero: walls do not move.
+rockdem::CaseConfig config_from(const Json& case_keys);
 // Start element e moving: v at t - dt/2 and u(t - dt) = u - dt v (the leapfrog state).
 void set_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& v);
 void set_angular_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& w);

@@ -4,8 +4,11 @@
 // type, a missing required value or an unphysical one. Messages name the file, the line
 // and the key ("case.toml:12: material.ks: must be > 0 (got -1)").
 #pragma once
+#include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "rockdem/kernel/case_config.hpp"
@@ -30,29 +33,48 @@ CaseConfig read_case_file(const std::string& path, const std::vector<std::string
 std::string where_key(const std::string& path, const std::vector<std::string>& overrides,
                       const std::string& key);
 
-// The documented range of every real number of a case: dimensional values within 1e-6 to
-// 1e6 times the paper's Table 2 value, so that no derived quantity (damping coefficients,
-// the stability bound, the step count) overflows or loses its precision. `rockdem check
-// --keys` prints them.
-struct KeyRange {
-  const char* key;
-  const char* unit;             // SI; "" for dimensionless
-  double lo, hi;
-  bool lo_open, hi_open;        // whether the bound itself is excluded
-  const char* meaning;
-  double (*get)(const CaseConfig&);
+// The keys of a case file, one row each: the schema, the reader, the validation, the writer
+// (case_to_toml), --set and `rockdem check --keys` all work from this table, so a key is
+// declared once. Dimensional ranges are 1e-6 to 1e6 times the paper's Table 2 value, so
+// that no derived quantity (damping coefficients, the stability bound, the step count)
+// overflows or loses its precision.
+enum class KeyType {
+  name,     // a plain file name (the default run folder runs/<name>)
+  grid,     // three integers
+  real,     // a number
+  integer,  // a whole number
+  reals,    // an array of numbers, each within the range
+  word,     // one of a list of words: the readings of the paper's ambiguities
 };
-const std::vector<KeyRange>& key_ranges();
-
-// The keys whose value is one of a list of words: the readings of the paper's ambiguities.
-// The choices are in the order of the enum they set; the first is the default.
-struct ChoiceKey {
-  const char* key;
-  std::vector<const char*> choices;
+// Where a key's value lives in a CaseConfig.
+using KeyField = std::variant<std::string*, std::array<int, 3>*, double*, int*, long*,
+                              std::uint64_t*, std::vector<double>*, RotationSlip*,
+                              RotationConstraint*, StrainDefinition*, StressArea*>;
+struct CaseKey {
+  const char* key;             // "section.name", or "name" at the top
+  KeyType type;
+  const char* unit;            // SI; "" for dimensionless
+  bool required;
+  double lo, hi;               // range of the number (of each number of a grid or list)
+  bool lo_open, hi_open;       // whether the bound itself is excluded
+  std::vector<const char*> words;  // a word key's values in the order of its enum, default first
   const char* meaning;
+  KeyField (*field)(CaseConfig&);
+  // the default of an optional key that follows from keys before it (kn = ks); nullptr:
+  // the default of CaseConfig
+  double (*derived)(const CaseConfig&) = nullptr;
+  const char* derived_text = "";  // that default as --keys shows it
 };
-const std::vector<ChoiceKey>& choice_keys();
-std::string describe(const KeyRange& k);  // "[lo, hi] unit"
+const std::vector<CaseKey>& case_keys();
+const CaseKey* find_case_key(const std::string& key);  // nullptr when unknown
+std::string describe(const CaseKey& k);                // "[lo, hi] unit", "1..100000"
+std::string default_text(const CaseKey& k);            // "0.0", "= ks", "required"
+// The value of a real or integer key as a double.
+double number_of(const CaseKey& k, const CaseConfig& cfg);
+// Sets a real or integer key (the verification cases build their configs from the case
+// keys this way). Throws CaseError for an unknown key or one of another type; the value is
+// not validated (a study may use what a case file may not, e.g. fixed walls).
+void set_number(CaseConfig& cfg, const std::string& key, double value);
 
 // Problems of a config, each as "key: reason". Empty when valid. Does not check the
 // time step against the stability bound (see stability.hpp).
