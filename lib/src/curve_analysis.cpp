@@ -1,6 +1,9 @@
 #include "rockdem/analysis/curve_analysis.hpp"
 
+#include <gsl/gsl_fit.h>
+
 #include <algorithm>
+#include <functional>
 
 namespace rockdem {
 
@@ -16,16 +19,14 @@ CurveFeatures analyse_curve(const std::vector<double>& strain, const std::vector
       f.strain_at_drop = strain[k];
       break;
     }
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
+  std::vector<double> x, y;
   for (std::size_t k = 0; k <= ipk; ++k)
-    if (stress[k] >= 0.1 * f.peak_stress && stress[k] <= 0.5 * f.peak_stress) {
-      sx += strain[k], sy += stress[k], sxx += strain[k] * strain[k], sxy += strain[k] * stress[k];
-      ++n;
-    }
-  f.fit_points = n;
-  const double den = n * sxx - sx * sx;
-  if (n >= 2 && den > 0.0) f.youngs_modulus = (n * sxy - sx * sy) / den;
+    if (stress[k] >= 0.1 * f.peak_stress && stress[k] <= 0.5 * f.peak_stress) x.push_back(strain[k]), y.push_back(stress[k]);
+  f.fit_points = static_cast<int>(x.size());
+  if (x.size() >= 2 && std::adjacent_find(x.begin(), x.end(), std::not_equal_to<>()) != x.end()) {
+    double intercept, cov00, cov01, cov11, sumsq;
+    gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &intercept, &f.youngs_modulus, &cov00, &cov01, &cov11, &sumsq);
+  }
   return f;
 }
 

@@ -99,7 +99,8 @@ class Network {
   std::vector<int> start_, entry_, wall_start_, wall_entry_;
 };
 
-// Largest eigenvalue of the symmetric positive semi-definite A by Lanczos (no reorthogonalisation:
+// Largest eigenvalue of the symmetric positive semi-definite A by Lanczos, written here because
+// Eigen has no sparse eigensolver and Spectra is not a Debian package (no reorthogonalisation:
 // lost orthogonality only duplicates Ritz values). Fixed start vector (splitmix64 numbers), so
 // the result is deterministic. Every 10 steps the largest Ritz value is taken; it rises
 // monotonically to lambda_max and is accepted when it moved by less than kTol relative over

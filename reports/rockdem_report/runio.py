@@ -1,6 +1,7 @@
-"""Reading a rockdem run folder: CSV with '#' provenance lines, summary.json, ASCII VTU."""
+"""Reading a rockdem run folder: CSV with '#' provenance lines, summary.json, VTU snapshots."""
 import json
 import re
+import tomllib
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -30,36 +31,40 @@ def read_csv(path):
 
 
 def read_vtu(path):
-    """ASCII VTK XML UnstructuredGrid: dict with 'points' (n,3), 'connectivity' (m,2) when there
-    are cells, and every PointData / CellData array by name, plus 'comment'."""
+    """A VTK XML UnstructuredGrid read by VTK's own reader (python3-vtk9): dict with 'points'
+    (n, 3), 'lines' (m, 2) when the cells are lines (cracks), every PointData and CellData
+    array by name, and 'comment', the provenance line (VTK's reader skips XML comments)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
     path = Path(path)
-    text = path.read_text()
-    m = re.search(r"<!--(.*?)-->", text, re.S)
-    root = ET.fromstring(text)
+    with path.open() as f:
+        head = f.read(4096)
+    m = re.search(r"<!--(.*?)-->", head, re.S)
+    reader = vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    grid = reader.GetOutput()
+    if reader.GetErrorCode() or grid is None:
+        raise ValueError(f"{path}: not a readable VTK UnstructuredGrid")
     out = {"comment": m.group(1).strip() if m else ""}
-    piece = root.find("UnstructuredGrid/Piece")
-    for arr in piece.iter("DataArray"):
-        name = arr.get("Name")
-        ncomp = int(arr.get("NumberOfComponents", "1"))
-        kind = arr.get("type", "Float64")
-        dtype = np.int64 if kind.startswith(("Int", "UInt")) else float
-        body = (arr.text or "").split()
-        vals = np.array(body, dtype=dtype)
-        if ncomp > 1:
-            vals = vals.reshape(-1, ncomp)
-        out[name] = vals
-    out["points"] = out.get("position", np.zeros((0, 3))).reshape(-1, 3)
-    conn = out.get("connectivity", np.zeros(0, dtype=np.int64))
-    offs = out.get("offsets", np.zeros(0, dtype=np.int64))
-    if conn.size and offs.size and conn.size == 2 * offs.size:  # line cells (cracks)
-        out["lines"] = conn.reshape(-1, 2)
+    for data in (grid.GetPointData(), grid.GetCellData()):
+        for k in range(data.GetNumberOfArrays()):
+            out[data.GetArrayName(k)] = vtk_to_numpy(data.GetArray(k))
+    points = grid.GetPoints()
+    out["points"] = vtk_to_numpy(points.GetData()).reshape(-1, 3) if points else np.zeros((0, 3))
+    cells = grid.GetCells()
+    conn = vtk_to_numpy(cells.GetConnectivityArray()) if cells else np.zeros(0, dtype=np.int64)
+    if grid.GetNumberOfCells() and conn.size == 2 * grid.GetNumberOfCells():
+        out["lines"] = conn.reshape(-1, 2).astype(np.int64)
     else:
         out["lines"] = np.zeros((0, 2), dtype=np.int64)
     return out
 
 
 def read_pvd(path):
-    """[(time, {part: file})] in the order written."""
+    """[(time, {part: file})] in the order written (a ParaView collection file: VTK has no
+    reader of its own for it, so it is read as the small XML it is)."""
     root = ET.parse(path).getroot()
     steps = {}
     order = []
@@ -73,10 +78,6 @@ def read_pvd(path):
 
 
 def read_case_toml(path):
-    try:
-        import tomllib
-    except ImportError:  # python < 3.11
-        return {}
     with open(path, "rb") as f:
         return tomllib.load(f)
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "verify.hpp"
 
 using rockdem::RotationSlip;
@@ -40,34 +42,18 @@ double slip(RotationSlip r, double r0, const Vec3& u0, const Vec3& u1, const Vec
 
 using Fit = std::array<double, 4>;
 
-// Least squares x_n ~ a + b t_n + c sin(w t_n) + d cos(w t_n); returns (a, b, c, d). Normal
-// equations (time scaled by the record length T), Gaussian elimination with pivoting.
+// Least squares x_n ~ a + b t_n + c sin(w t_n) + d cos(w t_n); returns (a, b, c, d), by
+// Eigen's Householder QR (time scaled by the record length T for a well-conditioned basis).
 Fit fit(const std::vector<double>& x, double dt, double w) {
-  double A[4][5] = {};
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size());
   const double T = x.size() * dt;
-  for (std::size_t n = 0; n < x.size(); ++n) {
-    const double t = (n + 1) * dt;
-    const double g[4] = {1.0, t / T, std::sin(w * t), std::cos(w * t)};
-    for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < 4; ++j) A[i][j] += g[i] * g[j];
-      A[i][4] += g[i] * x[n];
-    }
+  Eigen::MatrixXd G(n, 4);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = (k + 1) * dt;
+    G.row(k) << 1.0, t / T, std::sin(w * t), std::cos(w * t);
   }
-  for (int c = 0; c < 4; ++c) {
-    int piv = c;
-    for (int r = c + 1; r < 4; ++r)
-      if (std::fabs(A[r][c]) > std::fabs(A[piv][c])) piv = r;
-    for (int k = 0; k < 5; ++k) std::swap(A[c][k], A[piv][k]);
-    for (int r = 0; r < 4; ++r) {
-      if (r == c) continue;
-      const double f = A[r][c] / A[c][c];
-      for (int k = c; k < 5; ++k) A[r][k] -= f * A[c][k];
-    }
-  }
-  Fit out;
-  for (int i = 0; i < 4; ++i) out[i] = A[i][4] / A[i][i];
-  out[1] /= T;
-  return out;
+  const Eigen::Vector4d c = G.householderQr().solve(Eigen::Map<const Eigen::VectorXd>(x.data(), n));
+  return {c[0], c[1] / T, c[2], c[3]};
 }
 // Projection of the oscillating part of `a` on that of `b` (signed amplitude ratio).
 double osc_ratio(const Fit& a, const Fit& b) {

@@ -19,16 +19,11 @@ namespace {
 std::vector<double> two_peaks(std::vector<double> x, double dt) {
   const std::size_t n = x.size();
   // remove the least-squares line (a constant drift of a zero mode would leak otherwise)
-  double st = 0, sx = 0, stt = 0, stx = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    st += k;
-    sx += x[k];
-    stt += double(k) * k;
-    stx += k * x[k];
-  }
-  const double slope = (n * stx - st * sx) / (n * stt - st * st), icpt = (sx - slope * st) / n;
+  std::vector<double> t(n);
+  for (std::size_t k = 0; k < n; ++k) t[k] = static_cast<double>(k);
+  const verif::Line trend = verif::line_fit(t, x);
   for (std::size_t k = 0; k < n; ++k)
-    x[k] = (x[k] - icpt - slope * k) * 0.5 * (1.0 - std::cos(2.0 * M_PI * k / n));
+    x[k] = (x[k] - trend.intercept - trend.slope * t[k]) * 0.5 * (1.0 - std::cos(2.0 * M_PI * t[k] / n));
   gsl_fft_real_radix2_transform(x.data(), 1, n);
   // half-complex: Re_k = x[k], Im_k = x[n - k] for 0 < k < n/2
   std::vector<double> mag(n / 2, 0.0);

@@ -49,13 +49,9 @@ Measured run(const rockdem::CaseConfig& cfg, int grid, long steps, int windows, 
   Measured m{0.0, 0.0};
   for (double x : E) m.fluctuation = std::max(m.fluctuation, std::fabs(x - all) / all);
   // least-squares line through the window means; its change from the first to the last window
-  double xm = 0.5 * (windows - 1), ym = 0.0, sxy = 0.0, sxx = 0.0;
-  for (double y : wmean) ym += y / windows;
-  for (int k = 0; k < windows; ++k) {
-    sxy += (k - xm) * (wmean[k] - ym);
-    sxx += (k - xm) * (k - xm);
-  }
-  m.drift = sxy / sxx * (windows - 1) / all;
+  std::vector<double> window(windows);
+  for (int k = 0; k < windows; ++k) window[k] = k;
+  m.drift = verif::line_fit(window, wmean).slope * (windows - 1) / all;
   return m;
 }
 

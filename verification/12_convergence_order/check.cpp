@@ -11,13 +11,9 @@ using rockdem::Vec3;
 namespace {
 // Least-squares slope of ln e against ln dt.
 double fitted_order(const std::vector<double>& dt, const std::vector<double>& e) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(dt.size());
-  for (std::size_t k = 0; k < dt.size(); ++k) {
-    const double x = std::log(dt[k]), y = std::log(e[k]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::vector<double> x, y;
+  for (std::size_t k = 0; k < dt.size(); ++k) x.push_back(std::log(dt[k])), y.push_back(std::log(e[k]));
+  return verif::line_fit(x, y).slope;
 }
 
 // Pair of case 01 (optionally damped): x at time T.

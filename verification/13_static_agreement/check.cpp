@@ -248,17 +248,10 @@ Dynamic run_dynamic(const rockdem::CaseConfig& cfg, const rockdem::FccBlock& blk
 
 // Least-squares slope of stress against strain over the samples with strain in [a, b].
 double fit_slope(const Dynamic& d, double a, double b) {
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < d.strain.size(); ++k) {
-    const double x = d.strain[k], y = d.stress[k];
-    if (x < a || x > b) continue;
-    n += 1;
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::vector<double> x, y;
+  for (std::size_t k = 0; k < d.strain.size(); ++k)
+    if (d.strain[k] >= a && d.strain[k] <= b) x.push_back(d.strain[k]), y.push_back(d.stress[k]);
+  return verif::line_fit(x, y).slope;
 }
 
 // The tie set: the bonds that can break first. For a bond b with per-unit-strain excess S_b,

@@ -2,6 +2,7 @@
 
 #include "rockdem/io/case_file.hpp"
 
+#include <gsl/gsl_fit.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <nlohmann/json.hpp>
@@ -176,6 +177,14 @@ void bonds_at_rest_at_t(rockdem::Simulation& sim) {
     P.fs[p] = -(m.ks * k.ds + m.ks_rot() * ds_rot);  // fs(t) = fs(t - dt) + ks ds + ... = 0
   }
 }
+Line line_fit(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size() || x.size() < 2) throw std::runtime_error("line_fit: needs two or more (x, y) points");
+  Line l{};
+  double cov00, cov01, cov11, sumsq;
+  gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &l.intercept, &l.slope, &cov00, &cov01, &cov11, &sumsq);
+  return l;
+}
+
 Gaussian::Gaussian(unsigned long seed)
     : rng_(gsl_rng_alloc(gsl_rng_mt19937), [](void* r) { gsl_rng_free(static_cast<gsl_rng*>(r)); }) {
   gsl_rng_set(static_cast<gsl_rng*>(rng_.get()), seed);

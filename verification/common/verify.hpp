@@ -86,6 +86,12 @@ void set_angular_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& 
 // Call after the set_velocity calls.
 void bonds_at_rest_at_t(rockdem::Simulation& sim);
 
+// The least-squares line y = intercept + slope x (GSL's gsl_fit_linear).
+struct Line {
+  double intercept, slope;
+};
+Line line_fit(const std::vector<double>& x, const std::vector<double>& y);
+
 // Standard normal draws with the same bits on every platform (GSL's mt19937 and
 // gsl_ran_gaussian_ziggurat; std::normal_distribution differs between standard libraries).
 class Gaussian {

@@ -1,5 +1,6 @@
 // checkpoint.hpp: the complete state of a run, written so that a resumed run continues
-// bit for bit. Binary, native byte order (a checkpoint is resumed on the machine that wrote
+// bit for bit. A format of its own (no HDF5 or similar: a flat dump of the state arrays is
+// all a bitwise restart needs, and it stays readable by this code alone). Binary, native byte order (a checkpoint is resumed on the machine that wrote
 // it). A magic word with the format version opens it; the fingerprint of the case it belongs
 // to (the digest of the case as case_to_toml writes it) follows; a digest of every byte before
 // it closes it, so that flipped bytes, truncation and another case's checkpoint are refused.

@@ -43,7 +43,9 @@ struct SnapshotRecord {
 };
 
 // elements_NNNN.vtu (points with per-element data), cracks_NNNN.vtu (broken bonds as lines),
-// pairs_NNNN.csv (fn and |fs| of every interacting pair).
+// pairs_NNNN.csv (fn and |fs| of every interacting pair). The VTU files are written here as
+// ASCII VTK XML: a format of a few tags, whose exact bytes the tests compare across threads
+// and restarts, does not need Debian's VTK (a large dependency) in the library.
 SnapshotRecord write_snapshot(const std::string& dir, int index, const Simulation& sim,
                               const std::vector<long>& break_step);
 void write_pvd(const std::string& dir, const std::vector<SnapshotRecord>& snaps,
