@@ -21,6 +21,7 @@ add_library(rockdem
   src/sample.cpp
   src/simulation.cpp
   src/stability.cpp
+  src/step_kernels.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(rockdem::rockdem ALIAS rockdem)
 add_dependencies(rockdem rockdem_version)
@@ -34,14 +35,53 @@ target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
 # (tests/unit/test_pair_lanes.cpp), so the pair law on lanes is bitwise the one-pair law.
 target_compile_options(rockdem PUBLIC -ffp-contract=off
                                PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)
-# The step loop (simulation.cpp) for this machine's CPU, so the pair lanes run as AVX-512/AVX2.
-# Only that file: the rest need no wide SIMD (and Eigen's AVX-512 paths warn under GCC 12).
-# -Wno-psabi: GCC notes that 64-byte lane vectors pass differently between CPUs; the lane
-# code is inlined into the step loop and never called across files.
-option(ROCKDEM_NATIVE "Build the step loop for this machine's CPU (-march=native)" ON)
-set(ROCKDEM_LANE_FLAGS -fno-math-errno -Wno-psabi
-    $<$<BOOL:${ROCKDEM_NATIVE}>:-march=native> CACHE INTERNAL "")
-set_source_files_properties(src/simulation.cpp PROPERTIES COMPILE_OPTIONS "${ROCKDEM_LANE_FLAGS}")
+# The step kernel (src/step_kernel.cpp), compiled once per CPU target into the library; the
+# widest the CPU runs is chosen at run time (step_kernel.hpp). Each is built with its target's
+# -march and its own namespace (lanes.hpp). -Wno-psabi: GCC notes that wide vectors pass
+# differently between CPUs; the lanes never cross a kernel's boundary.
+option(ROCKDEM_NATIVE "One step kernel only, for this machine's CPU (-march=native); the binary may not run elsewhere" OFF)
+if(ROCKDEM_NATIVE)
+  set(ROCKDEM_KERNELS "native|-march=native|true")
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(ROCKDEM_KERNELS
+      "x86-64-v4|-march=x86-64-v4|__builtin_cpu_supports(\"x86-64-v4\")"
+      "x86-64-v3|-march=x86-64-v3|__builtin_cpu_supports(\"x86-64-v3\")"
+      "x86-64|-march=x86-64|true")
+else()
+  set(ROCKDEM_KERNELS "portable||true")
+endif()
+set(ROCKDEM_KERNEL_LIST "")
+set(ROCKDEM_KERNEL_TARGETS "" CACHE INTERNAL "")
+foreach(kernel IN LISTS ROCKDEM_KERNELS)
+  string(REPLACE "|" ";" parts "${kernel}")
+  list(GET parts 0 target)
+  list(GET parts 1 flags)
+  list(GET parts 2 runs_here)
+  string(MAKE_C_IDENTIFIER "${target}" ns)
+  add_library(rockdem_kernel_${ns} OBJECT src/step_kernel.cpp)
+  target_link_libraries(rockdem_kernel_${ns} PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
+  target_include_directories(rockdem_kernel_${ns} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(rockdem_kernel_${ns} PRIVATE -ffp-contract=off -fno-math-errno -Wno-psabi ${flags}
+                         $<$<CONFIG:Release>:-O3>)
+  target_compile_definitions(rockdem_kernel_${ns} PRIVATE ROCKDEM_KERNEL_NS=kernel_${ns}
+      ROCKDEM_KERNEL_TARGET="${target}" ROCKDEM_KERNEL_SYMBOL=step_kernel_${ns}
+      "ROCKDEM_KERNEL_RUNS_HERE=${runs_here}")
+  set_target_properties(rockdem_kernel_${ns} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(rockdem PRIVATE $<TARGET_OBJECTS:rockdem_kernel_${ns}>)
+  string(APPEND ROCKDEM_KERNEL_LIST "ROCKDEM_KERNEL(step_kernel_${ns})\n")
+  set(ROCKDEM_KERNEL_TARGETS ${ROCKDEM_KERNEL_TARGETS} "${target}|${flags}|${ns}" CACHE INTERNAL "")
+  # A kernel defines no symbol another file could share (a template or inline function of the
+  # standard library or Eigen): the linker would keep one copy, maybe this target's, for all.
+  add_custom_command(TARGET rockdem PRE_LINK
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:rockdem_kernel_${ns}>"
+            -DKERNEL=${target} -P ${CMAKE_CURRENT_SOURCE_DIR}/kernel_symbols.cmake
+    VERBATIM COMMAND_EXPAND_LISTS)
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
+     "// the step kernels of this build, widest first (lib/CMakeLists.txt)\n${ROCKDEM_KERNEL_LIST}")
+file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
+     ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc ONLY_IF_DIFFERENT)
+set_source_files_properties(src/step_kernels.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/kernels)
 
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)

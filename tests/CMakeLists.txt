@@ -14,8 +14,9 @@ add_executable(unit_tests
   unit/test_rotation_constraint.cpp
   unit/test_curve_and_stability.cpp)
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)
-# the lane test is built as the step loop is (lib/CMakeLists.txt), so it checks that code
-set_source_files_properties(unit/test_pair_lanes.cpp PROPERTIES COMPILE_OPTIONS "${ROCKDEM_LANE_FLAGS}")
+# the lane test runs the portable lanes (two pairs per operation) against one pair at a time;
+# every step kernel against every other is tests/cli/test_kernels.py
+set_source_files_properties(unit/test_pair_lanes.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
 target_compile_definitions(unit_tests PRIVATE ROCKDEM_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 catch_discover_tests(unit_tests PROPERTIES LABELS unit)
 

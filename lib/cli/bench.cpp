@@ -29,12 +29,35 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/kernel/simulation.hpp"
+#include "rockdem/kernel/step_kernel.hpp"
 
 namespace {
+// The CPU's model name and its SIMD flags, as lscpu shows them (every timing names its CPU).
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model = "unknown", flags;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(0, line.find_last_not_of(" \t", colon - 1) + 1);
+    if (key == "model name" && model == "unknown") model = line.substr(colon + 2);
+    if (key == "flags" && flags.empty()) {
+      std::istringstream words(line.substr(colon + 1));
+      for (std::string w; words >> w;)
+        if (w.rfind("avx", 0) == 0 || w == "fma" || w == "sse4_2") flags += " " + w;
+      break;
+    }
+  }
+  return model + ";" + flags;
+}
+
 
 double peak_rss_mb() {
   rusage u{};
@@ -123,6 +146,12 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
   std::printf("rockdem bench: %s, %ld steps (timed after one warm-up step), fastest of %d "
               "round(s); on a loaded machine take more rounds or the minimum of repeated runs\n",
               cfg.name.c_str(), steps, rounds);
+  std::string kernels;
+  for (const rockdem::StepKernel* k : rockdem::step_kernels())
+    kernels += std::string(kernels.empty() ? "" : ", ") + k->target + (k->runs_here() ? "" : " (not on this CPU)");
+  std::printf("step kernel %s, %d pairs per operation (built: %s; ROCKDEM_KERNEL picks one)\n",
+              rockdem::step_kernel().target, rockdem::step_kernel().lanes, kernels.c_str());
+  std::printf("cpu: %s\n", cpu_model().c_str());
   if (!checkpoint.empty())
     std::printf("from step %ld (%s): %zu of %zu pairs evaluated\n", first.step,
                 checkpoint.c_str(), first.schedule.eval_pair.size(), first.pairs.size());

@@ -15,6 +15,7 @@
 
 #include "bench.hpp"
 #include "rockdem/io/case_file.hpp"
+#include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/io/resources.hpp"
 #include "rockdem/io/run.hpp"
 #include "rockdem/io/run_folder.hpp"
@@ -134,6 +135,11 @@ int run_main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  try {  // the step kernel first: a ROCKDEM_KERNEL this build or CPU lacks changes nothing
+    rockdem::step_kernel();
+  } catch (const rockdem::KernelError& e) {
+    return bad_input(e.what());
   }
 
   if (*bench) {

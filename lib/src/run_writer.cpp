@@ -13,6 +13,7 @@
 #include "rockdem/io/digest.hpp"
 #include "rockdem/kernel/stability.hpp"
 #include "rockdem/io/version.hpp"
+#include "rockdem/kernel/step_kernel.hpp"
 
 namespace rockdem {
 
@@ -222,6 +223,7 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       {"max_rotation_deg", h.max_rotation_deg},
       {"wall_seconds", wall_seconds},
       {"threads", std::max(1, opt.threads)},
+      {"kernel", step_kernel().target},
       {"contact_searches", s.schedule.searches},
       {"seed", cfg_.sample.weak_seed},
       {"weak_fraction", cfg_.sample.weak_fraction},

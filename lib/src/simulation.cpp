@@ -10,12 +10,9 @@
 #include <type_traits>
 
 #include "rockdem/kernel/contact_search.hpp"
-#include "rockdem/kernel/lanes.hpp"
-#include "rockdem/laws/leapfrog.hpp"
-#include "rockdem/laws/pair_law.hpp"
+#include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/laws/rotation_constraint.hpp"
 #include "rockdem/kernel/sample.hpp"
-#include "rockdem/laws/wall_law.hpp"
 
 namespace rockdem {
 
@@ -50,10 +47,11 @@ void rebuild_pair_lists(Simulation& s) {
     s.schedule.eval_i[k] = P.i[s.schedule.eval_pair[k]];
     s.schedule.eval_j[k] = P.j[s.schedule.eval_pair[k]];
   }
-  s.schedule.eval_consecutive.assign(slots / kLanes, 1);
-  for (std::size_t k = 0; k < slots - slots % kLanes; ++k)
-    if (s.schedule.eval_pair[k] != s.schedule.eval_pair[k - k % kLanes] + static_cast<int>(k % kLanes))
-      s.schedule.eval_consecutive[k / kLanes] = 0;
+  const std::size_t lanes = static_cast<std::size_t>(step_kernel().lanes);
+  s.schedule.eval_consecutive.assign(slots / lanes, 1);
+  for (std::size_t k = 0; k < slots - slots % lanes; ++k)
+    if (s.schedule.eval_pair[k] != s.schedule.eval_pair[k - k % lanes] + static_cast<int>(k % lanes))
+      s.schedule.eval_consecutive[k / lanes] = 0;
 
   std::vector<int> start(n + 1, 0);  // entries of element e: start[e] .. start[e + 1]
   for (std::size_t p = 0; p < np; ++p)
@@ -99,11 +97,6 @@ void rebuild_pair_lists(Simulation& s) {
 }
 
 namespace {
-
-// Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
-// blocks in order: the rounding is the same whatever the number of threads.
-constexpr long kBlock = 1024;
-long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
 
 // The pairs to evaluate until the next search (PairSchedule::eval_pair). Idle: unbonded, no
 // force stored, and apart by more than 2 r0 + skin at the search. No element moves more than
@@ -256,464 +249,20 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
   return s;
 }
 
-namespace {
-struct Partial {
-  double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
-};
 
-// The blocks 0 .. n of a loop, shared out as OpenMP's static schedule does (each thread a
-// contiguous share, so it works mostly on the elements it integrates), except that a thread
-// done with its own share goes on with blocks from the back of the others': on a machine whose
-// cores run at different speeds the fast one does not wait. Which thread computes a block
-// changes no result (a block's sums are kept apart and added in block order).
-class Shares {
- public:
-  explicit Shares(long blocks) : blocks_(blocks), share_(omp_get_max_threads()) {}
-  // called by every thread of the team, then a barrier before any for_each()
-  void init(int thread, int threads) {
-    const auto cut = [&](int t) { return static_cast<std::uint64_t>(blocks_ * t / threads); };
-    share_[thread].range.store(cut(thread) | cut(thread + 1) << 32);
-  }
-  template <class Body>
-  void for_each(int thread, int threads, Body&& body) {
-    long b;
-    while (take(share_[thread], false, b)) body(b);
-    for (int k = 1; k < threads; ++k)
-      while (take(share_[(thread + k) % threads], true, b)) body(b);
-  }
-
- private:
-  struct alignas(64) Share {  // next block in the low 32 bits, end in the high 32 (one CAS)
-    std::atomic<std::uint64_t> range{0};
-  };
-  static bool take(Share& sh, bool from_back, long& block) {
-    std::uint64_t r = sh.range.load(std::memory_order_relaxed), next;
-    do {
-      const std::uint64_t front = r & 0xffffffffu, back = r >> 32;
-      if (front >= back) return false;
-      block = static_cast<long>(from_back ? back - 1 : front);
-      next = from_back ? (front | (back - 1) << 32) : ((front + 1) | back << 32);
-    } while (!sh.range.compare_exchange_weak(r, next, std::memory_order_relaxed));
-    return true;
-  }
-  long blocks_;
-  std::vector<Share> share_;
-};
-constexpr long kElementBlock = 128;  // elements per block of the element loop
-constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
-// the factor on a pair's record in the gather where the element is j of the pair: the force
-// negated, the moment as it is (the same on both, eq. 19); element i adds the record as it is
-constexpr Record kSideJ = {-1, -1, -1, -1, 1, 1, 1, 1};
-
-// Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
-// in any order) into a fingerprint that changes whenever any one word changes (odd weights
-// are invertible).
-inline std::uint64_t word_print(const double* words, long k) {
-  std::uint64_t b;
-  std::memcpy(&b, words + k, sizeof b);
-  return b * (2 * static_cast<std::uint64_t>(k) + 1);
-}
-
-// Element e on wall w (gap = outward (z_wall - z_e)): the wall law, its state and energy terms
-// kept per element; returns its force and moment on the element as a record (lanes.hpp).
-Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
-                    const WallConstants& wc, double dt) {
-  const Elements& E = s.el;
-  const Wall& W = s.walls[w];
-  WallContacts& C = s.wall_contacts[w];
-  const Vec3 du = E.u[e] - E.u_prev[e];
-  const double dgap = W.outward * (dzw - du.z());
-  const WallStep r = wall_law(gap, dgap, Vec3(0, 0, W.outward), du, s.schedule.dphi[e], C.fs[e], wc, dt);
-  C.fn[e] = r.fn;
-  C.fs[e] = r.fs;
-  C.f[e] = r.force;
-  C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
-  C.viscous[e] = r.viscous;
-  C.friction[e] = r.friction;
-  return Record{r.force.x(),  r.force.y(),  r.force.z(),  0.0,
-                r.moment.x(), r.moment.y(), r.moment.z(), 0.0};
-}
-
-// The ledger and the break events of a chunk's first `count` slots, in slot order (pairs
-// pair[0 ..)). The sums are held in registers (a store to P.state or `mine` could alias
-// `sum`). Friction and released energy are +-0 in chunks of intact bonds: adding a zero
-// changes no sum (one that starts at +0 is never -0), so those lanes are passed over.
-void book(Simulation& s, const int* pair, int count, const PairResult<LaneV>& r, Partial& sum,
-          std::vector<BreakEvent>& mine) {
-  Pairs& P = s.pairs;
-  double viscous = sum.viscous;
-  for (int l = 0; l < count; ++l) viscous += r.viscous[l];
-  sum.viscous = viscous;
-  if (any((r.friction != 0.0) | (r.released != 0.0))) {
-    double friction = sum.friction, released = sum.released;
-    for (int l = 0; l < count; ++l) {
-      friction += r.friction[l];
-      released += r.released[l];
-    }
-    sum.friction = friction;
-    sum.released = released;
-  }
-  if (any(r.broke))
-    for (int l = 0; l < count; ++l)
-      if (r.broke[l]) {
-        const int p = pair[l];
-        P.state[p] = PairState::broken;
-        mine.push_back({s.step, p, P.i[p], P.j[p], r.break_fn[l],
-                        r.break_fs[l], P.cohesion[p]});
-      }
-}
-
-// The kLanes pairs of slots q .. in lanes: their kinematics (eqs. 2-5), then pair_law<LaneV>
-// and the results written back. Flattened: every law is inlined here. d' comes from s.schedule.last_d
-// (u_prev_j - u_prev_i, advance()), and the chunk's d goes there for the next step.
-[[gnu::flatten]] PairKinematics<LaneV> chunk_kinematics(Simulation& s, long q) {
-  const Elements& E = s.el;
-  const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q];
-  const LaneV d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
-  const LaneV d_prev = load_components(&s.schedule.last_d[3 * q]);
-  store_components(&s.schedule.last_d[3 * q], d);
-  return pair_kinematics(d, d_prev);
-}
-
-// Lane l of a chunk of consecutive pairs p, p + 1, ... holds pair p + kLaneIndex[l]
-constexpr int kLaneIndex[8] = {0, 1, 2, 3, 4, 5, 6, 7};  // the first kLanes are used
-static_assert(kLanes <= 8, "kLaneIndex covers every lane");
-
-// The chunk's state is read and written in whole registers where its slots hold consecutive
-// pairs (every chunk until bonds break), else pair by pair.
-template <RotationSlip reading, bool consecutive>
-[[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairKinematics<LaneV>& k,
-                                 const PairConstants& pc, double dt, Partial& sum,
-                                 std::vector<BreakEvent>& mine) {
-  Pairs& P = s.pairs;
-  const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q], *pair = &s.schedule.eval_pair[q];
-  const long p = consecutive ? pair[0] : 0;  // lane l holds pair p + at[l]
-  const int* at = consecutive ? kLaneIndex : pair;
-  LaneB bonded;
-  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[p + at[l]] == PairState::bonded ? -1 : 0;
-  LaneS cohesion, fn;
-  LaneV fs;
-  if constexpr (consecutive) {
-    cohesion = load_lanes(&P.cohesion[p]);
-    fn = load_lanes(&P.fn[p]);
-    fs = load_lanes(&P.fs[p]);
-  } else {
-    cohesion = gather_lanes(P.cohesion.data(), pair);
-    fn = gather_lanes(P.fn.data(), pair);
-    fs = gather_lanes(P.fs.data(), pair);
-  }
-  const PairResult<LaneV> r =
-      pair_law(k, {gather_lanes(s.schedule.dphi.data(), i), gather_lanes(s.schedule.dphi.data(), j)},
-               {bonded, cohesion, fn, fs}, pc, reading, dt);
-  if constexpr (consecutive) {
-    store_lanes(&P.fn[p], r.fn);
-    store_lanes(&P.fs[p], r.fs);
-  } else {
-    scatter_lanes(P.fn.data(), pair, r.fn);
-    scatter_lanes(P.fs.data(), pair, r.fs);
-  }
-  store_records(&P.force[p], at, r.f_on_i, r.moment);
-  book(s, pair, kLanes, r, sum, mine);
-}
-
-// The last `count` < kLanes slots from q, lane by lane (the last lanes repeat a pair), with d'
-// from u_prev.
-template <RotationSlip reading>
-void pair_tail(Simulation& s, long q, int count, const PairConstants& pc, double dt,
-               Partial& sum, std::vector<BreakEvent>& mine) {
-  const Elements& E = s.el;
-  Pairs& P = s.pairs;
-  LaneV d, d_prev, dphi_i, dphi_j, fs;
-  LaneS fn, cohesion;
-  LaneB bonded;
-  const int* pair = &s.schedule.eval_pair[q];
-  for (int l = 0; l < kLanes; ++l) {
-    const int p = pair[std::min(l, count - 1)];
-    const int i = P.i[p], j = P.j[p];
-    set_lane(d, l, E.u[j] - E.u[i]);
-    set_lane(d_prev, l, E.u_prev[j] - E.u_prev[i]);
-    set_lane(dphi_i, l, s.schedule.dphi[i]);
-    set_lane(dphi_j, l, s.schedule.dphi[j]);
-    set_lane(fs, l, P.fs[p]);
-    fn[l] = P.fn[p];
-    cohesion[l] = P.cohesion[p];
-    bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
-  }
-  const PairResult<LaneV> r =
-      pair_law(d, d_prev, {dphi_i, dphi_j}, {bonded, cohesion, fn, fs}, pc, reading, dt);
-  for (int l = 0; l < count; ++l) {
-    P.fn[pair[l]] = r.fn[l];
-    P.fs[pair[l]] = lane(r.fs, l);
-    P.force[pair[l]].f_on_i = lane(r.f_on_i, l);
-    P.force[pair[l]].m_on_ij = lane(r.moment, l);
-  }
-  book(s, pair, count, r, sum, mine);
-}
-
-// What the threads of one step share: its constants, the kernels of the case's reading, the
-// shares of work, the block sums and what the threads report back.
-struct Step {
-  using Chunk = void (*)(Simulation&, long, const PairKinematics<LaneV>&, const PairConstants&,
-                         double, Partial&, std::vector<BreakEvent>&);
-  using Tail = void (*)(Simulation&, long, int, const PairConstants&, double, Partial&,
-                        std::vector<BreakEvent>&);
-  Simulation& s;
-  StepPhases* phases;
-  double called;  // when advance() was called (for phases)
-  PairConstants pc;
-  WallConstants wc;
-  Chunk chunk[2];  // by chunk of slots not holding / holding consecutive pairs
-  Tail tail;
-  double dt, dz0, dz1, dt_over_m0, dt_over_I0;
-  bool holds;  // some element's rotation may be held (model.rotation_constraint)
-  long np, ne, element_blocks;  // slots (pairs evaluated), elements, blocks of elements
-  std::vector<Partial> pair_part, elem_part;  // energy terms by block, added in block order
-  bool have_last_d;
-  std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
-  Shares pair_shares, element_shares;
-  std::vector<char> walls_ran;  // whether wall_law ran in the block of elements
-  bool bad = false;             // a thread met a non-finite value
-  double moved2 = 0.0;          // largest squared displacement since the last contact search
-
-  // the reading is a constant inside the kernel, so its branches fold away
-  template <bool consecutive>
-  static Chunk chunk_for(RotationSlip r) {
-    return r == RotationSlip::contact_point   ? pair_chunk<RotationSlip::contact_point, consecutive>
-           : r == RotationSlip::unbonded_only ? pair_chunk<RotationSlip::unbonded_only, consecutive>
-                                              : pair_chunk<RotationSlip::relative_rotation, consecutive>;
-  }
-  static Tail tail_for(RotationSlip r) {
-    return r == RotationSlip::contact_point   ? pair_tail<RotationSlip::contact_point>
-           : r == RotationSlip::unbonded_only ? pair_tail<RotationSlip::unbonded_only>
-                                              : pair_tail<RotationSlip::relative_rotation>;
-  }
-  Step(Simulation& sim, StepPhases* ph)
-      : s(sim), phases(ph), called(ph ? omp_get_wtime() : 0.0), pc(sim.cfg.material),
-        wc(sim.cfg.material, sim.cfg.walls),
-        chunk{chunk_for<false>(sim.cfg.model.rotation_slip), chunk_for<true>(sim.cfg.model.rotation_slip)},
-        tail(tail_for(sim.cfg.model.rotation_slip)), dt(sim.cfg.loading.dt),
-        dz0(sim.walls[0].vz * dt), dz1(sim.walls[1].vz * dt), dt_over_m0(dt / sim.cfg.material.m0),
-        dt_over_I0(dt / sim.cfg.material.I0()),
-        holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
-        np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
-        element_blocks((ne + kElementBlock - 1) / kElementBlock), pair_part(blocks_of(np)),
-        elem_part(blocks_of(ne)), pair_shares(blocks_of(np)), element_shares(element_blocks),
-        walls_ran(element_blocks, 0) {
-    if (phases && phases->thread.size() < static_cast<std::size_t>(omp_get_max_threads()))
-      phases->thread.resize(omp_get_max_threads(), {});
-    s.breaks.clear();
-    s.schedule.dphi.resize(ne);
-    // d' from the last step's d where u_prev is still the u that step saw (the print of u is
-    // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
-    static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
-    const std::size_t last_d_size = 3 * static_cast<std::size_t>(np - np % kLanes);
-    have_last_d = s.schedule.last_d.size() == last_d_size;
-    if (!have_last_d) s.schedule.last_d.assign(last_d_size, 0.0);
-  }
-};
-
-// Each thread's time in each part of the step, when asked for (StepPhases), kept by the
-// thread and added to the step's record at the end (the threads' entries share cache lines).
-struct ThreadLaps {
-  const Step& c;
-  int thread;
-  double start;
-  std::array<double, StepPhases::parts> laps{};
-  void operator()(StepPhases::Part part) {
-    if (!c.phases) return;
-    const double now = omp_get_wtime();
-    laps[part] = now - start;
-    start = now;
-  }
-  void add() const {
-    if (c.phases)
-      for (int k = 0; k < StepPhases::parts; ++k) c.phases->thread[thread][k] += laps[k];
-  }
-};
-
-// The phases of a step run by every thread of the step's parallel region, in this order.
-
-// 0. the fingerprints of u_prev and u (sums mod 2^64: the same in any order), the rotation
-// increments dphi, and d' of the pairs where the last step's d cannot be reused
-void prepare_increments(Step& c) {
-  Simulation& s = c.s;
-  const Elements& E = s.el;
-  std::uint64_t print_prev = 0, print_now = 0;
-#pragma omp for schedule(static) nowait
-  for (long k = 0; k < 3 * c.ne; ++k) {
-    print_prev += word_print(reinterpret_cast<const double*>(E.u_prev.data()), k);
-    print_now += word_print(reinterpret_cast<const double*>(E.u.data()), k);
-  }
-#pragma omp atomic
-  c.print_prev += print_prev;
-#pragma omp atomic
-  c.print_now += print_now;
-#pragma omp for schedule(static)
-  for (long e = 0; e < c.ne; ++e) s.schedule.dphi[e] = E.phi[e] - E.phi_prev[e];
-  // (after the loop's barrier every thread sees both prints)
-  if (!c.have_last_d || c.print_prev != s.schedule.last_d_key) {
-    const long full = c.np - c.np % kLanes;
-#pragma omp for schedule(static)
-    for (long q = 0; q < full; q += kLanes)
-      store_components(&s.schedule.last_d[3 * q],
-                       gather_lanes(E.u_prev.data(), &s.schedule.eval_j[q]) -
-                           gather_lanes(E.u_prev.data(), &s.schedule.eval_i[q]));
-  }
-}
-
-// 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); the thread
-// keeps its own break events in `mine`
-void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& mine) {
-  Simulation& s = c.s;
-  c.pair_shares.for_each(thread, threads, [&](long blk) {
-    Partial sum;
-    const long end = std::min(c.np, (blk + 1) * kBlock);
-    long q = blk * kBlock;
-    // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
-    // rest of the law: each pass's body is short enough for the CPU to overlap the long
-    // chains of square roots and divisions of consecutive chunks
-    const long full = (end - q) / kLanes;
-    PairKinematics<LaneV> k[kPassChunks];
-    for (long c0 = 0; c0 < full; c0 += kPassChunks) {
-      const long n = std::min(kPassChunks, full - c0);
-      for (long ch = 0; ch < n; ++ch) k[ch] = chunk_kinematics(s, q + (c0 + ch) * kLanes);
-      for (long ch = 0; ch < n; ++ch) {
-        const long at = q + (c0 + ch) * kLanes;
-        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.pc, c.dt, sum, mine);
-      }
-    }
-    q += full * kLanes;
-    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, sum, mine);
-    c.pair_part[blk] = sum;
-  });
-}
-
-// The threads' break events in one list (sorted by pair after the region); then, with every
-// thread's pairs done, the bond counts of the broken bonds' elements and whether they are held
-void merge_breaks(Step& c, const std::vector<BreakEvent>& mine) {
-  Simulation& s = c.s;
-  if (!mine.empty()) {
-#pragma omp critical
-    s.breaks.insert(s.breaks.end(), mine.begin(), mine.end());
-  }
-#pragma omp barrier
-  if (c.holds && !s.breaks.empty()) {
-#pragma omp single
-    for (const BreakEvent& b : s.breaks)
-      for (int e : {b.i, b.j}) {
-        --s.bonds_intact_of[e];
-        ++s.bonds_broken_of[e];
-        s.rotation_held[e] =
-            rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
-      }
-  }
-}
-
-// 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element and
-// summed in fixed blocks after the region
-void integrate_elements(Step& c, int thread, int threads) {
-  Simulation& s = c.s;
-  Elements& E = s.el;
-  const Pairs& P = s.pairs;
-  LeapfrogCheck check;
-  c.element_shares.for_each(thread, threads, [&](long blk) {
-    const long end = std::min(c.ne, (blk + 1) * kElementBlock);
-    // the loop's arrays and constants in locals: a store in a wall law could alias the
-    // Simulation's members, which would be reloaded for every element
-    const int* runs = s.schedule.gather_run_start.data();
-    const int* run_first = s.schedule.gather_run_first.data();
-    const char* run_side = s.schedule.gather_run_side.data();
-    const int* entry = s.schedule.gather_pair.data();
-    const PairForce* pair_force = P.force.data();
-    const Vec3* u = E.u.data();
-    Vec3 *force = E.force.data(), *moment = E.moment.data();
-    const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
-    const Wall walls[2] = {s.walls[0], s.walls[1]};
-    const double r0 = c.wc.r0;
-    for (long e = blk * kElementBlock; e < end; ++e) {
-      // the walls' force and moment, then the pairs': force and moment side by side (Record,
-      // lanes.hpp), from +0
-      Record sum = {};
-      for (int w = 0; w < 2; ++w) {
-        const double gap = walls[w].outward * (walls[w].z - u[e].z());
-        // apart now and at the last step: the contact's stored state is zero and stays so
-        if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
-        c.walls_ran[blk] = 1;
-        sum += wall_contact(s, e, w, gap, w == 0 ? c.dz0 : c.dz1, c.wc, c.dt);
-      }
-      // each pair's record added whole, in ascending pair order, run by run of one side
-      // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
-      // exact, so sum + -f is sum - f, bitwise
-      for (int r = runs[e]; r < runs[e + 1]; ++r) {
-        const int first = run_first[r], end_run = run_first[r + 1];
-        if (run_side[r])
-          for (int k = first; k < end_run; ++k) sum += kSideJ * load_record(&pair_force[entry[k]]);
-        else
-          for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
-      }
-      force[e] = Vec3(sum[0], sum[1], sum[2]);
-      moment[e] = Vec3(sum[4], sum[5], sum[6]);
-    }
-    // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
-    long e = blk * kElementBlock;
-    for (; e + kLanes <= end; e += kLanes)
-      leapfrog<LaneV>(E, s.schedule.u_at_search, e, c.dt_over_m0, c.dt_over_I0, c.dt, check);
-    for (; e < end; ++e)
-      leapfrog<Vec3>(E, s.schedule.u_at_search, e, c.dt_over_m0, c.dt_over_I0, c.dt, check);
-    // held rotations: omega = 0 and phi(t + dt) = phi(t) (rotation_constraint.hpp)
-    if (c.holds)
-      for (e = blk * kElementBlock; e < end; ++e)
-        if (s.rotation_held[e]) {
-          E.omega[e] = Vec3::Zero();
-          E.phi[e] = E.phi_prev[e];
-        }
-  });
-#pragma omp critical
-  {
-    c.bad = c.bad || check.non_finite;
-    c.moved2 = std::max(c.moved2, check.moved2);
-  }
-}
-
-// 5-6, after the region: the break events in pair order, the ledger from the block sums in
-// order, the walls moved, a non-finite value located, and the contact search when due
-void finish_step(Step& c) {
-  Simulation& s = c.s;
-  const Elements& E = s.el;
-  s.schedule.last_d_key = c.print_now;  // leapfrog made u_prev the u of this step
+// The step kernel's step (step_kernel.cpp), then what follows it on one thread: the break
+// events in pair order, a non-finite value located, and the contact search when due.
+void advance(Simulation& s, StepPhases* phases) {
+  const double called = phases ? omp_get_wtime() : 0.0;
+  const StepEnd end = step_kernel().step(s, phases);
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
-  // The wall terms in element order. Where no wall law ran in a block of elements, the terms
-  // are those of a contact apart, +-0, and adding a zero changes no sum (a sum that starts
-  // at +0 is never -0): the block is passed over.
-  static_assert(kBlock % kElementBlock == 0, "element blocks nest in the blocks of the sums");
-  for (long b = 0; b < c.element_blocks; ++b) {
-    if (!c.walls_ran[b]) continue;
-    Partial& sum = c.elem_part[b * kElementBlock / kBlock];
-    for (long e = b * kElementBlock; e < std::min(c.ne, (b + 1) * kElementBlock); ++e)
-      for (const WallContacts& C : s.wall_contacts) {
-        sum.wall_work += C.work[e];
-        sum.viscous += C.viscous[e];
-        sum.friction += C.friction[e];
-      }
-  }
-  for (const auto* parts : {&c.pair_part, &c.elem_part})
-    for (const Partial& q : *parts) {
-      s.ledger.wall_work += q.wall_work;
-      s.ledger.viscous += q.viscous;
-      s.ledger.friction += q.friction;
-      s.ledger.released += q.released;
-    }
-  s.walls[0].z += c.dz0;
-  s.walls[1].z += c.dz1;
-  ++s.step;
-
-  if (c.bad && !s.non_finite.found) {
-    for (long e = 0; e < c.ne; ++e) {
-      const char* what = !E.force[e].allFinite()    ? "force"
-                         : !E.moment[e].allFinite() ? "moment"
-                         : !E.u[e].allFinite()      ? "position"
-                                                    : nullptr;
+  if (end.non_finite && !s.non_finite.found) {
+    for (std::size_t e = 0; e < s.el.size(); ++e) {
+      const char* what = !s.el.force[e].allFinite()    ? "force"
+                         : !s.el.moment[e].allFinite() ? "moment"
+                         : !s.el.u[e].allFinite()      ? "position"
+                                                       : nullptr;
       if (what) {
         s.non_finite = {true, s.step, static_cast<int>(e), what};
         break;
@@ -721,42 +270,13 @@ void finish_step(Step& c) {
     }
   }
   // the contact search by the displacement criterion (not on a state that holds NaN/inf)
-  if (!s.non_finite.found && std::sqrt(c.moved2) > 0.5 * s.schedule.skin) search_contacts(s);
-}
-
-}  // namespace
-
-// One step in the order written at the top of simulation.hpp. One parallel region: each
-// thread's shares of the elements and of the pairs are contiguous and in step (pairs are in
-// spatial order, ascending i), so the pair blocks a thread gets lie mostly among its own
-// elements and little state moves between cores; a thread that finishes its share early
-// takes blocks from the others' (Shares).
-void advance(Simulation& s, StepPhases* phases) {
-  Step c(s, phases);
-#pragma omp parallel
-  {
-    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
-    ThreadLaps lap{c, thread, c.called};
-    lap(StepPhases::enter);
-    c.pair_shares.init(thread, threads);
-    c.element_shares.init(thread, threads);
-    prepare_increments(c);  // (its loops' barriers also order the shares' init before use)
-    lap(StepPhases::first_loops);
-    std::vector<BreakEvent> mine;
-    evaluate_pairs(c, thread, threads, mine);
-    lap(StepPhases::pairs);
-    merge_breaks(c, mine);
-    lap(StepPhases::wait_pairs);
-    integrate_elements(c, thread, threads);
-    lap(StepPhases::elements);
-    lap.add();
-  }
-  finish_step(c);
+  if (!s.non_finite.found && std::sqrt(end.moved2) > 0.5 * s.schedule.skin) search_contacts(s);
   if (phases) {
-    phases->step += omp_get_wtime() - c.called;
+    phases->step += omp_get_wtime() - called;
     ++phases->steps;
   }
 }
+
 
 Strains strains(const Simulation& s) {
   const double gap = s.walls[1].z - s.walls[0].z;
@@ -796,13 +316,7 @@ Observation observe(const Simulation& s) {
     o.intact_bonds += bonded;
     o.contacts += !bonded && P.fn[p] > 0.0;
   }
-  // the pairs' energies kLanes at a time (bitwise each pair's own), added in pair order
-  std::size_t p = 0;
-  for (; p + kLanes <= P.size(); p += kLanes) {
-    const LaneS energy = elastic_energy(load_lanes(&P.fn[p]), load_lanes(&P.fs[p]), k);
-    for (int l = 0; l < kLanes; ++l) o.elastic_stored += energy[l];
-  }
-  for (; p < P.size(); ++p) o.elastic_stored += elastic_energy(P.fn[p], P.fs[p], k);
+  o.elastic_stored = step_kernel().add_pair_energies(P, k, o.elastic_stored);
   return o;
 }
 

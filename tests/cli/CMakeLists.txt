@@ -15,3 +15,8 @@ add_test(NAME cli_data_safety
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/work_safety)
 set_tests_properties(cli_data_safety PROPERTIES LABELS unit TIMEOUT 600)
+add_test(NAME step_kernels_same_bits
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_kernels.py
+                 $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/work_kernels)
+set_tests_properties(step_kernels_same_bits PROPERTIES LABELS unit TIMEOUT 300)

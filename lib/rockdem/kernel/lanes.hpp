@@ -17,18 +17,28 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
+#if defined(__AVX512F__)
 #include <immintrin.h>
+#endif
 
 #include "rockdem/kernel/state.hpp"
 
-// Only the files built with ROCKDEM_LANE_FLAGS (simulation.cpp and its lane test, CMake) use
-// the lane types, so all of them agree on kLanes; the other files see
-// these declarations, and GCC's note that a 64-byte vector is passed differently without
-// AVX-512 (-Wpsabi) concerns functions they never call.
+// The step kernel is compiled once per CPU target (step_kernel.cpp, CMake), each time with
+// its own kLanes. So that no two of them, or they and the rest of the library, share a
+// definition, the lanes and the laws live in a namespace named after the target
+// (ROCKDEM_KERNEL_NS, set by CMake for each kernel); other files see the portable one. It is
+// an inline namespace: code names rockdem::pair_law whichever it is. GCC's note that a wide
+// vector is passed differently between CPUs (-Wpsabi) concerns calls that never cross a
+// kernel's boundary.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
+#ifndef ROCKDEM_KERNEL_NS
+#define ROCKDEM_KERNEL_NS portable
+#endif
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {
 
 // as many pairs as one SIMD register holds doubles, so each lane operation is one instruction
 #if defined(__AVX512F__)
@@ -193,9 +203,29 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 
-// The eight doubles of a PairForce (f_on_i, 0, m_on_ij, 0), as one value: one instruction
-// per operation where the CPU has 512-bit registers, two or four otherwise
-typedef double Record __attribute__((vector_size(64)));
+// The eight doubles of a PairForce (f_on_i, 0, m_on_ij, 0), as 8 / kLanes registers of the
+// target: one instruction per operation with 512-bit registers, two with 256, four with 128
+// (a vector type wider than the registers would be split by the compiler through memory).
+struct Record {
+  static constexpr int parts = 8 / kLanes;
+  LaneS part[parts];
+  double operator[](int k) const { return part[k / kLanes][k % kLanes]; }
+  Record& operator+=(const Record& a) {
+    for (int k = 0; k < parts; ++k) part[k] += a.part[k];
+    return *this;
+  }
+  friend Record operator*(const Record& a, const Record& b) {
+    Record r;
+    for (int k = 0; k < parts; ++k) r.part[k] = a.part[k] * b.part[k];
+    return r;
+  }
+};
+static_assert(sizeof(Record) == sizeof(PairForce), "a record is the eight doubles of a PairForce");
+inline Record record(const double (&x)[8]) {
+  Record a;
+  std::memcpy(&a, x, sizeof a);
+  return a;
+}
 inline Record load_record(const PairForce* r) {
   Record a;
   std::memcpy(&a, r, sizeof a);
@@ -314,20 +344,32 @@ inline LaneV gather_lanes(const Vec3* v, const int* idx) {
   return r;
 }
 #pragma GCC diagnostic pop
-#else
-inline LaneV gather_lanes(const Vec3* v, const int* idx) {  // GCC: a load per double
-  LaneV r;
-  for (int l = 0; l < kLanes; ++l) set_lane(r, l, v[idx[l]]);
-  return r;
+#endif
+
+// The lanes (f(0), f(1), ...) built in registers (element by element stores would be read back
+// as a whole register, a store-to-load forwarding stall)
+namespace detail {
+template <class F, std::size_t... L>
+inline LaneS lanes_of(F&& f, std::index_sequence<L...>) {
+  return LaneS{f(static_cast<int>(L))...};
+}
+template <class F>
+inline LaneS lanes_of(F&& f) {
+  return lanes_of(f, std::make_index_sequence<kLanes>{});
+}
+}  // namespace detail
+#if !defined(__AVX512F__)
+inline LaneV gather_lanes(const Vec3* v, const int* idx) {
+  return {detail::lanes_of([&](int l) { return v[idx[l]].x(); }),
+          detail::lanes_of([&](int l) { return v[idx[l]].y(); }),
+          detail::lanes_of([&](int l) { return v[idx[l]].z(); })};
 }
 #endif
 
 // x[idx[l]] in lane l, and lanes back to x[idx[l]] or v[idx[l]]: the state of pairs taken in
-// any order (simulation.cpp), a load or store per double or vector
+// any order (step_kernel.cpp), a load or store per double or vector
 inline LaneS gather_lanes(const double* x, const int* idx) {
-  LaneS r;
-  for (int l = 0; l < kLanes; ++l) r[l] = x[idx[l]];
-  return r;
+  return detail::lanes_of([&](int l) { return x[idx[l]]; });
 }
 inline void scatter_lanes(double* x, const int* idx, const LaneS& a) {
   for (int l = 0; l < kLanes; ++l) x[idx[l]] = a[l];
@@ -338,6 +380,7 @@ inline void scatter_lanes(Vec3* v, const int* idx, const LaneV& a) {
   for (int l = 0; l < kLanes; ++l) v[idx[l]] = row[l];
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem
 
 #pragma GCC diagnostic pop

@@ -9,6 +9,11 @@
 
 namespace rockdem {
 
+// Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
+// blocks in order: the rounding is the same whatever the number of threads.
+constexpr long kBlock = 1024;
+inline long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
+
 struct PairSchedule {
   // The contact search: positions at the last one, the skin its candidates reach beyond
   // contact, and how many there have been.
@@ -22,7 +27,8 @@ struct PairSchedule {
   // Kept in checkpoints, so a resumed run sums in the same order (MODEL.md).
   std::vector<int> eval_pair;
   // from eval_pair (rebuild_pair_lists()): the elements of each slot, and per chunk of slots
-  // whether they hold consecutive pairs p, p + 1, ...
+  // (as many as the step kernel's lanes, step_kernel.hpp) whether they hold consecutive pairs
+  // p, p + 1, ...
   std::vector<int> eval_i, eval_j;
   std::vector<char> eval_consecutive;
   // gather lists: element e's pairs but the idle ones (whose records are zero), in ascending
@@ -33,7 +39,7 @@ struct PairSchedule {
   std::vector<int> gather_run_start, gather_run_first, gather_pair;
   std::vector<char> gather_run_side;
   Array<Vec3> dphi;  // scratch of advance(): phi - phi_prev per element
-  // d = u_j - u_i of the evaluated pairs at the last step, by chunks of kLanes slots (x, y
+  // d = u_j - u_i of the evaluated pairs at the last step, by chunks of the kernel's lanes (x, y
   // and z of the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev
   // again. advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a
   // state edited between steps is never stepped from stale values; rebuild_pair_lists() drops it.

@@ -13,6 +13,7 @@
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 template <class V>
 struct ElasticForces {
@@ -34,4 +35,5 @@ MaskOf<V> bond_fails(const ScalarOf<V>& fn, const V& fs, const ScalarOf<V>& c, d
   return (limit <= 0.0) || (dot(fs, fs) >= limit * limit);
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

@@ -13,6 +13,7 @@
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 template <class S>
 S contact_normal_force(double kn, const S& overlap) {
@@ -39,4 +40,5 @@ Slip<V> coulomb_slip(const V& fs_trial, const ScalarOf<V>& fn, double mu, double
           select(sticks, zero<S>(), S((f2 - limit * limit) / (2.0 * ks)))};
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

@@ -15,6 +15,7 @@
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 struct LeapfrogCheck {
   bool non_finite = false;  // a position, force or moment is inf or NaN
@@ -43,4 +44,5 @@ void leapfrog(Elements& E, const Array<Vec3>& u_at_search, long e, double dt_ove
   max_into(check.moved2, dot(off, off));
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

@@ -12,6 +12,7 @@
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 template <class V>
 struct PairKinematics {
@@ -47,4 +48,5 @@ V rotational_slip(RotationSlip reading, bool bonded, const V& dphi_i, const V& d
   return -r0 * cross(turn, n);  // eq. (6) under relative_rotation
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

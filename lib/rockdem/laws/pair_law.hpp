@@ -23,6 +23,7 @@
 #include "rockdem/laws/viscous_law.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 // Elastic energy held by a pair's springs, J (the ledger's "stored" term).
 template <class V>
@@ -168,4 +169,5 @@ inline PairStep pair_law(const Vec3& d, const Vec3& d_prev, const PairSpins<Vec3
   return out;
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

@@ -15,6 +15,7 @@
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 template <class V>
 V rotate_shear_history(const V& fs, const V& n_prev, const V& n, const ScalarOf<V>& twist) {
@@ -29,4 +30,5 @@ V rotate_shear_history(const V& fs, const V& n_prev, const V& n, const ScalarOf<
   return g - scale(dot(g, n), n);
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

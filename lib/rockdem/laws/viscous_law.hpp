@@ -15,6 +15,7 @@
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 template <class V>
 struct ViscousForces {
@@ -30,4 +31,5 @@ ViscousForces<V> viscous_forces(const ScalarOf<V>& dn, const V& ds, const V& ds_
           (pc.as * ds + pc.b_over_r0 * ds_rot) / dt};             // eqs. (16), (17), (20)
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

@@ -14,6 +14,7 @@
 #include "rockdem/kernel/state.hpp"
 
 namespace rockdem {
+inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp
 
 struct WallStep {
   double fn;
@@ -47,4 +48,5 @@ struct WallStep {
   return out;
 }
 
+}  // inline namespace ROCKDEM_KERNEL_NS
 }  // namespace rockdem

@@ -1,0 +1,52 @@
+// step_kernel.hpp: the step loop, compiled for several CPU targets in one binary, and the one
+// this process uses.
+//
+// On x86-64 the kernels are x86-64-v4 (AVX-512: 8 pairs per operation), x86-64-v3 (AVX2: 4)
+// and x86-64 (SSE2: 2); a build with ROCKDEM_NATIVE has one, for the CPU it was built on.
+// Every kernel gives the same bits (step_kernel.cpp). The widest one the CPU runs is used,
+// unless the environment variable ROCKDEM_KERNEL names another (to compare them).
+#pragma once
+#include <stdexcept>
+#include <vector>
+
+#include "rockdem/kernel/simulation.hpp"
+
+namespace rockdem {
+
+// What the kernel leaves to the caller of a step: whether a value went non-finite, and the
+// largest squared displacement since the last contact search (advance()).
+struct StepEnd {
+  bool non_finite;
+  double moved2;
+};
+
+struct StepKernel {
+  const char* target;  // "x86-64-v4", "x86-64-v3", "x86-64", "native"
+  int lanes;           // pairs per SIMD operation
+  bool (*runs_here)();  // whether this CPU has the target's instructions
+  // one step up to the break events (unsorted) and the moved walls (advance() does the rest)
+  StepEnd (*step)(Simulation&, StepPhases*);
+  // sum + the elastic energy of every pair, added in pair order (observe())
+  double (*add_pair_energies)(const Pairs&, const PairConstants&, double sum);
+};
+
+struct KernelError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// What a kernel calls in the rest of the library, compiled once for every CPU: the growth of
+// vectors, which the standard library's templates would otherwise instantiate in each kernel
+// (step_kernel.cpp). Sizes the step's scratch (dphi, last_d for chunks of `lanes` slots, the
+// phases' records per thread) and clears the break events; returns whether last_d holds the
+// last step's d (it was already of its size).
+bool prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes);
+void append_break(std::vector<BreakEvent>& to, const BreakEvent& b);
+void append_breaks(std::vector<BreakEvent>& to, const std::vector<BreakEvent>& from);
+
+// The kernels built in, widest first.
+const std::vector<const StepKernel*>& step_kernels();
+// The kernel of this process, chosen at the first call: ROCKDEM_KERNEL's, else the widest this
+// CPU runs. Throws KernelError when ROCKDEM_KERNEL names one not built in or not runnable here.
+const StepKernel& step_kernel();
+
+}  // namespace rockdem

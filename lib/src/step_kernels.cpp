@@ -1,0 +1,65 @@
+#include "rockdem/kernel/step_kernel.hpp"
+
+#include <omp.h>
+
+#include <cstdlib>
+#include <string>
+
+namespace rockdem {
+
+// The kernels this build compiled (CMake writes the list, widest first).
+#define ROCKDEM_KERNEL(symbol) extern const StepKernel symbol;
+#include "rockdem_step_kernels.inc"
+#undef ROCKDEM_KERNEL
+
+const std::vector<const StepKernel*>& step_kernels() {
+  static const std::vector<const StepKernel*> all = {
+#define ROCKDEM_KERNEL(symbol) &symbol,
+#include "rockdem_step_kernels.inc"
+#undef ROCKDEM_KERNEL
+  };
+  return all;
+}
+
+bool prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes) {
+  if (phases && phases->thread.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    phases->thread.resize(omp_get_max_threads(), {});
+  s.breaks.clear();
+  s.schedule.dphi.resize(s.el.size());
+  const std::size_t slots = s.schedule.eval_pair.size();
+  const std::size_t size = 3 * (slots - slots % static_cast<std::size_t>(lanes));
+  if (s.schedule.last_d.size() == size) return true;
+  s.schedule.last_d.assign(size, 0.0);
+  return false;
+}
+void append_break(std::vector<BreakEvent>& to, const BreakEvent& b) { to.push_back(b); }
+void append_breaks(std::vector<BreakEvent>& to, const std::vector<BreakEvent>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+namespace {
+const StepKernel& choose() {
+  std::string built;
+  for (const StepKernel* k : step_kernels()) built += (built.empty() ? "" : ", ") + std::string(k->target);
+  const char* wanted = std::getenv("ROCKDEM_KERNEL");
+  if (!wanted || !*wanted) {
+    for (const StepKernel* k : step_kernels())
+      if (k->runs_here()) return *k;
+    throw KernelError("no step kernel of this build (" + built + ") runs on this CPU");
+  }
+  for (const StepKernel* k : step_kernels())
+    if (wanted == std::string(k->target)) {
+      if (!k->runs_here())
+        throw KernelError(std::string("ROCKDEM_KERNEL=") + wanted + ": this CPU lacks the instructions of that target");
+      return *k;
+    }
+  throw KernelError(std::string("ROCKDEM_KERNEL=") + wanted + ": not a kernel of this build (" + built + ")");
+}
+}  // namespace
+
+const StepKernel& step_kernel() {
+  static const StepKernel& chosen = choose();
+  return chosen;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,60 @@
+"""Every step kernel this CPU runs gives the same bits: a fracturing case-B block on two
+threads, run with each kernel forced by ROCKDEM_KERNEL, leaves the same run folder (every
+CSV, snapshot and pairs file byte for byte; summary.json but its wall time, thread count and
+kernel). The expectation is the widest kernel's folder: the kernels do the same operations in
+the same order, only on more or fewer pairs at once (lib/rockdem/kernel/step_kernel.hpp)."""
+import json
+import os
+import shutil
+import sys
+import unittest
+
+from runkit import WORK, run, same_outputs, small_case
+
+KERNELS = ["x86-64-v4", "x86-64-v3", "x86-64", "portable", "native"]
+
+
+def with_kernel(kernel, *args):
+    env = dict(os.environ, ROCKDEM_KERNEL=kernel)
+    return run(*args, env=env)
+
+
+class EveryKernelSameBits(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        shutil.rmtree(WORK, ignore_errors=True)
+        WORK.mkdir(parents=True)
+        cls.case = small_case(WORK / "kernels.toml", weak_fraction="0.05", weak_seed="7")
+        cls.ran = {}
+        for k in KERNELS:
+            out = WORK / k
+            r = with_kernel(k, "run", cls.case, "--out", out, "--threads", "2", "--quiet")
+            if r.returncode == 2 and ("not a kernel of this build" in r.stderr or "lacks the instructions" in r.stderr):
+                continue  # not built, or not for this CPU
+            assert r.returncode == 0, r.stderr
+            cls.ran[k] = out
+
+    def test_at_least_two_kernels_ran(self):
+        # every x86-64 build has three; a native or non-x86 build has one and this test cannot compare
+        if len(self.ran) < 2:
+            self.skipTest(f"one kernel runs here: {sorted(self.ran)}")
+
+    def test_same_folder_whatever_the_kernel(self):
+        ref = next(iter(self.ran.values()))
+        breaks = (ref / "breaks.csv").read_text().count("\n") - 2  # provenance and header
+        self.assertGreater(breaks, 100, "the block must fracture for the comparison to mean much")
+        for k, out in self.ran.items():
+            with self.subTest(kernel=k):
+                self.assertIsNone(same_outputs(ref, out))
+                self.assertEqual(json.loads((out / "summary.json").read_text())["kernel"], k)
+
+    def test_a_kernel_not_built_is_refused_and_changes_nothing(self):
+        out = WORK / "refused"
+        r = with_kernel("avx9", "run", self.case, "--out", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("ROCKDEM_KERNEL=avx9: not a kernel of this build", r.stderr)
+        self.assertFalse(out.exists())
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
