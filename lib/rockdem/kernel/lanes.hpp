@@ -221,16 +221,15 @@ struct Record {
   }
 };
 static_assert(sizeof(Record) == sizeof(PairForce), "a record is the eight doubles of a PairForce");
-inline Record record(const double (&x)[8]) {
+// register by register (one copy of the whole would go through the stack in smaller pieces,
+// and each register read back from them waits for the stores: a store-forwarding stall)
+inline Record record(const double* x) {
   Record a;
-  std::memcpy(&a, x, sizeof a);
+  for (int k = 0; k < Record::parts; ++k) a.part[k] = load_lanes(x + k * kLanes);
   return a;
 }
-inline Record load_record(const PairForce* r) {
-  Record a;
-  std::memcpy(&a, r, sizeof a);
-  return a;
-}
+inline Record record(const double (&x)[8]) { return record(&x[0]); }
+inline Record load_record(const PairForce* r) { return record(reinterpret_cast<const double*>(r)); }
 // The records out[idx[l]] of kLanes pairs from their force and moment in lanes: a transpose
 // of the eight rows (x y z 0 of each), then whole-register stores.
 #if defined(__AVX512F__)
