@@ -25,13 +25,21 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
+# Debian's interpreter, for the tests and the Python module: the python3 first on PATH may
+# lack numpy.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
+# The Python module (lib/python; Debian: pybind11-dev python3-dev), on when pybind11 is found.
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(ROCKDEM_PYTHON "Build the Python module rockdem (lib/python)" ${pybind11_FOUND})
+
 include(CTest)  # BUILD_TESTING, on by default
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)
   find_package(rapidcheck REQUIRED)
-  # Debian's interpreter: the python3 first on PATH may lack numpy.
-  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  if(NOT Python3_Interpreter_FOUND)
+    message(FATAL_ERROR "the tests need ${Python3_EXECUTABLE}")
+  endif()
   include(Catch)
 endif()
 

@@ -43,6 +43,12 @@ set(ROCKDEM_LANE_FLAGS -fno-math-errno -Wno-psabi
     $<$<BOOL:${ROCKDEM_NATIVE}>:-march=native> CACHE INTERNAL "")
 set_source_files_properties(src/simulation.cpp PROPERTIES COMPILE_OPTIONS "${ROCKDEM_LANE_FLAGS}")
 
+if(ROCKDEM_PYTHON)
+  # linked into the module, a shared object
+  set_target_properties(rockdem PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
+
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
 target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11)

@@ -73,9 +73,11 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   }
   RunWriter out(dir, cfg, d, opt.resume);
   const long resumed_at = opt.resume ? s.step : -1;
+  bool stop_asked = false;  // by on_row
   auto record = [&]() {
     d.rows.push_back({s.step, observe(s), s.ledger});
     out.row(s, d.rows.back());
+    if (opt.on_row && !opt.on_row(s, d.rows.back())) stop_asked = true;
   };
   // On an I/O error the CSVs' temporaries stay as they are: with the last checkpoint they
   // let a resume continue the run.
@@ -116,7 +118,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
                  broken_targets[d.next_broken_snap] * static_cast<double>(s.pairs.bonds_initial))
         ++d.next_broken_snap, snap = true;
       if (snap) out.snapshot(s, d);
-      if (g_stop || s.step == opt.stop_at_step) {
+      if (g_stop || stop_asked || s.step == opt.stop_at_step) {
         result = {RunStatus::interrupted, "interrupted at step " + std::to_string(s.step) +
                                               "; continue with: rockdem run --resume " + dir};
         break;

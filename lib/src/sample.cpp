@@ -5,6 +5,10 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "rockdem/kernel/contact_search.hpp"
 
 namespace rockdem {
 
@@ -41,6 +45,22 @@ FccBlock fcc_block(const std::array<int, 3>& grid, double r0) {
       }
   std::sort(b.bonds.begin(), b.bonds.end());
   return b;
+}
+
+std::vector<std::pair<int, int>> touching_pairs(const std::vector<Vec3>& positions, double r0,
+                                                double tol) {
+  const Array<Vec3> u(positions.begin(), positions.end());
+  const double contact = 2.0 * r0;
+  std::vector<std::pair<int, int>> bonds;
+  for (const auto& [i, j] : pairs_within_cells(u, contact * (1.0 + tol))) {
+    const double d = (u[j] - u[i]).norm();
+    if (d < contact * (1.0 - tol))
+      throw std::invalid_argument("elements " + std::to_string(i) + " and " + std::to_string(j) +
+                                  " overlap: their centres are " + std::to_string(d) +
+                                  " m apart, less than 2 r0 = " + std::to_string(contact) + " m");
+    bonds.emplace_back(i, j);
+  }
+  return bonds;
 }
 
 std::vector<double> bond_cohesions(std::size_t n_bonds, double c, double weak_fraction,

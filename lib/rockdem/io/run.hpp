@@ -1,11 +1,13 @@
 // run.hpp: a whole run of a case into a run folder (summary.json, stress_strain.csv,
 // breaks.csv, case.toml, snapshots). Used by the command line and by tests.
 #pragma once
+#include <functional>
 #include <stdexcept>
 #include <string>
 
 #include "rockdem/kernel/case_config.hpp"
 #include "rockdem/io/checkpoint.hpp"
+#include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
 
@@ -26,6 +28,9 @@ struct RunOptions {
   // the case's stable time step bound (stability.hpp), s, where the caller has computed it
   // (the command line, to check the case); 0: run_case computes it for summary.json
   double stable_time_step_bound = 0.0;
+  // called with each row of stress_strain.csv as it is written (the Python module's progress);
+  // returning false ends the run as interrupted, as SIGINT does
+  std::function<bool(const Simulation&, const CurveRow&)> on_row = nullptr;
 };
 
 enum class RunStatus { completed, failed_non_finite, failed_energy, interrupted };

@@ -21,6 +21,13 @@ struct FccBlock {
 
 FccBlock fcc_block(const std::array<int, 3>& grid, double r0);
 
+// The bonds of equal spheres of radius r0 at any centres (a sample cut from the lattice, say):
+// every pair whose centre distance is 2 r0 within a relative tolerance `tol`, sorted by (i, j).
+// Throws std::invalid_argument naming the first pair closer than 2 r0 (1 - tol): overlapping
+// spheres are no sample.
+std::vector<std::pair<int, int>> touching_pairs(const std::vector<Vec3>& positions, double r0,
+                                                double tol);
+
 // Cohesion of each bond: c, except round(weak_fraction * n) bonds drawn without replacement
 // whose cohesion is c * U[0,1). Drawn with GSL's gsl_rng_mt19937 (portable bits).
 std::vector<double> bond_cohesions(std::size_t n_bonds, double c, double weak_fraction,
