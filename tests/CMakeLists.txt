@@ -31,6 +31,9 @@ target_compile_options(property_tests PRIVATE -Werror)  # clean whatever ROCKDEM
 catch_discover_tests(property_tests PROPERTIES LABELS property ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+if(ROCKDEM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # rockdem as a CMake package, used by a project outside the tree (label: unit).
 add_test(NAME cmake_package_find_package

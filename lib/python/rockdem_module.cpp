@@ -42,14 +42,17 @@ PyObject* g_run_failed = nullptr;
 
 // A Python value as TOML text, for Case.set and Case.from_dict.
 std::string toml_text(py::handle v) {
+  auto number = [](PyObject* x) {  // numpy scalars as Python's int or float
+    if (!x) throw py::error_already_set();
+    return py::reinterpret_steal<py::object>(x);
+  };
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(v) || py::hasattr(v, "__index__"))  // numpy integers too
-    return py::str(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr())));
+  if (py::isinstance<py::int_>(v)) return py::str(v);
   if (py::isinstance<py::float_>(v)) {
     const double x = v.cast<double>();
     if (std::isnan(x)) return "nan";
     if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    return py::repr(py::float_(x));  // the shortest text that reads back to x
+    return py::repr(v);  // the shortest text that reads back to x
   }
   if (py::isinstance<py::str>(v)) {
     std::string out = "\"";
@@ -63,13 +66,13 @@ std::string toml_text(py::handle v) {
     }
     return out + "\"";
   }
-  if (py::isinstance<py::sequence>(v)) {
+  if (py::isinstance<py::sequence>(v)) {  // lists, tuples, numpy arrays
     std::string out = "[";
-    for (py::handle item : v.cast<py::sequence>()) out += (out.size() > 1 ? ", " : "") + toml_text(item);
+    for (py::handle item : v) out += (out.size() > 1 ? ", " : "") + toml_text(item);
     return out + "]";
   }
-  if (py::hasattr(v, "__float__"))  // numpy floats
-    return toml_text(py::reinterpret_steal<py::object>(PyNumber_Float(v.ptr())));
+  if (py::hasattr(v, "__index__")) return toml_text(number(PyNumber_Index(v.ptr())));
+  if (py::hasattr(v, "__float__")) return toml_text(number(PyNumber_Float(v.ptr())));
   raise(g_case_error, "cannot write " + std::string(py::str(py::type::of(v))) + " as a case value");
 }
 

@@ -1,0 +1,7 @@
+# The Python module (label: python), imported from the build tree.
+add_test(NAME python_module
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_module.py
+                 $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/work)
+set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 300
+                     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:rockdem_python>;OMP_WAIT_POLICY=PASSIVE")
