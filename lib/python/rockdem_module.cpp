@@ -89,10 +89,10 @@ Case case_from_text(const std::string& text, const std::string& origin,
   }
 }
 
-// The checks of a case the command line makes before it runs: memory and the time step.
-double checked_bound(const CaseConfig& cfg, bool allow_unstable) {
+// The checks of a case the command line makes before it runs: memory and the time step
+// against the stability bound `bound` of its sample.
+void check_case(const CaseConfig& cfg, double bound, bool allow_unstable) {
   if (const std::string m = memory_refusal(cfg); !m.empty()) raise(g_case_error, m);
-  const double bound = stable_time_step(cfg);
   if (cfg.loading.dt > bound && !allow_unstable) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
@@ -102,7 +102,6 @@ double checked_bound(const CaseConfig& cfg, bool allow_unstable) {
                   cfg.loading.dt, bound);
     raise(g_case_error, buf);
   }
-  return bound;
 }
 
 // The row of stress_strain.csv as a dict with the file's column names.
@@ -201,10 +200,10 @@ py::dict pairs_of(py::object self) {
 std::unique_ptr<PySimulation> make_py_simulation(const Case& c, int threads, py::object centres,
                                                  double tolerance, bool allow_unstable) {
   if (threads < 1 || threads > 1024) raise(g_case_error, "threads: must be in 1..1024");
-  checked_bound(c.cfg, allow_unstable);
   auto ps = std::make_unique<PySimulation>();
   ps->threads = threads;
   if (centres.is_none()) {
+    check_case(c.cfg, stable_time_step(c.cfg), allow_unstable);
     ps->s = make_simulation(c.cfg);
     return ps;
   }
@@ -223,6 +222,7 @@ std::unique_ptr<PySimulation> make_py_simulation(const Case& c, int threads, py:
   } catch (const std::invalid_argument& e) {
     raise(g_case_error, std::string("centres: ") + e.what());
   }
+  check_case(c.cfg, stability_bound(c.cfg, positions, bonds).dt, allow_unstable);
   const Sample& smp = c.cfg.sample;
   ps->s = make_simulation(c.cfg, positions, bonds,
                           bond_cohesions(bonds.size(), c.cfg.material.c, smp.weak_fraction, smp.weak_seed),
@@ -259,7 +259,8 @@ py::object run(const Case& c, std::string out, int threads, py::object progress,
                bool allow_unstable) {
   const CaseConfig& cfg = c.cfg;
   if (threads < 1 || threads > 1024) raise(g_case_error, "threads: must be in 1..1024");
-  const double bound = checked_bound(cfg, allow_unstable);
+  const double bound = stable_time_step(cfg);
+  check_case(cfg, bound, allow_unstable);
   if (out.empty()) out = "runs/" + cfg.name;
   if (const std::string why = why_not_usable(out, force); !why.empty()) raise(g_case_error, why);
   namespace fs = std::filesystem;

@@ -47,6 +47,32 @@ FccBlock fcc_block(const std::array<int, 3>& grid, double r0) {
   return b;
 }
 
+std::array<int, 3> cylinder_grid(double d, double h, double r0) {
+  const double site = r0 * std::sqrt(2.0), slack = 1e-9;  // slack: a span of whole sites
+  auto sites = [&](double span) { return static_cast<int>(std::floor(span / site + slack)) + 1; };
+  return {sites(d - 2.0 * r0), sites(d - 2.0 * r0), sites(h - 2.0 * r0)};
+}
+
+FccBlock case_sample(const CaseConfig& cfg) {
+  const double r0 = cfg.material.r0;
+  FccBlock block = fcc_block(cfg.sample.grid, r0);
+  if (cfg.sample.shape == SampleShape::block) return block;
+  const double site = r0 * std::sqrt(2.0);
+  const double cx = 0.5 * (cfg.sample.grid[0] - 1) * site, cy = 0.5 * (cfg.sample.grid[1] - 1) * site;
+  const double reach = 0.5 * cfg.sample.diameter - r0 + 1e-9 * r0;  // of a centre from the axis
+  FccBlock cut;
+  std::vector<int> index(block.positions.size(), -1);  // in the cut, -1 when left out
+  for (std::size_t e = 0; e < block.positions.size(); ++e) {
+    const Vec3& p = block.positions[e];
+    if (std::hypot(p.x() - cx, p.y() - cy) > reach) continue;
+    index[e] = static_cast<int>(cut.positions.size());
+    cut.positions.push_back(p);
+  }
+  for (const auto& [i, j] : block.bonds)  // the numbering keeps its order: still sorted
+    if (index[i] >= 0 && index[j] >= 0) cut.bonds.emplace_back(index[i], index[j]);
+  return cut;
+}
+
 std::vector<std::pair<int, int>> touching_pairs(const std::vector<Vec3>& positions, double r0,
                                                 double tol) {
   const Array<Vec3> u(positions.begin(), positions.end());

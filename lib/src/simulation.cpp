@@ -195,11 +195,23 @@ void search_contacts(Simulation& s) {
 }  // namespace
 
 Simulation make_simulation(const CaseConfig& cfg) {
-  const FccBlock block = fcc_block(cfg.sample.grid, cfg.material.r0);
-  return make_simulation(cfg, block.positions, block.bonds,
-                         bond_cohesions(block.bonds.size(), cfg.material.c,
-                                        cfg.sample.weak_fraction, cfg.sample.weak_seed),
-                         true);
+  const FccBlock sample = case_sample(cfg);
+  Simulation s = make_simulation(cfg, sample.positions, sample.bonds,
+                                 bond_cohesions(sample.bonds.size(), cfg.material.c,
+                                                cfg.sample.weak_fraction, cfg.sample.weak_seed),
+                                 true);
+  if (cfg.sample.shape == SampleShape::cylinder) {
+    // the stress areas of a cylinder (MODEL.md, "Stress"): circles about its axis, the block's
+    // vertical centre line
+    const double r0 = cfg.material.r0, site = r0 * std::sqrt(2.0);
+    const double cx = 0.5 * (cfg.sample.grid[0] - 1) * site, cy = 0.5 * (cfg.sample.grid[1] - 1) * site;
+    double reach = 0.0;  // of the centres from the axis
+    for (const Vec3& p : sample.positions) reach = std::max(reach, std::hypot(p.x() - cx, p.y() - cy));
+    const double pi = std::acos(-1.0);
+    s.ref.area_envelope = pi * (reach + r0) * (reach + r0);
+    s.ref.area_centres = pi * reach * reach;
+  }
+  return s;
 }
 
 Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& positions,

@@ -183,17 +183,22 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
   return out;
 }
 
-StabilityBound stability_bound(const CaseConfig& cfg) {
-  const FccBlock b = fcc_block(cfg.sample.grid, cfg.material.r0);
-  double lo = b.positions[0].z(), hi = lo;
-  for (const Vec3& p : b.positions) lo = std::min(lo, p.z()), hi = std::max(hi, p.z());
+StabilityBound stability_bound(const CaseConfig& cfg, const std::vector<Vec3>& positions,
+                               const std::vector<std::pair<int, int>>& bonds) {
+  double lo = positions[0].z(), hi = lo;
+  for (const Vec3& p : positions) lo = std::min(lo, p.z()), hi = std::max(hi, p.z());
   std::vector<WallTouch> walls;
-  for (std::size_t e = 0; e < b.positions.size(); ++e) {
+  for (std::size_t e = 0; e < positions.size(); ++e) {
     const int el = static_cast<int>(e);
-    if (b.positions[e].z() < lo + 1e-9) walls.push_back({el, Vec3(0, 0, -1)});
-    if (b.positions[e].z() > hi - 1e-9) walls.push_back({el, Vec3(0, 0, 1)});
+    if (positions[e].z() < lo + 1e-9) walls.push_back({el, Vec3(0, 0, -1)});
+    if (positions[e].z() > hi - 1e-9) walls.push_back({el, Vec3(0, 0, 1)});
   }
-  return stability_bound(b.positions, b.bonds, cfg.material, cfg.walls, walls);
+  return stability_bound(positions, bonds, cfg.material, cfg.walls, walls);
+}
+
+StabilityBound stability_bound(const CaseConfig& cfg) {
+  const FccBlock b = case_sample(cfg);
+  return stability_bound(cfg, b.positions, b.bonds);
 }
 
 }  // namespace rockdem

@@ -28,14 +28,21 @@ enum class RotationConstraint {
 enum class StrainDefinition { wall_gap, end_layers };
 // Which area divides the wall force for the headline numbers (both are always recorded).
 enum class StressArea { envelope, centres };
+// The sample's outline (sample.hpp): the fcc block of the paper, or a cylinder cut from the
+// same lattice (the laboratory's uniaxial specimen).
+enum class SampleShape { block, cylinder };
 
 const char* to_string(RotationSlip v);
 const char* to_string(RotationConstraint v);
 const char* to_string(StrainDefinition v);
 const char* to_string(StressArea v);
+const char* to_string(SampleShape v);
 
 struct Sample {
+  SampleShape shape = SampleShape::block;
   std::array<int, 3> grid{15, 15, 37};  // fcc sites per axis: grid points with even index sum
+                                        // (a cylinder: the block it is cut from)
+  double diameter = 0.0, height = 0.0;  // of a cylinder, m: every sphere lies inside it
   double weak_fraction = 0.0;           // fraction of bonds whose cohesion is c * U[0,1)
   std::uint64_t weak_seed = 0;          // gsl_rng_mt19937 seed for the weak bonds
 };

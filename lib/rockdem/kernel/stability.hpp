@@ -41,7 +41,10 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
                                const std::vector<std::pair<int, int>>& bonds, const Material& m,
                                const Walls& w, const std::vector<WallTouch>& walls);
 
-// For the case's own sample (its fcc block, end layers on the walls).
+// For the case's material and walls and a sample of it, its end layers on the walls.
+StabilityBound stability_bound(const CaseConfig& cfg, const std::vector<Vec3>& positions,
+                               const std::vector<std::pair<int, int>>& bonds);
+// For the case's own sample (sample.shape).
 StabilityBound stability_bound(const CaseConfig& cfg);
 inline double stable_time_step(const CaseConfig& cfg) { return stability_bound(cfg).dt; }
 
