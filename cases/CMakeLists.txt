@@ -17,3 +17,17 @@ add_test(NAME case_b_paper_bounds
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_paper_bounds.py
                  ${CMAKE_BINARY_DIR}/runs/case_b --weaker-than ${CMAKE_BINARY_DIR}/runs/case_a)
 set_tests_properties(case_b_paper_bounds PROPERTIES LABELS cases FIXTURES_REQUIRED "case_a;case_b")
+
+# The Python examples on small samples, as a user runs them (label: python).
+if(ROCKDEM_PYTHON)
+  set(example_env "PYTHONPATH=$<TARGET_FILE_DIR:rockdem_python>;OMP_WAIT_POLICY=PASSIVE")
+  add_test(NAME example_uniaxial_cylinder
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/uniaxial_cylinder.py
+                   --diameter 0.5 --height 1.0 --final-strain 0.008 --threads 1
+                   --out ${CMAKE_BINARY_DIR}/runs/example_cylinder)
+  add_test(NAME example_parameter_study
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/parameter_study.py
+                   --grid 5 5 11 --values 0 0.6 --threads 1)
+  set_tests_properties(example_uniaxial_cylinder example_parameter_study PROPERTIES
+                       LABELS python TIMEOUT 120 ENVIRONMENT "${example_env}")
+endif()

@@ -358,6 +358,9 @@ PYBIND11_MODULE(rockdem, m) {
           "Set one value, e.g. set('walls.friction', 0.0), validated like `rockdem run --set`; "
           "returns the case")
       .def("to_toml", [](const Case& c) { return case_to_toml(c.cfg); })
+      .def("to_dict", [](const Case& c) {
+        return py::module_::import("tomllib").attr("loads")(case_to_toml(c.cfg));
+      }, "The case as from_dict takes it: edit it, e.g. to change the sample's shape")
       .def_property_readonly("name", [](const Case& c) { return c.cfg.name; })
       .def_property_readonly("total_steps", [](const Case& c) { return c.cfg.total_steps(); })
       .def_property_readonly("stable_time_step", [](const Case& c) { return stable_time_step(c.cfg); },

@@ -33,9 +33,21 @@ const std::vector<CaseKey>& case_keys() {
       {"name", K::name, "", true, unbounded, unbounded, false, false, {},
        "a plain file name: 1 to 64 of [A-Za-z0-9._+-], not starting with '.' or '-' (the default run folder runs/<name>)",
        [](CaseConfig& c) { return at(c.name); }},
+      {"sample.shape", K::word, "", false, unbounded, unbounded, false, false, {"block", "cylinder"},
+       "the sample's outline: the fcc block of sample.grid, or a cylinder of sample.diameter and sample.height cut from the lattice",
+       [](CaseConfig& c) { return at(c.sample.shape); }},
       {"sample.grid", K::grid, "", true, 1, 100000, false, false, {},
-       "fcc sites per axis [nx, ny, nz] (sites with even index sum; at most 1e8 elements and the memory this machine has)",
-       [](CaseConfig& c) { return at(c.sample.grid); }},
+       "a block's fcc sites per axis [nx, ny, nz] (sites with even index sum; at most 1e8 elements and the memory this machine has)",
+       [](CaseConfig& c) { return at(c.sample.grid); }, nullptr, "",
+       [](const CaseConfig& c) { return c.sample.shape == SampleShape::block; }, "sample.shape = \"block\""},
+      {"sample.diameter", K::real, "m", true, 1.09e-6, 1.09e6, false, false, {},
+       "diameter of a cylinder, every sphere inside it (the paper's block is 1.09 wide)",
+       [](CaseConfig& c) { return at(c.sample.diameter); }, nullptr, "",
+       [](const CaseConfig& c) { return c.sample.shape == SampleShape::cylinder; }, "sample.shape = \"cylinder\""},
+      {"sample.height", K::real, "m", true, 2.65e-6, 2.65e6, false, false, {},
+       "height of a cylinder, every sphere inside it (the paper's block is 2.65 high)",
+       [](CaseConfig& c) { return at(c.sample.height); }, nullptr, "",
+       [](const CaseConfig& c) { return c.sample.shape == SampleShape::cylinder; }, "sample.shape = \"cylinder\""},
       {"sample.radius", K::real, "m", true, 5e-8, 5e4, false, false, {},
        "element radius r0 (Table 2: 0.05)", [](CaseConfig& c) { return at(c.material.r0); }},
       {"sample.mass", K::real, "kg", true, 1.12e-6, 1.12e6, false, false, {},
@@ -126,6 +138,7 @@ const char* to_string(StrainDefinition v) {
   return word_of("model.strain_definition", static_cast<int>(v));
 }
 const char* to_string(StressArea v) { return word_of("model.stress_area", static_cast<int>(v)); }
+const char* to_string(SampleShape v) { return word_of("sample.shape", static_cast<int>(v)); }
 
 double number_of(const CaseKey& k, const CaseConfig& c) {
   return std::visit(
@@ -277,6 +290,10 @@ struct Reader {
     const std::string key = k.key;
     const auto dot = key.find('.');
     const toml::value* v = dot == std::string::npos ? find("", key) : find(key.substr(0, dot), key.substr(dot + 1));
+    if (k.applies && !k.applies(c)) {
+      if (v) fail(*v, key, std::string("only with ") + k.applies_text);
+      return;
+    }
     if (!v) {
       if (k.required) throw CaseError(origin + ": " + key + ": required value is missing");
       if (k.derived) set_number(c, key, k.derived(c));
@@ -437,6 +454,8 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
   CaseConfig c;
   try {
     for (const CaseKey& k : case_keys()) r.read(k, c);
+    if (c.sample.shape == SampleShape::cylinder)
+      c.sample.grid = Sample::cylinder_grid(c.sample.diameter, c.sample.height, c.material.r0);
   } catch (const toml::exception& e) {
     throw CaseError(origin + ": " + e.what());
   }
@@ -541,6 +560,7 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
   };
   for (const CaseKey& k : case_keys()) {
     const std::string key = k.key;
+    if (k.applies && !k.applies(c)) continue;
     switch (k.type) {
       case KeyType::name:  // it builds the default run folder runs/<name> and heads every file
         if (!plain_file_name(c.name))
@@ -561,6 +581,13 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
         break;
       case KeyType::word: break;  // an enum holds one of its words
     }
+  }
+  if (c.sample.shape == SampleShape::cylinder && e.empty()) {
+    if (c.sample.diameter < 2.0 * c.material.r0 || c.sample.height < 2.0 * c.material.r0)
+      e.push_back("sample.diameter: a cylinder of " + fmt(c.sample.diameter) + " by " + fmt(c.sample.height) +
+                  " m holds no sphere of radius " + fmt(c.material.r0) + " m");
+    for (int n : c.sample.grid)
+      if (n > 100000) e.push_back("sample.diameter: more than 100000 sites across or up (sample.height)");
   }
   const double cells = static_cast<double>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
   if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
@@ -627,6 +654,7 @@ std::string case_to_toml(const CaseConfig& c) {
   std::ostringstream o;
   std::string section;
   for (const CaseKey& k : case_keys()) {
+    if (k.applies && !k.applies(c)) continue;
     const std::string key = k.key;
     const auto dot = key.find('.');
     if (dot != std::string::npos && key.substr(0, dot) != section) {

@@ -47,12 +47,6 @@ FccBlock fcc_block(const std::array<int, 3>& grid, double r0) {
   return b;
 }
 
-std::array<int, 3> cylinder_grid(double d, double h, double r0) {
-  const double site = r0 * std::sqrt(2.0), slack = 1e-9;  // slack: a span of whole sites
-  auto sites = [&](double span) { return static_cast<int>(std::floor(span / site + slack)) + 1; };
-  return {sites(d - 2.0 * r0), sites(d - 2.0 * r0), sites(h - 2.0 * r0)};
-}
-
 FccBlock case_sample(const CaseConfig& cfg) {
   const double r0 = cfg.material.r0;
   FccBlock block = fcc_block(cfg.sample.grid, r0);

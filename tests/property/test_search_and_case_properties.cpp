@@ -201,11 +201,12 @@ void apply(CaseConfig& c, const Breakage& b) {
   *keys.at(b.key) = b.value;
 }
 
-// The real keys of the key table (case_keys()), whose ranges the properties below probe.
+// The real keys of the key table (case_keys()) of every config (not those of one sample
+// shape: the generated configs are blocks), whose ranges the properties below probe.
 std::vector<const CaseKey*> real_keys() {
   std::vector<const CaseKey*> keys;
   for (const CaseKey& k : case_keys())
-    if (k.type == KeyType::real) keys.push_back(&k);
+    if (k.type == KeyType::real && !k.applies) keys.push_back(&k);
   return keys;
 }
 

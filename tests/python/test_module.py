@@ -192,6 +192,33 @@ class UserSamples(unittest.TestCase):
         s.advance(100)
         self.assertGreater(s.observe()["stress_top_envelope_pa"], 0.0, "the walls press on the cylinder's ends")
 
+    def test_cylinder_of_the_case_file(self):
+        r0, site, d, h = 0.05, 0.05 * np.sqrt(2.0), 0.6, 1.2
+        text = re.sub(r"^grid = .*$", f'shape = "cylinder"\ndiameter = {d}\nheight = {h}',
+                      CASE_A.read_text(), flags=re.M)
+        (WORK / "cylinder.toml").write_text(text)
+        self.assertEqual(run("check", WORK / "cylinder.toml").returncode, 0)
+        s = rockdem.Simulation(rockdem.Case.from_toml(str(WORK / "cylinder.toml")))
+        # the sites of the smallest block spanning d - 2 r0 across and h - 2 r0 up whose sphere
+        # lies inside the cylinder about the block's centre line (1e-9: rounding of the spans)
+        n_across, n_up = int((d - 2 * r0) / site + 1e-9) + 1, int((h - 2 * r0) / site + 1e-9) + 1
+        x = fcc_sites([n_across, n_across, n_up], r0)
+        axis = (n_across - 1) * site / 2
+        rho = np.hypot(x[:, 0] - axis, x[:, 1] - axis)
+        x = x[rho <= d / 2 - r0 + 1e-9 * r0]
+        self.assertEqual((n_across, n_up), (8, 16))
+        self.assertTrue(np.array_equal(s.positions, x))
+        i, _ = touching_by_brute_force(x, r0)
+        self.assertEqual(s.bonds_initial, len(i))
+        s.advance(200)
+        row = s.observe()
+        reach = rho[rho <= d / 2 - r0 + 1e-9 * r0].max()  # the areas: circles of the centres and spheres
+        self.assertAlmostEqual(row["stress_top_centres_pa"] / row["stress_top_envelope_pa"],
+                               ((reach + r0) / reach) ** 2, delta=1e-12)  # one force, two areas: rounding
+        with self.assertRaisesRegex(rockdem.CaseError, r'both.toml:\d+: sample.grid: only with sample.shape = "block"'):
+            (WORK / "both.toml").write_text(text.replace("[sample]\n", "[sample]\ngrid = [5, 5, 5]\n"))
+            rockdem.Case.from_toml(str(WORK / "both.toml"))
+
     def test_bad_centres(self):
         case = small()
         x = fcc_sites([3, 3, 3], 0.05)

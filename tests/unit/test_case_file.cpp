@@ -135,7 +135,7 @@ TEST_CASE("the key table: required keys, documented defaults, --set on every num
   for (const CaseKey& k : case_keys()) {
     const std::string key = k.key;
     const auto dot = key.find('.');
-    if (dot == std::string::npos || !k.required) continue;
+    if (dot == std::string::npos || !k.required || (k.applies && !k.applies(a))) continue;
     if (key.substr(0, dot) != section) minimal += "[" + (section = key.substr(0, dot)) + "]\n";
     const std::string line = key.substr(dot + 1) + " = ";
     const auto at = case_a.find("\n" + line, case_a.find("[" + section + "]"));
@@ -151,7 +151,7 @@ TEST_CASE("the key table: required keys, documented defaults, --set on every num
   CHECK(default_text(*find_case_key("material.kn")) == "= ks");
   CHECK(default_text(*find_case_key("output.checkpoint_every")) == "10000");
   for (const CaseKey& k : case_keys()) {
-    if (!k.required) continue;
+    if (!k.required || (k.applies && !k.applies(a))) continue;
     const std::string key = k.key;
     const auto dot = key.find('.');
     const std::string line = key.substr(dot + 1) + " = ";
@@ -162,7 +162,7 @@ TEST_CASE("the key table: required keys, documented defaults, --set on every num
     CHECK_THAT(error_of(without), Contains(key + ": required value is missing"));
   }
   for (const CaseKey& k : case_keys()) {  // a value next to case A's, valid with the others
-    if (k.type != KeyType::real && k.type != KeyType::integer) continue;
+    if ((k.type != KeyType::real && k.type != KeyType::integer) || (k.applies && !k.applies(a))) continue;
     const double x = number_of(k, a);
     const double v = k.type == KeyType::integer ? x + 1 : x == 0.0 ? 0.5 * (k.lo + k.hi) : 1.01 * x;
     std::ostringstream item;

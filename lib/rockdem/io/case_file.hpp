@@ -49,7 +49,7 @@ enum class KeyType {
 // Where a key's value lives in a CaseConfig.
 using KeyField = std::variant<std::string*, std::array<int, 3>*, double*, int*, long*,
                               std::uint64_t*, std::vector<double>*, RotationSlip*,
-                              RotationConstraint*, StrainDefinition*, StressArea*>;
+                              RotationConstraint*, StrainDefinition*, StressArea*, SampleShape*>;
 struct CaseKey {
   const char* key;             // "section.name", or "name" at the top
   KeyType type;
@@ -64,6 +64,10 @@ struct CaseKey {
   // the default of CaseConfig
   double (*derived)(const CaseConfig&) = nullptr;
   const char* derived_text = "";  // that default as --keys shows it
+  // whether the key belongs to a config (a key of one sample shape); nullptr: always. Where
+  // it does not, it must be absent from the file and is neither validated nor written.
+  bool (*applies)(const CaseConfig&) = nullptr;
+  const char* applies_text = "";  // when it applies, for messages: sample.shape = "cylinder"
 };
 const std::vector<CaseKey>& case_keys();
 const CaseKey* find_case_key(const std::string& key);  // nullptr when unknown

@@ -45,6 +45,14 @@ struct Sample {
   double diameter = 0.0, height = 0.0;  // of a cylinder, m: every sphere lies inside it
   double weak_fraction = 0.0;           // fraction of bonds whose cohesion is c * U[0,1)
   std::uint64_t weak_seed = 0;          // gsl_rng_mt19937 seed for the weak bonds
+
+  // The fcc sites per axis of the smallest block that holds a cylinder of diameter d and
+  // height h: spheres of radius r0 whose centres span d - 2 r0 across and h - 2 r0 up.
+  static std::array<int, 3> cylinder_grid(double d, double h, double r0) {
+    const double site = r0 * std::sqrt(2.0), slack = 1e-9;  // slack: a span of whole sites
+    auto sites = [&](double span) { return static_cast<int>(std::floor(span / site + slack)) + 1; };
+    return {sites(d - 2.0 * r0), sites(d - 2.0 * r0), sites(h - 2.0 * r0)};
+  }
 };
 
 struct Material {

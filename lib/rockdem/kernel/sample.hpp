@@ -26,9 +26,6 @@ FccBlock fcc_block(const std::array<int, 3>& grid, double r0);
 // that block (the smallest holding the cylinder) whose sphere lies inside a cylinder of
 // sample.diameter and sample.height about the block's vertical centre line, with their bonds.
 FccBlock case_sample(const CaseConfig& cfg);
-// The fcc sites per axis of the smallest block that holds a cylinder of diameter d and height
-// h: spheres of radius r0 whose centres span d - 2 r0 across and h - 2 r0 up.
-std::array<int, 3> cylinder_grid(double d, double h, double r0);
 
 // The bonds of equal spheres of radius r0 at any centres (a sample cut from the lattice, say):
 // every pair whose centre distance is 2 r0 within a relative tolerance `tol`, sorted by (i, j).
