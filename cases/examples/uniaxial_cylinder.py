@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A cylinder under uniaxial compression: case A's material cut as a laboratory specimen
 (sample.shape = "cylinder"), run into a run folder like `rockdem run`, its stress-strain
-curve plotted to stress_strain.png in that folder.
+curve plotted beside it (runs/cylinder.png).
 
 Usage: PYTHONPATH=build/lib/python /usr/bin/python3 cases/examples/uniaxial_cylinder.py \
            [--diameter 1.0] [--height 2.0] [--final-strain 0.010] [--out runs/cylinder] [--threads 2]
@@ -45,5 +45,6 @@ ax.set_xlabel("strain (wall gap)")
 ax.set_ylabel("stress, top wall (kPa)")
 ax.set_title(f"cylinder {args.diameter} m x {args.height} m, {s['elements']} elements")
 fig.tight_layout()
-fig.savefig(Path(args.out) / "stress_strain.png", dpi=100)
-print("plot:", Path(args.out) / "stress_strain.png")
+plot = Path(args.out).with_suffix(".png")  # beside the folder: a run folder holds a run's files
+fig.savefig(plot, dpi=100)
+print("plot:", plot)
