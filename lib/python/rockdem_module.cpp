@@ -407,5 +407,6 @@ PYBIND11_MODULE(rockdem, m) {
         py::arg("progress") = py::none(), py::arg("force") = false, py::arg("allow_unstable") = false,
         "Run a case into the run folder `out` (default runs/<name>) as `rockdem run` does, calling "
         "progress(row) with each row of stress_strain.csv; returns summary.json as a dict. "
-        "Ctrl-C ends the run with its checkpoint written and raises KeyboardInterrupt");
+        "Ctrl-C ends the run with its checkpoint written and raises KeyboardInterrupt. One run at "
+        "a time per process (SIGINT and SIGTERM are the run's while it runs)");
 }
