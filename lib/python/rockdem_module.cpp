@@ -89,10 +89,12 @@ Case case_from_text(const std::string& text, const std::string& origin,
   }
 }
 
-// The checks of a case the command line makes before it runs: memory and the time step
-// against the stability bound `bound` of its sample.
-void check_case(const CaseConfig& cfg, double bound, bool allow_unstable) {
+// The checks of a case the command line makes before it runs: the memory its sample needs,
+// and the time step against the stability bound `bound` of the sample it runs.
+void check_memory(const CaseConfig& cfg) {
   if (const std::string m = memory_refusal(cfg); !m.empty()) raise(g_case_error, m);
+}
+void check_time_step(const CaseConfig& cfg, double bound, bool allow_unstable) {
   if (cfg.loading.dt > bound && !allow_unstable) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
@@ -203,7 +205,8 @@ std::unique_ptr<PySimulation> make_py_simulation(const Case& c, int threads, py:
   auto ps = std::make_unique<PySimulation>();
   ps->threads = threads;
   if (centres.is_none()) {
-    check_case(c.cfg, stable_time_step(c.cfg), allow_unstable);
+    check_memory(c.cfg);
+    check_time_step(c.cfg, stable_time_step(c.cfg), allow_unstable);
     ps->s = make_simulation(c.cfg);
     return ps;
   }
@@ -222,7 +225,7 @@ std::unique_ptr<PySimulation> make_py_simulation(const Case& c, int threads, py:
   } catch (const std::invalid_argument& e) {
     raise(g_case_error, std::string("centres: ") + e.what());
   }
-  check_case(c.cfg, stability_bound(c.cfg, positions, bonds).dt, allow_unstable);
+  check_time_step(c.cfg, stability_bound(c.cfg, positions, bonds).dt, allow_unstable);
   const Sample& smp = c.cfg.sample;
   ps->s = make_simulation(c.cfg, positions, bonds,
                           bond_cohesions(bonds.size(), c.cfg.material.c, smp.weak_fraction, smp.weak_seed),
@@ -259,8 +262,9 @@ py::object run(const Case& c, std::string out, int threads, py::object progress,
                bool allow_unstable) {
   const CaseConfig& cfg = c.cfg;
   if (threads < 1 || threads > 1024) raise(g_case_error, "threads: must be in 1..1024");
+  check_memory(cfg);
   const double bound = stable_time_step(cfg);
-  check_case(cfg, bound, allow_unstable);
+  check_time_step(cfg, bound, allow_unstable);
   if (out.empty()) out = "runs/" + cfg.name;
   if (const std::string why = why_not_usable(out, force); !why.empty()) raise(g_case_error, why);
   namespace fs = std::filesystem;
@@ -344,7 +348,16 @@ PYBIND11_MODULE(rockdem, m) {
               sections += "\n[" + key + "]\n";
               for (auto [sk, sv] : v.cast<py::dict>()) sections += std::string(py::str(sk)) + " = " + toml_text(sv) + "\n";
             }
-            return case_from_text(top + sections, "dict");
+            try {
+              return Case{parse_case(top + sections, "dict")};
+            } catch (const CaseError& e) {
+              // the lines are those of the text made from the dict: the key names the value
+              std::string message = e.what();
+              const auto digits = message.find_first_not_of("0123456789", 5);
+              if (message.rfind("dict:", 0) == 0 && digits > 5 && message.compare(digits, 2, ": ") == 0)
+                message.erase(4, digits - 4);
+              raise(g_case_error, message);
+            }
           },
           py::arg("d"), "A case from {'name': ..., 'sample': {...}, 'material': {...}, ...}")
       .def(

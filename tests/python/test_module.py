@@ -93,6 +93,10 @@ class Cases(unittest.TestCase):
             d = tomllib.loads(CASE_A.read_text())
             del d["sample"]["grid"]
             rockdem.Case.from_dict(d)
+        with self.assertRaisesRegex(rockdem.CaseError, r"^dict: material.ks: must be in \[1, 1e\+12\] N/m \(got -1\)$"):
+            d = tomllib.loads(CASE_A.read_text())
+            d["material"]["ks"] = -1.0
+            rockdem.Case.from_dict(d)
         a.set("loading.time_step", 1e-3)  # valid as a value, above the stability bound
         with self.assertRaisesRegex(rockdem.CaseError, r"loading.time_step: 0.001 s is above the stability bound"):
             rockdem.Simulation(a)
