@@ -583,9 +583,14 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
     }
   }
   if (c.sample.shape == SampleShape::cylinder && e.empty()) {
-    if (c.sample.diameter < 2.0 * c.material.r0 || c.sample.height < 2.0 * c.material.r0)
-      e.push_back("sample.diameter: a cylinder of " + fmt(c.sample.diameter) + " by " + fmt(c.sample.height) +
-                  " m holds no sphere of radius " + fmt(c.material.r0) + " m");
+    // a centre within one site of the axis in every layer, and two layers: two elements at least
+    const double r0 = c.material.r0, site = r0 * std::sqrt(2.0);
+    if (c.sample.diameter < 2.0 * (r0 + site))
+      e.push_back("sample.diameter: must be at least 2 (r0 + r0 sqrt 2) = " + fmt(2.0 * (r0 + site)) +
+                  " m, three sites across (got " + fmt(c.sample.diameter) + ")");
+    if (c.sample.height < 2.0 * r0 + site)
+      e.push_back("sample.height: must be at least 2 r0 + r0 sqrt 2 = " + fmt(2.0 * r0 + site) +
+                  " m, two layers (got " + fmt(c.sample.height) + ")");
     for (int n : c.sample.grid)
       if (n > 100000) e.push_back("sample.diameter: more than 100000 sites across or up (sample.height)");
   }

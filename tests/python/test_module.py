@@ -223,6 +223,20 @@ class UserSamples(unittest.TestCase):
             (WORK / "both.toml").write_text(text.replace("[sample]\n", "[sample]\ngrid = [5, 5, 5]\n"))
             rockdem.Case.from_toml(str(WORK / "both.toml"))
 
+    def test_thinnest_cylinders_hold_elements(self):
+        r0, site = 0.05, 0.05 * np.sqrt(2.0)
+        d_min, h_min = 2 * (r0 + site), 2 * r0 + site  # three sites across, two layers
+        base = rockdem.Case.from_toml(str(CASE_A)).to_dict()
+        del base["sample"]["grid"]
+        for d in np.linspace(d_min, d_min + 3 * site, 31):
+            for h in (h_min, h_min + site):
+                base["sample"].update(shape="cylinder", diameter=float(d), height=float(h))
+                n = rockdem.Simulation(rockdem.Case.from_dict(base)).positions.shape[0]
+                self.assertGreaterEqual(n, 2, (d, h))
+        base["sample"]["diameter"] = d_min * (1 - 1e-9)
+        with self.assertRaisesRegex(rockdem.CaseError, r"^dict: sample.diameter: must be at least"):
+            rockdem.Case.from_dict(base)
+
     def test_bad_centres(self):
         case = small()
         x = fcc_sites([3, 3, 3], 0.05)
