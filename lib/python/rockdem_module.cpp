@@ -81,7 +81,7 @@ struct Case {
 };
 
 Case case_from_text(const std::string& text, const std::string& origin,
-                    const std::vector<std::string>& overrides = {}) {
+                    const std::vector<std::string>& overrides) {
   try {
     return {parse_case(text, origin, overrides)};
   } catch (const CaseError& e) {
