@@ -83,6 +83,12 @@ file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
      ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc ONLY_IF_DIFFERENT)
 set_source_files_properties(src/step_kernels.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/kernels)
 
+if(ROCKDEM_PYTHON)
+  # linked into the module, a shared object
+  set_target_properties(rockdem PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
+
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
 target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11)

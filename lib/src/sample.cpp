@@ -5,6 +5,10 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "rockdem/kernel/contact_search.hpp"
 
 namespace rockdem {
 
@@ -41,6 +45,42 @@ FccBlock fcc_block(const std::array<int, 3>& grid, double r0) {
       }
   std::sort(b.bonds.begin(), b.bonds.end());
   return b;
+}
+
+FccBlock case_sample(const CaseConfig& cfg) {
+  const double r0 = cfg.material.r0;
+  FccBlock block = fcc_block(cfg.sample.grid, r0);
+  if (cfg.sample.shape == SampleShape::block) return block;
+  const double site = r0 * std::sqrt(2.0);
+  const double cx = 0.5 * (cfg.sample.grid[0] - 1) * site, cy = 0.5 * (cfg.sample.grid[1] - 1) * site;
+  const double reach = 0.5 * cfg.sample.diameter - r0 + 1e-9 * r0;  // of a centre from the axis
+  FccBlock cut;
+  std::vector<int> index(block.positions.size(), -1);  // in the cut, -1 when left out
+  for (std::size_t e = 0; e < block.positions.size(); ++e) {
+    const Vec3& p = block.positions[e];
+    if (std::hypot(p.x() - cx, p.y() - cy) > reach) continue;
+    index[e] = static_cast<int>(cut.positions.size());
+    cut.positions.push_back(p);
+  }
+  for (const auto& [i, j] : block.bonds)  // the numbering keeps its order: still sorted
+    if (index[i] >= 0 && index[j] >= 0) cut.bonds.emplace_back(index[i], index[j]);
+  return cut;
+}
+
+std::vector<std::pair<int, int>> touching_pairs(const std::vector<Vec3>& positions, double r0,
+                                                double tol) {
+  const Array<Vec3> u(positions.begin(), positions.end());
+  const double contact = 2.0 * r0;
+  std::vector<std::pair<int, int>> bonds;
+  for (const auto& [i, j] : pairs_within_cells(u, contact * (1.0 + tol))) {
+    const double d = (u[j] - u[i]).norm();
+    if (d < contact * (1.0 - tol))
+      throw std::invalid_argument("elements " + std::to_string(i) + " and " + std::to_string(j) +
+                                  " overlap: their centres are " + std::to_string(d) +
+                                  " m apart, less than 2 r0 = " + std::to_string(contact) + " m");
+    bonds.emplace_back(i, j);
+  }
+  return bonds;
 }
 
 std::vector<double> bond_cohesions(std::size_t n_bonds, double c, double weak_fraction,
