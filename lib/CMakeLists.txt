@@ -38,14 +38,16 @@ target_compile_options(rockdem PUBLIC -ffp-contract=off
 # The step kernel (src/step_kernel.cpp), compiled once per CPU target into the library; the
 # widest the CPU runs is chosen at run time (step_kernel.hpp). Each is built with its target's
 # -march and its own namespace (lanes.hpp). -Wno-psabi: GCC notes that wide vectors pass
-# differently between CPUs; the lanes never cross a kernel's boundary.
+# differently between CPUs; the lanes never cross a kernel's boundary. -mmove-max/-mstore-max:
+# copies of lane records in whole AVX2 registers (GCC's generic tuning copies them in 16-byte
+# pieces, and a register read back from two such stores stalls).
 option(ROCKDEM_NATIVE "One step kernel only, for this machine's CPU (-march=native); the binary may not run elsewhere" OFF)
 if(ROCKDEM_NATIVE)
   set(ROCKDEM_KERNELS "native|-march=native|true")
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(ROCKDEM_KERNELS
       "x86-64-v4|-march=x86-64-v4|__builtin_cpu_supports(\"x86-64-v4\")"
-      "x86-64-v3|-march=x86-64-v3|__builtin_cpu_supports(\"x86-64-v3\")"
+      "x86-64-v3|-march=x86-64-v3 -mmove-max=256 -mstore-max=256|__builtin_cpu_supports(\"x86-64-v3\")"
       "x86-64|-march=x86-64|true")
 else()
   set(ROCKDEM_KERNELS "portable||true")
@@ -57,6 +59,7 @@ foreach(kernel IN LISTS ROCKDEM_KERNELS)
   list(GET parts 0 target)
   list(GET parts 1 flags)
   list(GET parts 2 runs_here)
+  separate_arguments(flags UNIX_COMMAND "${flags}")
   string(MAKE_C_IDENTIFIER "${target}" ns)
   add_library(rockdem_kernel_${ns} OBJECT src/step_kernel.cpp)
   target_link_libraries(rockdem_kernel_${ns} PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
