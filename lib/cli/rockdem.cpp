@@ -34,19 +34,11 @@ int bad_input(const std::string& msg) {
 // Checks of a case that need more than its own values: the time step against the bound.
 int check_time_step(const rockdem::CaseConfig& cfg, const std::string& where, double bound,
                     bool allow_unstable) {
-  if (cfg.loading.dt > bound && !allow_unstable) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "%s: loading.time_step: %.4g s is above the stability bound %.4g s "
-                  "(leapfrog with the lagged dampers included: w_max^2 dt^2 + 2 c_max dt < 4); "
-                  "use --allow-unstable to run anyway",
-                  where.c_str(), cfg.loading.dt, bound);
-    return bad_input(buf);
-  }
-  return 0;
+  const std::string refusal = rockdem::time_step_refusal(cfg, bound);
+  if (refusal.empty() || allow_unstable) return 0;
+  return bad_input(where + ": " + refusal + "; use --allow-unstable to run anyway");
 }
 
-// Every key's documented range, as the reader checks it.
 // The key table of the case file (case_file.hpp), as --keys shows it.
 void print_keys() {
   std::printf("%-27s %-48s %-16s %s\n", "key", "range", "default", "meaning");

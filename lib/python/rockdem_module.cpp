@@ -95,15 +95,8 @@ void check_memory(const CaseConfig& cfg) {
   if (const std::string m = memory_refusal(cfg); !m.empty()) raise(g_case_error, m);
 }
 void check_time_step(const CaseConfig& cfg, double bound, bool allow_unstable) {
-  if (cfg.loading.dt > bound && !allow_unstable) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "loading.time_step: %.4g s is above the stability bound %.4g s (leapfrog with "
-                  "the lagged dampers included: w_max^2 dt^2 + 2 c_max dt < 4); pass "
-                  "allow_unstable=True to run anyway",
-                  cfg.loading.dt, bound);
-    raise(g_case_error, buf);
-  }
+  const std::string refusal = time_step_refusal(cfg, bound);
+  if (!refusal.empty() && !allow_unstable) raise(g_case_error, refusal + "; pass allow_unstable=True to run anyway");
 }
 
 // The row of stress_strain.csv as a dict with the file's column names.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 #include "rockdem/kernel/sample.hpp"
 
@@ -200,6 +201,16 @@ StabilityBound stability_bound(const CaseConfig& cfg, const std::vector<Vec3>& p
 StabilityBound stability_bound(const CaseConfig& cfg) {
   const FccBlock b = case_sample(cfg);
   return stability_bound(cfg, b.positions, b.bonds);
+}
+
+std::string time_step_refusal(const CaseConfig& cfg, double bound) {
+  if (!(cfg.loading.dt > bound)) return "";
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "loading.time_step: %.4g s is above the stability bound %.4g s (leapfrog with the "
+                "lagged dampers included: w_max^2 dt^2 + 2 c_max dt < 4)",
+                cfg.loading.dt, bound);
+  return buf;
 }
 
 }  // namespace rockdem

@@ -15,6 +15,7 @@
 // the one contacts use after fracture).
 #pragma once
 #include <utility>
+#include <string>
 #include <vector>
 
 #include "rockdem/kernel/case_config.hpp"
@@ -44,6 +45,9 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
 // For the case's material and walls and a sample of it, its end layers on the walls.
 StabilityBound stability_bound(const CaseConfig& cfg, const std::vector<Vec3>& positions,
                                const std::vector<std::pair<int, int>>& bonds);
+// "loading.time_step: ... is above the stability bound ..." when the case's time step exceeds
+// `bound`, else "" (the command line and the Python module each say how to run anyway).
+std::string time_step_refusal(const CaseConfig& cfg, double bound);
 // For the case's own sample (sample.shape).
 StabilityBound stability_bound(const CaseConfig& cfg);
 inline double stable_time_step(const CaseConfig& cfg) { return stability_bound(cfg).dt; }
