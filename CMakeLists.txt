@@ -28,9 +28,12 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # Debian's interpreter, for the tests and the Python module: the python3 first on PATH may
 # lack numpy.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian python3 with numpy")
-# The Python module (lib/python; Debian: pybind11-dev python3-dev), on when pybind11 is found.
-find_package(Python3 COMPONENTS Interpreter Development.Module)
-find_package(pybind11 2.6 CONFIG QUIET)
+# The Python module (lib/python; Debian: pybind11-dev python3-dev), on when both are found
+# (pybind11 is not looked for without Python's headers, e.g. in a cross build).
+find_package(Python3 COMPONENTS Interpreter OPTIONAL_COMPONENTS Development.Module)
+if(Python3_Development.Module_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
 option(ROCKDEM_PYTHON "Build the Python module rockdem (lib/python)" ${pybind11_FOUND})
 
 include(CTest)  # BUILD_TESTING, on by default
