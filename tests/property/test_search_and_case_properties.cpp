@@ -92,7 +92,7 @@ struct TempDir {
 // snapshot) run twice with 1 thread, once with 2 and once with 3 gives byte-identical run
 // folders (every file; summary.json less its wall_seconds and threads lines). With 3 threads on
 // this 2-core machine, threads finish their shares at different times and take blocks from
-// each other (simulation.cpp, Shares), so which thread computes a block varies from step to step. The sample is a [3, 3, 5] block
+// each other (step_kernel.cpp, Shares), so which thread computes a block varies from step to step. The sample is a [3, 3, 5] block
 // (one block of the loop's fixed 1024-pair blocks) or an [8, 8, 10] block (two blocks, so the
 // two threads really split the pairs and the ordered block sums are exercised). Random
 // material, weak bonds and reading; 5 cases (each is three runs; RC_PARAMS max_success caps it).

@@ -1,8 +1,9 @@
 // simulation.hpp: the state of a run and the one step loop that advances it.
 //
 // Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md), each part a
-// named phase of advance() (simulation.cpp: prepare_increments, evaluate_pairs, merge_breaks,
-// integrate_elements, finish_step):
+// named phase of the step kernel (step_kernel.cpp: prepare_increments, evaluate_pairs,
+// merge_breaks, integrate_elements, finish_step; advance() in simulation.cpp sorts the break
+// events and searches contacts):
 //   0. the rotation increments phi(t) - phi(t - dt) and d' of each pair evaluated;
 //   1. every pair but the idle ones (their law gives zero until the next search):
 //      pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment, new history;

@@ -1,7 +1,7 @@
 // pair_law.hpp: one step of the Matsuda-Iwase interaction of a pair (eqs. 2-21), composed
 // from the law headers. Pure: takes geometry, increments, parameters and history; returns
 // the new history, the force on i, the moment (eq. 19), the work dissipated and whether the
-// bond failed this step. The loop over pairs lives in simulation.cpp, which runs this law on
+// bond failed this step. The loop over pairs lives in step_kernel.cpp, which runs this law on
 // kLanes pairs at once (V = LaneV, lanes.hpp); tests and verification run it on one pair.
 //
 // Order within the step:
