@@ -1,6 +1,7 @@
 # Fails when a step kernel's object defines a weak symbol (an instantiation the linker would
 # merge with other files' copies, compiled for another CPU) or any global symbol but the
-# kernel itself. Run before the library is linked (lib/CMakeLists.txt).
+# kernel itself, or has a static initialiser (code that runs at start-up on every CPU, with
+# this kernel's instructions). Run before the library is linked (lib/CMakeLists.txt).
 execute_process(COMMAND ${NM} --defined-only --extern-only ${OBJECTS} OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "nm failed on the ${KERNEL} kernel")
@@ -20,4 +21,9 @@ endforeach()
 if(shared)
   message(FATAL_ERROR "the ${KERNEL} step kernel defines symbols that other files may share:\n${shared}"
                       "Keep such code out of lib/src/step_kernel.cpp (or inline it).")
+endif()
+execute_process(COMMAND ${NM} --defined-only ${OBJECTS} OUTPUT_VARIABLE all_symbols RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR all_symbols MATCHES "_GLOBAL__sub_I")
+  message(FATAL_ERROR "the ${KERNEL} step kernel has a static initialiser (a global whose value is "
+                      "computed at start-up): make it constexpr or a local of the function that uses it.")
 endif()

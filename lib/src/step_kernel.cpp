@@ -70,9 +70,6 @@ class Shares {
 };
 constexpr long kElementBlock = 128;  // elements per block of the element loop
 constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
-// the factor on a pair's record in the gather where the element is j of the pair: the force
-// negated, the moment as it is (the same on both, eq. 19); element i adds the record as it is
-const Record kSideJ = record({-1, -1, -1, -1, 1, 1, 1, 1});
 
 // Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
 // in any order) into a fingerprint that changes whenever any one word changes (odd weights
@@ -392,6 +389,11 @@ void integrate_elements(Step& c, int thread, int threads) {
     const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
     const Wall walls[2] = {s.walls[0], s.walls[1]};
     const double r0 = c.wc.r0;
+    // the factor on a pair's record in the gather where the element is j of the pair: the force
+    // negated, the moment as it is (the same on both, eq. 19); element i adds the record as it
+    // is. A local, not a global: a global's initialiser would run at start-up on every CPU,
+    // with this kernel's instructions.
+    const Record side_j = record({-1, -1, -1, -1, 1, 1, 1, 1});
     for (long e = blk * kElementBlock; e < end; ++e) {
       // the walls' force and moment, then the pairs': force and moment side by side (Record,
       // lanes.hpp), from +0
@@ -409,7 +411,7 @@ void integrate_elements(Step& c, int thread, int threads) {
       for (int r = runs[e]; r < runs[e + 1]; ++r) {
         const int first = run_first[r], end_run = run_first[r + 1];
         if (run_side[r])
-          for (int k = first; k < end_run; ++k) sum += kSideJ * load_record(&pair_force[entry[k]]);
+          for (int k = first; k < end_run; ++k) sum += side_j * load_record(&pair_force[entry[k]]);
         else
           for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
       }

@@ -6,10 +6,11 @@ the same order, only on more or fewer pairs at once (lib/rockdem/kernel/step_ker
 import json
 import os
 import shutil
+import subprocess
 import sys
 import unittest
 
-from runkit import WORK, run, same_outputs, small_case
+from runkit import ROCKDEM, WORK, run, same_outputs, small_case
 
 KERNELS = ["x86-64-v4", "x86-64-v3", "x86-64", "portable", "native"]
 
@@ -47,6 +48,25 @@ class EveryKernelSameBits(unittest.TestCase):
             with self.subTest(kernel=k):
                 self.assertIsNone(same_outputs(ref, out))
                 self.assertEqual(json.loads((out / "summary.json").read_text())["kernel"], k)
+
+    def test_one_binary_runs_on_cpus_without_avx512(self):
+        """The binary on emulated CPUs (qemu-user): Haswell (AVX2, no AVX-512) picks x86-64-v3,
+        Nehalem (SSE4.2, no AVX) picks x86-64, and each leaves the same folder. A kernel's code
+        that ran on a CPU lacking its instructions (a shared instantiation the linker kept, a
+        static initialiser) would end the run with an illegal instruction."""
+        qemu = shutil.which("qemu-x86_64")
+        if not qemu or "x86-64-v4" not in self.ran:
+            self.skipTest("needs qemu-x86_64 and an x86-64 build")
+        ref = self.ran["x86-64-v4"]
+        for cpu, kernel in [("Haswell", "x86-64-v3"), ("Nehalem", "x86-64")]:
+            with self.subTest(cpu=cpu):
+                out = WORK / f"qemu_{cpu}"
+                env = {k: v for k, v in os.environ.items() if k != "ROCKDEM_KERNEL"}
+                r = subprocess.run([qemu, "-cpu", cpu, ROCKDEM, "run", str(self.case), "--out", str(out),
+                                    "--threads", "2", "--quiet"], capture_output=True, text=True, env=env)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertEqual(json.loads((out / "summary.json").read_text())["kernel"], kernel)
+                self.assertIsNone(same_outputs(ref, out))
 
     def test_a_kernel_not_built_is_refused_and_changes_nothing(self):
         out = WORK / "refused"
