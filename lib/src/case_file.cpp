@@ -11,8 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <map>
-#include <set>
 #include <sstream>
 #include <toml.hpp>
 
@@ -170,24 +168,37 @@ namespace {
 
 constexpr std::size_t kMaxCaseBytes = 1u << 20;  // case files are a few kB
 
+// "section.name" in its two parts; a top-level key has the section "".
+std::string section_of(const std::string& key) {
+  const auto dot = key.find('.');
+  return dot == std::string::npos ? "" : key.substr(0, dot);
+}
+std::string name_of(const std::string& key) { return key.substr(key.find('.') + 1); }  // npos + 1 = 0
+
+// The value of a key in a parsed file, or nullptr where it is absent.
+const toml::value* value_at(const toml::value& root, const std::string& key) {
+  const std::string section = section_of(key), name = name_of(key);
+  const toml::value* t = &root;
+  if (!section.empty()) {
+    if (!root.contains(section) || !root.at(section).is_table()) return nullptr;
+    t = &root.at(section);
+  }
+  return t->contains(name) ? &t->at(name) : nullptr;
+}
+
 // The keys of a section of a case file ("" for the top level), and the sections.
 std::vector<std::string> keys_of(const std::string& section) {
   std::vector<std::string> names;
-  for (const CaseKey& k : case_keys()) {
-    const std::string key = k.key;
-    const auto dot = key.find('.');
-    if ((dot == std::string::npos ? "" : key.substr(0, dot)) == section)
-      names.push_back(dot == std::string::npos ? key : key.substr(dot + 1));
-  }
+  for (const CaseKey& k : case_keys())
+    if (section_of(k.key) == section) names.push_back(name_of(k.key));
   return names;
 }
 std::vector<std::string> sections() {
   std::vector<std::string> names;
   for (const CaseKey& k : case_keys()) {
-    const std::string key = k.key;
-    const auto dot = key.find('.');
-    if (dot != std::string::npos && std::find(names.begin(), names.end(), key.substr(0, dot)) == names.end())
-      names.push_back(key.substr(0, dot));
+    const std::string section = section_of(k.key);
+    if (!section.empty() && std::find(names.begin(), names.end(), section) == names.end())
+      names.push_back(section);
   }
   return names;
 }
@@ -252,22 +263,6 @@ struct Reader {
                          const std::string& why) const {
     throw CaseError(where(at, origin) + ": " + key + ": " + why);
   }
-  const toml::value* find(const std::string& section, const std::string& key) const {
-    const toml::value* t = &root;
-    if (!section.empty()) {
-      if (!root.contains(section)) return nullptr;
-      t = &root.at(section);
-    }
-    return t->contains(key) ? &t->at(key) : nullptr;
-  }
-  std::string full(const std::string& section, const std::string& key) const {
-    return section.empty() ? key : section + "." + key;
-  }
-  const toml::value& need(const std::string& section, const std::string& key) const {
-    const toml::value* v = find(section, key);
-    if (!v) throw CaseError(origin + ": " + full(section, key) + ": required value is missing");
-    return *v;
-  }
   double number(const toml::value& v, const std::string& k) const {
     if (v.is_floating()) {
       if (out_of_double_range(v))
@@ -288,8 +283,7 @@ struct Reader {
   // keeps c's value or takes its derived default.
   void read(const CaseKey& k, CaseConfig& c) const {
     const std::string key = k.key;
-    const auto dot = key.find('.');
-    const toml::value* v = dot == std::string::npos ? find("", key) : find(key.substr(0, dot), key.substr(dot + 1));
+    const toml::value* v = value_at(root, key);
     if (k.applies && !k.applies(c)) {
       if (v) fail(*v, key, std::string("only with ") + k.applies_text);
       return;
@@ -412,7 +406,6 @@ namespace {
 void apply_override(toml::value& root, const std::string& item) {
   const auto eq = item.find('=');
   const std::string key = item.substr(0, eq);
-  const auto dot = key.find('.');
   if (eq == std::string::npos || key.empty())
     throw CaseError("--set " + item + ": expected key=value, e.g. material.cohesion=100");
   const std::string origin = "--set " + item;  // messages quote the override as given
@@ -425,14 +418,14 @@ void apply_override(toml::value& root, const std::string& item) {
     throw CaseError(origin + ": not a TOML value: " + e.what());
   }
   const toml::value& v = snippet.at("v");
-  if (dot == std::string::npos) {
+  const std::string section = section_of(key);
+  if (section.empty()) {
     root[key] = v;
   } else {
-    const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
     if (root.contains(section) && !root.at(section).is_table())
       throw CaseError(origin + ": " + section + " is not a table");
     if (!root.contains(section)) root[section] = toml::table{};
-    root[section][name] = v;
+    root[section][name_of(key)] = v;
   }
 }
 
@@ -464,10 +457,7 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
   if (!errors.empty()) {
     // point at the line of the offending key where there is one
     const std::string& first = errors.front();
-    const std::string key = first.substr(0, first.find(':'));
-    const auto dot = key.find('.');
-    const toml::value* v =
-        dot == std::string::npos ? r.find("", key) : r.find(key.substr(0, dot), key.substr(dot + 1));
+    const toml::value* v = value_at(root, first.substr(0, first.find(':')));
     throw CaseError((v ? where(*v, origin) : origin) + ": " + first);
   }
   return c;
@@ -504,14 +494,8 @@ std::string where_key(const std::string& path, const std::vector<std::string>& o
   try {
     std::istringstream in(case_text(path));
     const toml::value root = toml::parse(in, path);
-    const auto dot = key.find('.');
-    const toml::value* t = &root;
-    if (dot != std::string::npos) {
-      if (!root.contains(key.substr(0, dot))) return path;
-      t = &root.at(key.substr(0, dot));
-    }
-    const std::string name = dot == std::string::npos ? key : key.substr(dot + 1);
-    return t->is_table() && t->contains(name) ? where(t->at(name), path) : path;
+    const toml::value* v = value_at(root, key);
+    return v ? where(*v, path) : path;
   } catch (const std::exception&) {
     return path;
   }
@@ -660,13 +644,11 @@ std::string case_to_toml(const CaseConfig& c) {
   std::string section;
   for (const CaseKey& k : case_keys()) {
     if (k.applies && !k.applies(c)) continue;
-    const std::string key = k.key;
-    const auto dot = key.find('.');
-    if (dot != std::string::npos && key.substr(0, dot) != section) {
-      section = key.substr(0, dot);
+    if (!section_of(k.key).empty() && section_of(k.key) != section) {
+      section = section_of(k.key);
       o << "\n[" << section << "]\n";
     }
-    o << key.substr(dot == std::string::npos ? 0 : dot + 1) << " = " << toml_text(k, c) << "\n";
+    o << name_of(k.key) << " = " << toml_text(k, c) << "\n";
   }
   return o.str();
 }
