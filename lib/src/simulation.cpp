@@ -3,11 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
-#include <type_traits>
 
 #include "rockdem/kernel/contact_search.hpp"
 #include "rockdem/kernel/step_kernel.hpp"

@@ -5,7 +5,8 @@
 // contraction; sums in fixed blocks), so each gives the same bits. Nothing here is
 // instantiated from the standard library or Eigen outside inlined code but what the kernel
 // calls through step_kernel.hpp: a shared copy compiled for a wider target could otherwise be
-// the one the linker keeps (CMake checks the kernels' objects for such symbols).
+// the one the linker keeps; and no global is initialised at start-up, which would run this
+// target's instructions on every CPU (CMake checks the kernels' objects for both).
 #include <omp.h>
 
 #include <algorithm>
@@ -13,7 +14,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 
 #include "rockdem/kernel/lanes.hpp"
 #include "rockdem/kernel/simulation.hpp"
