@@ -58,7 +58,6 @@ std::string cpu_model() {
   return model + ";" + flags;
 }
 
-
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);

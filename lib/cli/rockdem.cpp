@@ -189,24 +189,12 @@ int run_main(int argc, char** argv) {
 
   // Every check before the folder is touched: a refused command changes nothing.
   if (out_dir.empty()) out_dir = "runs/" + cfg.name;  // a plain file name (validated)
-  if (resume_dir.empty()) {
-    if (const std::string why = rockdem::why_not_usable(out_dir, force); !why.empty())
-      return bad_input(why);
-  }
   if (threads > omp_get_num_procs())
     std::cerr << "rockdem: warning: --threads " << threads << " is more than the "
               << omp_get_num_procs() << " hardware threads: the results are the same, the run slower\n";
-  std::error_code ec;
-  const bool existed = fs::exists(out_dir, ec);
-  if (!existed) fs::create_directories(out_dir, ec);
-  if (ec || access(out_dir.c_str(), W_OK) != 0) {
-    if (!existed) fs::remove(out_dir, ec);  // the empty folder this command made, if any
-    return bad_input(out_dir + ": cannot create or write the run folder");
-  }
-  const rockdem::FolderLock lock(out_dir);  // held until the command ends
-  if (!lock.held())
-    return bad_input(out_dir + ": in use by another rockdem command (a run still running?)");
-  if (existed && resume_dir.empty()) rockdem::clear_run_folder(out_dir);
+  std::optional<rockdem::FolderLock> lock;  // held until the command ends
+  if (const std::string why = rockdem::take_run_folder(out_dir, force, !resume_dir.empty(), lock); !why.empty())
+    return bad_input(why);
 
   try {
     const rockdem::Progress progress = quiet                    ? rockdem::Progress::silent

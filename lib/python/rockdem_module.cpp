@@ -8,11 +8,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -24,6 +22,7 @@
 #include "rockdem/kernel/sample.hpp"
 #include "rockdem/kernel/simulation.hpp"
 #include "rockdem/kernel/stability.hpp"
+#include "rockdem/kernel/step_kernel.hpp"
 
 namespace py = pybind11;
 using namespace rockdem;
@@ -259,18 +258,13 @@ py::object run(const Case& c, std::string out, int threads, py::object progress,
   const double bound = stable_time_step(cfg);
   check_time_step(cfg, bound, allow_unstable);
   if (out.empty()) out = "runs/" + cfg.name;
-  if (const std::string why = why_not_usable(out, force); !why.empty()) raise(g_case_error, why);
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const bool existed = fs::exists(out, ec);
-  if (!existed) fs::create_directories(out, ec);
-  if (ec || access(out.c_str(), W_OK) != 0) {
-    if (!existed) fs::remove(out, ec);
-    raise(g_case_error, out + ": cannot create or write the run folder");
+  try {  // the step kernel first: a ROCKDEM_KERNEL this build or CPU lacks changes nothing
+    step_kernel();
+  } catch (const KernelError& e) {
+    raise(g_case_error, e.what());
   }
-  const FolderLock lock(out);
-  if (!lock.held()) raise(g_case_error, out + ": in use by another rockdem command (a run still running?)");
-  if (existed) clear_run_folder(out);
+  std::optional<FolderLock> lock;
+  if (const std::string why = take_run_folder(out, force, false, lock); !why.empty()) raise(g_case_error, why);
 
   RunOptions opt{out, threads, Progress::silent, false, -1, !allow_unstable, bound};
   std::unique_ptr<py::error_already_set> progress_error;  // what the callable raised, if it did

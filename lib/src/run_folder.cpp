@@ -74,4 +74,21 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the lock
 }
 
+std::string take_run_folder(const std::string& dir, bool force, bool resume,
+                            std::optional<FolderLock>& lock) {
+  if (!resume)
+    if (const std::string why = why_not_usable(dir, force); !why.empty()) return why;
+  std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
+  if (!existed) fs::create_directories(dir, ec);
+  if (ec || ::access(dir.c_str(), W_OK) != 0) {
+    if (!existed) fs::remove(dir, ec);  // the empty folder this command made, if any
+    return dir + ": cannot create or write the run folder";
+  }
+  lock.emplace(dir);
+  if (!lock->held()) return dir + ": in use by another rockdem command (a run still running?)";
+  if (existed && !resume) clear_run_folder(dir);
+  return "";
+}
+
 }  // namespace rockdem

@@ -293,6 +293,18 @@ class Runs(unittest.TestCase):
         self.assertTrue((out2 / "checkpoint.bin").exists(), "stopped as an interrupted run")
         self.assertEqual(json.loads((out2 / "summary.json").read_text())["status"], "interrupted")
 
+    def test_a_kernel_not_built_is_refused_and_changes_nothing(self):
+        # the kernel is chosen once per process: a child with ROCKDEM_KERNEL set
+        case_path, out = small_case(WORK / "kernel.toml"), WORK / "run_kernel"
+        shutil.rmtree(out, ignore_errors=True)
+        child = ("import sys, rockdem\n"
+                 "try: rockdem.run(rockdem.Case.from_toml(sys.argv[1]), out=sys.argv[2])\n"
+                 "except rockdem.CaseError as e: print(e)\n")
+        r = subprocess.run([sys.executable, "-c", child, str(case_path), str(out)], capture_output=True,
+                           text=True, env=dict(os.environ, ROCKDEM_KERNEL="avx9"))
+        self.assertIn("ROCKDEM_KERNEL=avx9: not a kernel of this build", r.stdout, r.stderr)
+        self.assertFalse(out.exists())
+
 
 CHILD = r"""
 import os, signal, sys, time, rockdem

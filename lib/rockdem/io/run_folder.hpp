@@ -6,6 +6,7 @@
 // cracks_NNNN.vtu, pairs_NNNN.csv, each possibly as its ".part" temporary. `run --force`
 // replaces such a folder file by file; any other folder, or a file, is refused.
 #pragma once
+#include <optional>
 #include <string>
 
 namespace rockdem {
@@ -31,5 +32,12 @@ class FolderLock {
  private:
   int fd_ = -1;
 };
+
+// Takes `dir` for a command that writes a run into it, as the last check before the run:
+// why_not_usable() unless resuming, created when new (and removed again if it cannot be
+// written), `lock` taken, and for a new run an earlier run's files cleared. Returns "" with
+// `lock` held, or why the folder was refused: then nothing was changed.
+std::string take_run_folder(const std::string& dir, bool force, bool resume,
+                            std::optional<FolderLock>& lock);
 
 }  // namespace rockdem
