@@ -23,6 +23,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from rockdem_report import analysis as an  # noqa: E402
+from rockdem_report import convergence as cv  # noqa: E402
 from rockdem_report import figures as fg  # noqa: E402
 from rockdem_report import localisation as lo  # noqa: E402
 from rockdem_report import sweep as sw  # noqa: E402
@@ -473,6 +474,8 @@ def main(argv=None):
     ap.add_argument("--paper", type=Path, default=HERE / "paper_values.json")
     ap.add_argument("--sweep", type=Path, default=HERE.parent / "cases" / "sweep.toml",
                     help="sweep file whose runs (runs/sweep/) fill the ambiguity section")
+    ap.add_argument("--convergence", type=Path, default=HERE / "convergence",
+                    help="small data of the element-size family (cases/run_convergence.py)")
     ap.add_argument("--no-html", action="store_true")
     ap.add_argument("--no-figures", action="store_true", help="tables only (quick)")
     args = ap.parse_args(argv)
@@ -598,7 +601,12 @@ def main(argv=None):
     md.append("\n## 7. Verification summary\n")
     md.append(verification_section(args.verification, figdir, rel))
 
-    md.append("\n## 8. Provenance\n")
+    md.append("\n## 8. Convergence in element size\n")
+    md.append(cv.section(args.convergence, figdir, rel, paper, fmt, table,
+                         None if args.no_figures else fg.fig_convergence,
+                         None if args.no_figures else fg.fig_convergence_maps))
+
+    md.append("\n## 9. Provenance\n")
     md.append(provenance(runs))
     text = "\n".join(md) + "\n"
     (args.out / "comparison.md").write_text(text)

@@ -367,3 +367,77 @@ def fig_sweep_curves(groups, ref, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def fig_convergence(fits, labels, path):
+    """One panel per quantity against the element size h / r0: case A circles, case B squares
+    with the seed scatter, the fit Q0 + C h^p and the band Q0 +- its uncertainty."""
+    keys = list(dict.fromkeys(k for k, _ in fits))
+    cols = 4
+    rows = (len(keys) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
+    hh = np.linspace(0.0, 1.05, 200)
+    for ax, key in zip(axes.flat, keys):
+        for (k, case), (vals, f) in fits.items():
+            if k != key or not vals:
+                continue
+            color, marker = ("C0", "o") if case == "case_a" else ("C1", "s")
+            h = np.array([v[0] for v in vals])
+            m = np.array([v[1] for v in vals])
+            sd = np.array([v[2] if v[2] is not None else 0.0 for v in vals])
+            ax.errorbar(h, m, yerr=sd, fmt=marker, color=color, ms=5, capsize=3,
+                        label=case.replace("case_", "case ") if case.startswith("case") else case)
+            if f:
+                ax.plot(hh, f["Q0"] + f["C"] * hh ** f["p"], "-", color=color, lw=0.9)
+                ax.axhspan(f["Q0"] - f["u_Q0"], f["Q0"] + f["u_Q0"], color=color, alpha=0.12)
+        ax.set_title(labels[key], fontsize=9)
+        ax.set_xlim(0.0, 1.08)
+        ax.set_xlabel("h / r0")
+        ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(keys):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fig_convergence_maps(runs, path):
+    """Per case (rows) and element size (columns): the damage map at the end of the drop (the
+    share of bonds broken in a vertical section, rockdem_report/convergence.py damage_map), and
+    in the last column the stress-strain curves of every size."""
+    cases = sorted(runs)
+    ks = sorted({k for c in runs.values() for k in c})
+    fig, axes = plt.subplots(len(cases), len(ks) + 1, figsize=(2.1 * len(ks) + 4.5, 4.6 * len(cases)),
+                             squeeze=False, gridspec_kw={"width_ratios": [1] * len(ks) + [2.2]},
+                             layout="constrained")
+    im = None
+    for r, case in enumerate(cases):
+        for c, k in enumerate(ks):
+            ax = axes[r][c]
+            d = next((x for x in runs[case].get(k, []) if x.get("damage_map")), None)
+            ax.set_xticks([])
+            if d is None:
+                ax.axis("off")
+                continue
+            m = d["damage_map"]
+            im = ax.imshow(np.array(m["broken_share"]), origin="lower", cmap="magma_r", vmin=0, vmax=1,
+                           extent=m["x_range_m"] + m["z_range_m"], aspect="equal")
+            ax.set_title(f"{case.replace('case_', 'case ')}, r0/{k}" if k > 1 else f"{case.replace('case_', 'case ')}, r0",
+                         fontsize=9)
+            if c:
+                ax.set_yticks([])
+            else:
+                ax.set_ylabel("z (m)")
+        ax = axes[r][-1]
+        for k in ks:
+            for d in runs[case].get(k, [])[:1]:
+                ax.plot(d["curve"]["strain"], np.array(d["curve"]["stress_pa"]) / 1e3, lw=1.0,
+                        label=f"r0/{k}" if k > 1 else "r0")
+        ax.set_xlabel("strain (wall gap)")
+        ax.set_ylabel("stress (kPa)")
+        ax.legend(fontsize=8)
+    if im is not None:
+        fig.colorbar(im, ax=axes[-1, :len(ks)].tolist(), location="bottom", shrink=0.9,
+                     label="share of bonds broken")
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)

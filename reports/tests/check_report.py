@@ -11,7 +11,7 @@ out = Path(sys.argv[1])
 md = (out / "comparison.md").read_text()
 errors = []
 for section in ("## 1. Headline", "## 2. Stress-strain", "## 3. Fracture pattern", "## 4. Inner stress",
-                "## 5. Case B as an ensemble", "## 6. Ambiguity sweep", "## 7. Verification", "## 8. Provenance"):
+                "## 5. Case B as an ensemble", "## 6. Ambiguity sweep", "## 7. Verification", "## 8. Convergence in element size", "## 9. Provenance"):
     if section not in md:
         errors.append(f"missing section {section}")
 for needed in ("fig8_stress_strain.png", "fig3_case_a_units_cracks.png", "fig4_case_a_crack_development.png",
@@ -32,6 +32,9 @@ if "2 runs of case B" not in md:
     errors.append("ensemble section did not pick up the two seed runs")
 if "### Localisation per stage" not in md or "| case_a | 50% of breaks |" not in md:
     errors.append("section 3 has no localisation table")
+conv = md.split("## 8. Convergence in element size")[1].split("## 9.")[0]
+if "### Richardson fit per quantity" not in conv or "| Young's modulus E (Pa) | a |" not in conv:
+    errors.append("convergence section has no fit table (reports/convergence/*.json)")
 if "| variant | case | 5% | 20% | 50% | end of drop | end |" not in sweep:
     errors.append("sweep section has no localisation table")
 if len(sys.argv) > 2:

@@ -5,3 +5,10 @@ add_test(NAME python_module
                  ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 300
                      ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:rockdem_python>;OMP_WAIT_POLICY=PASSIVE")
+
+# The element-size driver on a small family (label: python: it builds the cases with the module).
+add_test(NAME convergence_family
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_convergence_family.py
+                 ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/convergence)
+set_tests_properties(convergence_family PROPERTIES LABELS python TIMEOUT 300
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
