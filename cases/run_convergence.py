@@ -11,7 +11,8 @@ name instead of `convergence`), from which the report's section
     /usr/bin/python3 cases/run_convergence.py --only h3/case_a h3/case_b_seed2002
 
 Resumable: a finished run (status completed or failed) whose case is the planned one is not run
-again; an interrupted run (Ctrl-C, SIGTERM, a machine shut down) continues from its last
+again, nor one whose folder is gone but whose small data names that case (the data is
+committed, the folders are not); an interrupted run (Ctrl-C, SIGTERM, a machine shut down) continues from its last
 checkpoint with `rockdem run --resume`; a run folder holding another case is run again. Runs go
 side by side, one per core (--jobs), one thread each (--threads): the bits do not depend on it.
 """
@@ -19,9 +20,11 @@ import argparse
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import tomllib
@@ -30,6 +33,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "reports"))
+from rockdem_report import convergence as cv  # noqa: E402
 
 
 def load_module(build):
@@ -76,16 +80,17 @@ def planned_runs(config):
     return out
 
 
-def strip_comments(text):
-    return "\n".join(l for l in text.splitlines() if l.strip() and not l.lstrip().startswith("#"))
-
-
-def state_of(folder, case_text):
-    """'done', 'resume' (interrupted, checkpoint present), 'new', or 'other case'."""
+def state_of(folder, case_text, data_file):
+    """'done' (a finished run of this case: its folder, or its small data where the folder is
+    gone, e.g. on another machine), 'resume' (interrupted, checkpoint present), 'new', or
+    'other case' (the folder holds a case no longer planned)."""
+    digest = cv.case_digest(case_text)
     toml = folder / "case.toml"
     if not toml.exists():
+        if data_file.exists() and json.loads(data_file.read_text()).get("case_digest") == digest:
+            return "done"
         return "new"
-    if strip_comments(toml.read_text()) != strip_comments(case_text):
+    if cv.case_digest(toml.read_text()) != digest:
         return "other case"
     summary = folder / "summary.json"
     if summary.exists() and json.loads(summary.read_text()).get("status") in ("completed", "failed"):
@@ -98,17 +103,21 @@ def bonds_of(rockdem, case):
     return len(sim.positions), int((sim.pairs()["state"] == rockdem.BONDED).sum())
 
 
-def rate_from(data_dir):
-    """ns per bond-step of one run with one thread beside another, from the largest finished run
-    in reports/convergence (its wall time), or None."""
-    best = None
-    for f in sorted(Path(data_dir).glob("*.json")):
-        s = json.loads(f.read_text())["summary"]
-        if s.get("threads") == 1 and s.get("wall_seconds"):
-            ns = s["wall_seconds"] / (s["bonds_initial"] * s["steps"]) * 1e9
-            if best is None or s["elements"] > best[1]:
-                best = (ns, s["elements"], f.name)
-    return best
+SIDE_BY_SIDE = 1.18  # two 1-thread runs on 2 cores each run at 1/0.85 of one alone (README, sweep)
+
+
+def bench_rate(exe, case, steps):
+    """ns per bond-step of one thread on this machine for a case, from `rockdem bench` (the
+    fastest of 2 windows of `steps` steps on the t = 0 lattice)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "case.toml"
+        f.write_text(case.to_toml())
+        r = subprocess.run([exe, "bench", str(f), "--steps", str(steps), "--no-scale", "--rounds", "2"],
+                           capture_output=True, text=True)
+    m = re.search(r"^1\s+\d+\s+\d+\s+[0-9.]+\s+([0-9.]+)", r.stdout, re.M)
+    if r.returncode or not m:
+        sys.exit(f"run_convergence.py: rockdem bench failed ({r.returncode}): {r.stderr.strip()}")
+    return float(m.group(1))
 
 
 def main():
@@ -123,15 +132,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs at the same time (default: one per core)")
     ap.add_argument("--only", nargs="*", help="run labels, e.g. h2/case_a h2/case_b_seed1")
     ap.add_argument("--plan", action="store_true", help="print the runs, their size and expected duration; run nothing")
-    ap.add_argument("--rate", type=float, default=40.0,
-                    help="ns per bond-step for --plan when no run has finished yet (default 40: one thread "
-                         "beside another on the 2-core development VM, 30k elements)")
     args = ap.parse_args()
     config = tomllib.loads(args.config.read_text())
     family = args.config.stem
     args.data = args.data or ROOT / "reports" / family
     rockdem = load_module(args.build)
-    from rockdem_report import convergence as cv
 
     runs = [r for r in planned_runs(config) if not args.only or r[0] in args.only]
     if args.only and len(runs) != len(args.only):
@@ -143,31 +148,35 @@ def main():
     for label, k, base, seed in runs:
         case = scaled_case(rockdem, config, base, k, seed)
         folder = base_dir / label
-        jobs.append((label, k, case, folder, state_of(folder, case.to_toml())))
+        jobs.append((label, k, case, folder, state_of(folder, case.to_toml(), cv.data_file(args.data, label))))
 
     if args.plan:
-        measured = rate_from(args.data)
-        ns = measured[0] if measured else args.rate
-        src = (f"measured: {measured[2]}, {measured[1]} elements" if measured else "--rate")
-        print(f"{'run':24} {'elements':>9} {'bonds':>9} {'steps':>8} {'dt (s)':>10} {'bound (s)':>10} "
-              f"{'bond-steps':>10} {'hours':>6}  state")
-        total = 0.0
+        exe = str(args.build / "lib" / "rockdem")
+        slow = SIDE_BY_SIDE if args.jobs > 1 else 1.0
+        print(f"{'run':22} {'elements':>9} {'bonds':>9} {'steps':>7} {'dt (s)':>9} {'dt/bound':>8} "
+              f"{'ns/bond-step':>12} {'hours':>6}  state")
+        rates, hours = {}, {}
         for label, k, case, folder, st in jobs:
             n, b = bonds_of(rockdem, case)
+            if k not in rates:  # the same lattice for A and B: one bench per size
+                rates[k] = bench_rate(exe, case, max(10, 2000000 // n))
             d = case.to_dict()
-            hours = b * case.total_steps * ns * 1e-9 / 3600
-            total += hours if st != "done" else 0.0
-            print(f"{label:24} {n:9d} {b:9d} {case.total_steps:8d} {d['loading']['time_step']:10.4g} "
-                  f"{case.stable_time_step:10.4g} {b * case.total_steps:10.3g} {hours:6.2f}  {st}")
-        print(f"at {ns:.1f} ns per bond-step per run ({src}); {args.jobs} at a time: about "
-              f"{total / max(1, args.jobs):.1f} h for the runs not done (the largest runs bound it)")
+            h = b * case.total_steps * rates[k] * slow * 1e-9 / 3600
+            hours[label] = 0.0 if st == "done" else h
+            print(f"{label:22} {n:9d} {b:9d} {case.total_steps:7d} {d['loading']['time_step']:9.4g} "
+                  f"{d['loading']['time_step'] / case.stable_time_step:8.3f} {rates[k]:12.1f} {h:6.2f}  {st}")
+        print(f"ns/bond-step: `rockdem bench` on this machine, one thread, the t = 0 lattice; hours: at that rate"
+              + (f" x {SIDE_BY_SIDE} (two runs side by side on 2 cores)" if slow > 1 else "")
+              + f"; the runs not done take about {sum(hours.values()) / max(1, args.jobs):.1f} h with "
+              f"{args.jobs} at a time, at least the longest, {max(hours.values(), default=0):.1f} h")
         return 0
 
     args.data.mkdir(parents=True, exist_ok=True)
     todo = []
     for label, k, case, folder, st in jobs:
         if st == "done":
-            cv.write_data(folder, label, k, args.data)  # small data of a run finished elsewhere
+            if (folder / "summary.json").exists():  # the small data again, from the folder
+                cv.write_data(folder, label, k, args.data)
             continue
         todo.append((label, k, case, folder, st))
     for label, *_, st in todo:
@@ -190,7 +199,7 @@ def main():
             cmd = [exe, "run", str(case_file), "--out", str(folder), "--threads", str(args.threads)]
             if st == "other case":  # the driver's own run folder, of a case no longer planned
                 cmd.append("--force")
-                (args.data / (label.replace("/", "_") + ".json")).unlink(missing_ok=True)
+                cv.data_file(args.data, label).unlink(missing_ok=True)
         t0 = time.time()
         print(f"convergence: {label}: {' '.join(cmd[1:])}", flush=True)
         p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)

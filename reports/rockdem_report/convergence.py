@@ -11,6 +11,7 @@ four it is least squares. The uncertainty of Q0 and p comes from the scatter of 
 weak-bond draws (case B's seeds at a size), propagated through the fit by Monte Carlo, and, with
 four sizes, from the fit's residual.
 """
+import hashlib
 import json
 import math
 from pathlib import Path
@@ -80,6 +81,16 @@ def _stages(run, drop_end_step):
     return out
 
 
+def case_digest(toml_text):
+    """SHA-256 of a case file's text without its comment and blank lines: which case a run ran."""
+    lines = [l for l in toml_text.splitlines() if l.strip() and not l.lstrip().startswith("#")]
+    return hashlib.sha256("\n".join(lines).encode()).hexdigest()
+
+
+def data_file(data_dir, label):
+    return Path(data_dir) / (label.replace("/", "_") + ".json")
+
+
 def extract(folder, label, k):
     """The small data of one finished run folder (a dict, JSON-ready)."""
     run = Run(folder)
@@ -98,9 +109,10 @@ def extract(folder, label, k):
     keys = ("name", "status", "message", "version", "elements", "bonds_initial", "steps", "time_step_s",
             "stable_time_step_bound_s", "youngs_modulus_pa", "peak_stress_pa", "strain_at_peak",
             "strain_at_drop", "first_break_strain", "bonds_broken_final", "max_rotation_deg", "wall_seconds",
-            "threads", "kernel", "seed", "weak_fraction", "area_envelope_m2", "gap0_m")
+            "threads", "kernel", "seed", "weak_fraction", "area_envelope_m2", "gap0_m", "options")
     return {
         "label": label, "k": k, "h_over_r0": 1.0 / k, "radius_m": run.radius(),
+        "case_digest": case_digest((Path(folder) / "case.toml").read_text()),
         "case": s["name"], "seed": s.get("seed"),
         "summary": {key: s.get(key) for key in keys},
         "final_strain": float(run.case["loading"]["final_strain"]),
@@ -117,7 +129,7 @@ def extract(folder, label, k):
 def write_data(folder, label, k, data_dir):
     """Writes <data_dir>/<label with / as _>.json whole (a temporary file renamed)."""
     d = extract(folder, label, k)
-    f = Path(data_dir) / (label.replace("/", "_") + ".json")
+    f = data_file(data_dir, label)
     tmp = f.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(d, indent=1) + "\n")
     tmp.replace(f)
@@ -277,10 +289,15 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                 "    /usr/bin/python3 cases/run_convergence.py          # then this report\n")
     pv = paper["values"]
     ks = sorted({k for c in runs.values() for k in c})
+    readings = sorted({", ".join(f"{k} = {v}" for k, v in d["summary"]["options"].items()
+                                 if k in ("rotation_slip", "rotation_constraint"))
+                       for c in runs.values() for v in c.values() for d in v})
     out = ["The family of `cases/convergence.toml` (lib/MODEL.md, \"Element size\"): the paper's block and material "
            "at element radius h = r0 / k, run to e = 0.008, from the small data each run leaves in "
-           "`reports/convergence/` (made by `cases/run_convergence.py`). Case B is the mean over its weak-bond draws "
-           "at a size (+- their standard deviation, n draws).\n"]
+           "`reports/convergence/` (made by `cases/run_convergence.py`). Reading: " + "; ".join(readings) +
+           " (the paper cases' defaults; held rotation is also the reading whose fracture looks like the paper's, "
+           "lib/MODEL.md \"Constrained rotation\"). Case B is the mean over its weak-bond draws at a size "
+           "(+- their standard deviation, n draws).\n"]
     rows = []
     for case in sorted(runs):
         for k in sorted(runs[case]):

@@ -119,19 +119,36 @@ class Family(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertNotIn(": new", r.stdout)
         self.assertEqual(before, {l: (f / "summary.json").stat().st_mtime_ns for l, f in self.folder.items()})
-        plan = driver(self.config, self.runs, self.data, "--plan")
-        self.assertEqual(plan.stdout.count("  done"), len(LABELS), plan.stdout)
+        # a folder gone (another machine: the small data is committed, the folders are not) is done
+        # by its data, and its data is not rewritten
+        gone = WORK / "gone"
+        shutil.move(self.folder["h2/case_a"], gone)
+        try:
+            data = (self.data / "h2_case_a.json").read_bytes()
+            plan = driver(self.config, self.runs, self.data, "--plan")
+            self.assertEqual(plan.stdout.count("  done"), len(LABELS), plan.stdout)
+            self.assertEqual(driver(self.config, self.runs, self.data).returncode, 0)
+            self.assertFalse(self.folder["h2/case_a"].exists())
+            self.assertEqual((self.data / "h2_case_a.json").read_bytes(), data)
+            # data of another case is no run of this one
+            other = WORK / "other.toml"
+            other.write_text(FAMILY.replace("final_strain = 0.004", "final_strain = 0.0035"))
+            plan = driver(other, self.runs, self.data, "--plan", "--only", "h2/case_a")
+            self.assertIn("  new", plan.stdout)
+        finally:
+            shutil.move(gone, self.folder["h2/case_a"])
 
     def test_an_interrupted_run_continues_to_the_same_bits(self):
         runs = WORK / "interrupted"
-        p = subprocess.Popen(DRIVER + ["--config", str(self.config), "--runs", str(runs), "--data", str(WORK / "d2"),
-                                       "--only", "h3/case_a"], stdout=subprocess.PIPE, text=True)
-        for line in p.stdout:  # stop it once the run has made progress
-            if "[h3/case_a] rockdem: case_a step" in line:
-                p.send_signal(signal.SIGTERM)
-                break
-        p.stdout.read()
-        self.assertEqual(p.wait(), 4)
+        with subprocess.Popen(DRIVER + ["--config", str(self.config), "--runs", str(runs), "--data",
+                                        str(WORK / "d2"), "--only", "h3/case_a"],
+                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True) as p:
+            for line in p.stdout:  # stop it once the run has made progress
+                if "[h3/case_a] rockdem: case_a step" in line:
+                    p.send_signal(signal.SIGTERM)
+                    break
+            p.stdout.read()
+            self.assertEqual(p.wait(), 4)
         folder = runs / "family" / "h3" / "case_a"
         self.assertTrue((folder / "checkpoint.bin").exists())
         r = driver(self.config, runs, WORK / "d2", "--only", "h3/case_a")
