@@ -32,7 +32,7 @@ def damage_map(run, upto_step):
     """The share of the t = 0 bonds broken before a step, per cell of an x-z grid of MAP_BIN_M
     over the central slab of the block (|y - y_mid| < 15% of its depth), by their bonds' t = 0
     midpoints: the fault's trace in a vertical section, comparable between element sizes (each
-    cell holds about 8 k^3 bonds at r0 / k)."""
+    cell holds about 25 k^3 bonds at r0 / k)."""
     b = run.breaks
     pos, bonds = lo.fcc_block(run.case["sample"]["grid"], run.radius())
     lo_, hi_ = pos.min(axis=0), pos.max(axis=0)
@@ -303,12 +303,15 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
         for k in sorted(runs[case]):
             for d in runs[case][k]:
                 s = d["summary"]
+                end = next((x for x in d["stages"] if x["stage"] == "end of drop"), None)
                 rows.append([d["label"], s["elements"], s["bonds_initial"], f"{s['time_step_s']:.4g}",
                              f"{s['time_step_s'] / s['stable_time_step_bound_s']:.3f}", s["steps"],
-                             _fmt(d["drop_end_strain"], lambda x: f"{x:.5f}"), s["status"],
+                             _fmt(d["drop_end_strain"], lambda x: f"{x:.5f}"),
+                             f"{end['surface']} / {end['class']}" if end else "n/a", s["status"],
                              f"{s['wall_seconds']:.0f}", s["threads"], s["kernel"], s["version"]])
-    out.append(table(["run", "elements", "bonds", "dt (s)", "dt / bound", "steps", "end of drop", "status",
-                      "wall (s)", "threads", "kernel", "version"], rows))
+    out.append(table(["run", "elements", "bonds", "dt (s)", "dt / bound", "steps", "end of drop",
+                      "band surface / class at the end of the drop", "status", "wall (s)", "threads", "kernel",
+                      "version"], rows))
     out.append("\nWall times: one thread per run, two runs side by side on the 2-core development VM.\n")
     if fig_maps is not None:
         f = Path(figdir) / "convergence_damage.png"
@@ -385,6 +388,9 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                "84% of the draws; *does not* when they are of one sign and do not shrink; *cannot tell* when they "
                "change sign beyond the scatter or fewer than three sizes have run.\n")
     out.append(table(head, trows))
+    out.append("\nCase B's first-break strain is the extreme of its draw: the weakest of round(0.01 bonds) bonds of "
+               "cohesion c U[0,1) breaks first, and there are k^3 times more of them at r0 / k, so it falls with the "
+               "element size by construction and says nothing of the rock.\n")
     if fig_convergence is not None:
         f = Path(figdir) / "convergence.png"
         fig_convergence(fits, labels, f)
