@@ -329,6 +329,15 @@ def fig_verification(rows, path):
     return True
 
 
+def _save_panels(fig, axes, used, path):
+    """A grid of panels written out, the panels past the first `used` left blank."""
+    for ax in list(axes.flat)[used:]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
 def fig_sweep_curves(groups, ref, path):
     """One panel per ambiguity: the defaults in black, each variant in colour; A solid, B broken.
     The stress axis stops at twice the defaults' peak (unstable readings run far above it)."""
@@ -362,11 +371,7 @@ def fig_sweep_curves(groups, ref, path):
         ax.set_xlabel("strain (wall gap)")
         ax.set_ylabel("stress (kPa, envelope area)")
         ax.legend(fontsize=7)
-    for ax in list(axes.flat)[len(groups):]:
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save_panels(fig, axes, len(groups), path)
 
 
 def fig_convergence(fits, labels, path):
@@ -394,11 +399,7 @@ def fig_convergence(fits, labels, path):
         ax.set_xlim(0.0, 1.08)
         ax.set_xlabel("h / r0")
         ax.legend(fontsize=7)
-    for ax in list(axes.flat)[len(keys):]:
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save_panels(fig, axes, len(keys), path)
 
 
 def fig_convergence_maps(runs, path):
