@@ -268,8 +268,9 @@ def richardson(values, proxy_sd=None, draws=2000, seed=1):
         verdict = "converges: every refinement changes it by less than twice the scatter"
     elif len(set(np.sign(d[significant]))) > 1:
         verdict = "cannot tell: not monotone in h beyond the scatter"
-    elif p > 0 and (len(ps) == 0 or np.percentile(ps, 16) > 0) and abs(d[-1]) < abs(d[0]):
-        verdict = f"converges, order {p:.2g}"
+    elif p > 0 and abs(d[-1]) < abs(d[0]):
+        settled = len(ps) == 0 or np.percentile(ps, 16) > 0
+        verdict = f"converges, order {p:.2g}" if settled else "cannot tell: the changes shrink, but the scatter leaves the order open"
     else:
         verdict = "does not converge at these sizes: the changes do not shrink"
     return {"Q0": q0, "C": c, "p": p, "u_Q0": half(Q0s), "u_p": half(ps), "resid_sd": resid_sd,
@@ -385,8 +386,8 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                "realisation noise), and with four sizes the fit's residual. *r0 vs Q0*: how far the paper's "
                "resolution is from the extrapolated value. *Verdict*: *converges* when the changes from one size to "
                "the next are all below twice their scatter, or of one sign, shrinking, with an order p above zero in "
-               "84% of the draws; *does not* when they are of one sign and do not shrink; *cannot tell* when they "
-               "change sign beyond the scatter or fewer than three sizes have run.\n")
+               "84% of the draws; *does not* when they do not shrink; *cannot tell* when they change sign beyond the "
+               "scatter, when they shrink with an order the scatter leaves open, or when fewer than three sizes have run.\n")
     out.append(table(head, trows))
     out.append("\nCase B's first-break strain is the extreme of its draw: the weakest of round(0.01 bonds) bonds of "
                "cohesion c U[0,1) breaks first, and there are k^3 times more of them at r0 / k, so it falls with the "

@@ -381,7 +381,7 @@ def fig_convergence(fits, labels, path):
     cols = 4
     rows = (len(keys) + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
-    hh = np.linspace(0.0, 1.05, 200)
+    hh = np.linspace(0.02, 1.05, 200)  # h = 0 diverges for an order below zero
     for ax, key in zip(axes.flat, keys):
         for (k, case), (vals, f) in fits.items():
             if k != key or not vals:
