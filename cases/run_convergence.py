@@ -13,7 +13,8 @@ name instead of `convergence`), from which the report's section
 Resumable: a finished run (status completed or failed) whose case is the planned one is not run
 again, nor one whose folder is gone but whose small data names that case (the data is
 committed, the folders are not); an interrupted run (Ctrl-C, SIGTERM, a machine shut down) continues from its last
-checkpoint with `rockdem run --resume`; a run folder holding another case is run again. Runs go
+checkpoint with `rockdem run --resume`; a run folder holding another case (the family file
+changed) is left as it is unless --rerun-changed asks to replace it. Runs go
 side by side, one per core (--jobs), one thread each (--threads): the bits do not depend on it.
 """
 import argparse
@@ -131,6 +132,8 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="threads per run (default 1)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs at the same time (default: one per core)")
     ap.add_argument("--only", nargs="*", help="run labels, e.g. h2/case_a h2/case_b_seed1")
+    ap.add_argument("--rerun-changed", action="store_true",
+                    help="run again, replacing its folder and data, a run whose folder holds another case")
     ap.add_argument("--plan", action="store_true", help="print the runs, their size and expected duration; run nothing")
     args = ap.parse_args()
     config = tomllib.loads(args.config.read_text())
@@ -155,11 +158,12 @@ def main():
         slow = SIDE_BY_SIDE if args.jobs > 1 else 1.0
         print(f"{'run':22} {'elements':>9} {'bonds':>9} {'steps':>7} {'dt (s)':>9} {'dt/bound':>8} "
               f"{'ns/bond-step':>12} {'hours':>6}  state")
-        rates, hours = {}, {}
+        sizes, rates, hours = {}, {}, {}
         for label, k, case, folder, st in jobs:
-            n, b = bonds_of(rockdem, case)
-            if k not in rates:  # the same lattice for A and B: one bench per size
-                rates[k] = bench_rate(exe, case, max(10, 2000000 // n))
+            if k not in sizes:  # the same lattice for A and B: one count and one bench per size
+                sizes[k] = bonds_of(rockdem, case)
+                rates[k] = bench_rate(exe, case, max(10, 2000000 // sizes[k][0]))
+            n, b = sizes[k]
             d = case.to_dict()
             h = b * case.total_steps * rates[k] * slow * 1e-9 / 3600
             hours[label] = 0.0 if st == "done" else h
@@ -179,6 +183,11 @@ def main():
                 cv.write_data(folder, label, k, args.data)
             continue
         todo.append((label, k, case, folder, st))
+    kept = [j for j in todo if j[4] == "other case" and not args.rerun_changed]
+    for label, *_ in kept:
+        print(f"convergence: {label}: its folder holds another case; not run (--rerun-changed replaces it)",
+              file=sys.stderr)
+    todo = [j for j in todo if j not in kept]
     for label, *_, st in todo:
         print(f"convergence: {label}: {st}", flush=True)
 
@@ -194,10 +203,12 @@ def main():
         if st == "resume":
             cmd = [exe, "run", "--resume", str(folder), "--threads", str(args.threads)]
         else:
-            case_file = folder.parent / f"{folder.name}.case.toml"  # the driver's own file
-            case_file.write_text(case.to_toml())
+            case_file = folder.parent / f"{folder.name}.case.toml"  # the driver's own file, written whole
+            tmp = case_file.with_suffix(".toml.tmp")
+            tmp.write_text(case.to_toml())
+            tmp.replace(case_file)
             cmd = [exe, "run", str(case_file), "--out", str(folder), "--threads", str(args.threads)]
-            if st == "other case":  # the driver's own run folder, of a case no longer planned
+            if st == "other case":  # replaced only when asked (--rerun-changed)
                 cmd.append("--force")
                 cv.data_file(args.data, label).unlink(missing_ok=True)
         t0 = time.time()
@@ -225,7 +236,7 @@ def main():
     bad = [(j[0], c) for j, c in zip(todo, codes) if c not in (0, 3)]
     for label, c in bad:
         print(f"convergence: {label}: not finished (exit {c}); run again to continue", file=sys.stderr)
-    return 4 if stop.is_set() else (1 if bad else 0)
+    return 4 if stop.is_set() else (1 if bad or kept else 0)
 
 
 if __name__ == "__main__":

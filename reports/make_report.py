@@ -30,7 +30,6 @@ from rockdem_report import sweep as sw  # noqa: E402
 from rockdem_report.runio import Run  # noqa: E402
 
 DEFINITIONS = [("wall_gap", "envelope"), ("wall_gap", "centres"), ("end_layers", "envelope"), ("end_layers", "centres")]
-DROP_END_FRACTION = 0.1   # the stress drop is over at the first sample below 10% of the peak
 CENTRAL = 0.9             # cracking span: the central 90% of the breaks
 
 
@@ -86,7 +85,7 @@ class Analysis:
             E_fit, _, npts = an.fit_modulus(e, st)
             pk = an.peak(e, st)
             drop = an.strain_at_drop(e, st)
-            end = an.first_below_after_peak(e, st, DROP_END_FRACTION)
+            end = an.first_below_after_peak(e, st, an.DROP_END_FRACTION)
             d = {
                 "E": bd.get("youngs_modulus_pa"), "E_refit": E_fit, "fit_points": npts,
                 "peak": bd.get("peak_stress_pa"), "peak_refit": pk[2] if pk else None,
@@ -109,7 +108,7 @@ class Analysis:
         e = c["strain_wall_gap"]
         st = c["stress_top_envelope_pa"]
         pk = an.peak(e, st)
-        end = an.first_below_after_peak(e, st, DROP_END_FRACTION)
+        end = an.first_below_after_peak(e, st, an.DROP_END_FRACTION)
         self.peak_step = float(c["step"][pk[0]]) if pk else None
         self.drop_end_step = float(c["step"][end[0]]) if end else None
         self.rot_drop = (an.max_in_window(c["step"], c["max_rotation_deg"], self.peak_step, self.drop_end_step)
@@ -201,7 +200,7 @@ def headline(A, B, paper, runs):
                f"Strain at drop: first sample after the peak below 50% of the peak (the runner's definition). "
                f"Cracking span: the strain and time interval holding the central {int(CENTRAL * 100)}% of all bond breaks "
                f"(`breaks.csv`). Largest rotation: `max_rotation_deg` of `stress_strain.csv` from the peak to the first "
-               f"sample below {int(DROP_END_FRACTION * 100)}% of the peak (the end of the drop); the runner's own value "
+               f"sample below {int(an.DROP_END_FRACTION * 100)}% of the peak (the end of the drop); the runner's own value "
                "(up to the strain at drop) in the next row.\n")
     default = None
     for r in runs.values():

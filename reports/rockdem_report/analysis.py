@@ -6,6 +6,9 @@ import numpy as np
 
 # ---------------------------------------------------------------- stress-strain curve
 
+DROP_END_FRACTION = 0.1   # the stress drop is over at the first sample below 10% of the peak
+
+
 def peak(strain, stress):
     """(index, strain, stress) of the largest stress (first one on ties)."""
     stress = np.asarray(stress, float)

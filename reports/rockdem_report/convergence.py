@@ -22,19 +22,17 @@ from . import analysis as an
 from . import localisation as lo
 from .runio import Run
 
-DROP_END_FRACTION = 0.1   # the drop is over at the first sample below 10% of the peak
 CURVE_POINTS = 600        # decimated curve: every n-th sample, plus the peak
 MAP_BIN_M = 0.1           # damage map bins: twice the paper's r0, the same at every size
 MAP_SLAB = 0.3            # the map's slab: the central 30% of the block's depth (y)
 
 
-def damage_map(run, upto_step):
+def damage_map(run, pos, bonds, upto_step):
     """The share of the t = 0 bonds broken before a step, per cell of an x-z grid of MAP_BIN_M
     over the central slab of the block (|y - y_mid| < 15% of its depth), by their bonds' t = 0
     midpoints: the fault's trace in a vertical section, comparable between element sizes (each
     cell holds about 25 k^3 bonds at r0 / k)."""
     b = run.breaks
-    pos, bonds = lo.fcc_block(run.case["sample"]["grid"], run.radius())
     lo_, hi_ = pos.min(axis=0), pos.max(axis=0)
     y_mid, depth = 0.5 * (lo_[1] + hi_[1]), hi_[1] - lo_[1]
     nx = max(1, int(round((hi_[0] - lo_[0]) / MAP_BIN_M)))
@@ -55,13 +53,11 @@ def damage_map(run, upto_step):
             "broken_share": [[round(float(v), 4) for v in row] for row in share.T]}
 
 
-def _stages(run, drop_end_step):
+def _stages(run, pos, bonds, drop_end_step):
     b = run.breaks
-    grid = run.case["sample"]["grid"]
     if not len(b["step"]):
         return []
     r0 = run.radius()
-    pos, bonds = lo.fcc_block(grid, r0)
     which = lo.bond_indices(bonds, len(pos), b["i"].astype(np.int64), b["j"].astype(np.int64))
     dt = float(run.summary["time_step_s"])
     lo_, hi_ = pos.min(axis=0), pos.max(axis=0)
@@ -98,13 +94,14 @@ def extract(folder, label, k):
     c = run.curve
     e, st = c["strain_wall_gap"], c["stress_top_envelope_pa"]
     pk = an.peak(e, st)
-    end = an.first_below_after_peak(e, st, DROP_END_FRACTION)
+    end = an.first_below_after_peak(e, st, an.DROP_END_FRACTION)
     drop_end_step = int(c["step"][end[0]]) if end else None
     b = run.breaks
     nb = int(s["bonds_initial"])
     broken_at_drop_end = int((b["step"] < drop_end_step).sum()) if end else None
     rot = (an.max_in_window(c["step"], c["max_rotation_deg"], float(c["step"][pk[0]]), float(drop_end_step))
            if end else None)
+    pos, bonds = lo.fcc_block(run.case["sample"]["grid"], run.radius())  # the t = 0 block
     keep = sorted(set(range(0, len(e), max(1, len(e) // CURVE_POINTS))) | {len(e) - 1, pk[0]})
     keys = ("name", "status", "message", "version", "elements", "bonds_initial", "steps", "time_step_s",
             "stable_time_step_bound_s", "youngs_modulus_pa", "peak_stress_pa", "strain_at_peak",
@@ -120,8 +117,8 @@ def extract(folder, label, k):
         "broken_share_at_drop_end": broken_at_drop_end / nb if end else None,
         "broken_share_final": s["bonds_broken_final"] / nb,
         "max_rotation_drop_deg": rot,
-        "stages": _stages(run, drop_end_step),
-        "damage_map": damage_map(run, drop_end_step if end else int(s["steps"]) + 1),
+        "stages": _stages(run, pos, bonds, drop_end_step),
+        "damage_map": damage_map(run, pos, bonds, drop_end_step if end else int(s["steps"]) + 1),
         "curve": {"strain": [float(e[i]) for i in keep], "stress_pa": [float(st[i]) for i in keep]},
     }
 

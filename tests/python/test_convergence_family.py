@@ -137,6 +137,15 @@ class Family(unittest.TestCase):
             self.assertIn("  new", plan.stdout)
         finally:
             shutil.move(gone, self.folder["h2/case_a"])
+        # the family file changed: a folder of the old case is refused, and nothing changes
+        (WORK / "changed").mkdir(exist_ok=True)
+        changed = WORK / "changed" / "family.toml"
+        changed.write_text(FAMILY.replace("final_strain = 0.004", "final_strain = 0.0035"))
+        files = {f: f.stat().st_mtime_ns for f in [*self.folder["h1/case_a"].iterdir(), self.data / "h1_case_a.json"]}
+        r = driver(changed, self.runs, self.data, "--only", "h1/case_a")
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("holds another case", r.stderr)
+        self.assertEqual(files, {f: f.stat().st_mtime_ns for f in files})
 
     def test_an_interrupted_run_continues_to_the_same_bits(self):
         runs = WORK / "interrupted"
