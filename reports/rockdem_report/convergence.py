@@ -223,19 +223,17 @@ def fit_power(h, q):
     return q0, c, p, r
 
 
+def one_run_sd(values, h):
+    """The scatter of one run's value at size h: the seeds' standard deviation at the nearest size
+    (in log h) that has seeds, None where no size has."""
+    with_sd = [(x, sd) for x, m, sd, n in values if sd is not None]
+    return min(with_sd, key=lambda x: abs(math.log(x[0] / h)))[1] if with_sd else None
+
+
 def scatter(values):
-    """Per size: the scatter of one run's value, sd of the seeds; where a size has one run, that
-    of the nearest size with seeds; where no size has seeds, None."""
-    with_sd = [(h, sd) for h, m, sd, n in values if sd is not None]
-    out = []
-    for h, m, sd, n in values:
-        if sd is not None:
-            out.append(sd / math.sqrt(n))  # the mean of n draws
-        elif with_sd:
-            out.append(min(with_sd, key=lambda x: abs(math.log(x[0] / h)))[1])
-        else:
-            out.append(None)
-    return out
+    """Per size, the scatter of its value: the standard error of the mean of its seeds, or for a
+    size of one run the scatter of one run (one_run_sd)."""
+    return [sd / math.sqrt(n) if sd is not None else one_run_sd(values, h) for h, m, sd, n in values]
 
 
 def richardson(values, proxy_sd=None, draws=2000, seed=1):
@@ -325,20 +323,16 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                    f"curves.\n\n![]({rel(f)})\n")
 
     # the fit per quantity and case
-    b_sd = {}
     fits = {}
     for key, label, get, paper_key in QUANTITIES:
-        for case in ("case_b", "case_a"):
+        b_vals = size_values(runs["case_b"], get) if "case_b" in runs else []
+        for case in ("case_a", "case_b"):
             if case not in runs:
                 continue
-            vals = size_values(runs[case], get)
-            proxy = None
-            if case == "case_a" and key in b_sd:
-                proxy = [b_sd[key].get(h) for h, *_ in vals]
-            f = richardson(vals, proxy)
-            if case == "case_b":
-                b_sd[key] = {h: s for (h, *_), s in zip(vals, scatter(vals))}
-            fits[(key, case)] = (vals, f)
+            vals = b_vals if case == "case_b" else size_values(runs[case], get)
+            # case A has no draws: one run's scatter of case B at the nearest size stands for it
+            proxy = [one_run_sd(b_vals, h) for h, *_ in vals] if case == "case_a" else None
+            fits[(key, case)] = (vals, richardson(vals, proxy))
     if "case_a" in runs and "case_b" in runs:
         a = {round(h, 9): m for h, m, *_ in size_values(runs["case_a"], QUANTITIES[1][2])}
         bv = {k: [d["summary"]["peak_stress_pa"] for d in runs["case_b"][k]] for k in runs["case_b"]}
@@ -378,9 +372,9 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
     out.append("Q(h) = Q0 + C h^p (h in units of r0) fitted to every size with a value: exact with three sizes, least "
                "squares with four. *+-*: half the 16-84% range of Q0 and p when each size's value is drawn from its "
                "scatter (2000 draws): case B's seed scatter (the standard error of a size's mean; one run: the "
-               "standard deviation of the nearest size with seeds), for case A the same scatter of case B (a "
-               "homogeneous sample has no draws; a 1% perturbation of its bonds is taken as the scale of its "
-               "realisation noise), and with four sizes the fit's residual. *r0 vs Q0*: how far the paper's "
+               "standard deviation of the nearest size with seeds), for case A the scatter of one run of case B at "
+               "the nearest size with seeds (a homogeneous sample has no draws; a 1% perturbation of its bonds is "
+               "taken as the scale of its realisation noise), and with four sizes the fit's residual. *r0 vs Q0*: how far the paper's "
                "resolution is from the extrapolated value. *Verdict*: *converges* when the changes from one size to "
                "the next are all below twice their scatter, or of one sign, shrinking, with an order p above zero in "
                "84% of the draws; *does not* when they do not shrink; *cannot tell* when they change sign beyond the "

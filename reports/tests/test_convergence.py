@@ -75,6 +75,9 @@ class Verdict(unittest.TestCase):
         self.assertAlmostEqual(s[1], 0.05, delta=1e-15)
         self.assertAlmostEqual(s[2], 0.1, delta=1e-15)   # one draw: the nearest size's sd
         self.assertEqual(cv.scatter([(1.0, 5.0, None, 1)]), [None])
+        # one run (case A's stand-in) scatters by the seeds' sd, not by the error of their mean
+        self.assertEqual(cv.one_run_sd(vals, 1.0), 0.2)
+        self.assertEqual(cv.one_run_sd(vals, 0.25), 0.1)  # nearest in log h: r0/2
 
     def test_a_larger_scatter_gives_a_larger_uncertainty(self):
         q = [3 + 2 * x ** 1.5 for x in H3]
