@@ -31,3 +31,13 @@ if(ROCKDEM_PYTHON)
   set_tests_properties(example_uniaxial_cylinder example_parameter_study PROPERTIES
                        LABELS python TIMEOUT 120 ENVIRONMENT "${example_env}")
 endif()
+
+# The halo-exchange benchmark behind reports/scaling.md (a benchmark, not a test), where MPI is
+# found (Debian: libopenmpi-dev).
+# It uses MPI's C interface only (no C++ bindings, whose headers warn).
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  add_executable(halo_exchange benchmarks/halo_exchange.cpp)
+  target_link_libraries(halo_exchange PRIVATE MPI::MPI_C)
+  target_compile_definitions(halo_exchange PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

@@ -197,7 +197,7 @@ def main():
     def run(job):
         label, k, case, folder, st = job
         if stop.is_set():
-            return 1
+            return None  # stopped before it started
         folder.parent.mkdir(parents=True, exist_ok=True)
         exe = str(args.build / "lib" / "rockdem")
         if st == "resume":
@@ -235,7 +235,8 @@ def main():
         codes = list(pool.map(run, todo))
     bad = [(j[0], c) for j, c in zip(todo, codes) if c not in (0, 3)]
     for label, c in bad:
-        print(f"convergence: {label}: not finished (exit {c}); run again to continue", file=sys.stderr)
+        state = "not started" if c is None else f"not finished (exit {c})"
+        print(f"convergence: {label}: {state}; run again to continue", file=sys.stderr)
     return 4 if stop.is_set() else (1 if bad or kept else 0)
 
 

@@ -12,6 +12,7 @@ add_library(rockdem
   src/clusters.cpp
   src/contact_search.cpp
   src/curve_analysis.cpp
+  src/decomposition.cpp
   src/digest.cpp
   src/output.cpp
   src/resources.cpp
@@ -92,9 +93,9 @@ if(ROCKDEM_PYTHON)
   add_subdirectory(python)
 endif()
 
-add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp)
+add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp cli/decompose.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
-target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11)
+target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The package: `find_package(rockdem)` then `target_link_libraries(app PRIVATE rockdem::rockdem)`
 # (tests/package builds such a project against an install).

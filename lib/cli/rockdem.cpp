@@ -1,5 +1,6 @@
 // rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]`,
-// `rockdem check CASE.toml`, `rockdem bench [CASE.toml]` (timings, bench.cpp).
+// `rockdem check CASE.toml`, `rockdem bench [CASE.toml]` (timings, bench.cpp),
+// `rockdem decompose CASE.toml --processes N` (the process grid, decompose.cpp).
 // Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf,
 // 4 interrupted (SIGINT/SIGTERM; checkpoint written, continue with --resume DIR).
 #include <omp.h>
@@ -8,12 +9,15 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <new>
 
 #include "bench.hpp"
+#include "decompose.hpp"
+#include "rockdem/kernel/decomposition.hpp"
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/io/resources.hpp"
@@ -45,6 +49,18 @@ void print_keys() {
   for (const rockdem::CaseKey& k : rockdem::case_keys())
     std::printf("%-27s %-48s %-16s %s\n", k.key, rockdem::describe(k).c_str(), rockdem::default_text(k).c_str(),
                 k.meaning);
+}
+
+// How many processes a launcher (mpirun, srun through PMI) started this one as, from its
+// environment; 1 when none did.
+int launched_processes() {
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(var)) {
+      char* end = nullptr;
+      const long n = std::strtol(v, &end, 10);
+      if (end != v && *end == '\0' && n > 1 && n < 1L << 30) return static_cast<int>(n);
+    }
+  return 1;
 }
 
 }  // namespace
@@ -122,6 +138,19 @@ int run_main(int argc, char** argv) {
   bench->add_flag("--no-scale", bench_no_scale, "only the case, no scale series");
   bench->add_flag("--full-run", bench_full, "also time the case's whole step loop (every step, no output)");
 
+  int processes = 1;
+  std::vector<int> grid;
+  bool json = false;
+  auto* decompose = app.add_subcommand(
+      "decompose", "print how a grid of processes divides a case's sample: elements, halos, pairs per process");
+  decompose->add_option("case", case_path, "case file (TOML)")->required();
+  decompose->add_option("--set", overrides, "override a case value, as for run");
+  decompose->add_option("--processes", processes, "number of processes")->required()->check(CLI::Range(1, 1 << 20));
+  decompose->add_option("--grid", grid, "processes along x, y and z (default: the grid of least cut area)")
+      ->expected(3)
+      ->delimiter('x');
+  decompose->add_flag("--json", json, "print JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -134,6 +163,22 @@ int run_main(int argc, char** argv) {
     return bad_input(e.what());
   }
 
+  // Processes started together by mpirun would each write the same folder: refused by each.
+  if (const int n = launched_processes(); n > 1 && (*run || *bench))
+    return bad_input("started as one of " + std::to_string(n) +
+                     " processes (mpirun): this build runs a case in one process; start it without mpirun");
+  if (*decompose) {
+    try {
+      const rockdem::CaseConfig c = rockdem::read_case_file(case_path, overrides);
+      std::array<int, 3> dims{0, 0, 0};
+      if (!grid.empty()) dims = {grid[0], grid[1], grid[2]};
+      return decompose_main(c, processes, dims, json);
+    } catch (const rockdem::CaseError& e) {
+      return bad_input(e.what());
+    } catch (const rockdem::DecompositionError& e) {
+      return bad_input(case_path + ": " + e.what());
+    }
+  }
   if (*bench) {
     try {
       const std::string checkpoint = bench_from.empty() ? "" : bench_from + "/checkpoint.bin";

@@ -101,7 +101,7 @@ namespace {
 void choose_pairs_to_evaluate(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t np = P.size();
-  const double reach = 2.0 * s.cfg.material.r0 + 1.05 * s.schedule.skin;  // 5% to spare for round-off
+  const double reach = evaluation_reach(s.cfg.material.r0, s.schedule.skin);
   const long blocks = blocks_of(static_cast<long>(np));
   // block by block of pairs: its intact bonds, its unbonded pairs in contact at the search, then
   // those apart. Chunks of intact bonds and chunks of pairs all apart take the law's short
@@ -252,7 +252,7 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
   }
   for (auto& wc : s.wall_contacts) wc.resize(n);
 
-  s.schedule.skin = 0.2 * m.r0;
+  s.schedule.skin = search_skin(m.r0);
   search_contacts(s);
   return s;
 }

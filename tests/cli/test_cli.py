@@ -91,6 +91,62 @@ class BadInput(unittest.TestCase):
                 self.assertRegex(r.stderr, r"^rockdem: error: .*regressions/" + re.escape(f.name) + r"(:\d+)?: ")
 
 
+    def test_several_processes_started_by_a_launcher_are_refused(self):
+        """Copies started together by mpirun (or srun through PMI) would each write the same
+        folder: each is refused with exit 2 and nothing is written."""
+        out = WORK / "launched"
+        shutil.rmtree(out, ignore_errors=True)
+        for var, n in (("OMPI_COMM_WORLD_SIZE", "2"), ("PMI_SIZE", "4"), ("PMIX_SIZE", "3")):
+            with self.subTest(var=var):
+                env = dict(os.environ, **{var: n})
+                r = run("run", CASE_A, "--out", out, env=env)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertIn(f"started as one of {n} processes", r.stderr)
+                self.assertFalse(out.exists())
+                self.assertEqual(run("bench", "--steps", "1", "--no-scale", env=env).returncode, 2)
+        # a launcher's single process runs as any other (the check is enough to show it starts)
+        self.assertEqual(run("check", CASE_A, env=dict(os.environ, OMPI_COMM_WORLD_SIZE="1")).returncode, 0)
+
+
+class Decompose(unittest.TestCase):
+    """rockdem decompose: the paper's block on a grid of processes."""
+
+    def test_every_element_owned_once_and_every_bond_evaluated(self):
+        for n in (1, 2, 8, 12):
+            with self.subTest(processes=n):
+                r = run("decompose", CASE_A, "--processes", n, "--json")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                d = json.loads(r.stdout)
+                procs = d["process"]
+                self.assertEqual(len(procs), n)
+                self.assertEqual(d["grid"][0] * d["grid"][1] * d["grid"][2], n)
+                # the paper's block: 4163 elements and (sample.hpp) 22,372 bonds
+                self.assertEqual(sum(p["owned"] for p in procs), 4163)
+                self.assertEqual(d["bonds"], 22372)
+                # a bond across a cut is evaluated on both sides, and counted crossing on both
+                self.assertEqual(sum(p["pairs"] for p in procs) - sum(p["crossing_pairs"] for p in procs) // 2, 22372)
+                self.assertEqual(sum(p["crossing_pairs"] for p in procs) % 2, 0)
+                if n == 1:
+                    self.assertEqual(procs[0]["halo"], 0)
+                for p in procs:  # 48 bytes (u and phi) per halo element
+                    self.assertEqual(p["halo_bytes_per_step"], 48 * p["halo"])
+        table = run("decompose", CASE_A, "--processes", 2)
+        self.assertEqual(table.returncode, 0, table.stderr)
+        self.assertIn("4163 elements, 22372 bonds, 2 processes on a 1x1x2 grid", table.stdout)
+
+    def test_grids_the_block_cannot_use_are_refused(self):
+        # 14 sites of r0 sqrt(2) across, the halo 2.232 r0: at most 8 bricks along x and y
+        for args, needle in ((("--processes", 1000), "processes do"),
+                             (("--processes", 8, "--grid", "3x3x3"), "grid 3x3x3 is not 8 bricks"),
+                             (("--processes", 9, "--grid", "9x1x1"), "thinner than the halo")):
+            with self.subTest(args=args):
+                r = run("decompose", CASE_A, *args)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertIn(str(CASE_A) + ": ", r.stderr)
+                self.assertIn(needle, r.stderr)
+                self.assertEqual(r.stdout, "")
+
+
 class WhatARunSays(unittest.TestCase):
     """A run's stderr: in a batch log a line every 5% of the steps and at each snapshot; on a
     terminal one line rewritten in place; always the result at the end; --quiet: nothing."""

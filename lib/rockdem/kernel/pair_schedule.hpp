@@ -14,6 +14,11 @@ namespace rockdem {
 constexpr long kBlock = 1024;
 inline long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
 
+// The contact search's skin, and the distance apart at a search within which a pair is
+// evaluated until the next one (the skin plus 5% to spare for round-off: choose_pairs_to_evaluate).
+inline double search_skin(double r0) { return 0.2 * r0; }
+inline double evaluation_reach(double r0, double skin) { return 2.0 * r0 + 1.05 * skin; }
+
 struct PairSchedule {
   // The contact search: positions at the last one, the skin its candidates reach beyond
   // contact, and how many there have been.

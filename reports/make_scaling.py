@@ -1,0 +1,195 @@
+#!/usr/bin/python3
+"""reports/scaling.md: what a step of case A at r0/4 .. r0/8 would cost on 8 .. 1024 processes,
+from the decomposition (`rockdem decompose`: elements, halo, pairs and neighbours per process)
+and measured costs (reports/scaling/: `rockdem bench`'s ns per bond-step by sample size, the
+halo_exchange benchmark's per-element and per-message costs, and the CPU they came from).
+
+    /usr/bin/python3 reports/make_scaling.py [--rockdem build/lib/rockdem] [--decompose]
+
+--decompose runs `rockdem decompose` for every size and process count (a few minutes) and keeps
+the per-process figures the model needs in reports/scaling/decompositions.json; without it that
+file is read.
+"""
+import argparse
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "reports" / "scaling"
+SIZES = (4, 5, 6, 7, 8)                      # h = r0 / k
+PROCESSES = (8, 16, 32, 64, 128, 256, 512, 1024)
+BASE_GRID = (15, 15, 37)                     # cases/case_a.toml
+BASE_RADIUS = 0.05
+# A cluster's network, assumed (not measured here): one message's latency and the bandwidth a
+# process gets, of the order of InfiniBand HDR (100 Gb/s) with one process per port. On-node
+# exchanges are the measured shared-memory figures.
+NETWORK = {"latency_s": 2e-6, "bandwidth_Bps": 12.5e9}
+EFFICIENCY_FLOOR = 0.5
+
+
+def decompositions(rockdem):
+    out = {}
+    for k in SIZES:
+        grid = [k * (n - 1) + 1 for n in BASE_GRID]
+        for p in PROCESSES:
+            cmd = [rockdem, "decompose", str(ROOT / "cases" / "case_a.toml"), "--processes", str(p), "--json",
+                   "--set", f"sample.grid=[{grid[0]},{grid[1]},{grid[2]}]", "--set", f"sample.radius={BASE_RADIUS / k!r}"]
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            if r.returncode != 0:
+                sys.exit(f"make_scaling.py: {' '.join(cmd)}: {r.stderr.strip()}")
+            d = json.loads(r.stdout)
+            procs = d["process"]
+            out[f"{k}/{p}"] = {
+                "k": k, "processes": p, "grid": d["grid"], "elements": d["elements"], "bonds": d["bonds"],
+                # per process: what the step's time follows
+                "process": [[q["owned"], q["halo"], q["pairs"], max(q["receives_from"], q["sends_to"])] for q in procs],
+            }
+            print(f"make_scaling.py: r0/{k} on {p}: grid {d['grid']}", file=sys.stderr)
+    return out
+
+
+def bench_rates(text):
+    """(elements, ns per bond-step) of the bench's scale series, one thread."""
+    m = re.search(r"scale series: \d+ steps each, (\d+) thread", text)
+    if not m or m.group(1) != "1":
+        sys.exit("make_scaling.py: reports/scaling/bench.txt needs rockdem bench's scale series on 1 thread")
+    rows = re.findall(r"^\s*\d+,\s*\d+,\s*\d+\s+(\d+)\s+\d+\s+[\d.]+\s+([\d.]+)", text, flags=re.M)
+    return sorted((int(e), float(ns)) for e, ns in rows)
+
+
+def rate_at(rates, elements):
+    """ns per bond-step for a process holding `elements`: interpolated in log(elements), held
+    constant beyond the measured sizes."""
+    if elements <= rates[0][0]:
+        return rates[0][1]
+    for (e0, r0), (e1, r1) in zip(rates, rates[1:]):
+        if elements <= e1:
+            t = math.log(elements / e0) / math.log(e1 / e0)
+            return r0 + t * (r1 - r0)
+    return rates[-1][1]
+
+
+def halo_costs(text):
+    m = re.search(r"per message ([\d.]+) us \(at 1 element\), per element ([\d.]+) ns", text)
+    rows = re.findall(r"^\s*(\d+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s*$", text, flags=re.M)
+    if not m or not rows:
+        sys.exit("make_scaling.py: reports/scaling/halo_exchange.txt is not halo_exchange's output")
+    big = max(rows, key=lambda r: int(r[0]))  # pack and unpack at the largest count
+    return {"latency_s": float(m.group(1)) * 1e-6, "per_element_s": float(m.group(2)) * 1e-9,
+            "pack_s": float(big[1]) * 1e-9, "unpack_s": float(big[3]) * 1e-9}
+
+
+def step_time(d, rates, halo, net):
+    """Seconds per step: the slowest process's pairs and halo, then one reduction (the search
+    test and the sums) of log2 P message latencies."""
+    worst = 0.0
+    for owned, h, pairs, msgs in d["process"]:
+        compute = pairs * rate_at(rates, owned + h) * 1e-9
+        if net is None:  # on one node: the measured shared-memory figures
+            comm = msgs * halo["latency_s"] + h * halo["per_element_s"]
+        else:
+            comm = msgs * net["latency_s"] + h * 48 / net["bandwidth_Bps"]
+        comm += h * (halo["pack_s"] + halo["unpack_s"])
+        worst = max(worst, compute + comm)
+    lat = halo["latency_s"] if net is None else net["latency_s"]
+    return worst + math.ceil(math.log2(d["processes"])) * lat
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--rockdem", default=str(ROOT / "build" / "lib" / "rockdem"))
+    ap.add_argument("--decompose", action="store_true", help="run rockdem decompose again")
+    ap.add_argument("--out", default=str(ROOT / "reports" / "scaling.md"))
+    a = ap.parse_args()
+    cache = DATA / "decompositions.json"
+    if a.decompose:
+        dec = decompositions(a.rockdem)
+        tmp = cache.with_suffix(".tmp")
+        tmp.write_text(json.dumps(dec, separators=(",", ":")) + "\n")
+        tmp.replace(cache)
+    dec = json.loads(cache.read_text())
+    bench_text = (DATA / "bench.txt").read_text()
+    halo_text = (DATA / "halo_exchange.txt").read_text()
+    rates = bench_rates(bench_text)
+    halo = halo_costs(halo_text)
+    cpu = re.search(r"^cpu: (.*)$", bench_text, flags=re.M)
+
+    L = ["# Scaling out: a model of case A's step on many processes",
+         "",
+         "Generated by `reports/make_scaling.py` from `reports/scaling/` (do not edit). This is a",
+         "model, not a measurement of distributed runs: the per-process loads are those of",
+         "rockdem's decomposition of the sample (`rockdem decompose`, lib/MODEL.md \"Processes\"), the",
+         "costs are measured on one machine, and the network is assumed.",
+         "",
+         "## Inputs",
+         "",
+         f"- Compute: `rockdem bench`'s scale series on one thread ({cpu.group(1) if cpu else 'cpu not named'}),"
+         " ns per bond-step by sample size, interpolated in log(elements) at each process's elements"
+         " (owned + halo):",
+         "",
+         "| elements | ns per bond-step |", "|---|---|"]
+    L += [f"| {e:,} | {ns:.1f} |" for e, ns in rates]
+    L += ["",
+          f"- Halo, measured (`halo_exchange`, shared memory on the same machine): pack {halo['pack_s'] * 1e9:.1f} ns and"
+          f" unpack {halo['unpack_s'] * 1e9:.1f} ns per element (u and phi, 48 bytes), a message"
+          f" {halo['latency_s'] * 1e6:.2f} us, then {halo['per_element_s'] * 1e9:.2f} ns per element.",
+          f"- Network, assumed: {NETWORK['latency_s'] * 1e6:.0f} us per message and"
+          f" {NETWORK['bandwidth_Bps'] / 1e9:.1f} GB/s per process (InfiniBand HDR, one process per port;"
+          " processes sharing a port get a share of it).",
+          "- A step: every process evaluates its pairs (a pair across a cut on both sides) and"
+          " integrates its elements, exchanges its halo with its neighbours (one message each way per"
+          " neighbour), and takes part in one reduction (log2 P latencies). The step's time is the"
+          " slowest process's.",
+          "",
+          f"Efficiency is the one-process step time over P times the step time; strong scaling is taken to stop"
+          f" where it falls below {EFFICIENCY_FLOOR:.0%}.",
+          ""]
+    stops = []
+    for k in SIZES:
+        runs = [dec[f"{k}/{p}"] for p in PROCESSES if f"{k}/{p}" in dec]
+        if not runs:
+            continue
+        n, bonds = runs[0]["elements"], runs[0]["bonds"]
+        serial = bonds * rate_at(rates, n) * 1e-9
+        L += [f"## r0/{k}: {n:,} elements, {bonds:,} bonds; one process {serial * 1e3:.1f} ms per step", "",
+              "| processes | grid | owned (max) | halo (max) | pairs (max) | neighbours (max) | halo bytes/step (max) |"
+              " compute ms | halo ms, node | halo ms, network | efficiency, node | efficiency, network |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        stop = None
+        for d in runs:
+            p = d["processes"]
+            owned, halo_n, pairs, msgs = (max(q[c] for q in d["process"]) for c in range(4))
+            compute = max(q[2] * rate_at(rates, q[0] + q[1]) * 1e-9 for q in d["process"])
+            t_node, t_net = step_time(d, rates, halo, None), step_time(d, rates, halo, NETWORK)
+            eff_node, eff_net = serial / (p * t_node), serial / (p * t_net)
+            if stop is None and eff_net < EFFICIENCY_FLOOR:
+                stop = p
+            g = "x".join(map(str, d["grid"]))
+            L.append(f"| {p} | {g} | {owned:,} | {halo_n:,} | {pairs:,} | {msgs} | {48 * halo_n:,} | {compute * 1e3:.2f} |"
+                     f" {(t_node - compute) * 1e3:.3f} | {(t_net - compute) * 1e3:.3f} | {eff_node:.0%} | {eff_net:.0%} |")
+        stops.append((k, n, stop))
+        L.append("")
+    L += ["## Where strong scaling stops", ""]
+    for k, n, stop in stops:
+        where = f"at {stop} processes" if stop else f"beyond {PROCESSES[-1]} processes"
+        L.append(f"- r0/{k} ({n:,} elements): below {EFFICIENCY_FLOOR:.0%} on the assumed network {where}.")
+    L += ["",
+          "Why: a process's compute falls as 1/P while its halo falls only as the surface of its brick,"
+          " (1/P)^(2/3), and its messages and the reduction's latencies do not fall at all. The halo is"
+          " the evaluation reach, 2.23 r0, about 1.6 lattice sites, deep on every face: when a brick is"
+          " a few sites across its halo holds more elements than it owns, the pairs across its faces"
+          " are evaluated twice, and each step's 26 or so messages cost more than its pairs.",
+          ""]
+    out = Path(a.out)
+    tmp = out.with_suffix(".md.tmp")
+    tmp.write_text("\n".join(L))
+    tmp.replace(out)
+    print(f"make_scaling.py: wrote {out}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

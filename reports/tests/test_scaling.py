@@ -1,0 +1,50 @@
+"""The scaling model (reports/make_scaling.py) on inputs with known answers."""
+import sys
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import make_scaling as ms  # noqa: E402
+
+RATES = [(4163, 20.0), (41630, 30.0), (416300, 40.0)]
+HALO = {"latency_s": 1e-6, "per_element_s": 2e-9, "pack_s": 3e-9, "unpack_s": 4e-9}
+
+
+class Model(unittest.TestCase):
+    def test_rate_is_the_measured_one_at_each_size_and_between_them_in_log_size(self):
+        for e, ns in RATES:
+            self.assertEqual(ms.rate_at(RATES, e), ns)
+        # a decade is an equal step in log(elements): the middle in log is the mean (1e-12: rounding)
+        self.assertAlmostEqual(ms.rate_at(RATES, 4163 * 10 ** 0.5), 25.0, delta=1e-12)
+        self.assertEqual(ms.rate_at(RATES, 10), 20.0)   # held beyond the measured sizes
+        self.assertEqual(ms.rate_at(RATES, 10 ** 8), 40.0)
+
+    def test_one_process_without_halo_costs_its_pairs_alone(self):
+        d = {"processes": 1, "process": [[41630, 0, 250000, 0]]}
+        # log2(1) = 0 reductions: exactly pairs x rate
+        self.assertAlmostEqual(ms.step_time(d, RATES, HALO, None), 250000 * 30e-9, delta=1e-18)
+
+    def test_the_slowest_process_sets_the_step_with_its_halo_messages_and_the_reduction(self):
+        d = {"processes": 4, "process": [[4163, 0, 1000, 0], [4163, 0, 1000, 3]]}
+        # the second: 1000 pairs x 20 ns + 3 messages x 1 us (no halo elements), + 2 latencies
+        self.assertAlmostEqual(ms.step_time(d, RATES, HALO, None), 1000 * 20e-9 + 3e-6 + 2e-6, delta=1e-15)
+        d = {"processes": 2, "process": [[4163, 100, 0, 1]]}
+        net = {"latency_s": 5e-6, "bandwidth_Bps": 4.8e9}
+        # 1 message, 100 x 48 bytes at 4.8 GB/s = 1 us, pack + unpack 100 x 7 ns, 1 reduction latency
+        self.assertAlmostEqual(ms.step_time(d, RATES, HALO, net), 5e-6 + 1e-6 + 0.7e-6 + 5e-6, delta=1e-15)
+
+    def test_the_benchmarks_outputs_are_read(self):
+        halo = ms.halo_costs("halo_exchange: 2 processes\n  elements pack\n         1  132.15  4.00  29.55\n"
+                             "    100000  9.77  9459.75  5.67\nper message 4.00 us (at 1 element), per element 73.76 ns (48 bytes: 0.65 GB/s)\n")
+        # the printed figures in seconds (1e-15 relative: the unit's factor rounds)
+        for key, value in {"latency_s": 4.00e-6, "per_element_s": 73.76e-9, "pack_s": 9.77e-9, "unpack_s": 5.67e-9}.items():
+            self.assertAlmostEqual(halo[key] / value, 1.0, delta=1e-15, msg=key)
+        bench = ("cpu: X\n\nscale series: 200 steps each, 1 thread(s), fastest of 3 round(s)\n"
+                 "grid elements pairs wall_s ns/bond-step elem-steps/s peak_rss_mb\n"
+                 "  15,  15,  37       4163      22372        0.100        22.40          8.3e+06           40\n"
+                 "  31,  31,  75      36038     201000        1.400        35.30          5.1e+06          100\n")
+        self.assertEqual(ms.bench_rates(bench), [(4163, 22.4), (36038, 35.3)])
+
+
+if __name__ == "__main__":
+    unittest.main()
