@@ -8,7 +8,11 @@ halo_exchange benchmark's per-element and per-message costs, and the CPU they ca
 
 --decompose runs `rockdem decompose` for every size and process count (a few minutes) and keeps
 the per-process figures the model needs in reports/scaling/decompositions.json; without it that
-file is read.
+file is read. The measured inputs, made on an otherwise idle machine:
+
+    build/lib/rockdem bench cases/case_a.toml --scale-threads 1 --rounds 3 > reports/scaling/bench.txt
+    mpirun -np 2 build/cases/halo_exchange --rounds 5 > reports/scaling/halo_exchange.txt
+    lscpu > reports/scaling/lscpu.txt
 """
 import argparse
 import json
@@ -111,12 +115,18 @@ def main():
         tmp = cache.with_suffix(".tmp")
         tmp.write_text(json.dumps(dec, separators=(",", ":")) + "\n")
         tmp.replace(cache)
+    for f in (cache, DATA / "bench.txt", DATA / "halo_exchange.txt", DATA / "lscpu.txt"):
+        if not f.exists():
+            sys.exit(f"make_scaling.py: {f} is missing; see --help for how it is made")
     dec = json.loads(cache.read_text())
     bench_text = (DATA / "bench.txt").read_text()
     halo_text = (DATA / "halo_exchange.txt").read_text()
+    flags = re.search(r"^Flags:\s*(.*)$", (DATA / "lscpu.txt").read_text(), flags=re.M)
+    simd = [f for f in (flags.group(1).split() if flags else []) if f in ("sse2", "avx2", "fma", "avx512f")]
     rates = bench_rates(bench_text)
     halo = halo_costs(halo_text)
     cpu = re.search(r"^cpu: (.*)$", bench_text, flags=re.M)
+    kernel = re.search(r"^step kernel (\S+)", bench_text, flags=re.M)
 
     L = ["# Scaling out: a model of case A's step on many processes",
          "",
@@ -127,7 +137,9 @@ def main():
          "",
          "## Inputs",
          "",
-         f"- Compute: `rockdem bench`'s scale series on one thread ({cpu.group(1) if cpu else 'cpu not named'}),"
+         f"- Compute: `rockdem bench`'s scale series on one thread ({cpu.group(1) if cpu else 'cpu not named'};"
+         f" `lscpu` flags include {', '.join(simd) or 'none of sse2, avx2, fma, avx512f'};"
+         f" step kernel {kernel.group(1) if kernel else 'not named'}),"
          " ns per bond-step by sample size, interpolated in log(elements) at each process's elements"
          " (owned + halo):",
          "",

@@ -131,8 +131,8 @@ void choose_pairs_to_evaluate(Simulation& s) {
   for (const auto& v : slots) s.schedule.eval_pair.insert(s.schedule.eval_pair.end(), v.begin(), v.end());
 }
 
-// Replace the contacts after the bonds by the candidates now within 2 r0 + skin,
-// keeping the history of contacts that persist.
+}  // namespace
+
 void search_contacts(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t nb = P.bonds_initial;
@@ -180,8 +180,6 @@ void search_contacts(Simulation& s) {
   choose_pairs_to_evaluate(s);
   rebuild_pair_lists(s);
 }
-
-}  // namespace
 
 Simulation make_simulation(const CaseConfig& cfg) {
   const FccBlock sample = case_sample(cfg);

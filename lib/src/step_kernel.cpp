@@ -231,7 +231,8 @@ struct Step {
   Tail tail;
   double dt, dz0, dz1, dt_over_m0, dt_over_I0;
   bool holds;  // some element's rotation may be held (model.rotation_constraint)
-  long np, ne, element_blocks;  // slots (pairs evaluated), elements, blocks of elements
+  long np, ne, integrated, element_blocks;  // slots (pairs evaluated), elements, those integrated
+                                            // (the rest a halo), blocks of the integrated
   std::vector<Partial> pair_part, elem_part;  // energy terms by block, added in block order
   bool have_last_d;
   std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
@@ -261,8 +262,9 @@ struct Step {
         dt_over_I0(dt / sim.cfg.material.I0()),
         holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
         np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
-        element_blocks((ne + kElementBlock - 1) / kElementBlock), pair_part(blocks_of(np)),
-        elem_part(blocks_of(ne)), pair_shares(blocks_of(np)), element_shares(element_blocks),
+        integrated(static_cast<long>(sim.integrated())),
+        element_blocks((integrated + kElementBlock - 1) / kElementBlock), pair_part(blocks_of(np)),
+        elem_part(blocks_of(integrated)), pair_shares(blocks_of(np)), element_shares(element_blocks),
         walls_ran(element_blocks, 0) {
     // d' from the last step's d where u_prev is still the u that step saw (the print of u is
     // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
@@ -376,7 +378,7 @@ void integrate_elements(Step& c, int thread, int threads) {
   const Pairs& P = s.pairs;
   LeapfrogCheck check;
   c.element_shares.for_each(thread, threads, [&](long blk) {
-    const long end = std::min(c.ne, (blk + 1) * kElementBlock);
+    const long end = std::min(c.integrated, (blk + 1) * kElementBlock);
     // the loop's arrays and constants in locals: a store in a wall law could alias the
     // Simulation's members, which would be reloaded for every element
     const int* runs = s.schedule.gather_run_start.data();
@@ -451,7 +453,7 @@ void finish_step(Step& c) {
   for (long b = 0; b < c.element_blocks; ++b) {
     if (!c.walls_ran[b]) continue;
     Partial& sum = c.elem_part[b * kElementBlock / kBlock];
-    for (long e = b * kElementBlock; e < std::min(c.ne, (b + 1) * kElementBlock); ++e)
+    for (long e = b * kElementBlock; e < std::min(c.integrated, (b + 1) * kElementBlock); ++e)
       for (const WallContacts& C : s.wall_contacts) {
         sum.wall_work += C.work[e];
         sum.viscous += C.viscous[e];

@@ -19,7 +19,9 @@
 //   6. if any element moved more than half the skin since the last search, the contact
 //      candidates are searched again (cell list) and the pair lists rebuilt.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -74,6 +76,11 @@ struct Simulation {
   std::vector<int> bonds_intact_of, bonds_broken_of;
   std::vector<char> rotation_held;
   PairSchedule schedule;  // which pairs are evaluated, in which order (pair_schedule.hpp)
+  // Elements from this one on are a halo (local_state.hpp): their pairs are evaluated, but they
+  // are not integrated, walls do not touch them, and their state comes from the process that
+  // owns them. Past the last element (the default): every element is integrated.
+  std::size_t halo_begin = SIZE_MAX;
+  std::size_t integrated() const { return std::min(halo_begin, el.size()); }
   double time() const { return static_cast<double>(step) * cfg.loading.dt; }
   double nominal_strain() const { return cfg.loading.strain_rate * time(); }
 };
@@ -105,6 +112,10 @@ struct StepPhases {
 void advance(Simulation& sim, StepPhases* phases = nullptr);
 // The lists advance() works from, given the pairs and eval_pair (after a restore)
 void rebuild_pair_lists(Simulation& sim);
+// The contact search of advance()'s step 6: the contacts after the bonds replaced by the
+// candidates now within 2 r0 + skin (keeping the history of those that persist), the pairs
+// to evaluate until the next search chosen, and the lists rebuilt.
+void search_contacts(Simulation& sim);
 
 // Observables of the current state.
 struct Observation {

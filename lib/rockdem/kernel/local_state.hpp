@@ -1,0 +1,39 @@
+// local_state.hpp: the part of a run one process holds (decomposition.hpp), and its halo
+// brought up to date from the processes that own it.
+//
+// A process holds its own elements, then its halo, each in ascending global number, and every
+// pair with an own element, in global pair order. So each own element has all its pairs, sums
+// them in the order the one-process run does (ascending pair, simulation.hpp), and a pair keeps
+// its global orientation (i the lower global number): an own element's force, moment and motion
+// are bitwise those of the one-process run. A pair across a cut is evaluated on both sides,
+// from the same inputs, to the same bits. Halo elements are not integrated
+// (Simulation::halo_begin): after each step their u, u_prev, phi and phi_prev are those of
+// their owner.
+#pragma once
+#include <vector>
+
+#include "rockdem/kernel/decomposition.hpp"
+#include "rockdem/kernel/simulation.hpp"
+
+namespace rockdem {
+
+struct LocalState {
+  Simulation sim;            // the held elements and pairs; sim.halo_begin = own elements
+  std::vector<int> element;  // global number of each held element
+  std::vector<int> pair;     // global number of each held pair
+  // each halo element's owner and its place there: (process, held index)
+  std::vector<std::pair<int, int>> halo_from;
+};
+
+// Process `rank`'s part of `global`, taken at a contact search (its pairs to evaluate those of
+// global.schedule, in their order), with the owners of its halo.
+LocalState local_state(const Simulation& global, const Decomposition& d, int rank);
+
+// Each held process's halo from the owners' elements (the processes of one run, in one place).
+void refresh_halos(std::vector<LocalState>& parts);
+
+// The owned elements' and pairs' state of every part written back into `global` (whose
+// elements and pairs the parts were taken from): a pair's from the owner of its element i.
+void gather_into(Simulation& global, const std::vector<LocalState>& parts, const Decomposition& d);
+
+}  // namespace rockdem
