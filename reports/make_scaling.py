@@ -12,7 +12,6 @@ file is read. The measured inputs, made on an otherwise idle machine:
 
     build/lib/rockdem bench cases/case_a.toml --scale-threads 1 --rounds 3 > reports/scaling/bench.txt
     mpirun -np 2 build/cases/halo_exchange --rounds 5 > reports/scaling/halo_exchange.txt
-    lscpu > reports/scaling/lscpu.txt
 """
 import argparse
 import json
@@ -115,18 +114,16 @@ def main():
         tmp = cache.with_suffix(".tmp")
         tmp.write_text(json.dumps(dec, separators=(",", ":")) + "\n")
         tmp.replace(cache)
-    for f in (cache, DATA / "bench.txt", DATA / "halo_exchange.txt", DATA / "lscpu.txt"):
+    for f in (cache, DATA / "bench.txt", DATA / "halo_exchange.txt"):
         if not f.exists():
             sys.exit(f"make_scaling.py: {f} is missing; see --help for how it is made")
     dec = json.loads(cache.read_text())
     bench_text = (DATA / "bench.txt").read_text()
     halo_text = (DATA / "halo_exchange.txt").read_text()
-    flags = re.search(r"^Flags:\s*(.*)$", (DATA / "lscpu.txt").read_text(), flags=re.M)
-    simd = [f for f in (flags.group(1).split() if flags else []) if f in ("sse2", "avx2", "fma", "avx512f")]
     rates = bench_rates(bench_text)
     halo = halo_costs(halo_text)
     cpu = re.search(r"^cpu: (.*)$", bench_text, flags=re.M)
-    kernel = re.search(r"^step kernel (\S+)", bench_text, flags=re.M)
+    kernel = re.search(r"^step kernel ([^,\s]+)", bench_text, flags=re.M)
 
     L = ["# Scaling out: a model of case A's step on many processes",
          "",
@@ -138,16 +135,17 @@ def main():
          "## Inputs",
          "",
          f"- Compute: `rockdem bench`'s scale series on one thread ({cpu.group(1) if cpu else 'cpu not named'};"
-         f" `lscpu` flags include {', '.join(simd) or 'none of sse2, avx2, fma, avx512f'};"
-         f" step kernel {kernel.group(1) if kernel else 'not named'}),"
-         " ns per bond-step by sample size, interpolated in log(elements) at each process's elements"
-         " (owned + halo):",
+         f" step kernel {kernel.group(1) if kernel else 'not named'}), ns per bond-step by sample size,"
+         " interpolated in log(elements) at each process's elements (owned + halo). A share small"
+         " enough for the caches runs at fewer ns per bond-step than the whole sample, which is why"
+         " efficiencies above 100% appear:",
          "",
          "| elements | ns per bond-step |", "|---|---|"]
     L += [f"| {e:,} | {ns:.1f} |" for e, ns in rates]
     L += ["",
-          f"- Halo, measured (`halo_exchange`, shared memory on the same machine): pack {halo['pack_s'] * 1e9:.1f} ns and"
-          f" unpack {halo['unpack_s'] * 1e9:.1f} ns per element (u and phi, 48 bytes), a message"
+          f"- Halo, measured (`halo_exchange`, 2 processes in shared memory on the same machine): pack"
+          f" {halo['pack_s'] * 1e9:.1f} ns and unpack {halo['unpack_s'] * 1e9:.1f} ns per element (u and phi,"
+          " 48 bytes; at 100,000 elements, beyond the caches), a message"
           f" {halo['latency_s'] * 1e6:.2f} us, then {halo['per_element_s'] * 1e9:.2f} ns per element.",
           f"- Network, assumed: {NETWORK['latency_s'] * 1e6:.0f} us per message and"
           f" {NETWORK['bandwidth_Bps'] / 1e9:.1f} GB/s per process (InfiniBand HDR, one process per port;"

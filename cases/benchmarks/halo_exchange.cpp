@@ -1,8 +1,8 @@
 // halo_exchange: what one step's halo exchange costs per element and per message, the figures
 // reports/scaling.md builds on. Each process holds 8 n elements (u and phi, as the step loop
-// keeps them), packs u and phi (48 bytes) of n of them chosen at random for each of its
-// partners, sends each partner its buffer, receives as many, and unpacks them into n halo
-// slots chosen at random: the gather, the messages and the scatter of a halo exchange, timed
+// keeps them), packs u and phi (48 bytes) of n of them chosen at random (in ascending order, as
+// a halo list is) for each of its partners, sends each partner its buffer, receives as many,
+// and unpacks them into n halo slots chosen so: the gather, the messages and the scatter of a halo exchange, timed
 // apart over many steps. The partners are the processes +-1, +-2, ... around a ring.
 //
 //   mpirun -np N halo_exchange [--partners K] [--steps S] [--rounds R]
@@ -63,11 +63,14 @@ Times round(long n, const Args& a, int rank, int size, std::mt19937_64& rng) {
   for (std::size_t k = 0; k < u.size(); ++k) u[k] = phi[k] = static_cast<double>(k);
   std::uniform_int_distribution<long> pick(0, held - 1);
   std::vector<std::vector<long>> send_idx(partners), recv_idx(partners);
-  for (int p = 0; p < partners; ++p)
+  for (int p = 0; p < partners; ++p) {
     for (long k = 0; k < n; ++k) {
       send_idx[p].push_back(pick(rng));
       recv_idx[p].push_back(pick(rng));
     }
+    std::sort(send_idx[p].begin(), send_idx[p].end());  // ascending, as a halo list is
+    std::sort(recv_idx[p].begin(), recv_idx[p].end());
+  }
   std::vector<std::vector<double>> out(partners, std::vector<double>(6 * n)), in(out);
   std::vector<MPI_Request> req(2 * partners);
   auto partner = [&](int p, int sign) {  // +-1, +-2, ... around the ring
