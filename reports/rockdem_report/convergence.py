@@ -263,6 +263,8 @@ def richardson(values, proxy_sd=None, draws=2000, seed=1):
         verdict = "converges: every refinement changes it by less than twice the scatter"
     elif len(set(np.sign(d[significant]))) > 1:
         verdict = "cannot tell: not monotone in h beyond the scatter"
+    elif p > 0 and abs(d[-1]) < abs(d[0]) and p >= P_GRID[-2]:  # at the end of the orders searched
+        verdict = f"cannot tell: the changes shrink, but faster than any order up to {P_GRID[-1]:.0f}: no power law fits them"
     elif p > 0 and abs(d[-1]) < abs(d[0]):
         settled = len(ps) == 0 or np.percentile(ps, 16) > 0
         verdict = f"converges, order {p:.2g}" if settled else "cannot tell: the changes shrink, but the scatter leaves the order open"
@@ -378,7 +380,8 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                "resolution is from the extrapolated value. *Verdict*: *converges* when the changes from one size to "
                "the next are all below twice their scatter, or of one sign, shrinking, with an order p above zero in "
                "84% of the draws; *does not* when they do not shrink; *cannot tell* when they change sign beyond the "
-               "scatter, when they shrink with an order the scatter leaves open, or when fewer than three sizes have run.\n")
+               "scatter, when they shrink with an order the scatter leaves open or faster than the orders searched (up to 8), "
+               "or when fewer than three sizes have run.\n")
     out.append(table(head, trows))
     out.append("\nCase B's first-break strain is the extreme of its draw: the weakest of round(0.01 bonds) bonds of "
                "cohesion c U[0,1) breaks first, and there are k^3 times more of them at r0 / k, so it falls with the "

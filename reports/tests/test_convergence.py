@@ -87,5 +87,15 @@ class Verdict(unittest.TestCase):
         self.assertTrue(math.isfinite(u[2]))
 
 
+class OrderAtTheSearchBound(unittest.TestCase):
+    def test_a_drop_then_a_rise_within_the_scatter_is_no_power_law(self):
+        # case B's share of bonds broken at the end of the drop: a significant fall from r0 to
+        # r0/2, then a rise within the scatter; the best order sits at the search's end (8)
+        f = cv.richardson([(1.0, 0.5128, 0.029, 5), (0.5, 0.4287, 0.027, 5), (1 / 3, 0.4712, None, 1)])
+        self.assertGreaterEqual(f["p"], cv.P_GRID[-2])
+        self.assertTrue(f["verdict"].startswith("cannot tell"), f["verdict"])
+        self.assertIn("no power law fits", f["verdict"])
+
+
 if __name__ == "__main__":
     unittest.main()
