@@ -55,13 +55,26 @@ def decompositions(rockdem):
     return out
 
 
-def bench_rates(text):
-    """(elements, ns per bond-step) of the bench's scale series, one thread."""
+def scale_series(text):
+    """(elements, ns per bond-step, peak resident MB) of the bench's scale series, one thread."""
     m = re.search(r"scale series: \d+ steps each, (\d+) thread", text)
     if not m or m.group(1) != "1":
         sys.exit("make_scaling.py: reports/scaling/bench.txt needs rockdem bench's scale series on 1 thread")
-    rows = re.findall(r"^\s*\d+,\s*\d+,\s*\d+\s+(\d+)\s+\d+\s+[\d.]+\s+([\d.]+)", text, flags=re.M)
-    return sorted((int(e), float(ns)) for e, ns in rows)
+    rows = re.findall(r"^\s*\d+,\s*\d+,\s*\d+\s+(\d+)\s+\d+\s+[\d.]+\s+([\d.]+)\s+[\d.e+]+\s+(\d+)\s*$",
+                      text, flags=re.M)
+    return sorted((int(e), float(ns), float(mb)) for e, ns, mb in rows)
+
+
+def bench_rates(text):
+    """(elements, ns per bond-step) of the bench's scale series, one thread."""
+    return [(e, ns) for e, ns, _ in scale_series(text)]
+
+
+def bytes_per_element(text):
+    """Memory per element held, from the largest sample of the scale series (its peak resident
+    size over its elements: the state, the pairs and the step's scratch)."""
+    e, _, mb = max(scale_series(text))
+    return mb * 2 ** 20 / e
 
 
 def rate_at(rates, elements):
@@ -121,6 +134,7 @@ def main():
     bench_text = (DATA / "bench.txt").read_text()
     halo_text = (DATA / "halo_exchange.txt").read_text()
     rates = bench_rates(bench_text)
+    per_element = bytes_per_element(bench_text)
     halo = halo_costs(halo_text)
     cpu = re.search(r"^cpu: (.*)$", bench_text, flags=re.M)
     kernel = re.search(r"^step kernel ([^,\s]+)", bench_text, flags=re.M)
@@ -150,6 +164,8 @@ def main():
           f"- Network, assumed: {NETWORK['latency_s'] * 1e6:.0f} us per message and"
           f" {NETWORK['bandwidth_Bps'] / 1e9:.1f} GB/s per process (InfiniBand HDR, one process per port;"
           " processes sharing a port get a share of it).",
+          f"- Memory: {per_element:.0f} bytes per element held (the largest sample's peak resident size over its"
+          " elements: state, pairs, the step's scratch), times the process's owned and halo elements.",
           "- A step: every process evaluates its pairs (a pair across a cut on both sides) and"
           " integrates its elements, exchanges its halo with its neighbours (one message each way per"
           " neighbour), and takes part in one reduction (log2 P latencies). The step's time is the"
@@ -167,8 +183,8 @@ def main():
         serial = bonds * rate_at(rates, n) * 1e-9
         L += [f"## r0/{k}: {n:,} elements, {bonds:,} bonds; one process {serial * 1e3:.1f} ms per step", "",
               "| processes | grid | owned (max) | halo (max) | pairs (max) | neighbours (max) | halo bytes/step (max) |"
-              " compute ms | halo ms, node | halo ms, network | efficiency, node | efficiency, network |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              " memory MB (max) | compute ms | halo ms, node | halo ms, network | efficiency, node | efficiency, network |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         stop = None
         for d in runs:
             p = d["processes"]
@@ -179,7 +195,8 @@ def main():
             if stop is None and eff_net < EFFICIENCY_FLOOR:
                 stop = p
             g = "x".join(map(str, d["grid"]))
-            L.append(f"| {p} | {g} | {owned:,} | {halo_n:,} | {pairs:,} | {msgs} | {48 * halo_n:,} | {compute * 1e3:.2f} |"
+            memory = max(q[0] + q[1] for q in d["process"]) * per_element / 2 ** 20
+            L.append(f"| {p} | {g} | {owned:,} | {halo_n:,} | {pairs:,} | {msgs} | {48 * halo_n:,} | {memory:.0f} | {compute * 1e3:.2f} |"
                      f" {(t_node - compute) * 1e3:.3f} | {(t_net - compute) * 1e3:.3f} | {eff_node:.0%} | {eff_net:.0%} |")
         stops.append((k, n, stop))
         L.append("")
@@ -188,6 +205,10 @@ def main():
         where = f"at {stop} processes" if stop else f"beyond {PROCESSES[-1]} processes"
         L.append(f"- r0/{k} ({n:,} elements): below {EFFICIENCY_FLOOR:.0%} on the assumed network {where}.")
     L += ["",
+          "Memory per process is the bytes per element times its owned and halo elements: it falls as N/P,"
+          " while the halo's share of it grows as P^(1/3) for a sample of N elements (a brick's surface over"
+          " its volume), so it stops falling in proportion once the halo is as large as the brick.",
+          "",
           "Why: a process's compute falls as 1/P while its halo falls only as the surface of its brick,"
           " (1/P)^(2/3), and its messages and the reduction's latencies do not fall at all. The halo is"
           " the evaluation reach, 2.23 r0, about 1.6 lattice sites, deep on every face: when a brick is"

@@ -44,6 +44,8 @@ class Model(unittest.TestCase):
                  "  15,  15,  37       4163      22372        0.100        22.40          8.3e+06           40\n"
                  "  31,  31,  75      36038     201000        1.400        35.30          5.1e+06          100\n")
         self.assertEqual(ms.bench_rates(bench), [(4163, 22.4), (36038, 35.3)])
+        # the largest sample's peak resident size over its elements: 100 MiB / 36038
+        self.assertAlmostEqual(ms.bytes_per_element(bench), 100 * 2 ** 20 / 36038, delta=1e-9)
 
 
 if __name__ == "__main__":
