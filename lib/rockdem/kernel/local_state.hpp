@@ -2,7 +2,8 @@
 // brought up to date from the processes that own it.
 //
 // A process holds its own elements, then its halo, each in ascending global number, and every
-// pair with an own element, in global pair order. So each own element has all its pairs, sums
+// pair with an own element, in global pair order (but an idle pair whose other element is beyond
+// the halo: its law gives zeros until the next search, pair_schedule.hpp). So each own element has all its pairs, sums
 // them in the order the one-process run does (ascending pair, simulation.hpp), and a pair keeps
 // its global orientation (i the lower global number): an own element's force, moment and motion
 // are bitwise those of the one-process run. A pair across a cut is evaluated on both sides,
