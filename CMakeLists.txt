@@ -36,6 +36,13 @@ if(Python3_Development.Module_FOUND)
 endif()
 option(ROCKDEM_PYTHON "Build the Python module rockdem (lib/python)" ${pybind11_FOUND})
 
+# MPI (Debian: libopenmpi-dev openmpi-bin), where found: the halo exchange between processes
+# (lib/src/halo_exchange.cpp), its tests (label mpi) and the halo benchmark. Its C interface
+# only: MPI_CXX_SKIP_MPICXX leaves out the C++ bindings, whose headers warn.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(ROCKDEM_MPI "Build the halo exchange between processes (MPI) and its tests" ${MPI_CXX_FOUND})
+
 include(CTest)  # BUILD_TESTING, on by default
 if(BUILD_TESTING)
   find_package(Catch2 2 REQUIRED)

@@ -32,12 +32,8 @@ if(ROCKDEM_PYTHON)
                        LABELS python TIMEOUT 120 ENVIRONMENT "${example_env}")
 endif()
 
-# The halo-exchange benchmark behind reports/scaling.md (a benchmark, not a test), where MPI is
-# found (Debian: libopenmpi-dev).
-# It uses MPI's C interface only (MPI_CXX_SKIP_MPICXX: not the C++ bindings, whose headers warn).
-set(MPI_CXX_SKIP_MPICXX ON)
-find_package(MPI COMPONENTS CXX QUIET)
-if(MPI_CXX_FOUND)
+# The halo-exchange benchmark behind reports/scaling.md (a benchmark, not a test), with MPI.
+if(ROCKDEM_MPI)
   add_executable(halo_exchange benchmarks/halo_exchange.cpp)
   target_link_libraries(halo_exchange PRIVATE MPI::MPI_CXX)
   target_compile_definitions(halo_exchange PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)

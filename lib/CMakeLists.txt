@@ -94,6 +94,13 @@ if(ROCKDEM_PYTHON)
   add_subdirectory(python)
 endif()
 
+# The halo exchange between processes in separate memories (halo_exchange.hpp), with MPI.
+if(ROCKDEM_MPI)
+  add_library(rockdem_mpi STATIC src/halo_exchange.cpp)
+  target_link_libraries(rockdem_mpi PUBLIC rockdem MPI::MPI_CXX)
+  target_compile_definitions(rockdem_mpi PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
+
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp cli/decompose.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
 target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11 nlohmann_json::nlohmann_json)

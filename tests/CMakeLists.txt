@@ -33,6 +33,9 @@ target_compile_options(property_tests PRIVATE -Werror)  # clean whatever ROCKDEM
 # passive OpenMP waits: the 2-thread determinism runs stay fast on a busy machine
 catch_discover_tests(property_tests PROPERTIES LABELS property ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_subdirectory(cli)
+if(ROCKDEM_MPI)
+  add_subdirectory(mpi)
+endif()
 add_subdirectory(fuzz)
 if(ROCKDEM_PYTHON)
   add_subdirectory(python)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds out of tree in build/, runs every ctest
-# label (unit, verification, property, python, cases). Warnings are errors when CI is set.
+# label (unit, verification, property, python, mpi, cases). Warnings are errors when CI is set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tests/install_deps.sh

@@ -1,0 +1,74 @@
+#include "rockdem/kernel/halo_exchange.hpp"
+
+
+namespace rockdem {
+
+namespace {
+
+constexpr int kDoubles = 12;  // u, u_prev, phi, phi_prev
+
+}  // namespace
+
+HaloExchange plan_halo_exchange(const LocalState& part, MPI_Comm comm) {
+  int size = 0;
+  MPI_Comm_size(comm, &size);
+  // what this process asks of each owner: the owners' held indices, in halo order
+  std::vector<std::vector<int>> ask(size), fill(size);
+  for (std::size_t m = 0; m < part.halo_from.size(); ++m) {
+    const auto [owner, at] = part.halo_from[m];
+    ask[owner].push_back(at);
+    fill[owner].push_back(static_cast<int>(part.sim.halo_begin + m));
+  }
+  std::vector<int> ask_count(size), asked_count(size), ask_at(size + 1, 0), asked_at(size + 1, 0);
+  for (int q = 0; q < size; ++q) ask_count[q] = static_cast<int>(ask[q].size());
+  MPI_Alltoall(ask_count.data(), 1, MPI_INT, asked_count.data(), 1, MPI_INT, comm);
+  for (int q = 0; q < size; ++q) {
+    ask_at[q + 1] = ask_at[q] + ask_count[q];
+    asked_at[q + 1] = asked_at[q] + asked_count[q];
+  }
+  std::vector<int> flat_ask(ask_at[size]), flat_asked(asked_at[size]);
+  for (int q = 0; q < size; ++q) std::copy(ask[q].begin(), ask[q].end(), flat_ask.begin() + ask_at[q]);
+  MPI_Alltoallv(flat_ask.data(), ask_count.data(), ask_at.data(), MPI_INT, flat_asked.data(), asked_count.data(),
+                asked_at.data(), MPI_INT, comm);
+  HaloExchange x;
+  x.comm = comm;
+  for (int q = 0; q < size; ++q) {
+    if (ask_count[q] == 0 && asked_count[q] == 0) continue;
+    x.peers.push_back(q);
+    x.send.emplace_back(flat_asked.begin() + asked_at[q], flat_asked.begin() + asked_at[q + 1]);
+    x.fill.push_back(fill[q]);
+    x.out.emplace_back(kDoubles * x.send.back().size());
+    x.in.emplace_back(kDoubles * x.fill.back().size());
+  }
+  return x;
+}
+
+void exchange_halo(LocalState& part, HaloExchange& x) {
+  Elements& E = part.sim.el;
+  const std::size_t n = x.peers.size();
+  std::vector<MPI_Request> req(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    MPI_Irecv(x.in[k].data(), static_cast<int>(x.in[k].size()), MPI_DOUBLE, x.peers[k], 0, x.comm, &req[2 * k]);
+    double* b = x.out[k].data();
+    for (int e : x.send[k])
+      for (const Vec3* v : {&E.u[e], &E.u_prev[e], &E.phi[e], &E.phi_prev[e]}) {
+        b[0] = v->x();
+        b[1] = v->y();
+        b[2] = v->z();
+        b += 3;
+      }
+    MPI_Isend(x.out[k].data(), static_cast<int>(x.out[k].size()), MPI_DOUBLE, x.peers[k], 0, x.comm,
+              &req[2 * k + 1]);
+  }
+  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* b = x.in[k].data();
+    for (int e : x.fill[k])
+      for (Vec3* v : {&E.u[e], &E.u_prev[e], &E.phi[e], &E.phi_prev[e]}) {
+        *v = Vec3(b[0], b[1], b[2]);
+        b += 3;
+      }
+  }
+}
+
+}  // namespace rockdem
