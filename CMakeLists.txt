@@ -38,7 +38,8 @@ option(ROCKDEM_PYTHON "Build the Python module rockdem (lib/python)" ${pybind11_
 
 # MPI (Debian: libopenmpi-dev openmpi-bin), where found: the halo exchange between processes
 # (lib/src/halo_exchange.cpp), its tests (label mpi) and the halo benchmark. Its C interface
-# only: MPI_CXX_SKIP_MPICXX leaves out the C++ bindings, whose headers warn.
+# only: MPI_CXX_SKIP_MPICXX puts the definitions that leave out the C++ bindings, whose headers
+# warn, on MPI::MPI_CXX.
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI COMPONENTS CXX QUIET)
 option(ROCKDEM_MPI "Build the halo exchange between processes (MPI) and its tests" ${MPI_CXX_FOUND})

@@ -98,7 +98,6 @@ endif()
 if(ROCKDEM_MPI)
   add_library(rockdem_mpi STATIC src/halo_exchange.cpp)
   target_link_libraries(rockdem_mpi PUBLIC rockdem MPI::MPI_CXX)
-  target_compile_definitions(rockdem_mpi PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 endif()
 
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp cli/decompose.cpp)

@@ -1,5 +1,6 @@
 #include "rockdem/kernel/halo_exchange.hpp"
 
+#include <algorithm>
 
 namespace rockdem {
 

@@ -7,16 +7,11 @@ namespace rockdem {
 
 namespace {
 
-template <class A>
-void copy_element(A& to, std::size_t k, const A& from, std::size_t e) {
-  to[k] = from[e];
-}
-
 void copy_elements(Elements& to, std::size_t k, const Elements& from, std::size_t e) {
   for (auto [t, f] : {std::pair{&to.u, &from.u}, {&to.u_prev, &from.u_prev}, {&to.v, &from.v},
                       {&to.phi, &from.phi}, {&to.phi_prev, &from.phi_prev}, {&to.omega, &from.omega},
                       {&to.force, &from.force}, {&to.moment, &from.moment}})
-    copy_element(*t, k, *f, e);
+    (*t)[k] = (*f)[e];
 }
 
 void copy_wall_contacts(std::array<WallContacts, 2>& to, std::size_t k,

@@ -263,11 +263,13 @@ def richardson(values, proxy_sd=None, draws=2000, seed=1):
         verdict = "converges: every refinement changes it by less than twice the scatter"
     elif len(set(np.sign(d[significant]))) > 1:
         verdict = "cannot tell: not monotone in h beyond the scatter"
-    elif p > 0 and abs(d[-1]) < abs(d[0]) and p >= P_GRID[-2]:  # at the end of the orders searched
-        verdict = f"cannot tell: the changes shrink, but faster than any order up to {P_GRID[-1]:.0f}: no power law fits them"
     elif p > 0 and abs(d[-1]) < abs(d[0]):
-        settled = len(ps) == 0 or np.percentile(ps, 16) > 0
-        verdict = f"converges, order {p:.2g}" if settled else "cannot tell: the changes shrink, but the scatter leaves the order open"
+        if p >= P_GRID[-2]:  # at the end of the orders searched
+            verdict = f"cannot tell: the changes shrink, but faster than any order up to {P_GRID[-1]:.0f}: no power law fits them"
+        elif len(ps) == 0 or np.percentile(ps, 16) > 0:
+            verdict = f"converges, order {p:.2g}"
+        else:
+            verdict = "cannot tell: the changes shrink, but the scatter leaves the order open"
     else:
         verdict = "does not converge at these sizes: the changes do not shrink"
     return {"Q0": q0, "C": c, "p": p, "u_Q0": half(Q0s), "u_p": half(ps), "resid_sd": resid_sd,

@@ -110,7 +110,8 @@ long differences(const Simulation& a, const Simulation& b) {
   long bad = 0;
   for (std::size_t e = 0; e < a.el.size(); ++e)
     bad += !(a.el.u[e] == b.el.u[e] && a.el.u_prev[e] == b.el.u_prev[e] && a.el.v[e] == b.el.v[e] &&
-             a.el.phi[e] == b.el.phi[e] && a.el.omega[e] == b.el.omega[e] && a.el.force[e] == b.el.force[e] &&
+             a.el.phi[e] == b.el.phi[e] && a.el.phi_prev[e] == b.el.phi_prev[e] && a.el.omega[e] == b.el.omega[e] &&
+             a.el.force[e] == b.el.force[e] &&
              a.el.moment[e] == b.el.moment[e]);
   if (a.pairs.size() != b.pairs.size()) return bad + 1;
   for (std::size_t p = 0; p < a.pairs.size(); ++p)
