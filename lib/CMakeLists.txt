@@ -13,6 +13,7 @@ add_library(rockdem
   src/contact_search.cpp
   src/curve_analysis.cpp
   src/decomposition.cpp
+  src/exact_sum.cpp
   src/local_state.cpp
   src/digest.cpp
   src/output.cpp

@@ -27,7 +27,8 @@ add_executable(property_tests
   property/test_pair_properties.cpp
   property/test_cluster_properties.cpp
   property/test_search_and_case_properties.cpp
-  property/test_decomposition_properties.cpp)
+  property/test_decomposition_properties.cpp
+  property/test_exact_sum_properties.cpp)
 target_link_libraries(property_tests PRIVATE rockdem catch_main rapidcheck)
 target_compile_options(property_tests PRIVATE -Werror)  # clean whatever ROCKDEM_WERROR says
 # passive OpenMP waits: the 2-thread determinism runs stay fast on a busy machine

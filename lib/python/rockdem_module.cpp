@@ -379,7 +379,7 @@ PYBIND11_MODULE(rockdem, m) {
            "radius, bonded where two centres are 2 r0 apart within the relative `tolerance`")
       .def("advance", &advance_steps, py::arg("n") = 1, "Advance n steps (the GIL released)")
       .def("observe", [](const PySimulation& ps) {
-        return row_dict(ps.s, CurveRow{ps.s.step, observe(ps.s), ps.s.ledger});
+        return row_dict(ps.s, CurveRow{ps.s.step, observe(ps.s), ledger(ps.s)});
       }, "The row of stress_strain.csv for the current state, as a dict")
       .def_property_readonly("step", [](const PySimulation& ps) { return ps.s.step; })
       .def_property_readonly("time", [](const PySimulation& ps) { return ps.s.time(); })

@@ -13,7 +13,7 @@ namespace rockdem {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x726f636b64656d34ULL;  // "rockdem4"
+constexpr std::uint64_t kMagic = 0x726f636b64656d35ULL;  // "rockdem5"
 
 // Every byte written goes into the digest that closes the file.
 struct Writer {
@@ -75,7 +75,6 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.pod(s.step);
   io.pod(s.schedule.searches);
   io.pod(s.schedule.skin);
-  io.pod(s.ledger);
   for (auto& w : s.walls) io.pod(w);
   io.vec(s.el.u);
   io.vec(s.el.u_prev);
@@ -83,6 +82,10 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.vec(s.el.phi);
   io.vec(s.el.phi_prev);
   io.vec(s.el.omega);
+  io.vec(s.el.wall_work);
+  io.vec(s.el.viscous);
+  io.vec(s.el.friction);
+  io.vec(s.el.released);
   io.vec(s.schedule.u_at_search);
   for (auto& c : s.wall_contacts) {
     io.vec(c.fs);
@@ -176,6 +179,7 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
     r.str(rec.cracks_file);
   }
   r.need(s.el.u.size() == n && s.el.v.size() == n && s.el.phi.size() == n &&
+         s.el.wall_work.size() == n && s.el.released.size() == n &&
          s.pairs.j.size() == s.pairs.i.size() && d.break_step.size() == s.pairs.bonds_initial);
   std::vector<char> seen(s.pairs.size(), 0);  // each slot a pair of the list, none twice
   for (int p : s.schedule.eval_pair) {

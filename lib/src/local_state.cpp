@@ -12,6 +12,9 @@ void copy_elements(Elements& to, std::size_t k, const Elements& from, std::size_
                       {&to.phi, &from.phi}, {&to.phi_prev, &from.phi_prev}, {&to.omega, &from.omega},
                       {&to.force, &from.force}, {&to.moment, &from.moment}})
     (*t)[k] = (*f)[e];
+  for (auto [t, f] : {std::pair{&to.wall_work, &from.wall_work}, {&to.viscous, &from.viscous},
+                      {&to.friction, &from.friction}, {&to.released, &from.released}})
+    (*t)[k] = (*f)[e];
 }
 
 void copy_wall_contacts(std::array<WallContacts, 2>& to, std::size_t k,
@@ -20,9 +23,6 @@ void copy_wall_contacts(std::array<WallContacts, 2>& to, std::size_t k,
     to[w].fs[k] = from[w].fs[e];
     to[w].fn[k] = from[w].fn[e];
     to[w].f[k] = from[w].f[e];
-    to[w].work[k] = from[w].work[e];
-    to[w].viscous[k] = from[w].viscous[e];
-    to[w].friction[k] = from[w].friction[e];
   }
 }
 

@@ -75,7 +75,7 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
   const long resumed_at = opt.resume ? s.step : -1;
   bool stop_asked = false;  // by on_row
   auto record = [&]() {
-    d.rows.push_back({s.step, observe(s), s.ledger});
+    d.rows.push_back({s.step, observe(s), ledger(s)});
     out.row(s, d.rows.back());
     if (opt.on_row && !opt.on_row(s, d.rows.back())) stop_asked = true;
   };

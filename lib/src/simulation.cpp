@@ -15,6 +15,7 @@ namespace rockdem {
 void Elements::resize(std::size_t n) {
   for (auto* a : {&u, &u_prev, &v, &phi, &phi_prev, &omega, &force, &moment})
     a->assign(n, Vec3::Zero());
+  for (auto* a : {&wall_work, &viscous, &friction, &released}) a->assign(n, 0.0);
 }
 void Pairs::resize(std::size_t n) {
   i.resize(n);
@@ -29,7 +30,6 @@ void WallContacts::resize(std::size_t n) {
   fs.assign(n, Vec3::Zero());
   fn.assign(n, 0.0);
   f.assign(n, Vec3::Zero());
-  for (auto* a : {&work, &viscous, &friction}) a->assign(n, 0.0);
 }
 
 void rebuild_pair_lists(Simulation& s) {
@@ -263,6 +263,8 @@ void advance(Simulation& s, StepPhases* phases) {
   const StepEnd end = step_kernel().step(s, phases);
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
+  for (const BreakEvent& b : s.breaks)  // booked where element i is integrated
+    if (static_cast<std::size_t>(b.i) < s.integrated()) s.el.released[b.i] += b.released;
   if (end.non_finite && !s.non_finite.found) {
     for (std::size_t e = 0; e < s.el.size(); ++e) {
       const char* what = !s.el.force[e].allFinite()    ? "force"
@@ -293,36 +295,90 @@ Strains strains(const Simulation& s) {
   return {(s.ref.gap0 - gap) / s.ref.gap0, (s.ref.layers0 - layers) / s.ref.layers0};
 }
 
-// The sums run in element and pair order. Terms that are exactly zero (a wall contact apart)
-// are passed over: adding a zero changes no sum (a sum that starts at +0 is never -0).
-Observation observe(const Simulation& s) {
+LedgerSums ledger_sums(const Simulation& s) {
+  LedgerSums L;
+  const Elements& E = s.el;
+  for (std::size_t e = 0; e < s.integrated(); ++e) {
+    L.wall_work.add(E.wall_work[e]);
+    L.viscous.add(E.viscous[e]);
+    L.friction.add(E.friction[e]);
+    L.released.add(E.released[e]);
+  }
+  return L;
+}
+
+Ledger ledger(const LedgerSums& L) {
+  return {L.wall_work.value(), L.viscous.value(), L.friction.value(), L.released.value()};
+}
+
+void StateSums::add(const StateSums& o) {
+  kinetic_translation.add(o.kinetic_translation);
+  kinetic_rotation.add(o.kinetic_rotation);
+  elastic_stored.add(o.elastic_stored);
+  intact_bonds += o.intact_bonds;
+  contacts += o.contacts;
+  max_phi2 = std::max(max_phi2, o.max_phi2);
+}
+
+// In parallel: each thread's exact sums of its share, added exactly.
+StateSums state_sums(const Simulation& s) {
   const Material& m = s.cfg.material;
   const PairConstants k(m);
   const Pairs& P = s.pairs;
+  const std::size_t n = s.integrated(), np = P.size();
+  const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
+  const std::size_t lanes = static_cast<std::size_t>(step_kernel().lanes);
+  StateSums all;
+#pragma omp parallel
+  {
+    StateSums mine;
+#pragma omp for schedule(static) nowait
+    for (std::size_t e = 0; e < n; ++e) {
+      mine.kinetic_translation.add(0.5 * m.m0 * s.el.v[e].squaredNorm());
+      mine.kinetic_rotation.add(0.5 * I0 * s.el.omega[e].squaredNorm());
+      mine.max_phi2 = std::max(mine.max_phi2, s.el.phi[e].squaredNorm());
+      for (const auto& C : s.wall_contacts)
+        if (C.fn[e] != 0.0 || C.fs[e] != Vec3::Zero())
+          mine.elastic_stored.add(0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
+                                  0.5 * C.fs[e].squaredNorm() / (kw * m.ks));
+    }
+    // the pairs in chunks of the kernel's lanes
+    const std::size_t chunks = (np + lanes - 1) / lanes;
+#pragma omp for schedule(static) nowait
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t first = c * lanes, end = std::min(np, first + lanes);
+      for (std::size_t p = first; p < end; ++p)
+        if (static_cast<std::size_t>(P.i[p]) < n) {
+          const bool bonded = P.state[p] == PairState::bonded;
+          mine.intact_bonds += bonded;
+          mine.contacts += !bonded && P.fn[p] > 0.0;
+        }
+      step_kernel().add_pair_energies(P, k, n, first, end, mine.elastic_stored);
+    }
+#pragma omp critical
+    all.add(mine);
+  }
+  return all;
+}
+
+// The forces and strains in element order; terms that are exactly zero (a wall contact apart)
+// change no sum (a sum that starts at +0 is never -0).
+Observation observe(const Simulation& s) {
   Observation o{};
   const Strains strain = strains(s);
   o.strain_wall_gap = strain.wall_gap;
   o.strain_end_layers = strain.end_layers;
-  const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
-  double max_phi2 = 0.0;  // the largest |phi|^2: sqrt of the largest is the largest |phi|
-  for (std::size_t e = 0; e < s.el.size(); ++e) {
+  for (std::size_t e = 0; e < s.integrated(); ++e) {
     o.force_top -= s.wall_contacts[1].f[e].z();
     o.force_bottom += s.wall_contacts[0].f[e].z();
-    o.kinetic_translation += 0.5 * m.m0 * s.el.v[e].squaredNorm();
-    o.kinetic_rotation += 0.5 * I0 * s.el.omega[e].squaredNorm();
-    max_phi2 = std::max(max_phi2, s.el.phi[e].squaredNorm());
-    for (const auto& C : s.wall_contacts)
-      if (C.fn[e] != 0.0 || C.fs[e] != Vec3::Zero())
-        o.elastic_stored += 0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
-                            0.5 * C.fs[e].squaredNorm() / (kw * m.ks);
   }
-  o.max_rotation_deg = std::sqrt(max_phi2) * 180.0 / M_PI;
-  for (std::size_t p = 0; p < P.size(); ++p) {  // counted without branches: after fracture
-    const bool bonded = P.state[p] == PairState::bonded;  // the states are mixed at random
-    o.intact_bonds += bonded;
-    o.contacts += !bonded && P.fn[p] > 0.0;
-  }
-  o.elastic_stored = step_kernel().add_pair_energies(P, k, o.elastic_stored);
+  const StateSums sums = state_sums(s);
+  o.intact_bonds = sums.intact_bonds;
+  o.contacts = sums.contacts;
+  o.kinetic_translation = sums.kinetic_translation.value();
+  o.kinetic_rotation = sums.kinetic_rotation.value();
+  o.elastic_stored = sums.elastic_stored.value();
+  o.max_rotation_deg = std::sqrt(sums.max_phi2) * 180.0 / M_PI;
   return o;
 }
 

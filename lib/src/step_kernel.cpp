@@ -26,9 +26,6 @@
 namespace rockdem {
 inline namespace ROCKDEM_KERNEL_NS {
 namespace {
-struct Partial {
-  double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
-};
 
 // The blocks 0 .. n of a loop, shared out as OpenMP's static schedule does (each thread a
 // contiguous share, so it works mostly on the elements it integrates), except that a thread
@@ -80,11 +77,11 @@ inline std::uint64_t word_print(const double* words, long k) {
   return b * (2 * static_cast<std::uint64_t>(k) + 1);
 }
 
-// Element e on wall w (gap = outward (z_wall - z_e)): the wall law, its state and energy terms
-// kept per element; returns its force and moment on the element as a record (lanes.hpp).
+// Element e on wall w (gap = outward (z_wall - z_e)): the wall law and its state; the wall's
+// work booked on the element; returns its force, moment and dissipation as a record (lanes.hpp).
 Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
                     const WallConstants& wc, double dt) {
-  const Elements& E = s.el;
+  Elements& E = s.el;
   const Wall& W = s.walls[w];
   WallContacts& C = s.wall_contacts[w];
   const Vec3 du = E.u[e] - E.u_prev[e];
@@ -93,38 +90,23 @@ Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
   C.fn[e] = r.fn;
   C.fs[e] = r.fs;
   C.f[e] = r.force;
-  C.work[e] = r.force.z() * dzw;  // the wall's displacement this step
-  C.viscous[e] = r.viscous;
-  C.friction[e] = r.friction;
-  return record({r.force.x(), r.force.y(), r.force.z(), 0.0, r.moment.x(), r.moment.y(), r.moment.z(), 0.0});
+  E.wall_work[e] += r.force.z() * dzw;  // times the wall's displacement this step
+  return record({r.force.x(), r.force.y(), r.force.z(), r.viscous, r.moment.x(), r.moment.y(),
+                 r.moment.z(), r.friction});
 }
 
-// The ledger and the break events of a chunk's first `count` slots, in slot order (pairs
-// pair[0 ..)). The sums are held in registers (a store to P.state or `mine` could alias
-// `sum`). Friction and released energy are +-0 in chunks of intact bonds: adding a zero
-// changes no sum (one that starts at +0 is never -0), so those lanes are passed over.
-void book(Simulation& s, const int* pair, int count, const PairResult<LaneV>& r, Partial& sum,
-          std::vector<BreakEvent>& mine) {
+// The break events of a chunk's first `count` slots (pairs pair[0 ..)), with the energy each
+// released (booked on its element i after the step, advance())
+void book_breaks(Simulation& s, const int* pair, int count, const PairResult<LaneV>& r,
+                 std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
-  double viscous = sum.viscous;
-  for (int l = 0; l < count; ++l) viscous += r.viscous[l];
-  sum.viscous = viscous;
-  if (any((r.friction != 0.0) | (r.released != 0.0))) {
-    double friction = sum.friction, released = sum.released;
-    for (int l = 0; l < count; ++l) {
-      friction += r.friction[l];
-      released += r.released[l];
-    }
-    sum.friction = friction;
-    sum.released = released;
-  }
   if (any(r.broke))
     for (int l = 0; l < count; ++l)
       if (r.broke[l]) {
         const int p = pair[l];
         P.state[p] = PairState::broken;
-        append_break(mine, {s.step, p, P.i[p], P.j[p], r.break_fn[l],
-                        r.break_fs[l], P.cohesion[p]});
+        append_break(mine, {s.step, p, P.i[p], P.j[p], r.break_fn[l], r.break_fs[l],
+                            P.cohesion[p], r.released[l]});
       }
 }
 
@@ -148,8 +130,7 @@ static_assert(kLanes <= 8, "kLaneIndex covers every lane");
 // pairs (every chunk until bonds break), else pair by pair.
 template <RotationSlip reading, bool consecutive>
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairKinematics<LaneV>& k,
-                                 const PairConstants& pc, double dt, Partial& sum,
-                                 std::vector<BreakEvent>& mine) {
+                                 const PairConstants& pc, double dt, std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
   const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q], *pair = &s.schedule.eval_pair[q];
   const long p = consecutive ? pair[0] : 0;  // lane l holds pair p + at[l]
@@ -177,15 +158,15 @@ template <RotationSlip reading, bool consecutive>
     scatter_lanes(P.fn.data(), pair, r.fn);
     scatter_lanes(P.fs.data(), pair, r.fs);
   }
-  store_records(&P.force[p], at, r.f_on_i, r.moment);
-  book(s, pair, kLanes, r, sum, mine);
+  store_records(&P.force[p], at, r.f_on_i, r.viscous, r.moment, r.friction);
+  book_breaks(s, pair, kLanes, r, mine);
 }
 
 // The last `count` < kLanes slots from q, lane by lane (the last lanes repeat a pair), with d'
 // from u_prev.
 template <RotationSlip reading>
 void pair_tail(Simulation& s, long q, int count, const PairConstants& pc, double dt,
-               Partial& sum, std::vector<BreakEvent>& mine) {
+               std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
   Pairs& P = s.pairs;
   LaneV d, d_prev, dphi_i, dphi_j, fs;
@@ -209,19 +190,17 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& pc, double
   for (int l = 0; l < count; ++l) {
     P.fn[pair[l]] = r.fn[l];
     P.fs[pair[l]] = lane(r.fs, l);
-    P.force[pair[l]].f_on_i = lane(r.f_on_i, l);
-    P.force[pair[l]].m_on_ij = lane(r.moment, l);
+    P.force[pair[l]] = {lane(r.f_on_i, l), r.viscous[l], lane(r.moment, l), r.friction[l]};
   }
-  book(s, pair, count, r, sum, mine);
+  book_breaks(s, pair, count, r, mine);
 }
 
 // What the threads of one step share: its constants, the kernels of the case's reading, the
-// shares of work, the block sums and what the threads report back.
+// shares of work and what the threads report back.
 struct Step {
   using Chunk = void (*)(Simulation&, long, const PairKinematics<LaneV>&, const PairConstants&,
-                         double, Partial&, std::vector<BreakEvent>&);
-  using Tail = void (*)(Simulation&, long, int, const PairConstants&, double, Partial&,
-                        std::vector<BreakEvent>&);
+                         double, std::vector<BreakEvent>&);
+  using Tail = void (*)(Simulation&, long, int, const PairConstants&, double, std::vector<BreakEvent>&);
   Simulation& s;
   StepPhases* phases;
   double called;  // when advance() was called (for phases)
@@ -233,11 +212,9 @@ struct Step {
   bool holds;  // some element's rotation may be held (model.rotation_constraint)
   long np, ne, integrated, element_blocks;  // slots (pairs evaluated), elements, those integrated
                                             // (the rest a halo), blocks of the integrated
-  std::vector<Partial> pair_part, elem_part;  // energy terms by block, added in block order
   bool have_last_d;
   std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
   Shares pair_shares, element_shares;
-  std::vector<char> walls_ran;  // whether wall_law ran in the block of elements
   bool bad = false;             // a thread met a non-finite value
   double moved2 = 0.0;          // largest squared displacement since the last contact search
 
@@ -263,9 +240,8 @@ struct Step {
         holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
         np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
         integrated(static_cast<long>(sim.integrated())),
-        element_blocks((integrated + kElementBlock - 1) / kElementBlock), pair_part(blocks_of(np)),
-        elem_part(blocks_of(integrated)), pair_shares(blocks_of(np)), element_shares(element_blocks),
-        walls_ran(element_blocks, 0) {
+        element_blocks((integrated + kElementBlock - 1) / kElementBlock), pair_shares(blocks_of(np)),
+        element_shares(element_blocks) {
     // d' from the last step's d where u_prev is still the u that step saw (the print of u is
     // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
     static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
@@ -327,7 +303,6 @@ void prepare_increments(Step& c) {
 void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& mine) {
   Simulation& s = c.s;
   c.pair_shares.for_each(thread, threads, [&](long blk) {
-    Partial sum;
     const long end = std::min(c.np, (blk + 1) * kBlock);
     long q = blk * kBlock;
     // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
@@ -340,12 +315,11 @@ void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& m
       for (long ch = 0; ch < n; ++ch) k[ch] = chunk_kinematics(s, q + (c0 + ch) * kLanes);
       for (long ch = 0; ch < n; ++ch) {
         const long at = q + (c0 + ch) * kLanes;
-        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.pc, c.dt, sum, mine);
+        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.pc, c.dt, mine);
       }
     }
     q += full * kLanes;
-    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, sum, mine);
-    c.pair_part[blk] = sum;
+    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, mine);
   });
 }
 
@@ -370,8 +344,8 @@ void merge_breaks(Step& c, const std::vector<BreakEvent>& mine) {
   }
 }
 
-// 2-4. walls, gather, integrate; each wall contact's energy terms are kept per element and
-// summed in fixed blocks after the region
+// 2-4. walls, gather, integrate; the energy terms of the element's walls and of the pairs it
+// is i of booked on it
 void integrate_elements(Step& c, int thread, int threads) {
   Simulation& s = c.s;
   Elements& E = s.el;
@@ -388,14 +362,15 @@ void integrate_elements(Step& c, int thread, int threads) {
     const PairForce* pair_force = P.force.data();
     const Vec3* u = E.u.data();
     Vec3 *force = E.force.data(), *moment = E.moment.data();
+    double *viscous = E.viscous.data(), *friction = E.friction.data();
     const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
     const Wall walls[2] = {s.walls[0], s.walls[1]};
     const double r0 = c.wc.r0;
     // the factor on a pair's record in the gather where the element is j of the pair: the force
-    // negated, the moment as it is (the same on both, eq. 19); element i adds the record as it
-    // is. A local, not a global: a global's initialiser would run at start-up on every CPU,
-    // with this kernel's instructions.
-    const Record side_j = record({-1, -1, -1, -1, 1, 1, 1, 1});
+    // negated, the moment as it is (the same on both, eq. 19), the energy terms to zero (they
+    // are booked on i); element i adds the record as it is. A local, not a global: a global's
+    // initialiser would run at start-up on every CPU, with this kernel's instructions.
+    const Record side_j = record({-1, -1, -1, 0, 1, 1, 1, 0});
     for (long e = blk * kElementBlock; e < end; ++e) {
       // the walls' force and moment, then the pairs': force and moment side by side (Record,
       // lanes.hpp), from +0
@@ -404,12 +379,12 @@ void integrate_elements(Step& c, int thread, int threads) {
         const double gap = walls[w].outward * (walls[w].z - u[e].z());
         // apart now and at the last step: the contact's stored state is zero and stays so
         if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
-        c.walls_ran[blk] = 1;
         sum += wall_contact(s, e, w, gap, w == 0 ? c.dz0 : c.dz1, c.wc, c.dt);
       }
       // each pair's record added whole, in ascending pair order, run by run of one side
       // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
-      // exact, so sum + -f is sum - f, bitwise
+      // exact, so sum + -f is sum - f, bitwise, and its energy terms +-0, which change no sum
+      // (a sum that starts at +0 is never -0)
       for (int r = runs[e]; r < runs[e + 1]; ++r) {
         const int first = run_first[r], end_run = run_first[r + 1];
         if (run_side[r])
@@ -419,6 +394,8 @@ void integrate_elements(Step& c, int thread, int threads) {
       }
       force[e] = Vec3(sum[0], sum[1], sum[2]);
       moment[e] = Vec3(sum[4], sum[5], sum[6]);
+      viscous[e] += sum[3];
+      friction[e] += sum[7];
     }
     // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
     long e = blk * kElementBlock;
@@ -441,32 +418,11 @@ void integrate_elements(Step& c, int thread, int threads) {
   }
 }
 
-// 5, after the region: the ledger from the block sums in order, the walls moved (advance()
-// puts the break events in pair order, locates a non-finite value and searches contacts)
+// 5, after the region: the walls moved (advance() puts the break events in pair order, books
+// their released energy, locates a non-finite value and searches contacts)
 void finish_step(Step& c) {
   Simulation& s = c.s;
   s.schedule.last_d_key = c.print_now;  // leapfrog made u_prev the u of this step
-  // The wall terms in element order. Where no wall law ran in a block of elements, the terms
-  // are those of a contact apart, +-0, and adding a zero changes no sum (a sum that starts
-  // at +0 is never -0): the block is passed over.
-  static_assert(kBlock % kElementBlock == 0, "element blocks nest in the blocks of the sums");
-  for (long b = 0; b < c.element_blocks; ++b) {
-    if (!c.walls_ran[b]) continue;
-    Partial& sum = c.elem_part[b * kElementBlock / kBlock];
-    for (long e = b * kElementBlock; e < std::min(c.integrated, (b + 1) * kElementBlock); ++e)
-      for (const WallContacts& C : s.wall_contacts) {
-        sum.wall_work += C.work[e];
-        sum.viscous += C.viscous[e];
-        sum.friction += C.friction[e];
-      }
-  }
-  for (const auto* parts : {&c.pair_part, &c.elem_part})
-    for (const Partial& q : *parts) {
-      s.ledger.wall_work += q.wall_work;
-      s.ledger.viscous += q.viscous;
-      s.ledger.friction += q.friction;
-      s.ledger.released += q.released;
-    }
   s.walls[0].z += c.dz0;
   s.walls[1].z += c.dz1;
   ++s.step;
@@ -501,15 +457,19 @@ StepEnd step(Simulation& s, StepPhases* phases) {
   return {c.bad, c.moved2};
 }
 
-// the pairs' energies kLanes at a time (bitwise each pair's own), added in pair order
-double add_pair_energies(const Pairs& P, const PairConstants& pc, double sum) {
-  std::size_t p = 0;
-  for (; p + kLanes <= P.size(); p += kLanes) {
+// the elastic energies of pairs first .. end whose element i is below `integrated`, kLanes at
+// a time (bitwise each pair's own); zeros (pairs apart) change no sum and are passed over
+void add_pair_energies(const Pairs& P, const PairConstants& pc, std::size_t integrated,
+                       std::size_t first, std::size_t end, ExactSum& sum) {
+  const auto add = [&](std::size_t p, double energy) {
+    if (energy != 0.0 && static_cast<std::size_t>(P.i[p]) < integrated) sum.add(energy);
+  };
+  std::size_t p = first;
+  for (; p + kLanes <= end; p += kLanes) {
     const LaneS energy = elastic_energy(load_lanes(&P.fn[p]), load_lanes(&P.fs[p]), pc);
-    for (int l = 0; l < kLanes; ++l) sum += energy[l];
+    for (int l = 0; l < kLanes; ++l) add(p + l, energy[l]);
   }
-  for (; p < P.size(); ++p) sum += elastic_energy(P.fn[p], P.fs[p], pc);
-  return sum;
+  for (; p < end; ++p) add(p, elastic_energy(P.fn[p], P.fs[p], pc));
 }
 
 bool runs_here() { return ROCKDEM_KERNEL_RUNS_HERE; }

@@ -359,7 +359,7 @@ class Watchdog(unittest.TestCase):
         (old / "checkpoint.bin").write_bytes(bytes(data))
         r = run("bench", "--from", old, "--no-scale")
         self.assertEqual(r.returncode, 2)
-        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 4)", r.stderr)
+        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 5)", r.stderr)
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ using namespace rockdem;
 
 namespace {
 
-constexpr int kElementDoubles = 8 * 3 + 2 * 10;  // the element's eight vectors, its two wall contacts
+constexpr int kElementDoubles = 8 * 3 + 4 + 2 * 7;  // the element's eight vectors, four energies, two wall contacts
 constexpr int kPairDoubles = 1 + 1 + 3 + 8;       // cohesion, fn, fs, the force record
 
 // Every process's own elements and the pairs whose element i it owns, written into `whole` on
@@ -35,11 +35,11 @@ void gather_whole(Simulation& whole, const LocalState& L, MPI_Comm comm) {
     const Elements& E = L.sim.el;
     for (const Vec3* v : {&E.u[k], &E.u_prev[k], &E.v[k], &E.phi[k], &E.phi_prev[k], &E.omega[k], &E.force[k], &E.moment[k]})
       vals.insert(vals.end(), v->data(), v->data() + 3);
+    vals.insert(vals.end(), {E.wall_work[k], E.viscous[k], E.friction[k], E.released[k]});
     for (const WallContacts& C : L.sim.wall_contacts) {
       vals.insert(vals.end(), C.fs[k].data(), C.fs[k].data() + 3);
       vals.push_back(C.fn[k]);
       vals.insert(vals.end(), C.f[k].data(), C.f[k].data() + 3);
-      vals.insert(vals.end(), {C.work[k], C.viscous[k], C.friction[k]});
     }
   }
   const int own = static_cast<int>(ids.size());
@@ -81,14 +81,12 @@ void gather_whole(Simulation& whole, const LocalState& L, MPI_Comm comm) {
         *w = Vec3(v[o], v[o + 1], v[o + 2]);
         o += 3;
       }
+      for (auto* x : {&E.wall_work, &E.viscous, &E.friction, &E.released}) (*x)[e] = v[o++];
       for (WallContacts& C : whole.wall_contacts) {
         C.fs[e] = Vec3(v[o], v[o + 1], v[o + 2]);
         C.fn[e] = v[o + 3];
         C.f[e] = Vec3(v[o + 4], v[o + 5], v[o + 6]);
-        C.work[e] = v[o + 7];
-        C.viscous[e] = v[o + 8];
-        C.friction[e] = v[o + 9];
-        o += 10;
+        o += 7;
       }
     }
     for (int m = all[3 * q]; m < n_ids[q]; m += 2, v += kPairDoubles) {

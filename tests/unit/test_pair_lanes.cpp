@@ -145,22 +145,26 @@ TEST_CASE("lane loads, stores and gathers move vectors bit for bit", "[lanes]") 
     CHECK(same_bits(y[k], inside ? xd[k] : 9.0));
     CHECK(same_bits(w[k], inside ? v[kLanes - k] : Vec3::Constant(9.0)));
   }
-  // records: kLanes forces and moments into PairForce records by index (a transpose), and a
-  // record back as one Record (f_on_i, 0, m_on_ij, 0); the records around are left as they were
+  // records: kLanes forces, moments and energy terms into PairForce records by index (a
+  // transpose), and a record back as one Record (f_on_i, viscous, m_on_ij, friction); the
+  // records around are left as they were
   const LaneV f = load_lanes(&v[0]), m = load_lanes(&v[2 * kLanes]);
-  std::vector<PairForce> rec(kLanes + 2);
-  for (PairForce& r : rec) r.f_on_i = r.m_on_ij = Vec3::Constant(9.0);
-  store_records(rec.data(), reversed, f, m);
+  const LaneS visc = load_lanes(&x[0]), fric = load_lanes(&x[2 * kLanes]);
+  std::vector<PairForce> rec(kLanes + 2, PairForce{Vec3::Constant(9.0), 9.0, Vec3::Constant(9.0), 9.0});
+  store_records(rec.data(), reversed, f, visc, m, fric);
   for (int k = 0; k < kLanes + 2; ++k) {
     const bool inside = k >= 1 && k <= kLanes;  // record k holds lane kLanes - k
     const Vec3 fk = inside ? v[kLanes - k] : Vec3::Constant(9.0);
     const Vec3 mk = inside ? v[2 * kLanes + kLanes - k] : Vec3::Constant(9.0);
+    const double vk = inside ? x[kLanes - k] : 9.0, rk = inside ? x[2 * kLanes + kLanes - k] : 9.0;
     CHECK(same_bits(rec[k].f_on_i, fk));
     CHECK(same_bits(rec[k].m_on_ij, mk));
+    CHECK(same_bits(rec[k].viscous, vk));
+    CHECK(same_bits(rec[k].friction, rk));
     const Record r = load_record(&rec[k]);
     CHECK((same_bits(r[0], fk.x()) && same_bits(r[1], fk.y()) && same_bits(r[2], fk.z()) &&
-           same_bits(r[3], 0.0) && same_bits(r[4], mk.x()) && same_bits(r[5], mk.y()) &&
-           same_bits(r[6], mk.z()) && same_bits(r[7], 0.0)));
+           same_bits(r[3], vk) && same_bits(r[4], mk.x()) && same_bits(r[5], mk.y()) &&
+           same_bits(r[6], mk.z()) && same_bits(r[7], rk)));
   }
 }
 

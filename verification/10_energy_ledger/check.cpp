@@ -147,7 +147,7 @@ Energies run(rockdem::CaseConfig cfg, const std::array<int, 3>& grid, double T, 
       }
     }
     const rockdem::Observation o = rockdem::observe(sim);
-    const rockdem::Ledger& L = sim.ledger;
+    const rockdem::Ledger L = rockdem::ledger(sim);
     out.wall_work = L.wall_work;
     out.friction = L.friction;
     out.raw = o.kinetic_translation + o.kinetic_rotation + o.elastic_stored + L.viscous +

@@ -203,7 +203,7 @@ inline void store_lanes(Vec3* v, const LaneV& x) {
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 
-// The eight doubles of a PairForce (f_on_i, 0, m_on_ij, 0), as 8 / kLanes registers of the
+// The eight doubles of a PairForce (f_on_i, viscous, m_on_ij, friction), as 8 / kLanes registers of the
 // target: one instruction per operation with 512-bit registers, two with 256, four with 128
 // (a vector type wider than the registers would be split by the compiler through memory).
 struct Record {
@@ -230,39 +230,10 @@ inline Record record(const double* x) {
 }
 inline Record record(const double (&x)[8]) { return record(&x[0]); }
 inline Record load_record(const PairForce* r) { return record(reinterpret_cast<const double*>(r)); }
-// The records out[idx[l]] of kLanes pairs from their force and moment in lanes: a transpose
-// of the eight rows (x y z 0 of each), then whole-register stores.
-#if defined(__AVX512F__)
-#pragma GCC diagnostic push  // GCC 12's masked intrinsics, as at gather_lanes() below
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// AVX-512: 20 permutes (fewer than the 24 of a butterfly)
-inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneV& m) {
-  // x y z 0 of lanes 2k and 2k + 1 in h[k]
-  const auto halves = [](const LaneV& v, __m512d h[4]) {
-    __m512d x, y, z;
-    std::memcpy(&x, &v.x, sizeof x);
-    std::memcpy(&y, &v.y, sizeof y);
-    std::memcpy(&z, &v.z, sizeof z);
-    const __m512d xy0 = _mm512_permutex2var_pd(x, _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0), y),
-                  xy4 = _mm512_permutex2var_pd(x, _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4), y);
-    h[0] = _mm512_maskz_permutex2var_pd(0x77, xy0, _mm512_set_epi64(0, 9, 3, 2, 0, 8, 1, 0), z);
-    h[1] = _mm512_maskz_permutex2var_pd(0x77, xy0, _mm512_set_epi64(0, 11, 7, 6, 0, 10, 5, 4), z);
-    h[2] = _mm512_maskz_permutex2var_pd(0x77, xy4, _mm512_set_epi64(0, 13, 3, 2, 0, 12, 1, 0), z);
-    h[3] = _mm512_maskz_permutex2var_pd(0x77, xy4, _mm512_set_epi64(0, 15, 7, 6, 0, 14, 5, 4), z);
-  };
-  __m512d a[4], b[4];
-  halves(f, a);
-  halves(m, b);
-  for (int k = 0; k < 4; ++k) {
-    _mm512_storeu_pd(out[idx[2 * k]].f_on_i.data(), _mm512_shuffle_f64x2(a[k], b[k], 0x44));
-    _mm512_storeu_pd(out[idx[2 * k + 1]].f_on_i.data(), _mm512_shuffle_f64x2(a[k], b[k], 0xee));
-  }
-}
-#pragma GCC diagnostic pop
-#else
-// Otherwise: in blocks of kLanes rows by butterfly shuffles (stage s swaps the off-diagonal
-// blocks of size 2^s), one store per kLanes doubles
+// The records out[idx[l]] of kLanes pairs from their force, moment and energy terms in lanes:
+// a transpose of the eight rows (x y z viscous, x y z friction) in blocks of kLanes rows by
+// butterfly shuffles (stage s swaps the off-diagonal blocks of size 2^s), one store per kLanes
+// doubles
 namespace detail {
 struct ButterflyMasks {
   std::int64_t low[3][kLanes], high[3][kLanes];
@@ -277,8 +248,9 @@ struct ButterflyMasks {
 };
 inline constexpr ButterflyMasks kButterfly{};
 }  // namespace detail
-inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneV& m) {
-  LaneS row[8] = {f.x, f.y, f.z, LaneS{}, m.x, m.y, m.z, LaneS{}};
+inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneS& viscous,
+                          const LaneV& m, const LaneS& friction) {
+  LaneS row[8] = {f.x, f.y, f.z, viscous, m.x, m.y, m.z, friction};
   for (int s = 0; (1 << s) < kLanes; ++s) {
     const int h = 1 << s;
     for (int a = 0; a < 8; ++a)
@@ -292,7 +264,6 @@ inline void store_records(PairForce* out, const int* idx, const LaneV& f, const 
   for (int a = 0; a < 8; ++a)
     store_lanes(out[idx[a % kLanes]].f_on_i.data() + kLanes * (a / kLanes), row[a]);
 }
-#endif
 
 // For a law that acts on each component alike, named by the vector type: one vector (V = Vec3)
 // or kLanes of them as they lie in memory (V = LaneV), in and out, and such a value in lanes

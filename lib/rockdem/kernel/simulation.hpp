@@ -15,7 +15,8 @@
 //      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2) (leapfrog());
 //      an element whose rotation is held (model.rotation_constraint, with the bond states
 //      after this step's breaks) keeps omega = 0 and phi(t + dt) = phi(t);
-//   5. walls move at constant speed; the ledger and break events of the step are recorded;
+//   5. walls move at constant speed; the break events of the step are recorded, each one's
+//      released energy booked on its element i (the energies, Elements);
 //   6. if any element moved more than half the skin since the last search, the contact
 //      candidates are searched again (cell list) and the pair lists rebuilt.
 #pragma once
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "rockdem/kernel/case_config.hpp"
+#include "rockdem/kernel/exact_sum.hpp"
 #include "rockdem/kernel/pair_schedule.hpp"
 #include "rockdem/kernel/state.hpp"
 
@@ -36,9 +38,13 @@ struct BreakEvent {
   long step;
   int pair, i, j;
   double fn, fs, cohesion;  // trial forces that met eq. (12), N
+  double released;          // the bond's elastic energy lost, J
 };
 
-struct Ledger {  // cumulative energies, J
+// Energies since t = 0, J: the sums over the elements of what is booked on each (Elements),
+// exact and rounded once (exact_sum.hpp), so they do not depend on the order of the elements,
+// the threads or the processes
+struct Ledger {
   double wall_work = 0.0, viscous = 0.0, friction = 0.0, released = 0.0;
 };
 
@@ -65,7 +71,6 @@ struct Simulation {
   std::array<Wall, 2> walls;            // [0] bottom, [1] top
   std::array<WallContacts, 2> wall_contacts;
   Reference ref;
-  Ledger ledger;
   long step = 0;
   std::vector<BreakEvent> breaks;       // events of the last step
   NonFinite non_finite;
@@ -117,7 +122,16 @@ void rebuild_pair_lists(Simulation& sim);
 // to evaluate until the next search chosen, and the lists rebuilt.
 void search_contacts(Simulation& sim);
 
-// Observables of the current state.
+// The ledger's exact sums over the integrated elements, and the ledger they round to
+struct LedgerSums {
+  ExactSum wall_work, viscous, friction, released;
+};
+LedgerSums ledger_sums(const Simulation& sim);
+Ledger ledger(const LedgerSums& sums);
+inline Ledger ledger(const Simulation& sim) { return ledger(ledger_sums(sim)); }
+
+// Observables of the current state: forces and strains summed in element order, energies exactly
+// (StateSums).
 struct Observation {
   double strain_wall_gap, strain_end_layers;
   double force_top, force_bottom;  // compressive force the walls exert, N
@@ -126,6 +140,15 @@ struct Observation {
   double max_rotation_deg;
 };
 Observation observe(const Simulation& sim);
+// The part of observe() that does not depend on the order of its terms, over the integrated
+// elements and the pairs whose element i is integrated (each pair once over processes)
+struct StateSums {
+  ExactSum kinetic_translation, kinetic_rotation, elastic_stored;
+  long intact_bonds = 0, contacts = 0;
+  double max_phi2 = 0.0;  // the largest |phi|^2
+  void add(const StateSums& other);
+};
+StateSums state_sums(const Simulation& sim);
 // The area that divides a wall force into a stress under either definition, m^2.
 inline double stress_area(const Simulation& sim, StressArea a) {
   return a == StressArea::envelope ? sim.ref.area_envelope : sim.ref.area_centres;

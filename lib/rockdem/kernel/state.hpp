@@ -43,6 +43,9 @@ struct Elements {
   Array<Vec3> phi, phi_prev;        // rotation vector at t and t - dt, rad
   Array<Vec3> omega;                // angular velocity at t - dt/2, rad/s
   Array<Vec3> force, moment;        // total force and moment at t, N and N m
+  // energies booked on the element since t = 0, J, summed exactly into the ledger (Ledger):
+  // its walls' work on it; what its walls and the pairs it is i of dissipated and released
+  std::vector<double> wall_work, viscous, friction, released;
 
   std::size_t size() const { return u.size(); }
   void resize(std::size_t n);
@@ -52,11 +55,11 @@ struct Elements {
 // cache line, per pair, so an element reads each of its pairs with one load.
 struct alignas(64) PairForce {
   Vec3 f_on_i = Vec3::Zero();   // total force on i from j (elastic + viscous), N; j gets -f_on_i
-  double pad_f = 0.0;
+  double viscous = 0.0;         // energy its dampers dissipated this step, J (booked on i)
   Vec3 m_on_ij = Vec3::Zero();  // moment on i and on j (equal, eq. 19), N m
-  double pad_m = 0.0;
+  double friction = 0.0;        // energy its Coulomb slip dissipated this step, J (booked on i)
 };
-static_assert(sizeof(PairForce) == 64 && alignof(Vec3) == 8, "f_on_i, 0, m_on_ij, 0");
+static_assert(sizeof(PairForce) == 64 && alignof(Vec3) == 8, "f_on_i, viscous, m_on_ij, friction");
 
 enum class PairState : std::uint8_t { bonded, broken, contact };
 
@@ -84,7 +87,6 @@ struct WallContacts {          // per element, one slot per wall
   std::vector<Vec3> fs;        // shear force on the element from the wall, N
   std::vector<double> fn;      // normal force, compression positive, N
   std::vector<Vec3> f;         // total force on the element from the wall this step, N
-  std::vector<double> work, viscous, friction;  // this step's wall work and dissipation, J
   void resize(std::size_t n);
 };
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "rockdem/kernel/exact_sum.hpp"
 #include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
@@ -26,8 +27,10 @@ struct StepKernel {
   bool (*runs_here)();  // whether this CPU has the target's instructions
   // one step up to the break events (unsorted) and the moved walls (advance() does the rest)
   StepEnd (*step)(Simulation&, StepPhases*);
-  // sum + the elastic energy of every pair, added in pair order (observe())
-  double (*add_pair_energies)(const Pairs&, const PairConstants&, double sum);
+  // adds to `sum` the elastic energy of each pair of first .. end whose element i is below
+  // `integrated` (observe())
+  void (*add_pair_energies)(const Pairs&, const PairConstants&, std::size_t integrated,
+                            std::size_t first, std::size_t end, ExactSum& sum);
 };
 
 struct KernelError : std::runtime_error {
