@@ -95,15 +95,20 @@ if(ROCKDEM_PYTHON)
   add_subdirectory(python)
 endif()
 
-# The halo exchange between processes in separate memories (halo_exchange.hpp), with MPI.
+# Runs over processes in separate memories, with MPI: the halo exchange (halo_exchange.hpp) and
+# the distributed run (distributed_run.hpp), which `rockdem run` uses when mpirun starts it.
 if(ROCKDEM_MPI)
-  add_library(rockdem_mpi STATIC src/halo_exchange.cpp)
+  add_library(rockdem_mpi STATIC src/halo_exchange.cpp src/distributed_run.cpp)
   target_link_libraries(rockdem_mpi PUBLIC rockdem MPI::MPI_CXX)
 endif()
 
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp cli/decompose.cpp)
 set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
 target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(ROCKDEM_MPI)
+  target_link_libraries(rockdem_cli PRIVATE rockdem_mpi)
+  target_compile_definitions(rockdem_cli PRIVATE ROCKDEM_WITH_MPI)
+endif()
 
 # The package: `find_package(rockdem)` then `target_link_libraries(app PRIVATE rockdem::rockdem)`
 # (tests/package builds such a project against an install).

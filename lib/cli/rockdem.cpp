@@ -1,4 +1,5 @@
-// rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]`,
+// rockdem: command line. `rockdem run CASE.toml [--out DIR] [--threads N] [--quiet]` (under
+// `mpirun -np N`: over N processes, distributed_run.hpp, where built with MPI),
 // `rockdem check CASE.toml`, `rockdem bench [CASE.toml]` (timings, bench.cpp),
 // `rockdem decompose CASE.toml --processes N` (the process grid, decompose.cpp).
 // Exit codes: 0 done, 1 internal or I/O error, 2 bad input, 3 the run produced NaN/inf,
@@ -22,6 +23,11 @@
 #include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/io/resources.hpp"
 #include "rockdem/io/run.hpp"
+#ifdef ROCKDEM_WITH_MPI
+#include <mpi.h>
+
+#include "rockdem/io/distributed_run.hpp"
+#endif
 #include "rockdem/io/run_folder.hpp"
 #include "rockdem/kernel/stability.hpp"
 #include "rockdem/io/version.hpp"
@@ -30,8 +36,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Whether this process prints: every process of a run over several meets the same errors, and
+// process 0 alone says so.
+bool g_speaks = true;
+
 int bad_input(const std::string& msg) {
-  std::cerr << "rockdem: error: " << msg << "\n";
+  if (g_speaks) std::cerr << "rockdem: error: " << msg << "\n";
   return 2;
 }
 
@@ -163,10 +173,20 @@ int run_main(int argc, char** argv) {
     return bad_input(e.what());
   }
 
-  // Processes started together by mpirun would each write the same folder: refused by each.
-  if (const int n = launched_processes(); n > 1 && (*run || *bench))
-    return bad_input("started as one of " + std::to_string(n) +
-                     " processes (mpirun): this build runs a case in one process; start it without mpirun");
+  // Processes started together by mpirun: a run over them where built with MPI; else each would
+  // write the same folder, and each refuses
+  const int launched = launched_processes();
+#ifdef ROCKDEM_WITH_MPI
+  const bool over_processes = launched > 1;
+  if (over_processes && *bench)
+    return bad_input("started as one of " + std::to_string(launched) +
+                     " processes (mpirun): rockdem bench times one process; start it without mpirun");
+#else
+  if (launched > 1 && (*run || *bench))
+    return bad_input("started as one of " + std::to_string(launched) +
+                     " processes (mpirun): this build has no MPI (ROCKDEM_MPI off) and runs a case in one "
+                     "process; start it without mpirun");
+#endif
   if (*decompose) {
     try {
       const rockdem::CaseConfig c = rockdem::read_case_file(case_path, overrides);
@@ -234,48 +254,84 @@ int run_main(int argc, char** argv) {
 
   // Every check before the folder is touched: a refused command changes nothing.
   if (out_dir.empty()) out_dir = "runs/" + cfg.name;  // a plain file name (validated)
-  if (threads > omp_get_num_procs())
+  if (threads > omp_get_num_procs() && g_speaks)
     std::cerr << "rockdem: warning: --threads " << threads << " is more than the "
               << omp_get_num_procs() << " hardware threads: the results are the same, the run slower\n";
-  std::optional<rockdem::FolderLock> lock;  // held until the command ends
-  if (const std::string why = rockdem::take_run_folder(out_dir, force, !resume_dir.empty(), lock); !why.empty())
-    return bad_input(why);
+  std::optional<rockdem::FolderLock> lock;  // held until the command ends, by the process that writes
+  std::string why;
+  if (g_speaks) why = rockdem::take_run_folder(out_dir, force, !resume_dir.empty(), lock);
+#ifdef ROCKDEM_WITH_MPI
+  if (over_processes) {  // the other processes learn whether process 0 took the folder
+    int refused = !why.empty();
+    MPI_Bcast(&refused, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (refused) return bad_input(why);
+  }
+#endif
+  if (!why.empty()) return bad_input(why);
 
   try {
     const rockdem::Progress progress = quiet                    ? rockdem::Progress::silent
                                        : isatty(STDERR_FILENO) ? rockdem::Progress::terminal
                                                                : rockdem::Progress::log;
     rockdem::RunOptions opt{out_dir, threads, progress, !resume_dir.empty(),
-                            stop_at_step, !allow_unstable, bound};
+                            stop_at_step, !allow_unstable, bound, launched};
+#ifdef ROCKDEM_WITH_MPI
+    const rockdem::RunResult r = over_processes ? rockdem::run_case_distributed(cfg, opt, MPI_COMM_WORLD)
+                                                : rockdem::run_case(cfg, opt);
+#else
     const rockdem::RunResult r = rockdem::run_case(cfg, opt);
-    if (!quiet) print_result(cfg, r, out_dir);
+#endif
+    if (!quiet && g_speaks) print_result(cfg, r, out_dir);
     if (r.status == rockdem::RunStatus::interrupted) {
-      std::cerr << "rockdem: " << r.message << "\n";
+      if (g_speaks) std::cerr << "rockdem: " << r.message << "\n";
       return 4;
     }
     if (r.status != rockdem::RunStatus::completed) {
-      std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << out_dir << "\n";
+      if (g_speaks)
+        std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << out_dir << "\n";
       return 3;
     }
   } catch (const rockdem::CheckpointError& e) {
     return bad_input(e.what());
   } catch (const rockdem::RunRefused& e) {
     return bad_input(e.what());
+  } catch (const rockdem::DecompositionError& e) {
+    return bad_input(case_path + ": " + e.what());
   }
   return 0;
 }
 
 }  // namespace
 
+#ifdef ROCKDEM_WITH_MPI
+// MPI for the life of a command that mpirun started as several processes
+struct MpiSession {
+  bool on = launched_processes() > 1;
+  MpiSession(int& argc, char**& argv) {
+    if (!on) return;
+    MPI_Init(&argc, &argv);
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    g_speaks = rank == 0;
+  }
+  ~MpiSession() {
+    if (on) MPI_Finalize();
+  }
+};
+#endif
+
 // No exception leaves the program: each is a message and exit code 1.
 int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // past a file size limit, a write fails and is reported
+#ifdef ROCKDEM_WITH_MPI
+  const MpiSession mpi(argc, argv);
+#endif
   try {
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {
-    std::cerr << "rockdem: error: out of memory\n";
+    if (g_speaks) std::cerr << "rockdem: error: out of memory\n";
   } catch (const std::exception& e) {
-    std::cerr << "rockdem: error: " << e.what() << "\n";
+    if (g_speaks) std::cerr << "rockdem: error: " << e.what() << "\n";
   }
   return 1;
 }

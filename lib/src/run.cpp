@@ -7,12 +7,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/io/output.hpp"
 #include "rockdem/io/run_writer.hpp"
+#include "rockdem/io/stepper.hpp"
 #include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
@@ -48,95 +51,167 @@ bool creates_energy(const CurveRow& r) {
   return r.l.wall_work > 0.0 && held_and_lost(r) - r.l.wall_work > r.l.wall_work;
 }
 
-// The driver loop: steps, and when to record a row, a snapshot, a checkpoint or a line of
-// progress; the files themselves are the RunWriter's.
+namespace {
+
+// One process's run: the whole state, stepped by advance()
+class SerialStepper final : public Stepper {
+ public:
+  explicit SerialStepper(Simulation& s) : s_(s) {}
+  bool writes() const override { return true; }
+  long step() const override { return s_.step; }
+  double nominal_strain() const override { return s_.nominal_strain(); }
+  const Reference& reference() const override { return s_.ref; }
+  StepOutcome advance(int request) override {
+    rockdem::advance(s_);
+    return {s_.non_finite, static_cast<long>(s_.breaks.size()), request};
+  }
+  CurveRow row() override { return {s_.step, observe(s_), ledger(s_)}; }
+  std::vector<BreakRecord> breaks(Strains& at) override {
+    at = strains(s_);
+    std::vector<BreakRecord> out;
+    for (const BreakEvent& b : s_.breaks) out.push_back({b, 0.5 * (s_.el.u_prev[b.i] + s_.el.u_prev[b.j])});
+    return out;
+  }
+  const Simulation& whole() override { return s_; }
+  int agree(int value) override { return value; }
+
+ private:
+  Simulation& s_;
+};
+
+}  // namespace
+
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
+  Simulation s = make_simulation(cfg);
+  DriverState d;
+  d.break_step.assign(s.pairs.bonds_initial, -1);
+  if (opt.resume) read_checkpoint(opt.out_dir + "/checkpoint.bin", s, d);
+  SerialStepper stepper(s);
+  return drive_run(cfg, opt, stepper, d);
+}
+
+// The driver loop: steps, and when to record a row, a snapshot, a checkpoint or a line of
+// progress; the files themselves are the RunWriter's, on the process that writes. A write that
+// fails there stops every process at the end of the step (the processes agree on it with the
+// step's other flags), and the error is thrown where it happened.
+RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, DriverState& d) {
   omp_set_num_threads(std::max(1, opt.threads));
   const StopSignals signals;
   const auto t0 = std::chrono::steady_clock::now();
   RunResult result;
   const std::string& dir = opt.out_dir;
-  Simulation s = make_simulation(cfg);
   const long steps = cfg.total_steps();
-  DriverState d;
-  d.break_step.assign(s.pairs.bonds_initial, -1);
   std::vector<double> targets = cfg.output.snapshot_strains;
   std::sort(targets.begin(), targets.end());
   std::vector<double> broken_targets = cfg.output.snapshot_broken;
   std::sort(broken_targets.begin(), broken_targets.end());
   const std::string checkpoint = dir + "/checkpoint.bin";
-  if (opt.resume) {
-    read_checkpoint(checkpoint, s, d);
-    if (opt.stop_at_step >= 0 && opt.stop_at_step <= s.step)
-      throw RunRefused("--stop-at-step " + std::to_string(opt.stop_at_step) +
-                       " is not after the checkpoint's step " + std::to_string(s.step));
+  const long bonds_initial = static_cast<long>(d.break_step.size());
+  if (opt.resume && opt.stop_at_step >= 0 && opt.stop_at_step <= st.step())
+    throw RunRefused("--stop-at-step " + std::to_string(opt.stop_at_step) +
+                     " is not after the checkpoint's step " + std::to_string(st.step()));
+  std::optional<RunWriter> out;
+  std::exception_ptr failed;  // a write that failed on this process
+  const auto write = [&](auto&& what) {
+    if (out && !failed) try {
+        what();
+      } catch (...) {
+        failed = std::current_exception();
+      }
+  };
+  if (st.writes()) try {
+      out.emplace(dir, cfg, d, opt.resume);
+    } catch (const RunRefused&) {
+      failed = std::current_exception();
+    } catch (const CheckpointError&) {
+      failed = std::current_exception();
+    }
+  if (st.agree(failed != nullptr)) {
+    if (failed) std::rethrow_exception(failed);
+    throw RunRefused("the run folder was refused by the process that writes it");
   }
-  RunWriter out(dir, cfg, d, opt.resume);
-  const long resumed_at = opt.resume ? s.step : -1;
+  const long resumed_at = opt.resume ? st.step() : -1;
   bool stop_asked = false;  // by on_row
   auto record = [&]() {
-    d.rows.push_back({s.step, observe(s), ledger(s)});
-    out.row(s, d.rows.back());
-    if (opt.on_row && !opt.on_row(s, d.rows.back())) stop_asked = true;
+    d.rows.push_back(st.row());
+    write([&] { out->row(st.reference(), d.rows.back()); });
+    if (opt.on_row && !opt.on_row(st.whole(), d.rows.back())) stop_asked = true;
+  };
+  auto snapshot = [&]() {
+    const Simulation& whole = st.whole();
+    write([&] { out->snapshot(whole, d); });
   };
   // On an I/O error the CSVs' temporaries stay as they are: with the last checkpoint they
   // let a resume continue the run.
   try {
     if (!opt.resume) record();
     auto last_print = t0;
-    const long first_step = s.step;
-    while (s.step < steps) {
-      advance(s);
-      if (s.non_finite.found) {
+    const long first_step = st.step();
+    bool stop_next = false;  // asked for at the end of the last step
+    while (st.step() < steps) {
+      const StepOutcome step = st.advance(failed ? StepOutcome::write_failed : stop_next ? StepOutcome::stop_asked : 0);
+      if (step.request == StepOutcome::write_failed) break;
+      const long at = st.step();
+      if (step.non_finite.found) {
         std::ostringstream m;
-        m << "non-finite " << s.non_finite.quantity << " of element " << s.non_finite.element
-          << " at step " << s.non_finite.step << " (t = " << format_double(s.time()) << " s)";
+        m << "non-finite " << step.non_finite.quantity << " of element " << step.non_finite.element
+          << " at step " << step.non_finite.step << " (t = "
+          << format_double(static_cast<double>(at) * cfg.loading.dt) << " s)";
         result = {RunStatus::failed_non_finite, m.str()};
         break;
       }
-      out.breaks(s, d);
-      if (s.step % cfg.output.sample_every == 0 || s.step == steps) {
+      if (step.breaks > 0) {
+        Strains strains{};
+        const std::vector<BreakRecord> events = st.breaks(strains);
+        if (out) write([&] { out->breaks(events, strains, d); });
+        else d.broken += step.breaks;
+      }
+      if (at % cfg.output.sample_every == 0 || at == steps) {
         record();
         if (opt.energy_watchdog && creates_energy(d.rows.back())) {
           const Row& r = d.rows.back();
           std::ostringstream m;
-          m << "energy balance violated at step " << s.step << " (strain "
+          m << "energy balance violated at step " << at << " (strain "
             << format_double(r.o.strain_wall_gap) << "): kinetic + elastic + dissipated = "
             << format_double(held_and_lost(r)) << " J against wall work "
             << format_double(r.l.wall_work)
             << " J; the model is creating energy (model.rotation_slip or loading.time_step)";
           result = {RunStatus::failed_energy, m.str()};
-          out.snapshot(s, d);
+          snapshot();
           break;
         }
       }
       bool snap = false;
-      while (d.next_snap < targets.size() && s.nominal_strain() >= targets[d.next_snap] - 1e-12)
+      while (d.next_snap < targets.size() && st.nominal_strain() >= targets[d.next_snap] - 1e-12)
         ++d.next_snap, snap = true;
       while (d.next_broken_snap < broken_targets.size() &&
              static_cast<double>(d.broken) >=
-                 broken_targets[d.next_broken_snap] * static_cast<double>(s.pairs.bonds_initial))
+                 broken_targets[d.next_broken_snap] * static_cast<double>(bonds_initial))
         ++d.next_broken_snap, snap = true;
-      if (snap) out.snapshot(s, d);
-      if (g_stop || stop_asked || s.step == opt.stop_at_step) {
-        result = {RunStatus::interrupted, "interrupted at step " + std::to_string(s.step) +
+      if (snap) snapshot();
+      if (step.request == StepOutcome::stop_asked || stop_asked || at == opt.stop_at_step) {
+        result = {RunStatus::interrupted, "interrupted at step " + std::to_string(at) +
                                               "; continue with: rockdem run --resume " + dir};
         break;
       }
-      out.check_written();
-      if (s.step % cfg.output.checkpoint_every == 0 && s.step < steps) out.checkpoint(s, d);
+      write([&] { out->check_written(); });
+      if (at % cfg.output.checkpoint_every == 0 && at < steps) {
+        const Simulation& whole = st.whole();
+        write([&] { out->checkpoint(whole, d); });
+      }
+      stop_next = g_stop != 0;
       // a line of progress: in a log at every 5% of the steps and at each snapshot, on a
       // terminal at most once a second
-      const bool twentieth = s.step * 20 / steps != (s.step - 1) * 20 / steps;
-      const bool due = opt.progress == Progress::log ? twentieth || snap
-                                                     : opt.progress == Progress::terminal && s.step % 500 == 0;
+      const bool twentieth = at * 20 / steps != (at - 1) * 20 / steps;
+      const bool due = out && (opt.progress == Progress::log ? twentieth || snap
+                                                             : opt.progress == Progress::terminal && at % 500 == 0);
       const auto now = due ? std::chrono::steady_clock::now() : last_print;
       if (due && (opt.progress == Progress::log || now - last_print > std::chrono::seconds(1))) {
         last_print = now;
         const double el = std::chrono::duration<double>(now - t0).count();
-        const double eta = el / static_cast<double>(s.step - first_step) * static_cast<double>(steps - s.step);
+        const double eta = el / static_cast<double>(at - first_step) * static_cast<double>(steps - at);
         const Row& r = d.rows.back();
-        const double kpa = r.o.force_top / stress_area(s, cfg.model.stress_area) / 1e3;
+        const double kpa = r.o.force_top / stress_area(st.reference(), cfg.model.stress_area) / 1e3;
         if (opt.progress == Progress::terminal)
           std::fprintf(stderr, "\rstrain %.5f  stress %8.1f kPa  broken %6ld  eta %5.0f s   ",
                        r.o.strain_wall_gap, kpa, d.broken, eta);
@@ -144,31 +219,43 @@ RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
           std::fprintf(stderr,
                        "rockdem: %s step %ld of %ld (%3ld%%)  strain %.5f  stress %.1f kPa  broken %ld  "
                        "elapsed %.1f s  eta %.1f s%s\n",
-                       cfg.name.c_str(), s.step, steps, s.step * 100 / steps, r.o.strain_wall_gap, kpa,
+                       cfg.name.c_str(), at, steps, at * 100 / steps, r.o.strain_wall_gap, kpa,
                        d.broken, el, eta,
                        snap ? ("  snapshot " + d.snaps.back().elements_file).c_str() : "");
       }
     }
-    if (opt.progress == Progress::terminal) std::fprintf(stderr, "\n");
-    if (result.status == RunStatus::interrupted) out.checkpoint(s, d);
-    out.commit_csvs();
-    if (result.status == RunStatus::failed_non_finite) {
-      // the last good state: the latest checkpoint, or the start when there is none yet
-      Simulation good = make_simulation(cfg);
-      DriverState gd;
-      gd.break_step.assign(good.pairs.bonds_initial, -1);
-      if (std::ifstream(checkpoint).good()) read_checkpoint(checkpoint, good, gd);
-      gd.snaps = d.snaps;
-      out.snapshot(good, gd);
-      d.snaps = gd.snaps;
-      result.message += "; last good state (step " + std::to_string(good.step) + ") written as snapshot " +
-                        d.snaps.back().elements_file;
+    if (out && opt.progress == Progress::terminal) std::fprintf(stderr, "\n");
+    if (!st.agree(failed != nullptr) && result.status == RunStatus::interrupted) {
+      const Simulation& whole = st.whole();
+      write([&] { out->checkpoint(whole, d); });
     }
-    out.summary(s, d, result, opt, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (result.status == RunStatus::completed) std::remove(checkpoint.c_str());
+    const Simulation& last = st.whole();
+    write([&] {
+      out->commit_csvs();
+      if (result.status == RunStatus::failed_non_finite) {
+        // the last good state: the latest checkpoint, or the start when there is none yet
+        Simulation good = make_simulation(cfg);
+        DriverState gd;
+        gd.break_step.assign(good.pairs.bonds_initial, -1);
+        if (std::ifstream(checkpoint).good()) read_checkpoint(checkpoint, good, gd);
+        gd.snaps = d.snaps;
+        out->snapshot(good, gd);
+        d.snaps = gd.snaps;
+        result.message += "; last good state (step " + std::to_string(good.step) + ") written as snapshot " +
+                          d.snaps.back().elements_file;
+      }
+      out->summary(last, d, result, opt,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (result.status == RunStatus::completed) std::remove(checkpoint.c_str());
+    });
+    if (st.agree(failed != nullptr)) {
+      if (failed) std::rethrow_exception(failed);
+      throw std::runtime_error("the process that writes the run folder stopped the run");
+    }
   } catch (const std::exception& e) {
-    out.keep_partial();
-    const long at = out.checkpoint_step() >= 0 ? out.checkpoint_step() : resumed_at;
+    if (!out) throw;
+    out->keep_partial();
+    const long at = out->checkpoint_step() >= 0 ? out->checkpoint_step() : resumed_at;
     throw std::runtime_error(std::string(e.what()) +
                              (at >= 0 ? "; the run can continue from its checkpoint at step " +
                                             std::to_string(at) + ": rockdem run --resume " + dir

@@ -108,10 +108,10 @@ RunWriter::RunWriter(std::string dir, const CaseConfig& cfg, const DriverState& 
                     << "step,time_s,strain_wall_gap,strain_end_layers,i,j,x,y,z,fn_n,fs_n,cohesion_n\n";
 }
 
-void RunWriter::row(const Simulation& s, const CurveRow& r) {
+void RunWriter::row(const Reference& ref, const CurveRow& r) {
   const auto& ob = r.o;
-  const double ae = s.ref.area_envelope, ac = s.ref.area_centres;
-  const double t = static_cast<double>(r.step) * s.cfg.loading.dt;
+  const double ae = ref.area_envelope, ac = ref.area_centres;
+  const double t = static_cast<double>(r.step) * cfg_.loading.dt;
   curve_->stream() << r.step << ',' << format_double(t) << ',' << format_double(ob.strain_wall_gap) << ','
     << format_double(ob.strain_end_layers) << ',' << format_double(ob.force_top / ae) << ','
     << format_double(ob.force_bottom / ae) << ',' << format_double(ob.force_top / ac) << ','
@@ -122,14 +122,11 @@ void RunWriter::row(const Simulation& s, const CurveRow& r) {
     << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << '\n';
 }
 
-void RunWriter::breaks(const Simulation& s, DriverState& d) {
-  if (s.breaks.empty()) return;
-  const Strains o = strains(s);  // strains of this step for the events
-  for (const BreakEvent& b : s.breaks) {
+void RunWriter::breaks(const std::vector<BreakRecord>& events, const Strains& o, DriverState& d) {
+  for (const auto& [b, mid] : events) {
     d.break_step[b.pair] = b.step;
     if (d.first_break < 0) d.first_break = b.step;
     ++d.broken;
-    const Vec3 mid = 0.5 * (s.el.u_prev[b.i] + s.el.u_prev[b.j]);
     breaks_->stream() << b.step << ',' << format_double(b.step * cfg_.loading.dt) << ','
                       << format_double(o.wall_gap) << ',' << format_double(o.end_layers) << ','
                       << b.i << ',' << b.j << ',' << format_double(mid.x()) << ','
@@ -223,6 +220,7 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       {"max_rotation_deg", h.max_rotation_deg},
       {"wall_seconds", wall_seconds},
       {"threads", std::max(1, opt.threads)},
+      {"processes", std::max(1, opt.processes)},
       {"kernel", step_kernel().target},
       {"contact_searches", s.schedule.searches},
       {"seed", cfg_.sample.weak_seed},

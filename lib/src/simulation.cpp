@@ -257,16 +257,15 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
 
 
 // The step kernel's step (step_kernel.cpp), then what follows it on one thread: the break
-// events in pair order, a non-finite value located, and the contact search when due.
-void advance(Simulation& s, StepPhases* phases) {
-  const double called = phases ? omp_get_wtime() : 0.0;
+// events in pair order, a non-finite value located.
+double advance_without_search(Simulation& s, StepPhases* phases) {
   const StepEnd end = step_kernel().step(s, phases);
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
   for (const BreakEvent& b : s.breaks)  // booked where element i is integrated
     if (static_cast<std::size_t>(b.i) < s.integrated()) s.el.released[b.i] += b.released;
   if (end.non_finite && !s.non_finite.found) {
-    for (std::size_t e = 0; e < s.el.size(); ++e) {
+    for (std::size_t e = 0; e < s.integrated(); ++e) {
       const char* what = !s.el.force[e].allFinite()    ? "force"
                          : !s.el.moment[e].allFinite() ? "moment"
                          : !s.el.u[e].allFinite()      ? "position"
@@ -277,8 +276,14 @@ void advance(Simulation& s, StepPhases* phases) {
       }
     }
   }
-  // the contact search by the displacement criterion (not on a state that holds NaN/inf)
-  if (!s.non_finite.found && std::sqrt(end.moved2) > 0.5 * s.schedule.skin) search_contacts(s);
+  return end.moved2;
+}
+
+// ... then the contact search by the displacement criterion (not on a state that holds NaN/inf)
+void advance(Simulation& s, StepPhases* phases) {
+  const double called = phases ? omp_get_wtime() : 0.0;
+  const double moved2 = advance_without_search(s, phases);
+  if (!s.non_finite.found && std::sqrt(moved2) > 0.5 * s.schedule.skin) search_contacts(s);
   if (phases) {
     phases->step += omp_get_wtime() - called;
     ++phases->steps;
@@ -287,12 +292,16 @@ void advance(Simulation& s, StepPhases* phases) {
 
 
 Strains strains(const Simulation& s) {
-  const double gap = s.walls[1].z - s.walls[0].z;
   double zt = 0.0, zb = 0.0;
   for (int e : s.ref.top_layer) zt += s.el.u[e].z();
   for (int e : s.ref.bottom_layer) zb += s.el.u[e].z();
-  const double layers = zt / s.ref.top_layer.size() - zb / s.ref.bottom_layer.size();
-  return {(s.ref.gap0 - gap) / s.ref.gap0, (s.ref.layers0 - layers) / s.ref.layers0};
+  return strains(s.ref, s.walls, zt, zb);
+}
+
+Strains strains(const Reference& ref, const std::array<Wall, 2>& walls, double zt, double zb) {
+  const double gap = walls[1].z - walls[0].z;
+  const double layers = zt / ref.top_layer.size() - zb / ref.bottom_layer.size();
+  return {(ref.gap0 - gap) / ref.gap0, (ref.layers0 - layers) / ref.layers0};
 }
 
 LedgerSums ledger_sums(const Simulation& s) {

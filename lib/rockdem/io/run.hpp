@@ -20,7 +20,7 @@ enum class Progress {
 
 struct RunOptions {
   std::string out_dir;
-  int threads = 1;
+  int threads = 1;  // per process
   Progress progress = Progress::silent;
   bool resume = false;        // continue from out_dir/checkpoint.bin
   long stop_at_step = -1;     // stop as if interrupted after this step (tests of restart)
@@ -28,6 +28,7 @@ struct RunOptions {
   // the case's stable time step bound (stability.hpp), s, where the caller has computed it
   // (the command line, to check the case); 0: run_case computes it for summary.json
   double stable_time_step_bound = 0.0;
+  int processes = 1;  // of the run (distributed_run.hpp), for summary.json
   // called with each row of stress_strain.csv as it is written (the Python module's progress);
   // returning false ends the run as interrupted, as SIGINT does
   std::function<bool(const Simulation&, const CurveRow&)> on_row = nullptr;

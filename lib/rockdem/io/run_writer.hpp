@@ -11,6 +11,7 @@
 #include "rockdem/io/digest.hpp"
 #include "rockdem/io/output.hpp"
 #include "rockdem/io/run.hpp"
+#include "rockdem/io/stepper.hpp"
 #include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
@@ -20,8 +21,9 @@ class RunWriter {
   // A new run: case.toml and the CSVs' headers. A resume: the folder checked against the
   // checkpoint's record of it (RunRefused before any byte changes), the CSVs continued.
   RunWriter(std::string dir, const CaseConfig& cfg, const DriverState& d, bool resume);
-  void row(const Simulation& s, const CurveRow& r);  // one row of stress_strain.csv
-  void breaks(const Simulation& s, DriverState& d);  // this step's bond failures, booked in d
+  void row(const Reference& ref, const CurveRow& r);  // one row of stress_strain.csv
+  // a step's bond failures, in pair order, with the strains after it; booked in d
+  void breaks(const std::vector<BreakRecord>& events, const Strains& at, DriverState& d);
   void snapshot(const Simulation& s, DriverState& d);  // VTU files, pairs CSV, the series
   void checkpoint(const Simulation& s, DriverState& d);
   void check_written();  // throws naming the file when a write failed (disk full, quota)

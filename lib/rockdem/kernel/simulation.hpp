@@ -115,6 +115,10 @@ struct StepPhases {
 };
 // one step; sets sim.non_finite if anything became NaN/inf; times its parts into `phases`
 void advance(Simulation& sim, StepPhases* phases = nullptr);
+// advance() up to its contact search (steps 0-5); returns the largest squared displacement of
+// an integrated element since the last search (a part of a run over processes: the search is
+// due when the largest over all processes exceeds (skin / 2)^2)
+double advance_without_search(Simulation& sim, StepPhases* phases = nullptr);
 // The lists advance() works from, given the pairs and eval_pair (after a restore)
 void rebuild_pair_lists(Simulation& sim);
 // The contact search of advance()'s step 6: the contacts after the bonds replaced by the
@@ -150,13 +154,16 @@ struct StateSums {
 };
 StateSums state_sums(const Simulation& sim);
 // The area that divides a wall force into a stress under either definition, m^2.
-inline double stress_area(const Simulation& sim, StressArea a) {
-  return a == StressArea::envelope ? sim.ref.area_envelope : sim.ref.area_centres;
+inline double stress_area(const Reference& ref, StressArea a) {
+  return a == StressArea::envelope ? ref.area_envelope : ref.area_centres;
 }
+inline double stress_area(const Simulation& sim, StressArea a) { return stress_area(sim.ref, a); }
 // Only the two strains of observe() (for the break events of a step)
 struct Strains {
   double wall_gap, end_layers;
 };
 Strains strains(const Simulation& sim);
+// ... from the sums of the end layers' z, each in the layer's (ascending) order
+Strains strains(const Reference& ref, const std::array<Wall, 2>& walls, double top_z, double bottom_z);
 
 }  // namespace rockdem
