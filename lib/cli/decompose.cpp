@@ -26,13 +26,7 @@ int decompose_main(const rockdem::CaseConfig& cfg, int processes, std::array<int
   using namespace rockdem;
   const FccBlock sample = case_sample(cfg);
   Array<Vec3> u(sample.positions.begin(), sample.positions.end());
-  Vec3 lo = u[0], hi = u[0];
-  for (const Vec3& p : u) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Decomposition d = decompose(processes, lo, hi, halo_width(cfg.material.r0), grid);
-  require_every_process_owns(d, u);
+  const Decomposition d = case_decomposition(cfg, processes, grid);
 
   std::vector<int> owner(u.size());
   std::vector<ProcessLoad> load(processes);

@@ -93,6 +93,21 @@ void print_result(const rockdem::CaseConfig& cfg, const rockdem::RunResult& r, c
                dir.c_str());
 }
 
+#ifdef ROCKDEM_WITH_MPI
+// MPI for the life of a run that mpirun started as several processes
+struct MpiSession {
+  MpiSession(int argc, char** argv) {
+    MPI_Init(&argc, &argv);
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    g_speaks = rank == 0;
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+};
+#endif
+
 // The command line as parsed and run; main() turns what escapes it into messages.
 int run_main(int argc, char** argv) {
   CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
@@ -181,6 +196,8 @@ int run_main(int argc, char** argv) {
   if (over_processes && *bench)
     return bad_input("started as one of " + std::to_string(launched) +
                      " processes (mpirun): rockdem bench times one process; start it without mpirun");
+  std::optional<MpiSession> mpi;  // held to the end of the command: destroyed last
+  if (over_processes && *run) mpi.emplace(argc, argv);
 #else
   if (launched > 1 && (*run || *bench))
     return bad_input("started as one of " + std::to_string(launched) +
@@ -257,6 +274,13 @@ int run_main(int argc, char** argv) {
   if (threads > omp_get_num_procs() && g_speaks)
     std::cerr << "rockdem: warning: --threads " << threads << " is more than the "
               << omp_get_num_procs() << " hardware threads: the results are the same, the run slower\n";
+#ifdef ROCKDEM_WITH_MPI
+  if (over_processes) try {  // a block the processes cannot share: refused by each
+      rockdem::case_decomposition(cfg, launched);
+    } catch (const rockdem::DecompositionError& e) {
+      return bad_input(case_path + ": " + e.what() + " (rockdem decompose shows the grids)");
+    }
+#endif
   std::optional<rockdem::FolderLock> lock;  // held until the command ends, by the process that writes
   std::string why;
   if (g_speaks) why = rockdem::take_run_folder(out_dir, force, !resume_dir.empty(), lock);
@@ -295,37 +319,16 @@ int run_main(int argc, char** argv) {
     return bad_input(e.what());
   } catch (const rockdem::RunRefused& e) {
     return bad_input(e.what());
-  } catch (const rockdem::DecompositionError& e) {
-    return bad_input(case_path + ": " + e.what());
   }
   return 0;
 }
 
 }  // namespace
 
-#ifdef ROCKDEM_WITH_MPI
-// MPI for the life of a command that mpirun started as several processes
-struct MpiSession {
-  bool on = launched_processes() > 1;
-  MpiSession(int& argc, char**& argv) {
-    if (!on) return;
-    MPI_Init(&argc, &argv);
-    int rank = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    g_speaks = rank == 0;
-  }
-  ~MpiSession() {
-    if (on) MPI_Finalize();
-  }
-};
-#endif
 
 // No exception leaves the program: each is a message and exit code 1.
 int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // past a file size limit, a write fails and is reported
-#ifdef ROCKDEM_WITH_MPI
-  const MpiSession mpi(argc, argv);
-#endif
   try {
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {

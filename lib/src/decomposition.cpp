@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "rockdem/kernel/sample.hpp"
+
 namespace rockdem {
 
 std::array<int, 3> Decomposition::coords_of(int rank) const {
@@ -139,6 +141,19 @@ void require_every_process_owns(const Decomposition& d, const Array<Vec3>& u) {
                                std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]) +
                                ") would own no element; use fewer processes or another grid");
     }
+}
+
+Decomposition case_decomposition(const CaseConfig& cfg, int processes, std::array<int, 3> dims) {
+  const FccBlock sample = case_sample(cfg);
+  const Array<Vec3> u(sample.positions.begin(), sample.positions.end());
+  Vec3 lo = u[0], hi = u[0];
+  for (const Vec3& p : u) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Decomposition d = decompose(processes, lo, hi, halo_width(cfg.material.r0), dims);
+  require_every_process_owns(d, u);
+  return d;
 }
 
 }  // namespace rockdem

@@ -316,17 +316,10 @@ class DistributedStepper final : public Stepper {
 }  // namespace
 
 RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI_Comm comm) {
-  Simulation s = make_simulation(cfg);
-  // the cut planes from the centres at t = 0, whatever state the run resumes from
-  Vec3 lo = s.el.u[0], hi = lo;
-  for (const Vec3& p : s.el.u) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
   int size = 1;
   MPI_Comm_size(comm, &size);
-  const Decomposition d = decompose(size, lo, hi, halo_width(cfg.material.r0));
-  require_every_process_owns(d, s.el.u);
+  const Decomposition d = case_decomposition(cfg, size);
+  Simulation s = make_simulation(cfg);
   DriverState dr;
   dr.break_step.assign(s.pairs.bonds_initial, -1);
   if (opt.resume) read_checkpoint(opt.out_dir + "/checkpoint.bin", s, dr);

@@ -1,7 +1,7 @@
 #include "rockdem/kernel/local_state.hpp"
 
+#include <algorithm>
 #include <stdexcept>
-#include <string>
 
 namespace rockdem {
 
@@ -44,7 +44,21 @@ LocalState local_state(const Simulation& g, const Decomposition& d, int rank) {
     owner[e] = d.owner(g.el.u[e]);
     place[e] = owned_by[owner[e]]++;
   }
-  const LocalElements held = local_elements(d, rank, g.el.u);
+  LocalElements held = local_elements(d, rank, g.el.u);
+  std::vector<char> evaluated(np, 0);
+  for (int p : g.schedule.eval_pair) evaluated[p] = 1;
+  // The halo: the elements within its width of the brick, and the other element of any pair
+  // of an own element that is evaluated although it reaches farther (a bond stretched that far
+  // but intact, a contact whose force is stored: elements thrown by an unstable time step)
+  std::vector<char> in_halo(n, 0);
+  for (int e : held.halo) in_halo[e] = 1;
+  for (std::size_t p = 0; p < np; ++p)
+    if (evaluated[p])
+      for (auto [a, b] : {std::pair{g.pairs.i[p], g.pairs.j[p]}, {g.pairs.j[p], g.pairs.i[p]}})
+        if (owner[a] == rank && owner[b] != rank && !in_halo[b]) {
+          in_halo[b] = 1;
+          held.halo.insert(std::upper_bound(held.halo.begin(), held.halo.end(), b), b);
+        }
   LocalState L;
   L.element = held.owned;
   L.element.insert(L.element.end(), held.halo.begin(), held.halo.end());
@@ -52,21 +66,14 @@ LocalState local_state(const Simulation& g, const Decomposition& d, int rank) {
   for (std::size_t k = 0; k < L.element.size(); ++k) local[L.element[k]] = static_cast<int>(k);
   for (int e : held.halo) L.halo_from.emplace_back(owner[e], place[e]);
 
-  std::vector<char> evaluated(np, 0);
-  for (int p : g.schedule.eval_pair) evaluated[p] = 1;
   std::vector<int> local_pair(np, -1);
   std::size_t bonds = 0;
   for (std::size_t p = 0; p < np; ++p) {
     const int i = g.pairs.i[p], j = g.pairs.j[p];
     if (owner[i] != rank && owner[j] != rank) continue;
-    if (local[i] < 0 || local[j] < 0) {
-      // an idle pair (apart by more than the reach, no force stored) beyond the halo: its law
-      // gives zeros until the next search, and the global state keeps it
-      if (!evaluated[p]) continue;
-      throw std::logic_error("process " + std::to_string(rank) + ": pair " + std::to_string(p) + " (" +
-                             std::to_string(i) + ", " + std::to_string(j) +
-                             ") is evaluated but an element of it is beyond the halo");
-    }
+    // an idle pair (apart by more than the reach, no force stored) beyond the halo: its law
+    // gives zeros until the next search, and the global state keeps it
+    if (local[i] < 0 || local[j] < 0) continue;
     local_pair[p] = static_cast<int>(L.pair.size());
     L.pair.push_back(static_cast<int>(p));
     bonds += p < g.pairs.bonds_initial;

@@ -4,7 +4,8 @@ add_test(NAME cli_errors_restart_watchdog
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/work)
-set_tests_properties(cli_errors_restart_watchdog PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(cli_errors_restart_watchdog PROPERTIES LABELS unit TIMEOUT 600
+                     ENVIRONMENT ROCKDEM_WITH_MPI=$<BOOL:${ROCKDEM_MPI}>)
 add_test(NAME paraview_output_read_by_vtk
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_output.py
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml

@@ -92,18 +92,23 @@ class BadInput(unittest.TestCase):
 
 
     def test_several_processes_started_by_a_launcher_are_refused(self):
-        """Copies started together by mpirun (or srun through PMI) would each write the same
-        folder: each is refused with exit 2 and nothing is written."""
+        """Copies of the benchmark started together by mpirun (or srun through PMI) are refused
+        with exit 2; so are copies of a run where the build has no MPI (each would write the
+        same folder), and nothing is written. (With MPI, a run over processes: tests/mpi.)"""
         out = WORK / "launched"
         shutil.rmtree(out, ignore_errors=True)
+        with_mpi = os.environ.get("ROCKDEM_WITH_MPI") == "1"
         for var, n in (("OMPI_COMM_WORLD_SIZE", "2"), ("PMI_SIZE", "4"), ("PMIX_SIZE", "3")):
             with self.subTest(var=var):
                 env = dict(os.environ, **{var: n})
-                r = run("run", CASE_A, "--out", out, env=env)
+                r = run("bench", "--steps", "1", "--no-scale", env=env)
                 self.assertEqual(r.returncode, 2, r.stderr)
                 self.assertIn(f"started as one of {n} processes", r.stderr)
-                self.assertFalse(out.exists())
-                self.assertEqual(run("bench", "--steps", "1", "--no-scale", env=env).returncode, 2)
+                if not with_mpi:
+                    r = run("run", CASE_A, "--out", out, env=env)
+                    self.assertEqual(r.returncode, 2, r.stderr)
+                    self.assertIn(f"started as one of {n} processes", r.stderr)
+                    self.assertFalse(out.exists())
         # a launcher's single process runs as any other (the check is enough to show it starts)
         self.assertEqual(run("check", CASE_A, env=dict(os.environ, OMPI_COMM_WORLD_SIZE="1")).returncode, 0)
 

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "rockdem/kernel/case_config.hpp"
 #include "rockdem/kernel/pair_schedule.hpp"
 #include "rockdem/kernel/state.hpp"
 
@@ -65,5 +66,9 @@ LocalElements local_elements(const Decomposition& d, int rank, const Array<Vec3>
 // Throws DecompositionError naming the first process that owns no element of `u` (at t = 0:
 // a grid with an idle process does not divide the sample sensibly).
 void require_every_process_owns(const Decomposition& d, const Array<Vec3>& u);
+
+// The decomposition of a run of the case over `processes`: decompose() of the sample's centres
+// at t = 0, whatever state the run resumes from, and require_every_process_owns() of them
+Decomposition case_decomposition(const CaseConfig& cfg, int processes, std::array<int, 3> dims = {0, 0, 0});
 
 }  // namespace rockdem

@@ -7,7 +7,10 @@
 // them in the order the one-process run does (ascending pair, simulation.hpp), and a pair keeps
 // its global orientation (i the lower global number): an own element's force, moment and motion
 // are bitwise those of the one-process run. A pair across a cut is evaluated on both sides,
-// from the same inputs, to the same bits. Halo elements are not integrated
+// from the same inputs, to the same bits. The halo is every element within the halo width of
+// the brick, and the other element of any evaluated pair of an own element that reaches
+// farther (an intact bond or a contact with a stored force, stretched by an unstable time
+// step). Halo elements are not integrated
 // (Simulation::halo_begin): after each step their u, u_prev, phi and phi_prev are those of
 // their owner.
 #pragma once

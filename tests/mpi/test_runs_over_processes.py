@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""Runs over processes (mpirun -np N rockdem run): the run folder byte for byte the one-process
+run's, through fracture and past it, for cases A and B, any process count and thread count; a
+run checkpointed on N processes resumes on M and ends the same; a block the processes cannot
+share, a non-finite value and a reading that creates energy stop every process alike, with one
+message.
+
+Usage: test_runs_over_processes.py ROCKDEM CASE_A_TOML WORKDIR MPIEXEC
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "cli"))
+MPIEXEC = sys.argv.pop(4)
+from runkit import ROCKDEM, WORK, run, small_case  # noqa: E402
+
+
+def mpirun(n, *args, threads=1):
+    """rockdem on n processes, each with `threads` threads (Open MPI: as root, more processes than
+    cores, waiting processes yield, shared memory through a buffer)."""
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1", OMPI_MCA_mpi_yield_when_idle="1",
+               OMPI_MCA_btl_vader_single_copy_mechanism="none", OMP_WAIT_POLICY="passive")
+    return subprocess.run([MPIEXEC, "-np", str(n), ROCKDEM, *map(str, args), "--threads", str(threads)],
+                          capture_output=True, text=True, env=env, timeout=600)
+
+
+def differences(a, b):
+    """None when every file is byte for byte the same, summary.json without its wall-clock,
+    thread-count, process-count and version lines; else what differs."""
+    names_a, names_b = sorted(os.listdir(a)), sorted(os.listdir(b))
+    if names_a != names_b:
+        return f"different files: {names_a} vs {names_b}"
+    for n in names_a:
+        x, y = (Path(a) / n).read_bytes(), (Path(b) / n).read_bytes()
+        if n == "summary.json":
+            strip = lambda s: re.sub(rb'\n  "(wall_seconds|threads|processes)": [^\n]*', b"", s)
+            x, y = strip(x), strip(y)
+        if x != y:
+            return f"{n} differs"
+    return None
+
+
+def breaks_in(folder):
+    return sum(1 for line in (Path(folder) / "breaks.csv").read_text().splitlines()
+               if line and line[0].isdigit())
+
+
+class SameBytes(unittest.TestCase):
+    """The small fracturing block of the command-line tests (5 x 5 x 11, cohesion 5), loaded to
+    4x its peak strain so that fragments move between processes; case B with 5% weak bonds."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.cases = {
+            "a": small_case(WORK / "mpi_a.toml", final_strain="0.003"),
+            "b": small_case(WORK / "mpi_b.toml", final_strain="0.003", weak_fraction="0.05"),
+        }
+        cls.serial = {}
+        for name, case in cls.cases.items():
+            out = WORK / f"mpi_{name}_serial"
+            shutil.rmtree(out, ignore_errors=True)
+            r = run("run", case, "--out", out, "--quiet")
+            assert r.returncode == 0, r.stderr
+            cls.serial[name] = out
+
+    def test_any_process_and_thread_count(self):
+        # the one-process run must fracture for the comparison to mean anything: hundreds of
+        # breaks, and contact searches after them (the fragments' elements change process)
+        for name in self.cases:
+            self.assertGreater(breaks_in(self.serial[name]), 300, name)
+        for name, n, threads in (("a", 2, 1), ("a", 3, 2), ("a", 4, 1), ("b", 2, 2), ("b", 4, 1), ("b", 8, 1)):
+            with self.subTest(case=name, processes=n, threads=threads):
+                out = WORK / f"mpi_{name}_{n}x{threads}"
+                shutil.rmtree(out, ignore_errors=True)
+                r = mpirun(n, "run", self.cases[name], "--out", out, "--quiet", threads=threads)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIsNone(differences(self.serial[name], out))
+                self.assertIn(f'"processes": {n}', (out / "summary.json").read_text())
+
+    def test_restart_on_another_process_count(self):
+        # checkpointed on 3 processes, resumed on 2; checkpointed on one, resumed on 4
+        for name, first, then in (("b", 3, 2), ("a", 1, 4)):
+            with self.subTest(case=name, first=first, then=then):
+                out = WORK / f"mpi_{name}_restart_{first}_{then}"
+                shutil.rmtree(out, ignore_errors=True)
+                args = ("run", self.cases[name], "--out", out, "--quiet", "--stop-at-step", "3000")
+                r = mpirun(first, *args) if first > 1 else run(*args)
+                self.assertEqual(r.returncode, 4, r.stderr)
+                self.assertTrue((out / "checkpoint.bin").exists())
+                r = mpirun(then, "run", "--resume", out, "--quiet")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIsNone(differences(self.serial[name], out))
+
+
+class Refusals(unittest.TestCase):
+    def test_a_block_too_small_for_the_processes(self):
+        """Refused by every process with exit 2 before anything is written; one message."""
+        out = WORK / "mpi_too_small"
+        shutil.rmtree(out, ignore_errors=True)
+        case = small_case(WORK / "mpi_small.toml", grid="[3, 3, 3]")
+        r = mpirun(8, "run", case, "--out", out)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(r.stderr.count("rockdem: error:"), 1, r.stderr)
+        self.assertIn("8 processes: no grid of bricks at least the halo wide fits", r.stderr)
+        self.assertFalse(out.exists())
+
+    def test_non_finite_and_energy_stop_every_process_alike(self):
+        """The one-process run's exit code 3, message (step, element, quantity) and folder."""
+        unstable = small_case(WORK / "mpi_unstable.toml", time_step="5.0e-3", final_strain="0.004")
+        pumping = small_case(WORK / "mpi_pumping.toml", final_strain="0.001")
+        relative = ("--set", 'model.rotation_slip="relative_rotation"', "--set", 'model.rotation_constraint="none"')
+        for name, case, extra, needle in (("nan", unstable, ("--allow-unstable",), "non-finite"),
+                                          ("energy", pumping, relative, "energy balance violated")):
+            with self.subTest(name):
+                one, many = WORK / f"mpi_{name}_1", WORK / f"mpi_{name}_3"
+                for d in (one, many):
+                    shutil.rmtree(d, ignore_errors=True)
+                r1 = run("run", case, "--out", one, "--quiet", *extra)
+                r3 = mpirun(3, "run", case, "--out", many, "--quiet", *extra)
+                self.assertEqual(r1.returncode, 3, r1.stderr)
+                self.assertEqual(r3.returncode, 3, r3.stderr)
+                failed = lambda r: [l for l in r.stderr.splitlines() if l.startswith("rockdem: run failed")]
+                self.assertEqual(len(failed(r3)), 1, r3.stderr)
+                self.assertIn(needle, failed(r3)[0])
+                self.assertEqual(failed(r1), [l.replace(str(many), str(one)) for l in failed(r3)])
+                self.assertIsNone(differences(one, many))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
