@@ -35,6 +35,11 @@
 #include <vector>
 
 #include "rockdem/io/checkpoint.hpp"
+#ifdef ROCKDEM_WITH_MPI
+#include <mpi.h>
+
+#include "rockdem/io/distributed_run.hpp"
+#endif
 #include "rockdem/kernel/simulation.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 
@@ -209,3 +214,33 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
   }
   return 0;
 }
+
+#ifdef ROCKDEM_WITH_MPI
+int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  long pairs = 0;
+  const std::vector<rockdem::ProcessTiming> t = rockdem::time_processes(cfg, steps, threads, MPI_COMM_WORLD, pairs);
+  if (rank != 0) return 0;
+  std::printf("rockdem bench: %s, %ld steps (timed after one step) on %d processes of %d thread(s)\n",
+              cfg.name.c_str(), steps, size, threads);
+  std::printf("step kernel %s; cpu: %s\n", rockdem::step_kernel().target, cpu_model().c_str());
+  std::printf("%-8s %9s %7s %9s %10s %10s %10s %10s %14s\n", "process", "elements", "halo", "pairs",
+              "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step");
+  double wall = 0.0;
+  for (int q = 0; q < size; ++q) {
+    const rockdem::ProcessTiming& p = t[q];
+    wall = std::max(wall, p.wall);
+    // its own pairs' rate: the compute time per step over the pairs it evaluates
+    std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f\n", q, p.elements, p.halo, p.pairs,
+                p.compute, p.wait, p.exchange, p.search,
+                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)));
+  }
+  std::printf("all: %.3f s wall, %.2f ns per bond-step (wall over steps x the %ld pairs evaluated, "
+              "a pair across a cut once), %.1f us per step\n",
+              wall, 1e9 * wall / (static_cast<double>(steps) * static_cast<double>(pairs)), pairs,
+              1e6 * wall / static_cast<double>(steps));
+  return std::fflush(stdout) == 0 ? 0 : 1;
+}
+#endif

@@ -11,3 +11,10 @@
 // is missing, corrupt or of another sample.
 int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
                bool full_run, long scale_steps, int scale_threads, int rounds);
+
+#ifdef ROCKDEM_WITH_MPI
+// Under mpirun: per process, its elements, halo and pairs and its seconds computing, waiting
+// for the slowest, exchanging the halo and searching over `steps` steps of `cfg` on `threads`
+// threads each, and the whole's ns per bond-step (printed by process 0; collective).
+int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads);
+#endif

@@ -159,6 +159,9 @@ int run_main(int argc, char** argv) {
   bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::Range(1L, 1000000000L));
   bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
   bench->add_option("--rounds", bench_rounds, "timed windows per figure, the fastest reported")->check(CLI::Range(1, 1000));
+  int bench_process_threads = 1;
+  bench->add_option("--threads", bench_process_threads, "threads of each process, under mpirun (default 1)")
+      ->check(CLI::Range(1, 1024));
   bool bench_no_scale = false, bench_full = false;
   bench->add_flag("--no-scale", bench_no_scale, "only the case, no scale series");
   bench->add_flag("--full-run", bench_full, "also time the case's whole step loop (every step, no output)");
@@ -193,11 +196,22 @@ int run_main(int argc, char** argv) {
   const int launched = launched_processes();
 #ifdef ROCKDEM_WITH_MPI
   const bool over_processes = launched > 1;
-  if (over_processes && *bench)
+  if (over_processes && *bench && !bench_from.empty())
     return bad_input("started as one of " + std::to_string(launched) +
-                     " processes (mpirun): rockdem bench times one process; start it without mpirun");
+                     " processes (mpirun): --from times one process; start it without mpirun");
   std::optional<MpiSession> mpi;  // held to the end of the command: destroyed last
-  if (over_processes && *run) mpi.emplace(argc, argv);
+  if (over_processes && (*run || *bench)) mpi.emplace(argc, argv);
+  if (over_processes && *bench) {
+    try {
+      const rockdem::CaseConfig c = rockdem::read_case_file(bench_case);
+      rockdem::case_decomposition(c, launched);
+      return bench_processes_main(c, bench_steps, bench_process_threads);
+    } catch (const rockdem::CaseError& e) {
+      return bad_input(e.what());
+    } catch (const rockdem::DecompositionError& e) {
+      return bad_input(bench_case + ": " + e.what());
+    }
+  }
 #else
   if (launched > 1 && (*run || *bench))
     return bad_input("started as one of " + std::to_string(launched) +

@@ -1,5 +1,7 @@
 #include "rockdem/io/distributed_run.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <climits>
@@ -94,14 +96,18 @@ class DistributedStepper final : public Stepper {
   // requests and whether any bond broke; the halo; the search when due
   StepOutcome advance(int request) override {
     Simulation& s = part_.sim;
+    Laps lap(timing_);
     const double moved2 = advance_without_search(s);
+    lap(&ProcessTiming::compute);
     long own_breaks = 0;  // each break reported by the owner of its element i
     for (const BreakEvent& b : s.breaks) own_breaks += static_cast<std::size_t>(b.i) < s.halo_begin;
     const double mine[4] = {moved2, s.non_finite.found ? 1.0 : 0.0, static_cast<double>(request),
                             static_cast<double>(own_breaks)};
     double all[4];
     MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_MAX, comm_);  // maxima: the same in any order
+    lap(&ProcessTiming::wait);
     exchange_halo(part_, x_);
+    lap(&ProcessTiming::exchange);
     breaks_.clear();
     for (const BreakEvent& b : s.breaks)
       if (static_cast<std::size_t>(b.i) < s.halo_begin) {
@@ -116,8 +122,13 @@ class DistributedStepper final : public Stepper {
     if (all[3] > 0.0) MPI_Allreduce(&own_breaks, &out.breaks, 1, MPI_LONG, MPI_SUM, comm_);
     if (all[1] > 0.0) out.non_finite = first_non_finite();
     else if (std::sqrt(all[0]) > 0.5 * s.schedule.skin) search();
+    lap(&ProcessTiming::search);
     return out;
   }
+
+  // time the steps' parts into `t` from now on
+  void time_into(ProcessTiming* t) { timing_ = t; }
+  const LocalState& part() const { return part_; }
 
   CurveRow row() override {
     const Simulation& s = part_.sim;
@@ -311,6 +322,20 @@ class DistributedStepper final : public Stepper {
   LocalState part_;
   HaloExchange x_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own
+  ProcessTiming* timing_ = nullptr;
+
+  // Seconds since the last lap added to a part of `t` (when timing)
+  struct Laps {
+    ProcessTiming* t;
+    double last;
+    explicit Laps(ProcessTiming* timing) : t(timing), last(timing ? MPI_Wtime() : 0.0) {}
+    void operator()(double ProcessTiming::*part) {
+      if (!t) return;
+      const double now = MPI_Wtime();
+      t->*part += now - last;
+      last = now;
+    }
+  };
 };
 
 }  // namespace
@@ -325,6 +350,31 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
   if (opt.resume) read_checkpoint(opt.out_dir + "/checkpoint.bin", s, dr);
   DistributedStepper stepper(std::move(s), d, comm);
   return drive_run(cfg, opt, stepper, dr);
+}
+
+std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
+                                          long& pairs_evaluated) {
+  omp_set_num_threads(std::max(1, threads));
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  const Decomposition d = case_decomposition(cfg, size);
+  Simulation s = make_simulation(cfg);
+  pairs_evaluated = static_cast<long>(s.schedule.eval_pair.size());
+  DistributedStepper stepper(std::move(s), d, comm);
+  ProcessTiming t;
+  const Simulation& part = stepper.part().sim;
+  t.elements = static_cast<long>(part.halo_begin);
+  t.halo = static_cast<long>(part.el.size() - part.halo_begin);
+  t.pairs = static_cast<long>(part.schedule.eval_pair.size());
+  stepper.advance(StepOutcome::none);  // untimed: the first step sizes the scratch
+  MPI_Barrier(comm);
+  const double start = MPI_Wtime();
+  stepper.time_into(&t);
+  for (long k = 0; k < steps; ++k) stepper.advance(StepOutcome::none);
+  stepper.time_into(nullptr);
+  MPI_Barrier(comm);
+  t.wall = MPI_Wtime() - start;
+  return gathered(std::vector<ProcessTiming>{t}, comm, false);
 }
 
 }  // namespace rockdem

@@ -92,20 +92,20 @@ class BadInput(unittest.TestCase):
 
 
     def test_several_processes_started_by_a_launcher_are_refused(self):
-        """Copies of the benchmark started together by mpirun (or srun through PMI) are refused
-        with exit 2; so are copies of a run where the build has no MPI (each would write the
-        same folder), and nothing is written. (With MPI, a run over processes: tests/mpi.)"""
+        """Copies started together by mpirun (or srun through PMI) where the build has no MPI
+        are refused with exit 2 (each would write the same folder) and nothing is written; with
+        MPI, copies of the benchmark from a checkpoint are (a run and the benchmark over
+        processes: tests/mpi)."""
         out = WORK / "launched"
         shutil.rmtree(out, ignore_errors=True)
         with_mpi = os.environ.get("ROCKDEM_WITH_MPI") == "1"
         for var, n in (("OMPI_COMM_WORLD_SIZE", "2"), ("PMI_SIZE", "4"), ("PMIX_SIZE", "3")):
             with self.subTest(var=var):
                 env = dict(os.environ, **{var: n})
-                r = run("bench", "--steps", "1", "--no-scale", env=env)
-                self.assertEqual(r.returncode, 2, r.stderr)
-                self.assertIn(f"started as one of {n} processes", r.stderr)
-                if not with_mpi:
-                    r = run("run", CASE_A, "--out", out, env=env)
+                refused = [("bench", "--from", WORK, "--steps", "1")] if with_mpi else \
+                    [("bench", "--steps", "1", "--no-scale"), ("run", CASE_A, "--out", out)]
+                for args in refused:
+                    r = run(*args, env=env)
                     self.assertEqual(r.returncode, 2, r.stderr)
                     self.assertIn(f"started as one of {n} processes", r.stderr)
                     self.assertFalse(out.exists())

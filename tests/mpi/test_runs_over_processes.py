@@ -7,6 +7,7 @@ message.
 
 Usage: test_runs_over_processes.py ROCKDEM CASE_A_TOML WORKDIR MPIEXEC
 """
+import json
 import os
 import re
 import shutil
@@ -96,6 +97,24 @@ class SameBytes(unittest.TestCase):
                 r = mpirun(then, "run", "--resume", out, "--quiet")
                 self.assertEqual(r.returncode, 0, r.stderr)
                 self.assertIsNone(differences(self.serial[name], out))
+
+
+class Bench(unittest.TestCase):
+    def test_bench_prints_every_process(self):
+        """mpirun -np 2 rockdem bench: a line per process (its elements, halo, pairs and
+        seconds computing, waiting, exchanging, searching) and the whole's rate; the elements
+        owned add up to the sample's, and each process holds a halo."""
+        case = small_case(WORK / "mpi_bench.toml")
+        r = mpirun(2, "bench", case, "--steps", "50")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = [l.split() for l in r.stdout.splitlines() if re.match(r"^[01] +\d", l)]
+        self.assertEqual([int(x[0]) for x in rows], [0, 1], r.stdout)
+        layout = json.loads(run("decompose", case, "--processes", "2", "--json").stdout)
+        self.assertEqual(sum(int(x[1]) for x in rows), layout["elements"], r.stdout)
+        self.assertEqual([int(x[2]) for x in rows], [p["halo"] for p in layout["process"]], r.stdout)
+        for x in rows:
+            self.assertTrue(all(float(v) >= 0 for v in x[4:]), r.stdout)
+        self.assertRegex(r.stdout, r"all: [0-9.]+ s wall, [0-9.]+ ns per bond-step")
 
 
 class Refusals(unittest.TestCase):

@@ -25,4 +25,17 @@ namespace rockdem {
 // share (decomposition.hpp).
 RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI_Comm comm);
 
+// Where the time of a run's steps goes on one process (rockdem bench under mpirun): its part at
+// t = 0, and its seconds in each part of the steps. `wait` is the step's reduction, where a
+// process waits for the slowest; `search` the contact searches (the whole gathered and searched).
+struct ProcessTiming {
+  long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
+  double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s
+};
+// The case's first `steps` steps after one untimed step, on `threads` threads per process
+// (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
+// pairs evaluated over all processes (a pair across a cut once).
+std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
+                                          long& pairs_evaluated);
+
 }  // namespace rockdem
