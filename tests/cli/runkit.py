@@ -39,14 +39,15 @@ def run(*args, **kw):
 
 
 def same_outputs(a, b):
-    """Every file byte for byte; summary.json without its wall-clock, thread-count and kernel lines."""
+    """Every file byte for byte; summary.json without its wall-clock, thread-count, process-count
+    and kernel lines."""
     names_a, names_b = sorted(os.listdir(a)), sorted(os.listdir(b))
     if names_a != names_b:
         return f"different files: {names_a} vs {names_b}"
     for n in names_a:
         x, y = (Path(a) / n).read_bytes(), (Path(b) / n).read_bytes()
         if n == "summary.json":
-            strip = lambda s: re.sub(rb'\n  "(wall_seconds|threads|kernel)": [^\n]*', b"", s)
+            strip = lambda s: re.sub(rb'\n  "(wall_seconds|threads|processes|kernel)": [^\n]*', b"", s)
             x, y = strip(x), strip(y)
         if x != y:
             return f"{n} differs"

@@ -18,7 +18,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "cli"))
 MPIEXEC = sys.argv.pop(4)
-from runkit import ROCKDEM, WORK, run, small_case  # noqa: E402
+from runkit import WORK, ROCKDEM, run, same_outputs, small_case  # noqa: E402
+
+WORK.mkdir(parents=True, exist_ok=True)
 
 
 def mpirun(n, *args, threads=1):
@@ -29,22 +31,6 @@ def mpirun(n, *args, threads=1):
                OMPI_MCA_btl_vader_single_copy_mechanism="none", OMP_WAIT_POLICY="passive")
     return subprocess.run([MPIEXEC, "-np", str(n), ROCKDEM, *map(str, args), "--threads", str(threads)],
                           capture_output=True, text=True, env=env, timeout=600)
-
-
-def differences(a, b):
-    """None when every file is byte for byte the same, summary.json without its wall-clock,
-    thread-count, process-count and version lines; else what differs."""
-    names_a, names_b = sorted(os.listdir(a)), sorted(os.listdir(b))
-    if names_a != names_b:
-        return f"different files: {names_a} vs {names_b}"
-    for n in names_a:
-        x, y = (Path(a) / n).read_bytes(), (Path(b) / n).read_bytes()
-        if n == "summary.json":
-            strip = lambda s: re.sub(rb'\n  "(wall_seconds|threads|processes)": [^\n]*', b"", s)
-            x, y = strip(x), strip(y)
-        if x != y:
-            return f"{n} differs"
-    return None
 
 
 def breaks_in(folder):
@@ -81,7 +67,7 @@ class SameBytes(unittest.TestCase):
                 shutil.rmtree(out, ignore_errors=True)
                 r = mpirun(n, "run", self.cases[name], "--out", out, "--quiet", threads=threads)
                 self.assertEqual(r.returncode, 0, r.stderr)
-                self.assertIsNone(differences(self.serial[name], out))
+                self.assertIsNone(same_outputs(self.serial[name], out))
                 self.assertIn(f'"processes": {n}', (out / "summary.json").read_text())
 
     def test_restart_on_another_process_count(self):
@@ -96,7 +82,7 @@ class SameBytes(unittest.TestCase):
                 self.assertTrue((out / "checkpoint.bin").exists())
                 r = mpirun(then, "run", "--resume", out, "--quiet")
                 self.assertEqual(r.returncode, 0, r.stderr)
-                self.assertIsNone(differences(self.serial[name], out))
+                self.assertIsNone(same_outputs(self.serial[name], out))
 
 
 class Bench(unittest.TestCase):
@@ -148,7 +134,7 @@ class Refusals(unittest.TestCase):
                 self.assertEqual(len(failed(r3)), 1, r3.stderr)
                 self.assertIn(needle, failed(r3)[0])
                 self.assertEqual(failed(r1), [l.replace(str(many), str(one)) for l in failed(r3)])
-                self.assertIsNone(differences(one, many))
+                self.assertIsNone(same_outputs(one, many))
 
 
 if __name__ == "__main__":
