@@ -226,16 +226,16 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
   std::printf("rockdem bench: %s, %ld steps (timed after one step) on %d processes of %d thread(s)\n",
               cfg.name.c_str(), steps, size, threads);
   std::printf("step kernel %s; cpu: %s\n", rockdem::step_kernel().target, cpu_model().c_str());
-  std::printf("%-8s %9s %7s %9s %10s %10s %10s %10s %14s\n", "process", "elements", "halo", "pairs",
-              "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step");
+  std::printf("%-8s %9s %7s %9s %10s %10s %10s %10s %14s %12s\n", "process", "elements", "halo", "pairs",
+              "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step", "peak_rss_mb");
   double wall = 0.0;
   for (int q = 0; q < size; ++q) {
     const rockdem::ProcessTiming& p = t[q];
     wall = std::max(wall, p.wall);
     // its own pairs' rate: the compute time per step over the pairs it evaluates
-    std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f\n", q, p.elements, p.halo, p.pairs,
-                p.compute, p.wait, p.exchange, p.search,
-                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)));
+    std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f %12.1f\n", q, p.elements, p.halo,
+                p.pairs, p.compute, p.wait, p.exchange, p.search,
+                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb);
   }
   std::printf("all: %.3f s wall, %.2f ns per bond-step (wall over steps x the %ld pairs evaluated, "
               "a pair across a cut once), %.1f us per step\n",

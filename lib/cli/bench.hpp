@@ -13,8 +13,9 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
                bool full_run, long scale_steps, int scale_threads, int rounds);
 
 #ifdef ROCKDEM_WITH_MPI
-// Under mpirun: per process, its elements, halo and pairs and its seconds computing, waiting
-// for the slowest, exchanging the halo and searching over `steps` steps of `cfg` on `threads`
-// threads each, and the whole's ns per bond-step (printed by process 0; collective).
+// Under mpirun: per process, its elements, halo and pairs, its seconds computing, waiting for
+// the slowest, exchanging the halo and searching over `steps` steps of `cfg` on `threads`
+// threads each and its peak memory, and the whole's ns per bond-step (printed by process 0;
+// collective).
 int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads);
 #endif

@@ -1,6 +1,7 @@
 #include "rockdem/io/distributed_run.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <array>
@@ -374,6 +375,9 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   stepper.time_into(nullptr);
   MPI_Barrier(comm);
   t.wall = MPI_Wtime() - start;
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  t.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
   return gathered(std::vector<ProcessTiming>{t}, comm, false);
 }
 

@@ -31,6 +31,7 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
 struct ProcessTiming {
   long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
   double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s
+  double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage)
 };
 // The case's first `steps` steps after one untimed step, on `threads` threads per process
 // (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
