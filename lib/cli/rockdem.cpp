@@ -203,9 +203,7 @@ int run_main(int argc, char** argv) {
   if (over_processes && (*run || *bench)) mpi.emplace(argc, argv);
   if (over_processes && *bench) {
     try {
-      const rockdem::CaseConfig c = rockdem::read_case_file(bench_case);
-      rockdem::case_decomposition(c, launched);
-      return bench_processes_main(c, bench_steps, bench_process_threads);
+      return bench_processes_main(rockdem::read_case_file(bench_case), bench_steps, bench_process_threads);
     } catch (const rockdem::CaseError& e) {
       return bad_input(e.what());
     } catch (const rockdem::DecompositionError& e) {
@@ -338,7 +336,6 @@ int run_main(int argc, char** argv) {
 }
 
 }  // namespace
-
 
 // No exception leaves the program: each is a message and exit code 1.
 int main(int argc, char** argv) {

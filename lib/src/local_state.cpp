@@ -57,8 +57,9 @@ LocalState local_state(const Simulation& g, const Decomposition& d, int rank) {
       for (auto [a, b] : {std::pair{g.pairs.i[p], g.pairs.j[p]}, {g.pairs.j[p], g.pairs.i[p]}})
         if (owner[a] == rank && owner[b] != rank && !in_halo[b]) {
           in_halo[b] = 1;
-          held.halo.insert(std::upper_bound(held.halo.begin(), held.halo.end(), b), b);
+          held.halo.push_back(b);
         }
+  std::sort(held.halo.begin(), held.halo.end());  // ascending global number
   LocalState L;
   L.element = held.owned;
   L.element.insert(L.element.end(), held.halo.begin(), held.halo.end());

@@ -119,16 +119,23 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
         failed = std::current_exception();
       }
   };
+  // the folder opened by the process that writes it; the others learn whether it was refused
+  // (bad input, exit 2) or failed (an I/O error), so that every process ends alike
+  enum Opened { opened = 0, refused = 1, failed_to_open = 2 };
+  int opening = opened;
   if (st.writes()) try {
       out.emplace(dir, cfg, d, opt.resume);
     } catch (const RunRefused&) {
-      failed = std::current_exception();
+      failed = std::current_exception(), opening = refused;
     } catch (const CheckpointError&) {
-      failed = std::current_exception();
+      failed = std::current_exception(), opening = refused;
+    } catch (...) {
+      failed = std::current_exception(), opening = failed_to_open;
     }
-  if (st.agree(failed != nullptr)) {
+  if (const int agreed = st.agree(opening)) {
     if (failed) std::rethrow_exception(failed);
-    throw RunRefused("the run folder was refused by the process that writes it");
+    if (agreed == refused) throw RunRefused("the run folder was refused by the process that writes it");
+    throw std::runtime_error("the process that writes the run folder could not open it");
   }
   const long resumed_at = opt.resume ? st.step() : -1;
   bool stop_asked = false;  // by on_row

@@ -35,7 +35,8 @@ struct ProcessTiming {
 };
 // The case's first `steps` steps after one untimed step, on `threads` threads per process
 // (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
-// pairs evaluated over all processes (a pair across a cut once).
+// pairs evaluated over all processes (a pair across a cut once). Throws DecompositionError, on
+// every process, as run_case_distributed() does.
 std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
                                           long& pairs_evaluated);
 

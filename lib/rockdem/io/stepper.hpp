@@ -3,7 +3,6 @@
 // of a run calls the same members in the same order, and what they return is the same on every
 // process unless a member says otherwise; only the process that writes() touches the run folder.
 #pragma once
-#include <string>
 #include <vector>
 
 #include "rockdem/io/checkpoint.hpp"
