@@ -80,6 +80,22 @@ void rebuild_pair_lists(Simulation& s) {
   s.schedule.gather_run_first.push_back(start[n]);
   s.schedule.last_d.clear();  // held by slot: void for new lists
 
+  // the tiles: each integrated element block after the tile of its elements' last slot
+  std::vector<long> last_slot(n, 0);
+  for (std::size_t k = 0; k < slots; ++k)
+    last_slot[s.schedule.eval_i[k]] = last_slot[s.schedule.eval_j[k]] = static_cast<long>(k);
+  const long tile_slots = s.schedule.tile_blocks * kBlock, tiles = std::max(1L, (static_cast<long>(slots) + tile_slots - 1) / tile_slots);
+  const long integrated = static_cast<long>(s.integrated()), element_blocks = (integrated + kElementBlock - 1) / kElementBlock;
+  std::vector<int> tile_of(element_blocks, 0);
+  for (long e = 0; e < integrated; ++e)
+    tile_of[e / kElementBlock] = std::max(tile_of[e / kElementBlock], static_cast<int>(last_slot[e] / tile_slots));
+  s.schedule.tile_first.assign(tiles + 1, 0);
+  for (int t : tile_of) ++s.schedule.tile_first[t + 1];
+  for (long t = 0; t < tiles; ++t) s.schedule.tile_first[t + 1] += s.schedule.tile_first[t];
+  s.schedule.tile_block.resize(element_blocks);
+  std::vector<int> tile_fill(s.schedule.tile_first.begin(), s.schedule.tile_first.end() - 1);
+  for (long b = 0; b < element_blocks; ++b) s.schedule.tile_block[tile_fill[tile_of[b]]++] = static_cast<int>(b);
+
   // each element's intact and broken t = 0 bonds, and whether its rotation is held
   s.bonds_intact_of.assign(n, 0);
   s.bonds_broken_of.assign(n, 0);
@@ -100,32 +116,44 @@ namespace {
 // apart and its law gives zero force, history and energy terms: they are set so here.
 void choose_pairs_to_evaluate(Simulation& s) {
   Pairs& P = s.pairs;
-  const std::size_t np = P.size();
+  const long np = static_cast<long>(P.size()), nb = static_cast<long>(P.bonds_initial);
   const double reach = evaluation_reach(s.cfg.material.r0, s.schedule.skin);
-  const long blocks = blocks_of(static_cast<long>(np));
-  // block by block of pairs: its intact bonds, its unbonded pairs in contact at the search, then
-  // those apart. Chunks of intact bonds and chunks of pairs all apart take the law's short
-  // branches, and the slots stay in the pairs' spatial order (a thread's share of slots writes
-  // a range of pairs of its own, near its own elements). Blocks in parallel, joined in order.
-  std::vector<std::vector<int>> slots(blocks);
+  std::vector<char> kind(np);  // 0 intact bond, 1 unbonded in contact, 2 apart, 3 idle
 #pragma omp parallel for schedule(static)
-  for (long b = 0; b < blocks; ++b) {
-    const std::size_t first = b * kBlock, end = std::min(np, first + kBlock);
-    std::vector<char> kind(end - first);  // 0, 1, 2 as above; 3 idle
-    for (std::size_t p = first; p < end; ++p) {
-      const Vec3 d = s.schedule.u_at_search[P.j[p]] - s.schedule.u_at_search[P.i[p]];
-      const bool idle = P.state[p] != PairState::bonded && P.fn[p] == 0.0 &&
-                        P.fs[p] == Vec3::Zero() && d.squaredNorm() > reach * reach;
-      if (idle) {  // +0, as the law writes them: no sum changes by leaving them out
-        P.fn[p] = 0.0;
-        P.fs[p] = Vec3::Zero();
-        P.force[p] = PairForce{};
-      }
-      kind[p - first] = idle ? 3 : P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+  for (long p = 0; p < np; ++p) {
+    const Vec3 d = s.schedule.u_at_search[P.j[p]] - s.schedule.u_at_search[P.i[p]];
+    const bool idle = P.state[p] != PairState::bonded && P.fn[p] == 0.0 &&
+                      P.fs[p] == Vec3::Zero() && d.squaredNorm() > reach * reach;
+    if (idle) {  // +0, as the law writes them: no sum changes by leaving them out
+      P.fn[p] = 0.0;
+      P.fs[p] = Vec3::Zero();
+      P.force[p] = PairForce{};
     }
+    kind[p] = idle ? 3 : P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+  }
+  // Group by group: a block of bonds and the contacts (sorted by i) whose i is at least its
+  // first bond's, below the next block's: its intact bonds, its unbonded pairs in contact at the
+  // search, then those apart. Chunks of intact bonds and chunks of pairs all apart take the
+  // law's short branches, and the slots follow the elements (ascending i in the fcc block's
+  // bond order): a thread's share writes pairs near its own elements, and a tile's elements
+  // find their last pairs in it (PairSchedule::tile_first). Groups in parallel, joined in order.
+  const long groups = std::max(1L, blocks_of(nb));
+  std::vector<long> contacts_from(groups + 1, nb);  // group g's contacts: from[g] .. from[g + 1]
+  for (long g = 1; g < groups; ++g) {
+    const int first_i = P.i[g * kBlock];
+    contacts_from[g] = std::max(contacts_from[g - 1],
+                                std::partition_point(P.i.begin() + nb, P.i.end(),
+                                                     [&](int i) { return i < first_i; }) - P.i.begin());
+  }
+  contacts_from[groups] = np;
+  std::vector<std::vector<int>> slots(groups);
+#pragma omp parallel for schedule(static)
+  for (long g = 0; g < groups; ++g) {
+    const long bonds_from = g * kBlock, bonds_end = std::min(nb, bonds_from + kBlock);
     for (char k : {0, 1, 2})
-      for (std::size_t p = first; p < end; ++p)
-        if (kind[p - first] == k) slots[b].push_back(static_cast<int>(p));
+      for (const auto& [from, end] : {std::pair{bonds_from, bonds_end}, std::pair{contacts_from[g], contacts_from[g + 1]}})
+        for (long p = from; p < end; ++p)
+          if (kind[p] == k) slots[g].push_back(static_cast<int>(p));
   }
   s.schedule.eval_pair.clear();
   for (const auto& v : slots) s.schedule.eval_pair.insert(s.schedule.eval_pair.end(), v.begin(), v.end());

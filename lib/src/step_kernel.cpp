@@ -27,17 +27,17 @@ namespace rockdem {
 inline namespace ROCKDEM_KERNEL_NS {
 namespace {
 
-// The blocks 0 .. n of a loop, shared out as OpenMP's static schedule does (each thread a
+// The blocks first .. end of a loop, shared out as OpenMP's static schedule does (each thread a
 // contiguous share, so it works mostly on the elements it integrates), except that a thread
 // done with its own share goes on with blocks from the back of the others': on a machine whose
 // cores run at different speeds the fast one does not wait. Which thread computes a block
-// changes no result (a block's sums are kept apart and added in block order).
+// changes no result.
 class Shares {
  public:
-  explicit Shares(long blocks) : blocks_(blocks), share_(omp_get_max_threads()) {}
+  Shares(long first, long end) : first_(first), blocks_(end - first), share_(omp_get_max_threads()) {}
   // called by every thread of the team, then a barrier before any for_each()
   void init(int thread, int threads) {
-    const auto cut = [&](int t) { return static_cast<std::uint64_t>(blocks_ * t / threads); };
+    const auto cut = [&](int t) { return static_cast<std::uint64_t>(first_ + blocks_ * t / threads); };
     share_[thread].range.store(cut(thread) | cut(thread + 1) << 32);
   }
   template <class Body>
@@ -62,10 +62,9 @@ class Shares {
     } while (!sh.range.compare_exchange_weak(r, next, std::memory_order_relaxed));
     return true;
   }
-  long blocks_;
+  long first_, blocks_;
   std::vector<Share> share_;
 };
-constexpr long kElementBlock = 128;  // elements per block of the element loop
 constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
 
 // Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
@@ -210,11 +209,18 @@ struct Step {
   Tail tail;
   double dt, dz0, dz1, dt_over_m0, dt_over_I0;
   bool holds;  // some element's rotation may be held (model.rotation_constraint)
-  long np, ne, integrated, element_blocks;  // slots (pairs evaluated), elements, those integrated
-                                            // (the rest a halo), blocks of the integrated
+  long np, ne, integrated, tiles;  // slots (pairs evaluated), elements, those integrated (the
+                                   // rest a halo), tiles (PairSchedule::tile_first)
   bool have_last_d;
   std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
-  Shares pair_shares, element_shares;
+  std::vector<Shares> pair_shares, element_shares;  // per tile: its blocks of slots, its element
+                                                    // blocks (indices into tile_block)
+  // per thread: its break events, how many of them the rotations held already count, and per
+  // tile whether its share of the tile's pairs broke a bond (written before the tile's barrier
+  // only, so every thread reads the same after it)
+  std::vector<std::vector<BreakEvent>> breaks;
+  std::vector<std::size_t> held_counted;
+  std::vector<char> tile_broke;  // [tile * threads + thread]
   bool bad = false;             // a thread met a non-finite value
   double moved2 = 0.0;          // largest squared displacement since the last contact search
 
@@ -240,8 +246,16 @@ struct Step {
         holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
         np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
         integrated(static_cast<long>(sim.integrated())),
-        element_blocks((integrated + kElementBlock - 1) / kElementBlock), pair_shares(blocks_of(np)),
-        element_shares(element_blocks) {
+        tiles(static_cast<long>(sim.schedule.tile_first.size()) - 1),
+        breaks(omp_get_max_threads()), held_counted(omp_get_max_threads(), 0),
+        tile_broke(tiles * omp_get_max_threads(), 0) {
+    const long blocks = blocks_of(np), per_tile = sim.schedule.tile_blocks;
+    pair_shares.reserve(tiles);
+    element_shares.reserve(tiles);
+    for (long t = 0; t < tiles; ++t) {
+      pair_shares.emplace_back(std::min(blocks, t * per_tile), std::min(blocks, (t + 1) * per_tile));
+      element_shares.emplace_back(sim.schedule.tile_first[t], sim.schedule.tile_first[t + 1]);
+    }
     // d' from the last step's d where u_prev is still the u that step saw (the print of u is
     // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
     static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
@@ -259,7 +273,7 @@ struct ThreadLaps {
   void operator()(StepPhases::Part part) {
     if (!c.phases) return;
     const double now = omp_get_wtime();
-    laps[part] = now - start;
+    laps[part] += now - start;
     start = now;
   }
   void add() const {
@@ -298,11 +312,13 @@ void prepare_increments(Step& c) {
   }
 }
 
-// 1. pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); the thread
-// keeps its own break events in `mine`
-void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& mine) {
+// 1. tile t's pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); the
+// thread keeps its own break events
+void evaluate_pairs(Step& c, long t, int thread, int threads) {
   Simulation& s = c.s;
-  c.pair_shares.for_each(thread, threads, [&](long blk) {
+  std::vector<BreakEvent>& mine = c.breaks[thread];
+  const std::size_t before = mine.size();
+  c.pair_shares[t].for_each(thread, threads, [&](long blk) {
     const long end = std::min(c.np, (blk + 1) * kBlock);
     long q = blk * kBlock;
     // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
@@ -321,37 +337,42 @@ void evaluate_pairs(Step& c, int thread, int threads, std::vector<BreakEvent>& m
     q += full * kLanes;
     if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, mine);
   });
+  if (mine.size() > before) c.tile_broke[t * threads + thread] = 1;
 }
 
-// The threads' break events in one list (sorted by pair after the region); then, with every
-// thread's pairs done, the bond counts of the broken bonds' elements and whether they are held
-void merge_breaks(Step& c, const std::vector<BreakEvent>& mine) {
-  Simulation& s = c.s;
-  if (!mine.empty()) {
-#pragma omp critical
-    append_breaks(s.breaks, mine);
-  }
+// After every thread's share of tile t's pairs: the bond counts of the elements of the bonds
+// that broke in it, and whether their rotations are held (those elements are integrated in this
+// tile or a later one)
+void hold_rotations(Step& c, long t, int threads) {
 #pragma omp barrier
-  if (c.holds && !s.breaks.empty()) {
+  if (!c.holds || std::none_of(&c.tile_broke[t * threads], &c.tile_broke[(t + 1) * threads],
+                               [](char broke) { return broke != 0; }))
+    return;
 #pragma omp single
-    for (const BreakEvent& b : s.breaks)
-      for (int e : {b.i, b.j}) {
-        --s.bonds_intact_of[e];
-        ++s.bonds_broken_of[e];
-        s.rotation_held[e] =
-            rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
-      }
+  {
+    Simulation& s = c.s;
+    for (int th = 0; th < threads; ++th) {
+      const std::vector<BreakEvent>& theirs = c.breaks[th];
+      for (std::size_t k = c.held_counted[th]; k < theirs.size(); ++k)
+        for (int e : {theirs[k].i, theirs[k].j}) {
+          --s.bonds_intact_of[e];
+          ++s.bonds_broken_of[e];
+          s.rotation_held[e] =
+              rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
+        }
+      c.held_counted[th] = theirs.size();
+    }
   }
 }
 
-// 2-4. walls, gather, integrate; the energy terms of the element's walls and of the pairs it
-// is i of booked on it
-void integrate_elements(Step& c, int thread, int threads) {
+// 2-4. tile t's element blocks: walls, gather, integrate; the energy terms of the element's
+// walls and of the pairs it is i of booked on it
+void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck& check) {
   Simulation& s = c.s;
   Elements& E = s.el;
   const Pairs& P = s.pairs;
-  LeapfrogCheck check;
-  c.element_shares.for_each(thread, threads, [&](long blk) {
+  c.element_shares[t].for_each(thread, threads, [&](long at) {
+    const long blk = s.schedule.tile_block[at];
     const long end = std::min(c.integrated, (blk + 1) * kElementBlock);
     // the loop's arrays and constants in locals: a store in a wall law could alias the
     // Simulation's members, which would be reloaded for every element
@@ -411,8 +432,14 @@ void integrate_elements(Step& c, int thread, int threads) {
           E.phi[e] = E.phi_prev[e];
         }
   });
+}
+
+// The thread's break events into the step's list (sorted by pair after the region) and what
+// its leapfrog checks found
+void merge_results(Step& c, int thread, const LeapfrogCheck& check) {
 #pragma omp critical
   {
+    append_breaks(c.s.breaks, c.breaks[thread]);
     c.bad = c.bad || check.non_finite;
     c.moved2 = std::max(c.moved2, check.moved2);
   }
@@ -428,11 +455,12 @@ void finish_step(Step& c) {
   ++s.step;
 }
 
-// One step in the order written at the top of simulation.hpp. One parallel region: each
-// thread's shares of the elements and of the pairs are contiguous and in step (pairs are in
-// spatial order, ascending i), so the pair blocks a thread gets lie mostly among its own
-// elements and little state moves between cores; a thread that finishes its share early
-// takes blocks from the others' (Shares).
+// One step in the order written at the top of simulation.hpp, tile by tile. One parallel
+// region: each thread's shares of a tile's pairs and elements are contiguous and in step (slots
+// follow the elements), so the pair blocks a thread gets lie mostly among its own elements and
+// little state moves between cores; a thread that finishes its share early takes blocks from
+// the others' (Shares). One barrier per tile: a tile's elements gather records of that tile's
+// pairs; the next tile's pairs touch none of them.
 StepEnd step(Simulation& s, StepPhases* phases) {
   Step c(s, phases);
 #pragma omp parallel
@@ -440,17 +468,22 @@ StepEnd step(Simulation& s, StepPhases* phases) {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     ThreadLaps lap{c, thread, c.called};
     lap(StepPhases::enter);
-    c.pair_shares.init(thread, threads);
-    c.element_shares.init(thread, threads);
+    for (long t = 0; t < c.tiles; ++t) {
+      c.pair_shares[t].init(thread, threads);
+      c.element_shares[t].init(thread, threads);
+    }
     prepare_increments(c);  // (its loops' barriers also order the shares' init before use)
     lap(StepPhases::first_loops);
-    std::vector<BreakEvent> mine;
-    evaluate_pairs(c, thread, threads, mine);
-    lap(StepPhases::pairs);
-    merge_breaks(c, mine);
-    lap(StepPhases::wait_pairs);
-    integrate_elements(c, thread, threads);
-    lap(StepPhases::elements);
+    LeapfrogCheck check;
+    for (long t = 0; t < c.tiles; ++t) {
+      evaluate_pairs(c, t, thread, threads);
+      lap(StepPhases::pairs);
+      hold_rotations(c, t, threads);
+      lap(StepPhases::wait_pairs);
+      integrate_elements(c, t, thread, threads, check);
+      lap(StepPhases::elements);
+    }
+    merge_results(c, thread, check);
     lap.add();
   }
   finish_step(c);

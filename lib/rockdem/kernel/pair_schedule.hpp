@@ -9,10 +9,15 @@
 
 namespace rockdem {
 
-// Sums over pairs and elements run in parallel over blocks of a fixed size, then over the
-// blocks in order: the rounding is the same whatever the number of threads.
+// The pair loop's unit of work: a block of kBlock slots, taken whole by one thread (which
+// thread changes no result: every pair's law is its own, and sums are per element or exact).
 constexpr long kBlock = 1024;
 inline long blocks_of(long n) { return (n + kBlock - 1) / kBlock; }
+constexpr long kElementBlock = 128;  // elements per block of the element loop
+// The step runs in tiles of kTileBlocks blocks of slots: a tile's pairs, then the element
+// blocks whose evaluated pairs all lie in that tile or an earlier one, so that the records an
+// element gathers were written moments before and are still in cache (PairSchedule::tile_first).
+constexpr long kTileBlocks = 32;
 
 // The contact search's skin, and the distance apart at a search within which a pair is
 // evaluated until the next one (the skin plus 5% to spare for round-off: choose_pairs_to_evaluate).
@@ -25,11 +30,11 @@ struct PairSchedule {
   Array<Vec3> u_at_search;
   double skin = 0.0;  // m
   long searches = 0;
-  // The pairs evaluated, slot by slot, chosen at every contact search: block by block of 1024
-  // pairs, its intact bonds, its unbonded pairs touching at the search, then those apart, each
-  // in pair order, without the idle pairs (unbonded, no force stored, and further than
-  // 2 r0 + skin apart at the search, so apart until the next one: their law gives zero).
-  // Kept in checkpoints, so a resumed run sums in the same order (MODEL.md).
+  // The pairs evaluated, slot by slot, chosen at every contact search: group by group (a block
+  // of 1024 bonds, with the contacts whose element i lies among theirs), its intact bonds, its
+  // unbonded pairs touching at the search, then those apart, each in pair order, without the
+  // idle pairs (unbonded, no force stored, and further than 2 r0 + skin apart at the search, so
+  // apart until the next one: their law gives zero). Kept in checkpoints (MODEL.md).
   std::vector<int> eval_pair;
   // from eval_pair (rebuild_pair_lists()): the elements of each slot, and per chunk of slots
   // (as many as the step kernel's lanes, step_kernel.hpp) whether they hold consecutive pairs
@@ -43,6 +48,12 @@ struct PairSchedule {
   // (0: i, 1: j). Sorted bond lists give an element at most two runs of bonds and two of contacts.
   std::vector<int> gather_run_start, gather_run_first, gather_pair;
   std::vector<char> gather_run_side;
+  // the tiles of tile_blocks blocks of slots each: after tile t's slots, the element blocks
+  // tile_block[tile_first[t] .. tile_first[t + 1]) are integrated, ascending; a block goes after
+  // the tile of the last slot any of its elements is in (no later pair reads or gathers it, so
+  // it may move). Any tile size gives the same bits (a unit test steps tiles of one block).
+  long tile_blocks = kTileBlocks;
+  std::vector<int> tile_first, tile_block;
   Array<Vec3> dphi;  // scratch of advance(): phi - phi_prev per element
   // d = u_j - u_i of the evaluated pairs at the last step, by chunks of the kernel's lanes (x, y
   // and z of the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev

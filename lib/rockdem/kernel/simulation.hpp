@@ -1,9 +1,11 @@
 // simulation.hpp: the state of a run and the one step loop that advances it.
 //
 // Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md), each part a
-// named phase of the step kernel (step_kernel.cpp: prepare_increments, evaluate_pairs,
-// merge_breaks, integrate_elements, finish_step; advance() in simulation.cpp sorts the break
-// events and searches contacts):
+// named phase of the step kernel (step_kernel.cpp: prepare_increments, then tile by tile
+// evaluate_pairs, hold_rotations, integrate_elements; merge_results, finish_step; advance() in
+// simulation.cpp sorts the break events and searches contacts). Steps 1-4 run tile by tile
+// (PairSchedule::tile_first): an element is integrated once every pair it is in has been
+// evaluated, which is all the order below requires of it:
 //   0. the rotation increments phi(t) - phi(t - dt) and d' of each pair evaluated;
 //   1. every pair but the idle ones (their law gives zero until the next search):
 //      pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment, new history;
@@ -108,7 +110,8 @@ struct StepPhases {
   enum Part { enter, first_loops, pairs, wait_pairs, elements, parts };
   // enter: from the call to the thread's start in the region; first_loops: fingerprints of
   // u and u_prev, dphi and d' (with their barrier); pairs: the pair loop (own and taken
-  // blocks); wait_pairs: until every thread's pairs are done; elements: walls, gather, eq. (1)
+  // blocks); wait_pairs: at each tile's barrier, until every thread's pairs are done (and the
+  // rotations held); elements: walls, gather, eq. (1); each summed over the tiles
   std::vector<std::array<double, parts>> thread;
   double step = 0.0;  // wall, from the call to the return (the serial tail and search included)
   long steps = 0;
