@@ -8,6 +8,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "rockdem/io/checkpoint.hpp"
@@ -54,10 +55,10 @@ struct OrderedTerm {
 };
 enum TermKind { top_z = 0, bottom_z = 1, force_top = 2, force_bottom = 3 };
 
-// The pieces `mine` of every process of `comm`, concatenated in process order: on every
-// process (to_all) or on process 0 (elsewhere empty).
+// The pieces `mine` of every process of `comm`, concatenated in process order, on process 0
+// (elsewhere empty).
 template <class T>
-std::vector<T> gathered(const std::vector<T>& mine, MPI_Comm comm, bool to_all) {
+std::vector<T> gathered(const std::vector<T>& mine, MPI_Comm comm) {
   static_assert(std::is_trivially_copyable_v<T>, "sent as bytes");
   int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
@@ -67,31 +68,126 @@ std::vector<T> gathered(const std::vector<T>& mine, MPI_Comm comm, bool to_all) 
   MPI_Type_commit(&type);
   const int n = static_cast<int>(mine.size());
   std::vector<int> counts(size), at(size + 1, 0);
-  if (to_all) MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  else MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
   for (int q = 0; q < size; ++q) at[q + 1] = at[q] + counts[q];
-  std::vector<T> all(to_all || rank == 0 ? at[size] : 0);
-  if (to_all)
-    MPI_Allgatherv(mine.data(), n, type, all.data(), counts.data(), at.data(), type, comm);
-  else
-    MPI_Gatherv(mine.data(), n, type, all.data(), counts.data(), at.data(), type, 0, comm);
+  std::vector<T> all(rank == 0 ? at[size] : 0);
+  MPI_Gatherv(mine.data(), n, type, all.data(), counts.data(), at.data(), type, 0, comm);
   MPI_Type_free(&type);
   return all;
 }
 
+// A part as bytes, sent by process 0 to the process that steps it: every field of a
+// LocalState but the case (each process has it) and what rebuild_pair_lists() makes; one list
+// of fields (part_fields) for both ways.
+struct Packer {
+  std::vector<char> bytes;
+  template <class T>
+  void pod(const T& x) {
+    static_assert(std::is_trivially_copyable_v<T>, "raw bytes only");
+    const char* b = reinterpret_cast<const char*>(&x);
+    bytes.insert(bytes.end(), b, b + sizeof x);
+  }
+  template <class T, class A>
+  void vec(const std::vector<T, A>& v) {  // (Vec3, PairForce, pairs of int: plain doubles and ints)
+    pod(static_cast<std::uint64_t>(v.size()));
+    const char* b = reinterpret_cast<const char*>(v.data());
+    bytes.insert(bytes.end(), b, b + sizeof(T) * v.size());
+  }
+};
+struct Unpacker {
+  const std::vector<char>& bytes;
+  std::size_t at = 0;
+  template <class T>
+  void pod(T& x) {
+    std::memcpy(&x, bytes.data() + at, sizeof x);
+    at += sizeof x;
+  }
+  template <class T, class A>
+  void vec(std::vector<T, A>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    v.resize(n);
+    std::memcpy(static_cast<void*>(v.data()), bytes.data() + at, sizeof(T) * n);
+    at += sizeof(T) * n;
+  }
+};
+template <class IO, class Part>
+void part_fields(IO& io, Part& part) {
+  auto& s = part.sim;
+  io.pod(s.step);
+  io.pod(s.halo_begin);
+  io.pod(s.schedule.skin);
+  io.pod(s.schedule.searches);
+  for (auto& w : s.walls) io.pod(w);
+  for (auto* a : {&s.el.u, &s.el.u_prev, &s.el.v, &s.el.phi, &s.el.phi_prev, &s.el.omega, &s.el.force, &s.el.moment,
+                  &s.schedule.u_at_search})
+    io.vec(*a);
+  for (auto* a : {&s.el.wall_work, &s.el.viscous, &s.el.friction, &s.el.released}) io.vec(*a);
+  for (auto& c : s.wall_contacts) {
+    io.vec(c.fs);
+    io.vec(c.fn);
+    io.vec(c.f);
+  }
+  io.pod(s.pairs.bonds_initial);
+  io.vec(s.pairs.i);
+  io.vec(s.pairs.j);
+  io.vec(s.pairs.state);
+  io.vec(s.pairs.cohesion);
+  io.vec(s.pairs.fn);
+  io.vec(s.pairs.fs);
+  io.vec(s.pairs.force);
+  io.vec(s.schedule.eval_pair);
+  io.vec(part.element);
+  io.vec(part.pair);
+  io.vec(part.halo_from);
+}
+
+// Bytes from process 0 to `to`, in messages of at most 1 GiB (MPI counts are int)
+constexpr int kPartTag = 23;
+constexpr std::uint64_t kPiece = 1ULL << 30;
+void send_bytes(const std::vector<char>& b, int to, MPI_Comm comm) {
+  const std::uint64_t n = b.size();
+  MPI_Send(&n, 1, MPI_UINT64_T, to, kPartTag, comm);
+  for (std::uint64_t at = 0; at < n; at += kPiece)
+    MPI_Send(b.data() + at, static_cast<int>(std::min(kPiece, n - at)), MPI_BYTE, to, kPartTag, comm);
+}
+std::vector<char> received_bytes(MPI_Comm comm) {
+  std::uint64_t n = 0;
+  MPI_Recv(&n, 1, MPI_UINT64_T, 0, kPartTag, comm, MPI_STATUS_IGNORE);
+  std::vector<char> b(n);
+  for (std::uint64_t at = 0; at < n; at += kPiece)
+    MPI_Recv(b.data() + at, static_cast<int>(std::min(kPiece, n - at)), MPI_BYTE, 0, kPartTag, comm, MPI_STATUS_IGNORE);
+  return b;
+}
+
+// Process 0's reference geometry on every process
+void share_reference(Reference& ref, MPI_Comm comm) {
+  double v[4] = {ref.gap0, ref.layers0, ref.area_envelope, ref.area_centres};
+  MPI_Bcast(v, 4, MPI_DOUBLE, 0, comm);
+  ref.gap0 = v[0], ref.layers0 = v[1], ref.area_envelope = v[2], ref.area_centres = v[3];
+  for (std::vector<int>* layer : {&ref.top_layer, &ref.bottom_layer}) {
+    long n = static_cast<long>(layer->size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, comm);
+    layer->resize(n);
+    MPI_Bcast(layer->data(), static_cast<int>(n), MPI_INT, 0, comm);
+  }
+}
+
 class DistributedStepper final : public Stepper {
  public:
-  DistributedStepper(Simulation whole, const Decomposition& d, MPI_Comm comm)
-      : whole_(std::move(whole)), d_(d), comm_(comm), layer_(whole_.el.size(), -1) {
+  // `whole`: the state, on process 0 (elsewhere unused); `ref`: its geometry, on every process
+  DistributedStepper(const CaseConfig& cfg, Simulation whole, Reference ref, const Decomposition& d, MPI_Comm comm)
+      : cfg_(cfg), whole_(std::move(whole)), ref_(std::move(ref)), d_(d), comm_(comm) {
     MPI_Comm_rank(comm_, &rank_);
-    for (int e : whole_.ref.top_layer) layer_[e] = top_z;
-    for (int e : whole_.ref.bottom_layer) layer_[e] = bottom_z;
+    MPI_Comm_size(comm_, &size_);
+    std::sort(ref_.top_layer.begin(), ref_.top_layer.end());
+    std::sort(ref_.bottom_layer.begin(), ref_.bottom_layer.end());
     take_part();
   }
   bool writes() const override { return rank_ == 0; }
   long step() const override { return part_.sim.step; }
   double nominal_strain() const override { return part_.sim.nominal_strain(); }
-  const Reference& reference() const override { return whole_.ref; }
+  const Reference& reference() const override { return ref_; }
 
   // the part's step; then, agreed in one reduction, the search test, a non-finite value, the
   // requests and whether any bond broke; the halo; the search when due
@@ -181,7 +277,7 @@ class DistributedStepper final : public Stepper {
   std::vector<BreakRecord> breaks(Strains& at) override {
     const std::array<double, 4> ordered = ordered_sums();
     at = {ordered[0], ordered[1]};
-    std::vector<BreakWire> all = gathered(breaks_, comm_, false);
+    std::vector<BreakWire> all = gathered(breaks_, comm_);
     std::sort(all.begin(), all.end(), [](const BreakWire& a, const BreakWire& b) { return a.event.pair < b.event.pair; });
     std::vector<BreakRecord> out;
     for (const BreakWire& w : all) out.push_back({w.event, get(w.mid)});
@@ -189,7 +285,7 @@ class DistributedStepper final : public Stepper {
   }
 
   const Simulation& whole() override {
-    gather_whole(false);
+    gather_whole();
     return whole_;
   }
 
@@ -200,14 +296,35 @@ class DistributedStepper final : public Stepper {
   }
 
  private:
+  // Each process's part of the whole, made by process 0 and sent to it; the own elements' places
+  // in the end layers; the halo's messages
   void take_part() {
-    part_ = local_state(whole_, d_, rank_);
+    if (rank_ == 0) {
+      for (int r = 1; r < size_; ++r) {
+        LocalState theirs = local_state(whole_, d_, r);
+        Packer p;
+        part_fields(p, theirs);
+        send_bytes(p.bytes, r, comm_);
+      }
+      part_ = local_state(whole_, d_, 0);
+    } else {
+      const std::vector<char> bytes = received_bytes(comm_);
+      Unpacker u{bytes};
+      part_ = LocalState{};
+      part_fields(u, part_);
+      part_.sim.cfg = cfg_;
+      rebuild_pair_lists(part_.sim);
+    }
+    const auto in = [](const std::vector<int>& layer, int id) { return std::binary_search(layer.begin(), layer.end(), id); };
+    layer_.assign(part_.sim.halo_begin, -1);
+    for (std::size_t k = 0; k < layer_.size(); ++k)
+      layer_[k] = in(ref_.top_layer, part_.element[k]) ? top_z : in(ref_.bottom_layer, part_.element[k]) ? bottom_z : -1;
     x_ = plan_halo_exchange(part_, comm_);
   }
 
   // every own element's and every pair's state (a pair from the owner of its element i) into
-  // the whole, on every process (to_all) or on process 0
-  void gather_whole(bool to_all) {
+  // the whole on process 0
+  void gather_whole() {
     const Simulation& s = part_.sim;
     std::vector<ElementRecord> els;
     for (std::size_t k = 0; k < s.halo_begin; ++k) {
@@ -232,9 +349,9 @@ class DistributedStepper final : public Stepper {
       std::copy(record, record + 8, r.force);
       prs.push_back(r);
     }
-    const std::vector<ElementRecord> all_e = gathered(els, comm_, to_all);
-    const std::vector<PairRecord> all_p = gathered(prs, comm_, to_all);
-    if (!to_all && rank_ != 0) return;
+    const std::vector<ElementRecord> all_e = gathered(els, comm_);
+    const std::vector<PairRecord> all_p = gathered(prs, comm_);
+    if (rank_ != 0) return;
     Elements& E = whole_.el;
     for (const ElementRecord& r : all_e) {
       const int e = r.id;
@@ -269,11 +386,11 @@ class DistributedStepper final : public Stepper {
     whole_.step = s.step;
   }
 
-  // The contact search as one process makes it, on the whole gathered on every process, and
-  // the parts taken again from it
+  // The contact search as one process makes it, on the whole gathered on process 0, and the
+  // parts taken again from it
   void search() {
-    gather_whole(true);
-    search_contacts(whole_);
+    gather_whole();
+    if (rank_ == 0) search_contacts(whole_);
     take_part();
   }
 
@@ -298,11 +415,11 @@ class DistributedStepper final : public Stepper {
     std::vector<OrderedTerm> mine;
     for (std::size_t k = 0; k < s.halo_begin; ++k) {
       const long id = part_.element[k];
-      if (layer_[id] >= 0) mine.push_back({4 * id + layer_[id], s.el.u[k].z()});
+      if (layer_[k] >= 0) mine.push_back({4 * id + layer_[k], s.el.u[k].z()});
       if (s.wall_contacts[1].f[k].z() != 0.0) mine.push_back({4 * id + force_top, s.wall_contacts[1].f[k].z()});
       if (s.wall_contacts[0].f[k].z() != 0.0) mine.push_back({4 * id + force_bottom, s.wall_contacts[0].f[k].z()});
     }
-    std::vector<OrderedTerm> all = gathered(mine, comm_, false);
+    std::vector<OrderedTerm> all = gathered(mine, comm_);
     std::sort(all.begin(), all.end(), [](const OrderedTerm& a, const OrderedTerm& b) { return a.key < b.key; });
     double zt = 0.0, zb = 0.0, top = 0.0, bottom = 0.0;
     for (const OrderedTerm& t : all) switch (t.key % 4) {
@@ -311,15 +428,17 @@ class DistributedStepper final : public Stepper {
         case force_top: top -= t.value; break;
         default: bottom += t.value;
       }
-    const Strains e = strains(whole_.ref, s.walls, zt, zb);
+    const Strains e = strains(ref_, s.walls, zt, zb);
     return {e.wall_gap, e.end_layers, top, bottom};
   }
 
-  Simulation whole_;  // the state at the last search, on every process; gathered into on demand
+  CaseConfig cfg_;
+  Simulation whole_;  // on process 0: the state at the last search, gathered into on demand
+  Reference ref_;     // end layers sorted
   Decomposition d_;
   MPI_Comm comm_;
-  int rank_ = 0;
-  std::vector<int> layer_;  // per global element: top_z, bottom_z, or -1
+  int rank_ = 0, size_ = 1;
+  std::vector<int> layer_;  // per own element: top_z, bottom_z, or -1
   LocalState part_;
   HaloExchange x_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own
@@ -341,27 +460,68 @@ class DistributedStepper final : public Stepper {
 
 }  // namespace
 
+// The whole made (and restored from the checkpoint) on process 0 alone; the driver's counters
+// and the reference geometry sent to the others. A checkpoint process 0 cannot use stops every
+// process alike.
 RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI_Comm comm) {
-  int size = 1;
+  int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
+  MPI_Comm_rank(comm, &rank);
   const Decomposition d = case_decomposition(cfg, size);
-  Simulation s = make_simulation(cfg);
+  Simulation s;
   DriverState dr;
-  dr.break_step.assign(s.pairs.bonds_initial, -1);
-  if (opt.resume) read_checkpoint(opt.out_dir + "/checkpoint.bin", s, dr);
-  DistributedStepper stepper(std::move(s), d, comm);
+  long counts[5] = {0, 0, 0, 0, 0};  // bonds, broken, first_break, next_snap, next_broken_snap
+  enum Restored { restored = 0, refused = 1, unreadable = 2 };
+  int restore = restored;
+  std::exception_ptr why;
+  if (rank == 0) {
+    s = make_simulation(cfg);
+    dr.break_step.assign(s.pairs.bonds_initial, -1);
+    if (opt.resume) try {
+        read_checkpoint(opt.out_dir + "/checkpoint.bin", s, dr);
+      } catch (const CheckpointError&) {
+        why = std::current_exception(), restore = refused;
+      } catch (...) {
+        why = std::current_exception(), restore = unreadable;
+      }
+    counts[0] = static_cast<long>(s.pairs.bonds_initial);
+    counts[1] = dr.broken;
+    counts[2] = dr.first_break;
+    counts[3] = static_cast<long>(dr.next_snap);
+    counts[4] = static_cast<long>(dr.next_broken_snap);
+  }
+  MPI_Bcast(&restore, 1, MPI_INT, 0, comm);
+  if (why) std::rethrow_exception(why);
+  if (restore == refused) throw CheckpointError("the checkpoint was refused by process 0");
+  if (restore == unreadable) throw std::runtime_error("process 0 could not read the checkpoint");
+  MPI_Bcast(counts, 5, MPI_LONG, 0, comm);
+  if (rank != 0) {
+    dr.break_step.assign(counts[0], -1);  // (its length, the bonds, is what the others use)
+    dr.broken = counts[1];
+    dr.first_break = counts[2];
+    dr.next_snap = static_cast<std::uint64_t>(counts[3]);
+    dr.next_broken_snap = static_cast<std::uint64_t>(counts[4]);
+  }
+  Reference ref = s.ref;
+  share_reference(ref, comm);
+  DistributedStepper stepper(cfg, std::move(s), std::move(ref), d, comm);
   return drive_run(cfg, opt, stepper, dr);
 }
 
 std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
                                           long& pairs_evaluated) {
   omp_set_num_threads(std::max(1, threads));
-  int size = 1;
+  int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
+  MPI_Comm_rank(comm, &rank);
   const Decomposition d = case_decomposition(cfg, size);
-  Simulation s = make_simulation(cfg);
+  Simulation s;
+  if (rank == 0) s = make_simulation(cfg);
   pairs_evaluated = static_cast<long>(s.schedule.eval_pair.size());
-  DistributedStepper stepper(std::move(s), d, comm);
+  MPI_Bcast(&pairs_evaluated, 1, MPI_LONG, 0, comm);
+  Reference ref = s.ref;
+  share_reference(ref, comm);
+  DistributedStepper stepper(cfg, std::move(s), std::move(ref), d, comm);
   ProcessTiming t;
   const Simulation& part = stepper.part().sim;
   t.elements = static_cast<long>(part.halo_begin);
@@ -378,7 +538,7 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   t.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
-  return gathered(std::vector<ProcessTiming>{t}, comm, false);
+  return gathered(std::vector<ProcessTiming>{t}, comm);
 }
 
 }  // namespace rockdem

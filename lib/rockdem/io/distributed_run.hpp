@@ -6,11 +6,12 @@
 // exact sums, and the forces and strains are summed in element order on process 0 (MODEL.md,
 // "Processes").
 //
-// At a contact search every process gathers the whole state, searches it as one process does,
-// and takes its part again: elements change process as they move, and the pairs keep their
-// history. Rows of stress_strain.csv reduce sums over the processes; snapshots and checkpoints
-// gather the whole onto process 0. A checkpoint is the one-process run's, so a run checkpointed
-// on N processes resumes on any number.
+// Process 0 holds the whole state as well (made or restored there alone). At a contact search
+// it gathers the whole, searches it as one process does, and sends each process its part
+// again: elements change process as they move, and the pairs keep their history. Rows of
+// stress_strain.csv reduce sums over the processes; snapshots and checkpoints gather the whole
+// onto process 0. A checkpoint is the one-process run's, so a run checkpointed on N processes
+// resumes on any number.
 #pragma once
 #include <mpi.h>
 
