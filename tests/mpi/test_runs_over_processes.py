@@ -3,7 +3,7 @@
 run's, through fracture and past it, for cases A and B, any process count and thread count; a
 run checkpointed on N processes resumes on M and ends the same; a block the processes cannot
 share, a non-finite value and a reading that creates energy stop every process alike, with one
-message.
+message; a process that dies leaves the last checkpoint usable.
 
 Usage: test_runs_over_processes.py ROCKDEM CASE_A_TOML WORKDIR MPIEXEC
 """
@@ -11,8 +11,10 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 import unittest
 from pathlib import Path
 
@@ -23,14 +25,31 @@ from runkit import WORK, ROCKDEM, run, same_outputs, small_case  # noqa: E402
 WORK.mkdir(parents=True, exist_ok=True)
 
 
-def mpirun(n, *args, threads=1):
-    """rockdem on n processes, each with `threads` threads (Open MPI: as root, more processes than
-    cores, waiting processes yield, shared memory through a buffer)."""
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+# Open MPI: as root, more processes than cores, waiting processes yield, shared memory through
+# a buffer
+MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1", OMPI_MCA_mpi_yield_when_idle="1",
                OMPI_MCA_btl_vader_single_copy_mechanism="none", OMP_WAIT_POLICY="passive")
-    return subprocess.run([MPIEXEC, "-np", str(n), ROCKDEM, *map(str, args), "--threads", str(threads)],
-                          capture_output=True, text=True, env=env, timeout=600)
+
+
+def mpirun_command(n, *args, threads=1):
+    return [MPIEXEC, "-np", str(n), ROCKDEM, *map(str, args), "--threads", str(threads)]
+
+
+def mpirun(n, *args, threads=1):
+    """rockdem on n processes, each with `threads` threads"""
+    return subprocess.run(mpirun_command(n, *args, threads=threads), capture_output=True, text=True,
+                          env=MPI_ENV, timeout=600)
+
+
+def process_of_rank(launcher, rank):
+    """The pid of the process of `rank` that the launcher started (Open MPI on one machine starts
+    them as its children)."""
+    for child in subprocess.run(["pgrep", "-P", str(launcher)], capture_output=True, text=True).stdout.split():
+        env = Path(f"/proc/{child}/environ").read_bytes().split(b"\0")
+        if f"OMPI_COMM_WORLD_RANK={rank}".encode() in env:
+            return int(child)
+    return None
 
 
 def breaks_in(folder):
@@ -83,6 +102,31 @@ class SameBytes(unittest.TestCase):
                 r = mpirun(then, "run", "--resume", out, "--quiet")
                 self.assertEqual(r.returncode, 0, r.stderr)
                 self.assertIsNone(same_outputs(self.serial[name], out))
+
+
+    def test_a_process_that_dies_leaves_the_checkpoint_usable(self):
+        """Process 1 of 3 killed (SIGKILL) after the first checkpoint: the launcher stops the
+        others, and the run resumes on 2 processes from its last checkpoint to the one-process
+        run's bytes."""
+        case = small_case(WORK / "mpi_a_dies.toml", final_strain="0.003", checkpoint_every="2000")
+        serial, out = WORK / "mpi_a_dies_serial", WORK / "mpi_a_dies"
+        for folder in (serial, out):
+            shutil.rmtree(folder, ignore_errors=True)
+        r = run("run", case, "--out", serial, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        launcher = subprocess.Popen(mpirun_command(3, "run", case, "--out", out, "--quiet"),
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=MPI_ENV)
+        deadline = time.monotonic() + 300
+        while not (out / "checkpoint.bin").exists() and launcher.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.005)
+        victim = process_of_rank(launcher.pid, 1)
+        self.assertIsNotNone(victim, "process 1 not found, or the run ended before a checkpoint")
+        os.kill(victim, signal.SIGKILL)
+        self.assertNotEqual(launcher.wait(timeout=300), 0)
+        self.assertFalse((out / "summary.json").exists())  # it did not finish
+        r = mpirun(2, "run", "--resume", out, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIsNone(same_outputs(serial, out))
 
 
 class Bench(unittest.TestCase):
