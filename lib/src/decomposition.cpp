@@ -120,13 +120,11 @@ Decomposition decompose(int processes, const Vec3& lo, const Vec3& hi, double ha
   return d;
 }
 
-LocalElements local_elements(const Decomposition& d, int rank, const Array<Vec3>& u) {
-  LocalElements out;
+std::vector<LocalElements> local_elements(const Decomposition& d, const Array<Vec3>& u) {
+  std::vector<LocalElements> out(d.processes());
   for (std::size_t e = 0; e < u.size(); ++e) {
-    if (d.owner(u[e]) == rank)
-      out.owned.push_back(static_cast<int>(e));
-    else if (d.near(rank, u[e]))
-      out.halo.push_back(static_cast<int>(e));
+    out[d.owner(u[e])].owned.push_back(static_cast<int>(e));
+    for (int r : d.needed_by(u[e])) out[r].halo.push_back(static_cast<int>(e));
   }
   return out;
 }

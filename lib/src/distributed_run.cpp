@@ -300,13 +300,15 @@ class DistributedStepper final : public Stepper {
   // in the end layers; the halo's messages
   void take_part() {
     if (rank_ == 0) {
+      const std::vector<PartLists> lists = part_lists(whole_, d_);
       for (int r = 1; r < size_; ++r) {
-        LocalState theirs = local_state(whole_, d_, r);
+        LocalState theirs = local_state(whole_, lists[r]);
         Packer p;
         part_fields(p, theirs);
         send_bytes(p.bytes, r, comm_);
       }
-      part_ = local_state(whole_, d_, 0);
+      part_ = local_state(whole_, lists[0]);
+      rebuild_pair_lists(part_.sim);
     } else {
       const std::vector<char> bytes = received_bytes(comm_);
       Unpacker u{bytes};

@@ -36,49 +36,67 @@ void copy_pair(Pairs& to, std::size_t k, const Pairs& from, std::size_t p) {
 
 }  // namespace
 
-LocalState local_state(const Simulation& g, const Decomposition& d, int rank) {
+std::vector<PartLists> part_lists(const Simulation& g, const Decomposition& d) {
   const std::size_t n = g.el.size(), np = g.pairs.size();
+  const int processes = d.processes();
+  std::vector<LocalElements> held = local_elements(d, g.el.u);
   std::vector<int> owner(n), place(n);  // each element's process and its index there
-  std::vector<int> owned_by(d.processes(), 0);
-  for (std::size_t e = 0; e < n; ++e) {
-    owner[e] = d.owner(g.el.u[e]);
-    place[e] = owned_by[owner[e]]++;
-  }
-  LocalElements held = local_elements(d, rank, g.el.u);
+  for (int r = 0; r < processes; ++r)
+    for (std::size_t k = 0; k < held[r].owned.size(); ++k) {
+      owner[held[r].owned[k]] = r;
+      place[held[r].owned[k]] = static_cast<int>(k);
+    }
+  const auto in = [](const std::vector<int>& sorted, int e) { return std::binary_search(sorted.begin(), sorted.end(), e); };
   std::vector<char> evaluated(np, 0);
   for (int p : g.schedule.eval_pair) evaluated[p] = 1;
   // The halo: the elements within its width of the brick, and the other element of any pair
   // of an own element that is evaluated although it reaches farther (a bond stretched that far
   // but intact, a contact whose force is stored: elements thrown by an unstable time step)
-  std::vector<char> in_halo(n, 0);
-  for (int e : held.halo) in_halo[e] = 1;
+  std::vector<std::vector<int>> far(processes);
   for (std::size_t p = 0; p < np; ++p)
     if (evaluated[p])
       for (auto [a, b] : {std::pair{g.pairs.i[p], g.pairs.j[p]}, {g.pairs.j[p], g.pairs.i[p]}})
-        if (owner[a] == rank && owner[b] != rank && !in_halo[b]) {
-          in_halo[b] = 1;
-          held.halo.push_back(b);
-        }
-  std::sort(held.halo.begin(), held.halo.end());  // ascending global number
-  LocalState L;
-  L.element = held.owned;
-  L.element.insert(L.element.end(), held.halo.begin(), held.halo.end());
-  std::vector<int> local(n, -1);
-  for (std::size_t k = 0; k < L.element.size(); ++k) local[L.element[k]] = static_cast<int>(k);
-  for (int e : held.halo) L.halo_from.emplace_back(owner[e], place[e]);
-
-  std::vector<int> local_pair(np, -1);
-  std::size_t bonds = 0;
-  for (std::size_t p = 0; p < np; ++p) {
-    const int i = g.pairs.i[p], j = g.pairs.j[p];
-    if (owner[i] != rank && owner[j] != rank) continue;
-    // an idle pair (apart by more than the reach, no force stored) beyond the halo: its law
-    // gives zeros until the next search, and the global state keeps it
-    if (local[i] < 0 || local[j] < 0) continue;
-    local_pair[p] = static_cast<int>(L.pair.size());
-    L.pair.push_back(static_cast<int>(p));
-    bonds += p < g.pairs.bonds_initial;
+        if (owner[b] != owner[a] && !in(held[owner[a]].halo, b)) far[owner[a]].push_back(b);
+  std::vector<PartLists> out(processes);
+  for (int r = 0; r < processes; ++r) {
+    std::vector<int>& halo = held[r].halo;
+    halo.insert(halo.end(), far[r].begin(), far[r].end());
+    std::sort(halo.begin(), halo.end());
+    halo.erase(std::unique(halo.begin(), halo.end()), halo.end());
+    out[r].element = held[r].owned;
+    out[r].element.insert(out[r].element.end(), halo.begin(), halo.end());
+    out[r].owned = held[r].owned.size();
+    for (int e : halo) out[r].halo_from.emplace_back(owner[e], place[e]);
   }
+  // a pair is held by the owners of its elements that hold its other element too (an idle pair
+  // whose other element is beyond the halo is not: its law gives zeros until the next search,
+  // and the global state keeps it)
+  const auto holders = [&](int p, auto&& add) {
+    const int i = g.pairs.i[p], j = g.pairs.j[p];
+    if (owner[j] == owner[i] || in(held[owner[i]].halo, j)) add(owner[i]);
+    if (owner[j] != owner[i] && in(held[owner[j]].halo, i)) add(owner[j]);
+  };
+  for (std::size_t p = 0; p < np; ++p)
+    holders(static_cast<int>(p), [&](int r) { out[r].pair.push_back(static_cast<int>(p)); });
+  for (int p : g.schedule.eval_pair) holders(p, [&](int r) { out[r].evaluated.push_back(p); });
+  return out;
+}
+
+LocalState local_state(const Simulation& g, const PartLists& lists) {
+  LocalState L;
+  L.element = lists.element;
+  L.pair = lists.pair;
+  L.halo_from = lists.halo_from;
+  // held index of an element (own and halo each ascending), of a pair (ascending)
+  const auto own_end = L.element.begin() + static_cast<long>(lists.owned);
+  const auto local = [&](int e) {
+    auto at = std::lower_bound(L.element.begin(), own_end, e);
+    if (at == own_end || *at != e) at = std::lower_bound(own_end, L.element.end(), e);
+    return static_cast<int>(at - L.element.begin());
+  };
+  const auto local_pair = [&](int p) {
+    return static_cast<int>(std::lower_bound(L.pair.begin(), L.pair.end(), p) - L.pair.begin());
+  };
 
   Simulation& s = L.sim;
   s.cfg = g.cfg;
@@ -91,21 +109,20 @@ LocalState local_state(const Simulation& g, const Decomposition& d, int rank) {
     s.schedule.u_at_search[k] = g.schedule.u_at_search[L.element[k]];
   }
   s.pairs.resize(L.pair.size());
-  s.pairs.bonds_initial = bonds;
+  s.pairs.bonds_initial = static_cast<std::size_t>(
+      std::lower_bound(L.pair.begin(), L.pair.end(), static_cast<int>(g.pairs.bonds_initial)) - L.pair.begin());
   for (std::size_t k = 0; k < L.pair.size(); ++k) {
     const int p = L.pair[k];
-    s.pairs.i[k] = local[g.pairs.i[p]];  // the global orientation kept: i the lower global number
-    s.pairs.j[k] = local[g.pairs.j[p]];
+    s.pairs.i[k] = local(g.pairs.i[p]);  // the global orientation kept: i the lower global number
+    s.pairs.j[k] = local(g.pairs.j[p]);
     copy_pair(s.pairs, k, g.pairs, p);
   }
   s.walls = g.walls;
   s.step = g.step;
-  s.halo_begin = held.owned.size();
+  s.halo_begin = lists.owned;
   s.schedule.skin = g.schedule.skin;
   s.schedule.searches = g.schedule.searches;
-  for (int p : g.schedule.eval_pair)
-    if (local_pair[p] >= 0) s.schedule.eval_pair.push_back(local_pair[p]);
-  rebuild_pair_lists(s);
+  for (int p : lists.evaluated) s.schedule.eval_pair.push_back(local_pair(p));
   return L;
 }
 

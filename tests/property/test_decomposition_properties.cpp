@@ -89,8 +89,14 @@ TEST_CASE("a decomposition holds every pair of an owned element and refuses grid
     for (int k = 0; k < flown && !u.empty(); ++k)
       u[*rc::gen::inRange<std::size_t>(0, u.size())] += *vec(3.0 * (span.norm() + site));
 
-    std::vector<LocalElements> local;
-    for (int r = 0; r < processes; ++r) local.push_back(local_elements(d, r, u));
+    const std::vector<LocalElements> local = local_elements(d, u);
+    // each halo the elements of other processes near the brick, by brute force
+    for (int r = 0; r < processes; ++r) {
+      std::vector<int> near;
+      for (std::size_t e = 0; e < u.size(); ++e)
+        if (d.owner(u[e]) != r && d.near(r, u[e])) near.push_back(static_cast<int>(e));
+      RC_ASSERT(local[r].halo == near);
+    }
     // every element owned by exactly one process
     std::vector<int> owners(u.size(), 0);
     for (const auto& l : local)

@@ -19,7 +19,11 @@ namespace {
 
 std::vector<LocalState> parts_of(const Simulation& g, const Decomposition& d) {
   std::vector<LocalState> parts;
-  for (int r = 0; r < d.processes(); ++r) parts.push_back(local_state(g, d, r));
+  const std::vector<PartLists> lists = part_lists(g, d);
+  for (int r = 0; r < d.processes(); ++r) {
+    parts.push_back(local_state(g, lists[r]));
+    rebuild_pair_lists(parts.back().sim);
+  }
   return parts;
 }
 

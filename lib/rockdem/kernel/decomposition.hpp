@@ -56,12 +56,12 @@ struct Decomposition {
 Decomposition decompose(int processes, const Vec3& lo, const Vec3& hi, double halo,
                         std::array<int, 3> dims = {0, 0, 0});
 
-// The elements a process holds: its own and its halo's (the elements of other processes near
-// its brick), each list ascending.
+// The elements each process holds: its own and its halo's (the elements of other processes near
+// its brick), each list ascending; one pass over u (owner() and needed_by() of each element).
 struct LocalElements {
   std::vector<int> owned, halo;
 };
-LocalElements local_elements(const Decomposition& d, int rank, const Array<Vec3>& u);
+std::vector<LocalElements> local_elements(const Decomposition& d, const Array<Vec3>& u);
 
 // Throws DecompositionError naming the first process that owns no element of `u` (at t = 0:
 // a grid with an idle process does not divide the sample sensibly).

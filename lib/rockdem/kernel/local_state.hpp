@@ -29,9 +29,19 @@ struct LocalState {
   std::vector<std::pair<int, int>> halo_from;
 };
 
-// Process `rank`'s part of `global`, taken at a contact search (its pairs to evaluate those of
-// global.schedule, in their order), with the owners of its halo.
-LocalState local_state(const Simulation& global, const Decomposition& d, int rank);
+// What each process holds of `global`, found in one pass over it: its elements (own ascending,
+// then halo ascending), its pairs (ascending), those of them evaluated (in global.schedule's
+// order), and its halo's owners; global numbers.
+struct PartLists {
+  std::vector<int> element, pair, evaluated;
+  std::size_t owned = 0;
+  std::vector<std::pair<int, int>> halo_from;
+};
+std::vector<PartLists> part_lists(const Simulation& global, const Decomposition& d);
+
+// A process's part of `global` (its lists from part_lists()), taken at a contact search; the
+// lists the step works from are made by rebuild_pair_lists(part.sim) where it is stepped.
+LocalState local_state(const Simulation& global, const PartLists& lists);
 
 // Each held process's halo from the owners' elements (the processes of one run, in one place).
 void refresh_halos(std::vector<LocalState>& parts);
