@@ -241,6 +241,11 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
               "a pair across a cut once), %.1f us per step\n",
               wall, 1e9 * wall / (static_cast<double>(steps) * static_cast<double>(pairs)), pairs,
               1e6 * wall / static_cast<double>(steps));
+  double waited = 0.0;
+  for (int q = 1; q < size; ++q) waited = std::max(waited, t[q].one_search);
+  std::printf("one contact search: %.3f s on process 0 (the whole gathered, searched, each part made and "
+              "sent), %.3f s at most on the others (waiting, their part received and its lists made)\n",
+              t[0].one_search, waited);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 #endif

@@ -227,6 +227,14 @@ class DistributedStepper final : public Stepper {
   void time_into(ProcessTiming* t) { timing_ = t; }
   const LocalState& part() const { return part_; }
 
+  // The contact search as one process makes it, on the whole gathered on process 0, and the
+  // parts taken again from it (when a step finds it due; collective)
+  void search() {
+    gather_whole();
+    if (rank_ == 0) search_contacts(whole_);
+    take_part();
+  }
+
   CurveRow row() override {
     const Simulation& s = part_.sim;
     StateSums state = state_sums(s);
@@ -388,14 +396,6 @@ class DistributedStepper final : public Stepper {
     whole_.step = s.step;
   }
 
-  // The contact search as one process makes it, on the whole gathered on process 0, and the
-  // parts taken again from it
-  void search() {
-    gather_whole();
-    if (rank_ == 0) search_contacts(whole_);
-    take_part();
-  }
-
   // the element of least global number with a non-finite value, and which value
   NonFinite first_non_finite() {
     static const char* const quantities[] = {"force", "moment", "position"};
@@ -537,6 +537,9 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   stepper.time_into(nullptr);
   MPI_Barrier(comm);
   t.wall = MPI_Wtime() - start;
+  const double search_start = MPI_Wtime();
+  stepper.search();
+  t.one_search = MPI_Wtime() - search_start;
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   t.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux

@@ -106,7 +106,7 @@ def extract(folder, label, k):
     keys = ("name", "status", "message", "version", "elements", "bonds_initial", "steps", "time_step_s",
             "stable_time_step_bound_s", "youngs_modulus_pa", "peak_stress_pa", "strain_at_peak",
             "strain_at_drop", "first_break_strain", "bonds_broken_final", "max_rotation_deg", "wall_seconds",
-            "threads", "kernel", "seed", "weak_fraction", "area_envelope_m2", "gap0_m", "options")
+            "threads", "kernel", "seed", "weak_fraction", "area_envelope_m2", "gap0_m", "contact_searches", "options")
     return {
         "label": label, "k": k, "h_over_r0": 1.0 / k, "radius_m": run.radius(),
         "case_digest": case_digest((Path(folder) / "case.toml").read_text()),

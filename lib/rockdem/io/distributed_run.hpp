@@ -33,9 +33,10 @@ struct ProcessTiming {
   long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
   double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s
   double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage)
+  double one_search = 0.0;   // s, one contact search after the steps, timed from its start
 };
-// The case's first `steps` steps after one untimed step, on `threads` threads per process
-// (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
+// The case's first `steps` steps after one untimed step, on `threads` threads per process,
+// then one contact search (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
 // pairs evaluated over all processes (a pair across a cut once). Throws DecompositionError, on
 // every process, as run_case_distributed() does.
 std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
