@@ -2,7 +2,9 @@
 """reports/scaling.md: what a step of case A at r0/4 .. r0/8 would cost on 8 .. 1024 processes,
 from the decomposition (`rockdem decompose`: elements, halo, pairs and neighbours per process)
 and measured costs (reports/scaling/: `rockdem bench`'s ns per bond-step by sample size, the
-halo_exchange benchmark's per-element and per-message costs, and the CPU they came from).
+halo_exchange benchmark's per-element and per-message costs, one contact search over processes,
+and the CPU they came from), with the steps between contact searches of the convergence runs
+(reports/convergence/).
 
     /usr/bin/python3 reports/make_scaling.py [--rockdem build/lib/rockdem] [--decompose]
 
@@ -12,6 +14,7 @@ file is read. The measured inputs, made on an otherwise idle machine:
 
     build/lib/rockdem bench cases/case_a.toml --scale-threads 1 --rounds 3 > reports/scaling/bench.txt
     mpirun -np 2 build/cases/halo_exchange --rounds 5 > reports/scaling/halo_exchange.txt
+    mpirun -np 4 build/lib/rockdem bench runs/convergence/h4/case_a.case.toml --steps 5 > reports/scaling/search.txt
 """
 import argparse
 import json
@@ -99,6 +102,39 @@ def halo_costs(text):
             "pack_s": float(big[1]) * 1e-9, "unpack_s": float(big[3]) * 1e-9}
 
 
+def search_cost(text):
+    """(elements, seconds, bytes) of one contact search over processes, from `mpirun rockdem
+    bench`'s output: the whole's elements (the table's own elements summed), process 0's time
+    and the bytes through process 0."""
+    m = re.search(r"^one contact search: ([\d.]+) s on process 0.*; ([\d.]+) MB through process 0$", text, flags=re.M)
+    rows = re.findall(r"^\d+\s+(\d+)\s+\d+\s+\d+\s+[\d.]+", text, flags=re.M)
+    if not m or not rows:
+        sys.exit("make_scaling.py: reports/scaling/search.txt is not the output of rockdem bench under mpirun")
+    return sum(int(e) for e in rows), float(m.group(1)), float(m.group(2)) * 1e6
+
+
+def steps_per_search(runs):
+    """(h as r0/k, steps between contact searches) of the case A runs of the convergence family
+    that record their searches, by size."""
+    out = []
+    for d in runs:
+        s = d["summary"]
+        if d["case"] == "case_a" and s.get("contact_searches"):
+            out.append((d["k"], s["steps"] / s["contact_searches"]))
+    return sorted(out)
+
+
+def search_time(elements, search, net):
+    """Seconds of one contact search over processes: process 0's work, measured on one node, in
+    proportion to the elements (every part of it is linear in them), and on the network the
+    whole's bytes through process 0's link at the assumed bandwidth."""
+    measured_elements, seconds, moved = search
+    t = seconds * elements / measured_elements
+    if net is not None:
+        t += moved * elements / measured_elements / net["bandwidth_Bps"]
+    return t
+
+
 def step_time(d, rates, halo, net):
     """Seconds per step: the slowest process's pairs and halo, then one reduction (the search
     test and the sums) of log2 P message latencies."""
@@ -127,7 +163,7 @@ def main():
         tmp = cache.with_suffix(".tmp")
         tmp.write_text(json.dumps(dec, separators=(",", ":")) + "\n")
         tmp.replace(cache)
-    for f in (cache, DATA / "bench.txt", DATA / "halo_exchange.txt"):
+    for f in (cache, DATA / "bench.txt", DATA / "halo_exchange.txt", DATA / "search.txt"):
         if not f.exists():
             sys.exit(f"make_scaling.py: {f} is missing; see --help for how it is made")
     dec = json.loads(cache.read_text())
@@ -136,6 +172,11 @@ def main():
     rates = bench_rates(bench_text)
     per_element = bytes_per_element(bench_text)
     halo = halo_costs(halo_text)
+    search = search_cost((DATA / "search.txt").read_text())
+    intervals = steps_per_search(json.loads(f.read_text()) for f in sorted((ROOT / "reports" / "convergence").glob("*.json")))
+    if not intervals:
+        sys.exit("make_scaling.py: no case A run of reports/convergence/ records its contact searches")
+    interval_at = lambda k: next((n for kk, n in reversed(intervals) if kk <= k), intervals[0][1])
     cpu = re.search(r"^cpu: (.*)$", bench_text, flags=re.M)
     kernel = re.search(r"^step kernel ([^,\s]+)", bench_text, flags=re.M)
 
@@ -165,7 +206,17 @@ def main():
           f" {NETWORK['bandwidth_Bps'] / 1e9:.1f} GB/s per process (InfiniBand HDR, one process per port;"
           " processes sharing a port get a share of it).",
           f"- Memory: {per_element:.0f} bytes per element held (the largest sample's peak resident size over its"
-          " elements: state, pairs, the step's scratch), times the process's owned and halo elements.",
+          " elements: state, pairs, the step's scratch), times the process's owned and halo elements. Process 0"
+          " holds the whole sample as well, and at a search the whole gathered and one part being sent.",
+          f"- Contact search, measured (`rockdem bench` on {search[0]:,} elements over 4 processes on this machine):"
+          f" {search[1]:.3f} s, {search[2] / search[0]:.0f} bytes per element through process 0. Process 0"
+          " gathers the whole, searches it, and makes and sends each part (lib/MODEL.md, \"Processes\"), while the"
+          " others wait: a serial term. Scaled in proportion to the elements, plus on the network those bytes"
+          " through process 0's link. It falls due every "
+          + ", ".join(f"{n:.0f} steps at r0/{k}" for k, n in intervals)
+          + f" (case A of the convergence family); beyond r0/{intervals[-1][0]} the last is taken. A step's"
+          " share is the search's time over the steps between searches. The one-process run's own search"
+          " is left out of its step time, so the efficiencies with the search are lower bounds.",
           "- A step: every process evaluates its pairs (a pair across a cut on both sides) and"
           " integrates its elements, exchanges its halo with its neighbours (one message each way per"
           " neighbour), and takes part in one reduction (log2 P latencies). The step's time is the"
@@ -182,9 +233,13 @@ def main():
         n, bonds = runs[0]["elements"], runs[0]["bonds"]
         serial = bonds * rate_at(rates, n) * 1e-9
         L += [f"## r0/{k}: {n:,} elements, {bonds:,} bonds; one process {serial * 1e3:.1f} ms per step", "",
+              f"Process 0 holds the whole as well: {n * per_element / 2 ** 20:.0f} MB more than its part.", "",
               "| processes | grid | owned (max) | halo (max) | pairs (max) | neighbours (max) | halo bytes/step (max) |"
-              " memory MB (max) | compute ms | halo ms, node | halo ms, network | efficiency, node | efficiency, network |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              " memory MB (max) | compute ms | halo ms, node | halo ms, network | efficiency, node | efficiency, network |"
+              " search ms per step, network | efficiency, network, with the search |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        search_share = search_time(n, search, NETWORK) / interval_at(k)
+        stop_search = None
         stop = None
         for d in runs:
             p = d["processes"]
@@ -194,22 +249,35 @@ def main():
             eff_node, eff_net = serial / (p * t_node), serial / (p * t_net)
             if stop is None and eff_net < EFFICIENCY_FLOOR:
                 stop = p
+            eff_search = serial / (p * (t_net + search_share))
+            if stop_search is None and eff_search < EFFICIENCY_FLOOR:
+                stop_search = p
             g = "x".join(map(str, d["grid"]))
             memory = max(q[0] + q[1] for q in d["process"]) * per_element / 2 ** 20
             L.append(f"| {p} | {g} | {owned:,} | {halo_n:,} | {pairs:,} | {msgs} | {48 * halo_n:,} | {memory:.0f} | {compute * 1e3:.2f} |"
-                     f" {(t_node - compute) * 1e3:.3f} | {(t_net - compute) * 1e3:.3f} | {eff_node:.0%} | {eff_net:.0%} |")
-        stops.append((k, n, stop))
+                     f" {(t_node - compute) * 1e3:.3f} | {(t_net - compute) * 1e3:.3f} | {eff_node:.0%} | {eff_net:.0%} |"
+                     f" {search_share * 1e3:.2f} | {eff_search:.0%} |")
+        stops.append((k, n, stop, stop_search))
         L.append("")
     L += ["## Where strong scaling stops", ""]
-    for k, n, stop in stops:
+    for k, n, stop, stop_search in stops:
         where = f"at {stop} processes" if stop else f"beyond {PROCESSES[-1]} processes"
-        L.append(f"- r0/{k} ({n:,} elements): below {EFFICIENCY_FLOOR:.0%} on the assumed network {where}.")
+        with_search = (f"at {stop_search} processes" if stop_search and stop_search > PROCESSES[0]
+                       else f"at {PROCESSES[0]} processes or fewer" if stop_search else f"beyond {PROCESSES[-1]} processes")
+        L.append(f"- r0/{k} ({n:,} elements): below {EFFICIENCY_FLOOR:.0%} on the assumed network {where} for the"
+                 f" step alone, {with_search} with the contact search.")
     L += ["",
           "Memory per process is the bytes per element times its owned and halo elements: it falls as N/P,"
           " while the halo's share of it grows as P^(1/3) for a sample of N elements (a brick's surface over"
           " its volume), so it stops falling in proportion once the halo is as large as the brick.",
           "",
-          "Why: a process's compute falls as 1/P while its halo falls only as the surface of its brick,"
+          "The contact search is what stops it first: process 0 does it for the whole sample while the others"
+          " wait, so its share of a step does not fall with P at all (Amdahl's serial term), and it moves"
+          " the whole sample through one process's link. A search made by each process on its own brick and"
+          " halo, with the elements that cross a cut sent to their new owner, would divide it as the step is"
+          " divided; rockdem does not do that yet.",
+          "",
+          "Why the step alone stops: a process's compute falls as 1/P while its halo falls only as the surface of its brick,"
           " (1/P)^(2/3), and its messages and the reduction's latencies do not fall at all. The halo is"
           " the evaluation reach, 2.23 r0, about 1.6 lattice sites, deep on every face: when a brick is"
           " a few sites across its halo holds more elements than it owns, the pairs across its faces"

@@ -244,8 +244,9 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
   double waited = 0.0;
   for (int q = 1; q < size; ++q) waited = std::max(waited, t[q].one_search);
   std::printf("one contact search: %.3f s on process 0 (the whole gathered, searched, each part made and "
-              "sent), %.3f s at most on the others (waiting, their part received and its lists made)\n",
-              t[0].one_search, waited);
+              "sent), %.3f s at most on the others (waiting, their part received and its lists made); "
+              "%.1f MB through process 0\n",
+              t[0].one_search, waited, t[0].search_bytes / 1e6);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 #endif

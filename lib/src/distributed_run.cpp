@@ -230,10 +230,13 @@ class DistributedStepper final : public Stepper {
   // The contact search as one process makes it, on the whole gathered on process 0, and the
   // parts taken again from it (when a step finds it due; collective)
   void search() {
+    moved_ = 0;
     gather_whole();
     if (rank_ == 0) search_contacts(whole_);
     take_part();
   }
+  // bytes the last search brought to this process or sent from it (the whole gathered, the parts)
+  std::uint64_t search_bytes() const { return moved_; }
 
   CurveRow row() override {
     const Simulation& s = part_.sim;
@@ -314,11 +317,13 @@ class DistributedStepper final : public Stepper {
         Packer p;
         part_fields(p, theirs);
         send_bytes(p.bytes, r, comm_);
+        moved_ += p.bytes.size();
       }
       part_ = local_state(whole_, lists[0]);
       rebuild_pair_lists(part_.sim);
     } else {
       const std::vector<char> bytes = received_bytes(comm_);
+      moved_ += bytes.size();
       Unpacker u{bytes};
       part_ = LocalState{};
       part_fields(u, part_);
@@ -362,6 +367,7 @@ class DistributedStepper final : public Stepper {
     const std::vector<ElementRecord> all_e = gathered(els, comm_);
     const std::vector<PairRecord> all_p = gathered(prs, comm_);
     if (rank_ != 0) return;
+    moved_ += all_e.size() * sizeof(ElementRecord) + all_p.size() * sizeof(PairRecord);
     Elements& E = whole_.el;
     for (const ElementRecord& r : all_e) {
       const int e = r.id;
@@ -444,6 +450,7 @@ class DistributedStepper final : public Stepper {
   LocalState part_;
   HaloExchange x_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own
+  std::uint64_t moved_ = 0;       // bytes moved by the parts of a search, counted from its start
   ProcessTiming* timing_ = nullptr;
 
   // Seconds since the last lap added to a part of `t` (when timing)
@@ -540,6 +547,7 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   const double search_start = MPI_Wtime();
   stepper.search();
   t.one_search = MPI_Wtime() - search_start;
+  t.search_bytes = static_cast<double>(stepper.search_bytes());
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   t.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux

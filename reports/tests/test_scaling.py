@@ -48,5 +48,32 @@ class Model(unittest.TestCase):
         self.assertAlmostEqual(ms.bytes_per_element(bench), 100 * 2 ** 20 / 36038, delta=1e-9)
 
 
+class Search(unittest.TestCase):
+    TEXT = ("rockdem bench: case_a, 5 steps (timed after one step) on 2 processes of 1 thread(s)\n"
+            "process   elements    halo     pairs  compute_s     wait_s exchange_s   search_s   ns/bond-step  peak_rss_mb\n"
+            "0             1000     100      6000      0.100      0.010      0.001      0.000          34.80        814.0\n"
+            "1             3000     100      6000      0.100      0.010      0.001      0.000          34.80        349.7\n"
+            "all: 0.1 s wall, 24.63 ns per bond-step (...), 33835.3 us per step\n"
+            "one contact search: 0.500 s on process 0 (the whole gathered, ...); 8.0 MB through process 0\n")
+
+    def test_the_benchmarks_search_is_read(self):
+        # the whole's elements are the own elements summed (halos not counted twice)
+        self.assertEqual(ms.search_cost(self.TEXT), (4000, 0.5, 8.0e6))
+
+    def test_a_search_scales_with_the_elements_and_moves_its_bytes_through_one_link(self):
+        search = (4000, 0.5, 8.0e6)
+        self.assertEqual(ms.search_time(8000, search, None), 1.0)  # twice the elements, twice the time
+        net = {"latency_s": 2e-6, "bandwidth_Bps": 4e9}
+        # 16 MB at 4 GB/s: 4 ms more (1e-15: rounding)
+        self.assertAlmostEqual(ms.search_time(8000, search, net), 1.004, delta=1e-15)
+
+    def test_the_steps_between_searches_are_case_a_runs_own(self):
+        runs = [{"case": "case_a", "k": 2, "summary": {"steps": 1000, "contact_searches": 4}},
+                {"case": "case_b", "k": 1, "summary": {"steps": 1000, "contact_searches": 1}},
+                {"case": "case_a", "k": 1, "summary": {"steps": 1000, "contact_searches": 2}},
+                {"case": "case_a", "k": 3, "summary": {"steps": 1000}}]  # not recorded: left out
+        self.assertEqual(ms.steps_per_search(runs), [(1, 500.0), (2, 250.0)])
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -34,6 +34,7 @@ struct ProcessTiming {
   double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s
   double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage)
   double one_search = 0.0;   // s, one contact search after the steps, timed from its start
+  double search_bytes = 0.0; // what it brought to the process or sent from it, bytes
 };
 // The case's first `steps` steps after one untimed step, on `threads` threads per process,
 // then one contact search (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
