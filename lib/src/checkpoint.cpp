@@ -2,6 +2,7 @@
 
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/io/digest.hpp"
+#include "rockdem/io/state_fields.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -72,33 +73,7 @@ struct Reader {
 
 template <class IO, class Sim, class Drv>
 void fields(IO& io, Sim& s, Drv& d) {
-  io.pod(s.step);
-  io.pod(s.schedule.searches);
-  io.pod(s.schedule.skin);
-  for (auto& w : s.walls) io.pod(w);
-  io.vec(s.el.u);
-  io.vec(s.el.u_prev);
-  io.vec(s.el.v);
-  io.vec(s.el.phi);
-  io.vec(s.el.phi_prev);
-  io.vec(s.el.omega);
-  io.vec(s.el.wall_work);
-  io.vec(s.el.viscous);
-  io.vec(s.el.friction);
-  io.vec(s.el.released);
-  io.vec(s.schedule.u_at_search);
-  for (auto& c : s.wall_contacts) {
-    io.vec(c.fs);
-    io.vec(c.fn);
-    io.vec(c.f);
-  }
-  io.vec(s.pairs.i);
-  io.vec(s.pairs.j);
-  io.vec(s.pairs.state);
-  io.vec(s.pairs.cohesion);
-  io.vec(s.pairs.fn);
-  io.vec(s.pairs.fs);
-  io.vec(s.schedule.eval_pair);
+  state_fields(io, s);
   io.vec(d.rows);
   io.vec(d.break_step);
   io.pod(d.first_break);

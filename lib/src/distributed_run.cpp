@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "rockdem/io/checkpoint.hpp"
+#include "rockdem/io/state_fields.hpp"
 #include "rockdem/io/stepper.hpp"
 #include "rockdem/kernel/halo_exchange.hpp"
 #include "rockdem/kernel/local_state.hpp"
@@ -114,29 +115,12 @@ struct Unpacker {
 template <class IO, class Part>
 void part_fields(IO& io, Part& part) {
   auto& s = part.sim;
-  io.pod(s.step);
+  state_fields(io, s);  // the checkpoint's, then what a part holds beyond them
   io.pod(s.halo_begin);
-  io.pod(s.schedule.skin);
-  io.pod(s.schedule.searches);
-  for (auto& w : s.walls) io.pod(w);
-  for (auto* a : {&s.el.u, &s.el.u_prev, &s.el.v, &s.el.phi, &s.el.phi_prev, &s.el.omega, &s.el.force, &s.el.moment,
-                  &s.schedule.u_at_search})
-    io.vec(*a);
-  for (auto* a : {&s.el.wall_work, &s.el.viscous, &s.el.friction, &s.el.released}) io.vec(*a);
-  for (auto& c : s.wall_contacts) {
-    io.vec(c.fs);
-    io.vec(c.fn);
-    io.vec(c.f);
-  }
+  io.vec(s.el.force);
+  io.vec(s.el.moment);
   io.pod(s.pairs.bonds_initial);
-  io.vec(s.pairs.i);
-  io.vec(s.pairs.j);
-  io.vec(s.pairs.state);
-  io.vec(s.pairs.cohesion);
-  io.vec(s.pairs.fn);
-  io.vec(s.pairs.fs);
   io.vec(s.pairs.force);
-  io.vec(s.schedule.eval_pair);
   io.vec(part.element);
   io.vec(part.pair);
   io.vec(part.halo_from);

@@ -1,0 +1,40 @@
+// state_fields.hpp: the arrays and values of a run's state in one order, for what writes or
+// reads them whole: the checkpoint (checkpoint.cpp) and a process's part sent to it
+// (distributed_run.cpp). `io.pod(x)` takes a value, `io.vec(v)` an array: the same calls write
+// and read.
+#pragma once
+
+namespace rockdem {
+
+template <class IO, class Sim>
+void state_fields(IO& io, Sim& s) {
+  io.pod(s.step);
+  io.pod(s.schedule.searches);
+  io.pod(s.schedule.skin);
+  for (auto& w : s.walls) io.pod(w);
+  io.vec(s.el.u);
+  io.vec(s.el.u_prev);
+  io.vec(s.el.v);
+  io.vec(s.el.phi);
+  io.vec(s.el.phi_prev);
+  io.vec(s.el.omega);
+  io.vec(s.el.wall_work);
+  io.vec(s.el.viscous);
+  io.vec(s.el.friction);
+  io.vec(s.el.released);
+  io.vec(s.schedule.u_at_search);
+  for (auto& c : s.wall_contacts) {
+    io.vec(c.fs);
+    io.vec(c.fn);
+    io.vec(c.f);
+  }
+  io.vec(s.pairs.i);
+  io.vec(s.pairs.j);
+  io.vec(s.pairs.state);
+  io.vec(s.pairs.cohesion);
+  io.vec(s.pairs.fn);
+  io.vec(s.pairs.fs);
+  io.vec(s.schedule.eval_pair);
+}
+
+}  // namespace rockdem
