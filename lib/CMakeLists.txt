@@ -76,12 +76,17 @@ foreach(kernel IN LISTS ROCKDEM_KERNELS)
   target_sources(rockdem PRIVATE $<TARGET_OBJECTS:rockdem_kernel_${ns}>)
   string(APPEND ROCKDEM_KERNEL_LIST "ROCKDEM_KERNEL(step_kernel_${ns})\n")
   set(ROCKDEM_KERNEL_TARGETS ${ROCKDEM_KERNEL_TARGETS} "${target}|${flags}|${ns}" CACHE INTERNAL "")
-  # A kernel defines no symbol another file could share (a template or inline function of the
-  # standard library or Eigen): the linker would keep one copy, maybe this target's, for all.
-  add_custom_command(TARGET rockdem PRE_LINK
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:rockdem_kernel_${ns}>"
-            -DKERNEL=${target} -P ${CMAKE_CURRENT_SOURCE_DIR}/kernel_symbols.cmake
-    VERBATIM COMMAND_EXPAND_LISTS)
+  # A kernel compiled for another target than the library's defines no symbol another file
+  # could share (a template or inline function of the standard library or Eigen): the linker
+  # would keep one copy, maybe this target's, for all. (The portable kernel is compiled as the
+  # rest of the library is: nothing to check. GCC for aarch64 leaves it an empty start-up
+  # function, for Eigen's header constants.)
+  if(flags)
+    add_custom_command(TARGET rockdem PRE_LINK
+      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:rockdem_kernel_${ns}>"
+              -DKERNEL=${target} -P ${CMAKE_CURRENT_SOURCE_DIR}/kernel_symbols.cmake
+      VERBATIM COMMAND_EXPAND_LISTS)
+  endif()
 endforeach()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
      "// the step kernels of this build, widest first (lib/CMakeLists.txt)\n${ROCKDEM_KERNEL_LIST}")

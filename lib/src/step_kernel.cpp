@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <thread>
 
 #include "rockdem/kernel/lanes.hpp"
 #include "rockdem/kernel/simulation.hpp"
@@ -215,12 +216,14 @@ struct Step {
   std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
   std::vector<Shares> pair_shares, element_shares;  // per tile: its blocks of slots, its element
                                                     // blocks (indices into tile_block)
-  // per thread: its break events, how many of them the rotations held already count, and per
-  // tile whether its share of the tile's pairs broke a bond (written before the tile's barrier
-  // only, so every thread reads the same after it)
+  // per tile: its pair blocks not yet done, and per thread the break events it found in them
+  // ([tile * threads + thread], written by that thread only, read once the tile's pairs are done)
+  std::vector<std::atomic<long>> pairs_left;
   std::vector<std::vector<BreakEvent>> breaks;
-  std::vector<std::size_t> held_counted;
-  std::vector<char> tile_broke;  // [tile * threads + thread]
+  // the tiles before `ready` have all their pairs done and their breaks' rotations held or
+  // released: their elements may be integrated (advanced in tile order, under `ready_lock`)
+  std::atomic<long> ready{0};
+  omp_lock_t ready_lock;
   bool bad = false;             // a thread met a non-finite value
   double moved2 = 0.0;          // largest squared displacement since the last contact search
 
@@ -246,21 +249,27 @@ struct Step {
         holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
         np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
         integrated(static_cast<long>(sim.integrated())),
-        tiles(static_cast<long>(sim.schedule.tile_first.size()) - 1),
-        breaks(omp_get_max_threads()), held_counted(omp_get_max_threads(), 0),
-        tile_broke(tiles * omp_get_max_threads(), 0) {
+        tiles(static_cast<long>(sim.schedule.tile_first.size()) - 1), pairs_left(tiles),
+        breaks(tiles * omp_get_max_threads()) {
     const long blocks = blocks_of(np), per_tile = sim.schedule.tile_blocks;
     pair_shares.reserve(tiles);
     element_shares.reserve(tiles);
     for (long t = 0; t < tiles; ++t) {
-      pair_shares.emplace_back(std::min(blocks, t * per_tile), std::min(blocks, (t + 1) * per_tile));
+      const long first = std::min(blocks, t * per_tile), end = std::min(blocks, (t + 1) * per_tile);
+      pair_shares.emplace_back(first, end);
       element_shares.emplace_back(sim.schedule.tile_first[t], sim.schedule.tile_first[t + 1]);
+      pairs_left[t].store(end - first);
     }
+    omp_init_lock(&ready_lock);
+    while (ready.load() < tiles && pairs_left[ready.load()].load() == 0) ready.fetch_add(1);  // no pairs
     // d' from the last step's d where u_prev is still the u that step saw (the print of u is
     // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
     static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
     have_last_d = prepare_step_scratch(s, phases, kLanes);
   }
+  ~Step() { omp_destroy_lock(&ready_lock); }
+  Step(const Step&) = delete;
+  Step& operator=(const Step&) = delete;
 };
 
 // Each thread's time in each part of the step, when asked for (StepPhases), kept by the
@@ -312,12 +321,33 @@ void prepare_increments(Step& c) {
   }
 }
 
-// 1. tile t's pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp); the
-// thread keeps its own break events
+// The tiles whose pairs are all done, in order from `ready`: the bond counts of the elements
+// of the bonds that broke in them, and whether their rotations are held (those elements are
+// integrated in that tile or a later one); then their elements may move.
+void advance_ready(Step& c, int threads) {
+  omp_set_lock(&c.ready_lock);
+  Simulation& s = c.s;
+  long t = c.ready.load();
+  for (; t < c.tiles && c.pairs_left[t].load() == 0; ++t)
+    if (c.holds)
+      for (int th = 0; th < threads; ++th)
+        for (const BreakEvent& b : c.breaks[t * threads + th])
+          for (int e : {b.i, b.j}) {
+            --s.bonds_intact_of[e];
+            ++s.bonds_broken_of[e];
+            s.rotation_held[e] =
+                rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
+          }
+  c.ready.store(t);
+  omp_unset_lock(&c.ready_lock);
+}
+
+// 1. tile t's pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp): the
+// blocks this thread takes, each counted done; the thread that finishes the tile's last one
+// makes the tiles that are now done ready
 void evaluate_pairs(Step& c, long t, int thread, int threads) {
   Simulation& s = c.s;
-  std::vector<BreakEvent>& mine = c.breaks[thread];
-  const std::size_t before = mine.size();
+  std::vector<BreakEvent>& mine = c.breaks[t * threads + thread];
   c.pair_shares[t].for_each(thread, threads, [&](long blk) {
     const long end = std::min(c.np, (blk + 1) * kBlock);
     long q = blk * kBlock;
@@ -336,33 +366,8 @@ void evaluate_pairs(Step& c, long t, int thread, int threads) {
     }
     q += full * kLanes;
     if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, mine);
+    if (c.pairs_left[t].fetch_sub(1) == 1) advance_ready(c, threads);
   });
-  if (mine.size() > before) c.tile_broke[t * threads + thread] = 1;
-}
-
-// After every thread's share of tile t's pairs: the bond counts of the elements of the bonds
-// that broke in it, and whether their rotations are held (those elements are integrated in this
-// tile or a later one)
-void hold_rotations(Step& c, long t, int threads) {
-#pragma omp barrier
-  if (!c.holds || std::none_of(&c.tile_broke[t * threads], &c.tile_broke[(t + 1) * threads],
-                               [](char broke) { return broke != 0; }))
-    return;
-#pragma omp single
-  {
-    Simulation& s = c.s;
-    for (int th = 0; th < threads; ++th) {
-      const std::vector<BreakEvent>& theirs = c.breaks[th];
-      for (std::size_t k = c.held_counted[th]; k < theirs.size(); ++k)
-        for (int e : {theirs[k].i, theirs[k].j}) {
-          --s.bonds_intact_of[e];
-          ++s.bonds_broken_of[e];
-          s.rotation_held[e] =
-              rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
-        }
-      c.held_counted[th] = theirs.size();
-    }
-  }
 }
 
 // 2-4. tile t's element blocks: walls, gather, integrate; the energy terms of the element's
@@ -436,10 +441,10 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
 
 // The thread's break events into the step's list (sorted by pair after the region) and what
 // its leapfrog checks found
-void merge_results(Step& c, int thread, const LeapfrogCheck& check) {
+void merge_results(Step& c, int thread, int threads, const LeapfrogCheck& check) {
 #pragma omp critical
   {
-    append_breaks(c.s.breaks, c.breaks[thread]);
+    for (long t = 0; t < c.tiles; ++t) append_breaks(c.s.breaks, c.breaks[t * threads + thread]);
     c.bad = c.bad || check.non_finite;
     c.moved2 = std::max(c.moved2, check.moved2);
   }
@@ -459,8 +464,10 @@ void finish_step(Step& c) {
 // region: each thread's shares of a tile's pairs and elements are contiguous and in step (slots
 // follow the elements), so the pair blocks a thread gets lie mostly among its own elements and
 // little state moves between cores; a thread that finishes its share early takes blocks from
-// the others' (Shares). One barrier per tile: a tile's elements gather records of that tile's
-// pairs; the next tile's pairs touch none of them.
+// the others' (Shares). No barrier between tiles: a thread integrates the next tile's elements
+// as soon as that tile's pairs are all done, and until then evaluates the pairs of the tiles
+// after it (which touch none of its elements), so a thread that the system stops for a while
+// holds up no other.
 StepEnd step(Simulation& s, StepPhases* phases) {
   Step c(s, phases);
 #pragma omp parallel
@@ -475,15 +482,20 @@ StepEnd step(Simulation& s, StepPhases* phases) {
     prepare_increments(c);  // (its loops' barriers also order the shares' init before use)
     lap(StepPhases::first_loops);
     LeapfrogCheck check;
-    for (long t = 0; t < c.tiles; ++t) {
-      evaluate_pairs(c, t, thread, threads);
-      lap(StepPhases::pairs);
-      hold_rotations(c, t, threads);
-      lap(StepPhases::wait_pairs);
-      integrate_elements(c, t, thread, threads, check);
-      lap(StepPhases::elements);
+    long pairs_at = 0, elements_at = 0;  // the next tile this thread takes pairs, elements from
+    while (elements_at < c.tiles) {
+      if (c.ready.load() > elements_at) {
+        integrate_elements(c, elements_at++, thread, threads, check);
+        lap(StepPhases::elements);
+      } else if (pairs_at < c.tiles) {
+        evaluate_pairs(c, pairs_at++, thread, threads);
+        lap(StepPhases::pairs);
+      } else {
+        std::this_thread::yield();  // another thread finishes a tile's last pair block
+        lap(StepPhases::wait_pairs);
+      }
     }
-    merge_results(c, thread, check);
+    merge_results(c, thread, threads, check);
     lap.add();
   }
   finish_step(c);

@@ -2,10 +2,11 @@
 //
 // Order of one step, t -> t + dt (leapfrog form of Stormer-Verlet; MODEL.md), each part a
 // named phase of the step kernel (step_kernel.cpp: prepare_increments, then tile by tile
-// evaluate_pairs, hold_rotations, integrate_elements; merge_results, finish_step; advance() in
+// evaluate_pairs, advance_ready, integrate_elements; merge_results, finish_step; advance() in
 // simulation.cpp sorts the break events and searches contacts). Steps 1-4 run tile by tile
 // (PairSchedule::tile_first): an element is integrated once every pair it is in has been
-// evaluated, which is all the order below requires of it:
+// evaluated and its rotation held or released from its bonds' breaks, which is all the order
+// below requires of it:
 //   0. the rotation increments phi(t) - phi(t - dt) and d' of each pair evaluated;
 //   1. every pair but the idle ones (their law gives zero until the next search):
 //      pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment, new history;
@@ -110,8 +111,8 @@ struct StepPhases {
   enum Part { enter, first_loops, pairs, wait_pairs, elements, parts };
   // enter: from the call to the thread's start in the region; first_loops: fingerprints of
   // u and u_prev, dphi and d' (with their barrier); pairs: the pair loop (own and taken
-  // blocks); wait_pairs: at each tile's barrier, until every thread's pairs are done (and the
-  // rotations held); elements: walls, gather, eq. (1); each summed over the tiles
+  // blocks); wait_pairs: with no pairs left to take, until another thread finishes the tile
+  // this one integrates next; elements: walls, gather, eq. (1); each summed over the tiles
   std::vector<std::array<double, parts>> thread;
   double step = 0.0;  // wall, from the call to the return (the serial tail and search included)
   long steps = 0;
