@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <thread>
 
 #include "rockdem/kernel/lanes.hpp"
 #include "rockdem/kernel/simulation.hpp"
@@ -220,9 +219,9 @@ struct Step {
   // ([tile * threads + thread], written by that thread only, read once the tile's pairs are done)
   std::vector<std::atomic<long>> pairs_left;
   std::vector<std::vector<BreakEvent>> breaks;
-  // the tiles before `ready` have all their pairs done and their breaks' rotations held or
-  // released: their elements may be integrated (advanced in tile order, under `ready_lock`)
-  std::atomic<long> ready{0};
+  // the tiles before `ready.tiles` have all their pairs done and their breaks' rotations held
+  // or released: their elements may be integrated (advanced in tile order, under `ready_lock`)
+  ReadyTiles ready;
   omp_lock_t ready_lock;
   bool bad = false;             // a thread met a non-finite value
   double moved2 = 0.0;          // largest squared displacement since the last contact search
@@ -261,7 +260,9 @@ struct Step {
       pairs_left[t].store(end - first);
     }
     omp_init_lock(&ready_lock);
-    while (ready.load() < tiles && pairs_left[ready.load()].load() == 0) ready.fetch_add(1);  // no pairs
+    long none = 0;  // leading tiles without pairs (a step without pairs has one)
+    while (none < tiles && pairs_left[none].load() == 0) ++none;
+    ready.tiles.store(none);
     // d' from the last step's d where u_prev is still the u that step saw (the print of u is
     // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
     static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
@@ -327,7 +328,7 @@ void prepare_increments(Step& c) {
 void advance_ready(Step& c, int threads) {
   omp_set_lock(&c.ready_lock);
   Simulation& s = c.s;
-  long t = c.ready.load();
+  long t = c.ready.tiles.load();
   for (; t < c.tiles && c.pairs_left[t].load() == 0; ++t)
     if (c.holds)
       for (int th = 0; th < threads; ++th)
@@ -338,8 +339,23 @@ void advance_ready(Step& c, int threads) {
             s.rotation_held[e] =
                 rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
           }
-  c.ready.store(t);
+  publish_ready(c.ready, t);
   omp_unset_lock(&c.ready_lock);
+}
+
+// Until tile t is ready: a spin of some tens of microseconds (another thread is finishing its
+// last pair block), then asleep until advance_ready() wakes it (that thread has been stopped by
+// the system), as OpenMP's barriers wait
+void wait_ready(Step& c, long t) {
+  for (int spin = 0; spin < (1 << 14); ++spin) {
+    if (c.ready.tiles.load() > t) return;
+#if defined(__x86_64__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    __asm__ volatile("yield");
+#endif
+  }
+  wait_for_tile(c.ready, t);
 }
 
 // 1. tile t's pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp): the
@@ -484,14 +500,14 @@ StepEnd step(Simulation& s, StepPhases* phases) {
     LeapfrogCheck check;
     long pairs_at = 0, elements_at = 0;  // the next tile this thread takes pairs, elements from
     while (elements_at < c.tiles) {
-      if (c.ready.load() > elements_at) {
+      if (c.ready.tiles.load() > elements_at) {
         integrate_elements(c, elements_at++, thread, threads, check);
         lap(StepPhases::elements);
       } else if (pairs_at < c.tiles) {
         evaluate_pairs(c, pairs_at++, thread, threads);
         lap(StepPhases::pairs);
       } else {
-        std::this_thread::yield();  // another thread finishes a tile's last pair block
+        wait_ready(c, elements_at);
         lap(StepPhases::wait_pairs);
       }
     }

@@ -32,6 +32,17 @@ bool prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes) {
   s.schedule.last_d.assign(size, 0.0);
   return false;
 }
+void publish_ready(ReadyTiles& r, long tiles) {
+  {
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    r.tiles.store(tiles);
+  }
+  r.changed.notify_all();
+}
+void wait_for_tile(ReadyTiles& r, long tile) {
+  std::unique_lock<std::mutex> lock(r.mutex);
+  r.changed.wait(lock, [&] { return r.tiles.load() > tile; });
+}
 void append_break(std::vector<BreakEvent>& to, const BreakEvent& b) { to.push_back(b); }
 void append_breaks(std::vector<BreakEvent>& to, const std::vector<BreakEvent>& from) {
   to.insert(to.end(), from.begin(), from.end());

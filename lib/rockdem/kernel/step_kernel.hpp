@@ -6,6 +6,9 @@
 // Every kernel gives the same bits (step_kernel.cpp). The widest one the CPU runs is used,
 // unless the environment variable ROCKDEM_KERNEL names another (to compare them).
 #pragma once
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -43,6 +46,15 @@ struct KernelError : std::runtime_error {
 // phases' records per thread) and clears the break events; returns whether last_d holds the
 // last step's d (it was already of its size).
 bool prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes);
+// The tiles of a step whose elements may move, counted up as their pairs are done: a thread
+// with nothing else to do sleeps until the count passes its tile.
+struct ReadyTiles {
+  std::atomic<long> tiles{0};
+  std::mutex mutex;
+  std::condition_variable changed;
+};
+void publish_ready(ReadyTiles& r, long tiles);  // sets the count and wakes the sleepers
+void wait_for_tile(ReadyTiles& r, long tile);   // returns once the count exceeds `tile`
 void append_break(std::vector<BreakEvent>& to, const BreakEvent& b);
 void append_breaks(std::vector<BreakEvent>& to, const std::vector<BreakEvent>& from);
 
