@@ -483,7 +483,7 @@ void finish_step(Step& c) {
 // the others' (Shares). No barrier between tiles: a thread integrates the next tile's elements
 // as soon as that tile's pairs are all done, and until then evaluates the pairs of the tiles
 // after it (which touch none of its elements), so a thread that the system stops for a while
-// holds up no other.
+// holds up the others only once it holds the last pairs of the tile they integrate next.
 StepEnd step(Simulation& s, StepPhases* phases) {
   Step c(s, phases);
 #pragma omp parallel
