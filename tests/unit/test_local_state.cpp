@@ -27,7 +27,8 @@ std::vector<LocalState> parts_of(const Simulation& g, const Decomposition& d) {
   return parts;
 }
 
-// the own elements of every part that differ from the one-process run in any bit of state
+// the own elements of every part that differ from the one-process run in any bit of state, in
+// their counts of intact and broken bonds, or in whether their rotation is held
 long differing_elements(const Simulation& serial, const std::vector<LocalState>& parts) {
   long bad = 0;
   for (const LocalState& L : parts)
@@ -36,7 +37,9 @@ long differing_elements(const Simulation& serial, const std::vector<LocalState>&
       const Elements &a = serial.el, &b = L.sim.el;
       bad += !(a.u[e] == b.u[k] && a.u_prev[e] == b.u_prev[k] && a.v[e] == b.v[k] && a.phi[e] == b.phi[k] &&
                a.phi_prev[e] == b.phi_prev[k] && a.omega[e] == b.omega[k] && a.force[e] == b.force[k] &&
-               a.moment[e] == b.moment[k]);
+               a.moment[e] == b.moment[k] && serial.bonds_intact_of[e] == L.sim.bonds_intact_of[k] &&
+               serial.bonds_broken_of[e] == L.sim.bonds_broken_of[k] &&
+               serial.rotation_held[e] == L.sim.rotation_held[k]);
     }
   return bad;
 }
@@ -105,4 +108,49 @@ TEST_CASE("processes' parts step every element and pair to the one-process run's
     CHECK(searches > 3);
   }
   CHECK(moved_over > 50);
+}
+
+TEST_CASE("a process holds every bond of its own elements, however far their other ends") {
+  // a 4 x 4 x 8 block cut in two along z; an element of the lower brick with every bond broken
+  // and thrown far past the lower brick's halo (a fragment flown off): the owners of its former
+  // partners must still hold those bonds, for an element's broken bonds count in its rotation
+  // constraint (here held until the first break), and its new owner likewise. Expected: every
+  // own element's counts those of the whole.
+  const CaseConfig cfg = read_case_file(ROCKDEM_CASES_DIR "/case_a.toml",
+                                        {"sample.grid=[4, 4, 8]", "model.rotation_constraint=\"held_until_first_break\""});
+  Simulation whole = make_simulation(cfg);
+  Vec3 lo = whole.el.u[0], hi = lo;
+  for (const Vec3& p : whole.el.u) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Decomposition d = decompose(2, lo, hi, halo_width(cfg.material.r0), {1, 1, 2});
+  int p = 0;  // a bond with both elements in the lower brick, i lowest
+  while (d.owner(whole.el.u[whole.pairs.i[p]]) != 0 || d.owner(whole.el.u[whole.pairs.j[p]]) != 0) ++p;
+  const int i = whole.pairs.i[p], j = whole.pairs.j[p];
+  for (std::size_t q = 0; q < whole.pairs.bonds_initial; ++q)
+    if (whole.pairs.i[q] == j || whole.pairs.j[q] == j) {
+      whole.pairs.state[q] = PairState::broken;
+      whole.pairs.cohesion[q] = 0.0;
+    }
+  whole.el.u[j] = whole.el.u_prev[j] = hi + Vec3(0.0, 0.0, 40.0 * cfg.material.r0);  // owned by process 1
+  search_contacts(whole);  // the whole's counts and lists after the throw
+  REQUIRE(d.owner(whole.el.u[j]) == 1);
+  REQUIRE(!d.near(0, whole.el.u[j]));
+  REQUIRE(!whole.rotation_held[i]);  // one broken bond frees it
+  const std::vector<PartLists> lists = part_lists(whole, d);
+  for (int r = 0; r < 2; ++r) {
+    LocalState L = local_state(whole, lists[r]);
+    rebuild_pair_lists(L.sim);
+    CHECK(std::binary_search(L.pair.begin(), L.pair.end(), p));  // held by both ends' owners
+    long differing = 0;
+    for (std::size_t k = 0; k < L.sim.halo_begin; ++k) {
+      const int e = L.element[k];
+      differing += L.sim.bonds_intact_of[k] != whole.bonds_intact_of[e] ||
+                   L.sim.bonds_broken_of[k] != whole.bonds_broken_of[e] ||
+                   L.sim.rotation_held[k] != whole.rotation_held[e];
+    }
+    INFO("process " << r);
+    CHECK(differing == 0);
+  }
 }
