@@ -4,6 +4,7 @@
 #include "rockdem/io/digest.hpp"
 #include "rockdem/io/state_fields.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -34,6 +35,12 @@ struct Writer {
     pod(static_cast<std::uint64_t>(v.size()));
     if (!v.empty()) bytes(v.data(), sizeof(T) * v.size());
   }
+  // a set of indices, written ascending whatever its order in memory
+  void set(const std::vector<int>& v) {
+    std::vector<int> sorted(v);
+    std::sort(sorted.begin(), sorted.end());
+    vec(sorted);
+  }
   void str(const std::string& s) {
     pod(static_cast<std::uint64_t>(s.size()));
     bytes(s.data(), s.size());
@@ -61,6 +68,7 @@ struct Reader {
     if (n) in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(sizeof(T) * n));
     need(true);
   }
+  void set(std::vector<int>& v) { vec(v); }
   void str(std::string& s) {
     std::uint64_t n = 0;
     pod(n);
@@ -162,6 +170,7 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
     seen[p] = 1;
   }
   s.pairs.force.assign(s.pairs.size(), PairForce{});
+  reorder_pairs_to_evaluate(s);
   rebuild_pair_lists(s);
 }
 

@@ -9,11 +9,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <tuple>
 #include <type_traits>
 
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/io/state_fields.hpp"
 #include "rockdem/io/stepper.hpp"
+#include "rockdem/kernel/contact_search.hpp"
 #include "rockdem/kernel/halo_exchange.hpp"
 #include "rockdem/kernel/local_state.hpp"
 
@@ -25,22 +27,37 @@ using Triple = std::array<double, 3>;
 Triple put(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 get(const Triple& t) { return {t[0], t[1], t[2]}; }
 
-// An own element's whole state, as the gathers carry it
+// An own element's whole state, as it moves to another process or to the whole on process 0
 struct ElementRecord {
   int id;  // global number
-  Triple u, u_prev, v, phi, phi_prev, omega, force, moment;
+  Triple u, u_prev, v, phi, phi_prev, omega, force, moment, u_at_search;
   double wall_work, viscous, friction, released;
   Triple wall_fs[2], wall_f[2];
   double wall_fn[2];
 };
 
-// A pair's state, sent by the process that owns its element i
+// A pair's state, known by its elements' global numbers (a contact has no number of its own
+// outside the whole: process 0 numbers the contacts when it puts the whole together)
 struct PairRecord {
-  int id;  // global number
+  int bond;  // the t = 0 bond's index, or -1: a contact
+  int i, j;  // global numbers of its elements, i the lower
   PairState state;
+  char evaluated;  // among the pairs evaluated until the next search
   double cohesion, fn;
   Triple fs;
   double force[8];  // the PairForce record
+};
+// the global pair order: the bonds by index, then the contacts by (i, j)
+bool in_pair_order(const PairRecord& a, const PairRecord& b) {
+  return std::make_tuple(a.bond < 0, a.bond, a.i, a.j) < std::make_tuple(b.bond < 0, b.bond, b.i, b.j);
+}
+bool same_pair(const PairRecord& a, const PairRecord& b) { return a.bond == b.bond && a.i == b.i && a.j == b.j; }
+
+// What a process holds of another's element in its halo: what the step reads of it, and its
+// place among the owner's elements
+struct HaloRecord {
+  int id, at;
+  Triple u, u_prev, phi, phi_prev;
 };
 
 // A break event in global numbering, with its bond's midpoint at the start of the step
@@ -77,6 +94,54 @@ std::vector<T> gathered(const std::vector<T>& mine, MPI_Comm comm) {
   return all;
 }
 
+// The pieces `mine` of every process of `comm`, concatenated in process order, on every process
+template <class T>
+std::vector<T> everyones(const std::vector<T>& mine, MPI_Comm comm) {
+  static_assert(std::is_trivially_copyable_v<T>, "sent as bytes");
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  MPI_Datatype type;
+  MPI_Type_contiguous(static_cast<int>(sizeof(T)), MPI_BYTE, &type);
+  MPI_Type_commit(&type);
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(size), at(size + 1, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int q = 0; q < size; ++q) at[q + 1] = at[q] + counts[q];
+  std::vector<T> all(at[size]);
+  MPI_Allgatherv(mine.data(), n, type, all.data(), counts.data(), at.data(), type, comm);
+  MPI_Type_free(&type);
+  return all;
+}
+
+// Each process's `to[q]` sent to process q: what every process sent this one, concatenated in
+// process order; `from` (when given) gets where each sender's piece starts (size + 1 entries).
+// Adds to `moved` the bytes to and from other processes.
+template <class T>
+std::vector<T> exchanged(const std::vector<std::vector<T>>& to, MPI_Comm comm, std::uint64_t& moved,
+                         std::vector<int>* from = nullptr) {
+  static_assert(std::is_trivially_copyable_v<T>, "sent as bytes");
+  int size = 1, rank = 0;
+  MPI_Comm_size(comm, &size);
+  MPI_Comm_rank(comm, &rank);
+  MPI_Datatype type;
+  MPI_Type_contiguous(static_cast<int>(sizeof(T)), MPI_BYTE, &type);
+  MPI_Type_commit(&type);
+  std::vector<int> out_n(size), in_n(size), out_at(size + 1, 0), in_at(size + 1, 0);
+  for (int q = 0; q < size; ++q) out_n[q] = static_cast<int>(to[q].size());
+  MPI_Alltoall(out_n.data(), 1, MPI_INT, in_n.data(), 1, MPI_INT, comm);
+  for (int q = 0; q < size; ++q) {
+    out_at[q + 1] = out_at[q] + out_n[q];
+    in_at[q + 1] = in_at[q] + in_n[q];
+  }
+  std::vector<T> out(out_at[size]), in(in_at[size]);
+  for (int q = 0; q < size; ++q) std::copy(to[q].begin(), to[q].end(), out.begin() + out_at[q]);
+  MPI_Alltoallv(out.data(), out_n.data(), out_at.data(), type, in.data(), in_n.data(), in_at.data(), type, comm);
+  MPI_Type_free(&type);
+  moved += sizeof(T) * static_cast<std::uint64_t>(out_at[size] - out_n[rank] + in_at[size] - in_n[rank]);
+  if (from) *from = in_at;
+  return in;
+}
+
 // A part as bytes, sent by process 0 to the process that steps it: every field of a
 // LocalState but the case (each process has it) and what rebuild_pair_lists() makes; one list
 // of fields (part_fields) for both ways.
@@ -94,6 +159,7 @@ struct Packer {
     const char* b = reinterpret_cast<const char*>(v.data());
     bytes.insert(bytes.end(), b, b + sizeof(T) * v.size());
   }
+  void set(const std::vector<int>& v) { vec(v); }  // (in the order it has)
 };
 struct Unpacker {
   const std::vector<char>& bytes;
@@ -111,6 +177,7 @@ struct Unpacker {
     std::memcpy(static_cast<void*>(v.data()), bytes.data() + at, sizeof(T) * n);
     at += sizeof(T) * n;
   }
+  void set(std::vector<int>& v) { vec(v); }
 };
 template <class IO, class Part>
 void part_fields(IO& io, Part& part) {
@@ -159,14 +226,17 @@ void share_reference(Reference& ref, MPI_Comm comm) {
 
 class DistributedStepper final : public Stepper {
  public:
-  // `whole`: the state, on process 0 (elsewhere unused); `ref`: its geometry, on every process
-  DistributedStepper(const CaseConfig& cfg, Simulation whole, Reference ref, const Decomposition& d, MPI_Comm comm)
-      : cfg_(cfg), whole_(std::move(whole)), ref_(std::move(ref)), d_(d), comm_(comm) {
+  // `whole`: the state, on process 0 (elsewhere unused), dropped once the parts are made;
+  // `ref`: its geometry, on every process; `bonds`: the t = 0 bonds, on every process
+  DistributedStepper(const CaseConfig& cfg, Simulation whole, Reference ref, long bonds, const Decomposition& d,
+                     MPI_Comm comm)
+      : cfg_(cfg), whole_(std::move(whole)), ref_(std::move(ref)), bonds_(bonds), d_(d), comm_(comm) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
     std::sort(ref_.top_layer.begin(), ref_.top_layer.end());
     std::sort(ref_.bottom_layer.begin(), ref_.bottom_layer.end());
     take_part();
+    whole_ = Simulation{};
   }
   bool writes() const override { return rank_ == 0; }
   long step() const override { return part_.sim.step; }
@@ -211,15 +281,146 @@ class DistributedStepper final : public Stepper {
   void time_into(ProcessTiming* t) { timing_ = t; }
   const LocalState& part() const { return part_; }
 
-  // The contact search as one process makes it, on the whole gathered on process 0, and the
-  // parts taken again from it (when a step finds it due; collective)
+  // The contact search, each process over its part (when a step finds it due; collective).
+  // Own elements that left the brick go to their new owner with every pair they hold; the halo
+  // is made again, from the owners of the elements near the brick and of the far ends of own
+  // elements' pairs; the candidates with an own element are found among the held elements, each
+  // contact keeping its history as the one-process search does (simulation.cpp).
   void search() {
     moved_ = 0;
-    gather_whole();
-    if (rank_ == 0) search_contacts(whole_);
-    take_part();
+    const Simulation& s = part_.sim;
+    const std::size_t own = s.halo_begin;
+    // where each own element goes; what it takes there
+    std::vector<int> dest(own);
+    std::vector<ElementRecord> mine_e;
+    std::vector<std::vector<ElementRecord>> out_e(size_);
+    std::vector<std::array<int, 2>> moves;  // (element, its new owner)
+    for (std::size_t k = 0; k < own; ++k) {
+      dest[k] = d_.owner(s.el.u[k]);
+      (dest[k] == rank_ ? mine_e : out_e[dest[k]]).push_back(element_record(k));
+      if (dest[k] != rank_) moves.push_back({part_.element[k], dest[k]});
+    }
+    const std::vector<char> evaluated = evaluated_pairs();
+    std::vector<PairRecord> mine_p;
+    std::vector<std::vector<PairRecord>> out_p(size_);
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      const std::size_t a = s.pairs.i[k], b = s.pairs.j[k];
+      const int da = a < own ? dest[a] : -1, db = b < own ? dest[b] : -1;
+      const PairRecord r = pair_record(k, evaluated);
+      if (da == rank_ || db == rank_) mine_p.push_back(r);
+      if (da >= 0 && da != rank_) out_p[da].push_back(r);
+      if (db >= 0 && db != rank_ && db != da) out_p[db].push_back(r);
+    }
+    for (const ElementRecord& r : exchanged(out_e, comm_, moved_)) mine_e.push_back(r);
+    for (const PairRecord& r : exchanged(out_p, comm_, moved_)) mine_p.push_back(r);
+    std::sort(mine_e.begin(), mine_e.end(), [](const ElementRecord& a, const ElementRecord& b) { return a.id < b.id; });
+    std::sort(mine_p.begin(), mine_p.end(), in_pair_order);
+    mine_p.erase(std::unique(mine_p.begin(), mine_p.end(), same_pair), mine_p.end());  // (equal copies)
+    for (const auto& [e, q] : everyones(moves, comm_)) owner_of_[e] = q;
+    std::vector<int> mine_ids(mine_e.size());
+    for (std::size_t m = 0; m < mine_e.size(); ++m) mine_ids[m] = mine_e[m].id;
+    const auto place_of = [&](int e) { return static_cast<int>(std::lower_bound(mine_ids.begin(), mine_ids.end(), e) - mine_ids.begin()); };
+
+    // the halo: the elements near the brick, from their owners
+    std::vector<std::vector<HaloRecord>> out_h(size_);
+    for (std::size_t m = 0; m < mine_e.size(); ++m)
+      for (int q : d_.needed_by(get(mine_e[m].u))) out_h[q].push_back(halo_record(mine_e[m], static_cast<int>(m)));
+    std::vector<HaloRecord> halo = exchanged(out_h, comm_, moved_);
+    const auto by_id = [](const HaloRecord& a, const HaloRecord& b) { return a.id < b.id; };
+    std::sort(halo.begin(), halo.end(), by_id);
+    // ... and the far ends of own elements' pairs, asked of their owners
+    std::vector<std::vector<int>> ask(size_);
+    const auto held = [&](int e) {
+      if (std::binary_search(mine_ids.begin(), mine_ids.end(), e)) return true;
+      const auto at = std::lower_bound(halo.begin(), halo.end(), HaloRecord{e, 0, {}, {}, {}, {}}, by_id);
+      return at != halo.end() && at->id == e;
+    };
+    for (const PairRecord& r : mine_p)
+      for (int e : {r.i, r.j})
+        if (!held(e)) ask[owner_of_[e]].push_back(e);
+    for (std::vector<int>& a : ask) {
+      std::sort(a.begin(), a.end());
+      a.erase(std::unique(a.begin(), a.end()), a.end());
+    }
+    std::vector<int> from;
+    const std::vector<int> asked = exchanged(ask, comm_, moved_, &from);
+    std::vector<std::vector<HaloRecord>> reply(size_);
+    for (int q = 0; q < size_; ++q)
+      for (int k = from[q]; k < from[q + 1]; ++k) {
+        const int m = place_of(asked[k]);
+        reply[q].push_back(halo_record(mine_e[m], m));
+      }
+    for (const HaloRecord& r : exchanged(reply, comm_, moved_)) halo.push_back(r);
+    std::sort(halo.begin(), halo.end(), by_id);
+
+    // the new part: own elements, then the halo
+    LocalState L;
+    Simulation& t = L.sim;
+    t.cfg = cfg_;
+    const std::size_t n_own = mine_e.size(), n = n_own + halo.size();
+    t.el.resize(n);
+    for (auto& wc : t.wall_contacts) wc.resize(n);
+    for (std::size_t m = 0; m < n_own; ++m) put_element(t, m, mine_e[m]);
+    for (std::size_t h = 0; h < halo.size(); ++h) {
+      const std::size_t k = n_own + h;
+      t.el.u[k] = get(halo[h].u);
+      t.el.u_prev[k] = get(halo[h].u_prev);
+      t.el.phi[k] = get(halo[h].phi);
+      t.el.phi_prev[k] = get(halo[h].phi_prev);
+      L.halo_from.emplace_back(owner_of_[halo[h].id], halo[h].at);
+    }
+    L.element = mine_ids;
+    for (const HaloRecord& r : halo) L.element.push_back(r.id);
+    t.walls = s.walls;
+    t.step = s.step;
+    t.halo_begin = n_own;
+    t.schedule.skin = s.schedule.skin;
+    t.schedule.searches = s.schedule.searches + 1;
+    const auto local = [&](int e) {
+      auto at = std::lower_bound(L.element.begin(), L.element.begin() + static_cast<long>(n_own), e);
+      if (at == L.element.begin() + static_cast<long>(n_own) || *at != e)
+        at = std::lower_bound(L.element.begin() + static_cast<long>(n_own), L.element.end(), e);
+      return static_cast<int>(at - L.element.begin());
+    };
+
+    // the bonds held, in index order; the candidates with an own element, in (i, j) order, but
+    // the bonds; a contact that was one before keeps its history
+    const auto contacts_from = std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; });
+    std::vector<std::pair<int, int>> bond_ends, found;
+    for (auto r = mine_p.begin(); r != contacts_from; ++r) bond_ends.emplace_back(r->i, r->j);
+    std::sort(bond_ends.begin(), bond_ends.end());
+    for (const auto& [a, b] : pairs_within_cells(t.el.u, 2.0 * cfg_.material.r0 + s.schedule.skin))
+      if (static_cast<std::size_t>(a) < n_own || static_cast<std::size_t>(b) < n_own) {
+        const auto c = std::minmax(L.element[a], L.element[b]);
+        if (!std::binary_search(bond_ends.begin(), bond_ends.end(), std::pair{c.first, c.second})) found.emplace_back(c);
+      }
+    std::sort(found.begin(), found.end());
+    const std::size_t nb = static_cast<std::size_t>(contacts_from - mine_p.begin());
+    t.pairs.resize(nb + found.size());
+    t.pairs.bonds_initial = nb;
+    for (std::size_t k = 0; k < nb; ++k) {
+      put_pair(t.pairs, k, mine_p[k], local);
+      L.pair.push_back(mine_p[k].bond);
+    }
+    auto old = contacts_from;  // the old contacts, in (i, j) order: one walk
+    for (std::size_t c = 0; c < found.size(); ++c) {
+      const std::size_t k = nb + c;
+      t.pairs.i[k] = local(found[c].first);
+      t.pairs.j[k] = local(found[c].second);
+      t.pairs.state[k] = PairState::contact;
+      t.pairs.cohesion[k] = 0.0;
+      while (old != mine_p.end() && std::make_pair(old->i, old->j) < found[c]) ++old;
+      const bool kept = old != mine_p.end() && old->i == found[c].first && old->j == found[c].second;
+      t.pairs.fn[k] = kept ? old->fn : 0.0;
+      t.pairs.fs[k] = kept ? get(old->fs) : Vec3::Zero();
+      L.pair.push_back(-1);
+    }
+    t.schedule.u_at_search = t.el.u;
+    schedule_pairs(t);
+    part_ = std::move(L);
+    settle_part();
   }
-  // bytes the last search brought to this process or sent from it (the whole gathered, the parts)
+  // bytes the last search brought to this process or sent from it
   std::uint64_t search_bytes() const { return moved_; }
 
   CurveRow row() override {
@@ -291,9 +492,10 @@ class DistributedStepper final : public Stepper {
   }
 
  private:
-  // Each process's part of the whole, made by process 0 and sent to it; the own elements' places
-  // in the end layers; the halo's messages
+  // Each process's part of the whole, made by process 0 and sent to it, and the owner of every
+  // element on every process
   void take_part() {
+    std::vector<int> owners;
     if (rank_ == 0) {
       const std::vector<PartLists> lists = part_lists(whole_, d_);
       for (int r = 1; r < size_; ++r) {
@@ -301,19 +503,29 @@ class DistributedStepper final : public Stepper {
         Packer p;
         part_fields(p, theirs);
         send_bytes(p.bytes, r, comm_);
-        moved_ += p.bytes.size();
       }
       part_ = local_state(whole_, lists[0]);
-      rebuild_pair_lists(part_.sim);
+      owners.assign(whole_.el.size(), 0);
+      for (int r = 0; r < size_; ++r)
+        for (std::size_t k = 0; k < lists[r].owned; ++k) owners[lists[r].element[k]] = r;
     } else {
       const std::vector<char> bytes = received_bytes(comm_);
-      moved_ += bytes.size();
       Unpacker u{bytes};
       part_ = LocalState{};
       part_fields(u, part_);
       part_.sim.cfg = cfg_;
-      rebuild_pair_lists(part_.sim);
     }
+    long n = static_cast<long>(owners.size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, comm_);
+    owners.resize(n);
+    MPI_Bcast(owners.data(), static_cast<int>(n), MPI_INT, 0, comm_);
+    owner_of_ = std::move(owners);
+    rebuild_pair_lists(part_.sim);
+    settle_part();
+  }
+
+  // The own elements' places in the end layers and the halo's messages, for a new part
+  void settle_part() {
     const auto in = [](const std::vector<int>& layer, int id) { return std::binary_search(layer.begin(), layer.end(), id); };
     layer_.assign(part_.sim.halo_begin, -1);
     for (std::size_t k = 0; k < layer_.size(); ++k)
@@ -321,69 +533,110 @@ class DistributedStepper final : public Stepper {
     x_ = plan_halo_exchange(part_, comm_);
   }
 
-  // every own element's and every pair's state (a pair from the owner of its element i) into
-  // the whole on process 0
+  ElementRecord element_record(std::size_t k) const {
+    const Simulation& s = part_.sim;
+    const Elements& E = s.el;
+    ElementRecord r{part_.element[k], put(E.u[k]), put(E.u_prev[k]), put(E.v[k]), put(E.phi[k]),
+                    put(E.phi_prev[k]), put(E.omega[k]), put(E.force[k]), put(E.moment[k]),
+                    put(s.schedule.u_at_search[k]), E.wall_work[k], E.viscous[k], E.friction[k],
+                    E.released[k], {}, {}, {}};
+    for (int w = 0; w < 2; ++w) {
+      r.wall_fs[w] = put(s.wall_contacts[w].fs[k]);
+      r.wall_f[w] = put(s.wall_contacts[w].f[k]);
+      r.wall_fn[w] = s.wall_contacts[w].fn[k];
+    }
+    return r;
+  }
+  static void put_element(Simulation& s, std::size_t k, const ElementRecord& r) {
+    Elements& E = s.el;
+    E.u[k] = get(r.u);
+    E.u_prev[k] = get(r.u_prev);
+    E.v[k] = get(r.v);
+    E.phi[k] = get(r.phi);
+    E.phi_prev[k] = get(r.phi_prev);
+    E.omega[k] = get(r.omega);
+    E.force[k] = get(r.force);
+    E.moment[k] = get(r.moment);
+    E.wall_work[k] = r.wall_work;
+    E.viscous[k] = r.viscous;
+    E.friction[k] = r.friction;
+    E.released[k] = r.released;
+    for (int w = 0; w < 2; ++w) {
+      s.wall_contacts[w].fs[k] = get(r.wall_fs[w]);
+      s.wall_contacts[w].f[k] = get(r.wall_f[w]);
+      s.wall_contacts[w].fn[k] = r.wall_fn[w];
+    }
+  }
+  static HaloRecord halo_record(const ElementRecord& r, int at) { return {r.id, at, r.u, r.u_prev, r.phi, r.phi_prev}; }
+
+  // per held pair: whether it is evaluated until the next search
+  std::vector<char> evaluated_pairs() const {
+    std::vector<char> e(part_.sim.pairs.size(), 0);
+    for (int p : part_.sim.schedule.eval_pair) e[p] = 1;
+    return e;
+  }
+  PairRecord pair_record(std::size_t k, const std::vector<char>& evaluated) const {
+    const Pairs& P = part_.sim.pairs;
+    const int p = part_.pair[k];
+    PairRecord r{p >= 0 && p < bonds_ ? p : -1, part_.element[P.i[k]], part_.element[P.j[k]], P.state[k],
+                 evaluated[k], P.cohesion[k], P.fn[k], put(P.fs[k]), {}};
+    const PairForce& f = P.force[k];
+    const double record[8] = {f.f_on_i.x(), f.f_on_i.y(), f.f_on_i.z(), f.viscous,
+                              f.m_on_ij.x(), f.m_on_ij.y(), f.m_on_ij.z(), f.friction};
+    std::copy(record, record + 8, r.force);
+    return r;
+  }
+  template <class Local>
+  static void put_pair(Pairs& P, std::size_t k, const PairRecord& r, Local&& local) {
+    P.i[k] = local(r.i);
+    P.j[k] = local(r.j);
+    P.state[k] = r.state;
+    P.cohesion[k] = r.cohesion;
+    P.fn[k] = r.fn;
+    P.fs[k] = get(r.fs);
+    P.force[k] = {Vec3(r.force[0], r.force[1], r.force[2]), r.force[3], Vec3(r.force[4], r.force[5], r.force[6]),
+                  r.force[7]};
+  }
+
+  // The whole on process 0, put together from every own element and every pair (from the owner
+  // of its element i): the bonds in index order, then the contacts numbered in (i, j) order,
+  // as one process holds them; the evaluated pairs as a set (in ascending order)
   void gather_whole() {
     const Simulation& s = part_.sim;
     std::vector<ElementRecord> els;
-    for (std::size_t k = 0; k < s.halo_begin; ++k) {
-      const Elements& E = s.el;
-      ElementRecord r{part_.element[k], put(E.u[k]), put(E.u_prev[k]), put(E.v[k]), put(E.phi[k]),
-                      put(E.phi_prev[k]), put(E.omega[k]), put(E.force[k]), put(E.moment[k]),
-                      E.wall_work[k], E.viscous[k], E.friction[k], E.released[k], {}, {}, {}};
-      for (int w = 0; w < 2; ++w) {
-        r.wall_fs[w] = put(s.wall_contacts[w].fs[k]);
-        r.wall_f[w] = put(s.wall_contacts[w].f[k]);
-        r.wall_fn[w] = s.wall_contacts[w].fn[k];
-      }
-      els.push_back(r);
-    }
+    for (std::size_t k = 0; k < s.halo_begin; ++k) els.push_back(element_record(k));
+    const std::vector<char> evaluated = evaluated_pairs();
     std::vector<PairRecord> prs;
-    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-      if (static_cast<std::size_t>(s.pairs.i[k]) >= s.halo_begin) continue;
-      PairRecord r{part_.pair[k], s.pairs.state[k], s.pairs.cohesion[k], s.pairs.fn[k], put(s.pairs.fs[k]), {}};
-      const PairForce& f = s.pairs.force[k];
-      const double record[8] = {f.f_on_i.x(), f.f_on_i.y(), f.f_on_i.z(), f.viscous,
-                                f.m_on_ij.x(), f.m_on_ij.y(), f.m_on_ij.z(), f.friction};
-      std::copy(record, record + 8, r.force);
-      prs.push_back(r);
-    }
+    for (std::size_t k = 0; k < s.pairs.size(); ++k)
+      if (static_cast<std::size_t>(s.pairs.i[k]) < s.halo_begin) prs.push_back(pair_record(k, evaluated));
     const std::vector<ElementRecord> all_e = gathered(els, comm_);
-    const std::vector<PairRecord> all_p = gathered(prs, comm_);
+    std::vector<PairRecord> all_p = gathered(prs, comm_);
     if (rank_ != 0) return;
-    moved_ += all_e.size() * sizeof(ElementRecord) + all_p.size() * sizeof(PairRecord);
-    Elements& E = whole_.el;
+    std::sort(all_p.begin(), all_p.end(), in_pair_order);
+    Simulation& w = whole_;
+    w = Simulation{};
+    w.cfg = cfg_;
+    w.ref = ref_;
+    const std::size_t n = all_e.size();
+    w.el.resize(n);
+    for (auto& wc : w.wall_contacts) wc.resize(n);
+    w.schedule.u_at_search.resize(n);
     for (const ElementRecord& r : all_e) {
-      const int e = r.id;
-      E.u[e] = get(r.u);
-      E.u_prev[e] = get(r.u_prev);
-      E.v[e] = get(r.v);
-      E.phi[e] = get(r.phi);
-      E.phi_prev[e] = get(r.phi_prev);
-      E.omega[e] = get(r.omega);
-      E.force[e] = get(r.force);
-      E.moment[e] = get(r.moment);
-      E.wall_work[e] = r.wall_work;
-      E.viscous[e] = r.viscous;
-      E.friction[e] = r.friction;
-      E.released[e] = r.released;
-      for (int w = 0; w < 2; ++w) {
-        whole_.wall_contacts[w].fs[e] = get(r.wall_fs[w]);
-        whole_.wall_contacts[w].f[e] = get(r.wall_f[w]);
-        whole_.wall_contacts[w].fn[e] = r.wall_fn[w];
-      }
+      put_element(w, r.id, r);
+      w.schedule.u_at_search[r.id] = get(r.u_at_search);
     }
-    Pairs& P = whole_.pairs;
-    for (const PairRecord& r : all_p) {
-      P.state[r.id] = r.state;
-      P.cohesion[r.id] = r.cohesion;
-      P.fn[r.id] = r.fn;
-      P.fs[r.id] = get(r.fs);
-      P.force[r.id] = {Vec3(r.force[0], r.force[1], r.force[2]), r.force[3],
-                       Vec3(r.force[4], r.force[5], r.force[6]), r.force[7]};
+    w.pairs.resize(all_p.size());
+    w.pairs.bonds_initial = static_cast<std::size_t>(bonds_);
+    for (std::size_t k = 0; k < all_p.size(); ++k) {
+      put_pair(w.pairs, k, all_p[k], [](int e) { return e; });
+      if (all_p[k].evaluated) w.schedule.eval_pair.push_back(static_cast<int>(k));
     }
-    whole_.walls = s.walls;
-    whole_.step = s.step;
+    w.walls = s.walls;
+    w.step = s.step;
+    w.schedule.skin = s.schedule.skin;
+    w.schedule.searches = s.schedule.searches;
+    reorder_pairs_to_evaluate(w);
+    rebuild_pair_lists(w);
   }
 
   // the element of least global number with a non-finite value, and which value
@@ -425,13 +678,15 @@ class DistributedStepper final : public Stepper {
   }
 
   CaseConfig cfg_;
-  Simulation whole_;  // on process 0: the state at the last search, gathered into on demand
+  Simulation whole_;  // on process 0: the whole as last put together (for a snapshot, a checkpoint)
   Reference ref_;     // end layers sorted
+  long bonds_ = 0;    // t = 0 bonds
   Decomposition d_;
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   std::vector<int> layer_;  // per own element: top_z, bottom_z, or -1
   LocalState part_;
+  std::vector<int> owner_of_;  // each element's process, from the last search
   HaloExchange x_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own
   std::uint64_t moved_ = 0;       // bytes moved by the parts of a search, counted from its start
@@ -497,7 +752,7 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
   }
   Reference ref = s.ref;
   share_reference(ref, comm);
-  DistributedStepper stepper(cfg, std::move(s), std::move(ref), d, comm);
+  DistributedStepper stepper(cfg, std::move(s), std::move(ref), counts[0], d, comm);
   return drive_run(cfg, opt, stepper, dr);
 }
 
@@ -510,11 +765,12 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   const Decomposition d = case_decomposition(cfg, size);
   Simulation s;
   if (rank == 0) s = make_simulation(cfg);
-  pairs_evaluated = static_cast<long>(s.schedule.eval_pair.size());
-  MPI_Bcast(&pairs_evaluated, 1, MPI_LONG, 0, comm);
+  long counts[2] = {static_cast<long>(s.schedule.eval_pair.size()), static_cast<long>(s.pairs.bonds_initial)};
+  MPI_Bcast(counts, 2, MPI_LONG, 0, comm);
+  pairs_evaluated = counts[0];
   Reference ref = s.ref;
   share_reference(ref, comm);
-  DistributedStepper stepper(cfg, std::move(s), std::move(ref), d, comm);
+  DistributedStepper stepper(cfg, std::move(s), std::move(ref), counts[1], d, comm);
   ProcessTiming t;
   const Simulation& part = stepper.part().sim;
   t.elements = static_cast<long>(part.halo_begin);

@@ -47,17 +47,16 @@ std::vector<PartLists> part_lists(const Simulation& g, const Decomposition& d) {
       place[held[r].owned[k]] = static_cast<int>(k);
     }
   const auto in = [](const std::vector<int>& sorted, int e) { return std::binary_search(sorted.begin(), sorted.end(), e); };
-  std::vector<char> evaluated(np, 0);
-  for (int p : g.schedule.eval_pair) evaluated[p] = 1;
-  // The halo: the elements within its width of the brick, and the other element of any bond
-  // of an own element or of any pair evaluated that reaches farther (a broken bond whose ends
-  // have moved apart, which counts in its elements' rotation constraint; a bond stretched that
-  // far but intact, a contact whose force is stored: elements thrown by an unstable time step)
+  // The halo: the elements within its width of the brick, and the other element of any pair
+  // of an own element that reaches farther: a broken bond whose ends have moved apart (it
+  // counts in its elements' rotation constraint), a bond stretched that far but intact or a
+  // contact whose force is stored (elements thrown by an unstable time step), a contact after a
+  // restore (the parts taken from positions moved since the search). So every pair is held by
+  // the owners of both its elements.
   std::vector<std::vector<int>> far(processes);
   for (std::size_t p = 0; p < np; ++p)
-    if (evaluated[p] || p < g.pairs.bonds_initial)
-      for (auto [a, b] : {std::pair{g.pairs.i[p], g.pairs.j[p]}, {g.pairs.j[p], g.pairs.i[p]}})
-        if (owner[b] != owner[a] && !in(held[owner[a]].halo, b)) far[owner[a]].push_back(b);
+    for (auto [a, b] : {std::pair{g.pairs.i[p], g.pairs.j[p]}, {g.pairs.j[p], g.pairs.i[p]}})
+      if (owner[b] != owner[a] && !in(held[owner[a]].halo, b)) far[owner[a]].push_back(b);
   std::vector<PartLists> out(processes);
   for (int r = 0; r < processes; ++r) {
     std::vector<int>& halo = held[r].halo;
@@ -69,14 +68,9 @@ std::vector<PartLists> part_lists(const Simulation& g, const Decomposition& d) {
     out[r].owned = held[r].owned.size();
     for (int e : halo) out[r].halo_from.emplace_back(owner[e], place[e]);
   }
-  // a pair is held by the owners of its elements that hold its other element too: every bond
-  // and every pair evaluated is; an idle contact beyond the halo (after a restore, which takes
-  // the parts from positions moved since the search) is not: its law gives zeros until the
-  // next search, and the global state keeps it
   const auto holders = [&](int p, auto&& add) {
-    const int i = g.pairs.i[p], j = g.pairs.j[p];
-    if (owner[j] == owner[i] || in(held[owner[i]].halo, j)) add(owner[i]);
-    if (owner[j] != owner[i] && in(held[owner[j]].halo, i)) add(owner[j]);
+    add(owner[g.pairs.i[p]]);
+    if (owner[g.pairs.j[p]] != owner[g.pairs.i[p]]) add(owner[g.pairs.j[p]]);
   };
   for (std::size_t p = 0; p < np; ++p)
     holders(static_cast<int>(p), [&](int r) { out[r].pair.push_back(static_cast<int>(p)); });

@@ -110,33 +110,16 @@ void rebuild_pair_lists(Simulation& s) {
 
 namespace {
 
-// The pairs to evaluate until the next search (PairSchedule::eval_pair). Idle: unbonded, no
-// force stored, and apart by more than 2 r0 + skin at the search. No element moves more than
-// skin / 2 from u_at_search before the next search (advance(), step 6), so the pair stays
-// apart and its law gives zero force, history and energy terms: they are set so here.
-void choose_pairs_to_evaluate(Simulation& s) {
-  Pairs& P = s.pairs;
+// The evaluated pairs, group by group: a block of bonds and the contacts (sorted by i) whose i
+// is at least its first bond's, below the next block's: its intact bonds (kind 0), its unbonded
+// pairs in contact at the search (1), then those apart (2), each in pair order; idle pairs (3)
+// are left out. Chunks of intact bonds and chunks of pairs all apart take the law's short
+// branches, and the slots follow the elements (ascending i in the fcc block's bond order): a
+// thread's share writes pairs near its own elements, and a tile's elements find their last
+// pairs in it (PairSchedule::tile_first). Groups in parallel, joined in order.
+void order_pairs_to_evaluate(Simulation& s, const std::vector<char>& kind) {
+  const Pairs& P = s.pairs;
   const long np = static_cast<long>(P.size()), nb = static_cast<long>(P.bonds_initial);
-  const double reach = evaluation_reach(s.cfg.material.r0, s.schedule.skin);
-  std::vector<char> kind(np);  // 0 intact bond, 1 unbonded in contact, 2 apart, 3 idle
-#pragma omp parallel for schedule(static)
-  for (long p = 0; p < np; ++p) {
-    const Vec3 d = s.schedule.u_at_search[P.j[p]] - s.schedule.u_at_search[P.i[p]];
-    const bool idle = P.state[p] != PairState::bonded && P.fn[p] == 0.0 &&
-                      P.fs[p] == Vec3::Zero() && d.squaredNorm() > reach * reach;
-    if (idle) {  // +0, as the law writes them: no sum changes by leaving them out
-      P.fn[p] = 0.0;
-      P.fs[p] = Vec3::Zero();
-      P.force[p] = PairForce{};
-    }
-    kind[p] = idle ? 3 : P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
-  }
-  // Group by group: a block of bonds and the contacts (sorted by i) whose i is at least its
-  // first bond's, below the next block's: its intact bonds, its unbonded pairs in contact at the
-  // search, then those apart. Chunks of intact bonds and chunks of pairs all apart take the
-  // law's short branches, and the slots follow the elements (ascending i in the fcc block's
-  // bond order): a thread's share writes pairs near its own elements, and a tile's elements
-  // find their last pairs in it (PairSchedule::tile_first). Groups in parallel, joined in order.
   const long groups = std::max(1L, blocks_of(nb));
   std::vector<long> contacts_from(groups + 1, nb);  // group g's contacts: from[g] .. from[g + 1]
   for (long g = 1; g < groups; ++g) {
@@ -160,6 +143,39 @@ void choose_pairs_to_evaluate(Simulation& s) {
 }
 
 }  // namespace
+
+// The pairs to evaluate until the next search (PairSchedule::eval_pair). Idle: unbonded, no
+// force stored, and apart by more than 2 r0 + skin at the search. No element moves more than
+// skin / 2 from u_at_search before the next search (advance(), step 6), so the pair stays
+// apart and its law gives zero force, history and energy terms: they are set so here.
+void schedule_pairs(Simulation& s) {
+  Pairs& P = s.pairs;
+  const long np = static_cast<long>(P.size());
+  const double reach = evaluation_reach(s.cfg.material.r0, s.schedule.skin);
+  std::vector<char> kind(np);  // 0 intact bond, 1 unbonded in contact, 2 apart, 3 idle
+#pragma omp parallel for schedule(static)
+  for (long p = 0; p < np; ++p) {
+    const Vec3 d = s.schedule.u_at_search[P.j[p]] - s.schedule.u_at_search[P.i[p]];
+    const bool idle = P.state[p] != PairState::bonded && P.fn[p] == 0.0 &&
+                      P.fs[p] == Vec3::Zero() && d.squaredNorm() > reach * reach;
+    if (idle) {  // +0, as the law writes them: no sum changes by leaving them out
+      P.fn[p] = 0.0;
+      P.fs[p] = Vec3::Zero();
+      P.force[p] = PairForce{};
+    }
+    kind[p] = idle ? 3 : P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+  }
+  order_pairs_to_evaluate(s, kind);
+  rebuild_pair_lists(s);
+}
+
+void reorder_pairs_to_evaluate(Simulation& s) {
+  const Pairs& P = s.pairs;
+  std::vector<char> kind(P.size(), 3);
+  for (int p : s.schedule.eval_pair)
+    kind[p] = P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+  order_pairs_to_evaluate(s, kind);
+}
 
 void search_contacts(Simulation& s) {
   Pairs& P = s.pairs;
@@ -205,8 +221,7 @@ void search_contacts(Simulation& s) {
   }
   s.schedule.u_at_search = s.el.u;
   ++s.schedule.searches;
-  choose_pairs_to_evaluate(s);
-  rebuild_pair_lists(s);
+  schedule_pairs(s);
 }
 
 Simulation make_simulation(const CaseConfig& cfg) {

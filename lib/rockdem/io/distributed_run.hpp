@@ -6,12 +6,13 @@
 // exact sums, and the forces and strains are summed in element order on process 0 (MODEL.md,
 // "Processes").
 //
-// Process 0 holds the whole state as well (made or restored there alone). At a contact search
-// it gathers the whole, searches it as one process does, and sends each process its part
-// again: elements change process as they move, and the pairs keep their history. Rows of
-// stress_strain.csv reduce sums over the processes; snapshots and checkpoints gather the whole
-// onto process 0. A checkpoint is the one-process run's, so a run checkpointed on N processes
-// resumes on any number.
+// Process 0 makes the state (or restores it) and sends each process its part; from then on no
+// process holds the whole. At a contact search each process searches its own part: elements
+// that left its brick go to their new owners with their pairs, the halo is made again, and the
+// candidates with an own element are found among the held elements (MODEL.md, "Processes").
+// Rows of stress_strain.csv reduce sums over the processes; snapshots and checkpoints put the
+// whole together on process 0. A checkpoint is the one-process run's, so a run checkpointed on N
+// processes resumes on any number.
 #pragma once
 #include <mpi.h>
 
@@ -28,7 +29,7 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
 
 // Where the time of a run's steps goes on one process (rockdem bench under mpirun): its part at
 // t = 0, and its seconds in each part of the steps. `wait` is the step's reduction, where a
-// process waits for the slowest; `search` the contact searches (the whole gathered and searched).
+// process waits for the slowest; `search` the contact searches (migration, halo, cell search).
 struct ProcessTiming {
   long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
   double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s

@@ -1,7 +1,8 @@
 // state_fields.hpp: the arrays and values of a run's state in one order, for what writes or
 // reads them whole: the checkpoint (checkpoint.cpp) and a process's part sent to it
-// (distributed_run.cpp). `io.pod(x)` takes a value, `io.vec(v)` an array: the same calls write
-// and read.
+// (distributed_run.cpp). `io.pod(x)` takes a value, `io.vec(v)` an array, `io.set(v)` an array
+// of indices whose order the writer may choose (a checkpoint writes it ascending, so that it
+// does not depend on how the pairs were scheduled): the same calls write and read.
 #pragma once
 
 namespace rockdem {
@@ -34,7 +35,7 @@ void state_fields(IO& io, Sim& s) {
   io.vec(s.pairs.cohesion);
   io.vec(s.pairs.fn);
   io.vec(s.pairs.fs);
-  io.vec(s.schedule.eval_pair);
+  io.set(s.schedule.eval_pair);
 }
 
 }  // namespace rockdem

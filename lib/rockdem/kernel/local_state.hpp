@@ -2,18 +2,16 @@
 // brought up to date from the processes that own it.
 //
 // A process holds its own elements, then its halo, each in ascending global number, and every
-// pair with an own element, in global pair order (but an idle contact whose other element is
-// beyond the halo: its law gives zeros until the next search, pair_schedule.hpp). So each own
-// element has all its pairs, sums them in the order the one-process run does (ascending pair,
-// simulation.hpp), counts its intact and broken bonds as it does (the rotation constraint), and
-// a pair keeps its global orientation (i the lower global number): an own element's force,
-// moment and motion are bitwise those of the one-process run. A pair across a cut is evaluated
-// on both sides, from the same inputs, to the same bits. The halo is every element within the
-// halo width of the brick, and the other element of any bond of an own element or evaluated
-// pair that reaches farther (a broken bond whose ends moved apart; an intact bond or a contact
-// with a stored force, stretched by an unstable time step). Halo elements are not integrated
-// (Simulation::halo_begin): after each step their u, u_prev, phi and phi_prev are those of
-// their owner.
+// pair with an own element, in global pair order. So each own element has all its pairs, sums
+// them in the order the one-process run does (ascending pair, simulation.hpp), counts its
+// intact and broken bonds as it does (the rotation constraint), and a pair keeps its global
+// orientation (i the lower global number): an own element's force, moment and motion are
+// bitwise those of the one-process run. A pair across a cut is evaluated on both sides, from
+// the same inputs, to the same bits. The halo is every element within the halo width of the
+// brick, and the other element of any pair of an own element that reaches farther (a broken
+// bond whose ends moved apart; an intact bond or a contact with a stored force, stretched by
+// an unstable time step). Halo elements are not integrated (Simulation::halo_begin): after
+// each step their u, u_prev, phi and phi_prev are those of their owner.
 #pragma once
 #include <vector>
 

@@ -20,7 +20,7 @@ constexpr long kElementBlock = 128;  // elements per block of the element loop
 constexpr long kTileBlocks = 32;
 
 // The contact search's skin, and the distance apart at a search within which a pair is
-// evaluated until the next one (the skin plus 5% to spare for round-off: choose_pairs_to_evaluate).
+// evaluated until the next one (the skin plus 5% to spare for round-off: schedule_pairs()).
 inline double search_skin(double r0) { return 0.2 * r0; }
 inline double evaluation_reach(double r0, double skin) { return 2.0 * r0 + 1.05 * skin; }
 

@@ -126,9 +126,16 @@ double advance_without_search(Simulation& sim, StepPhases* phases = nullptr);
 // The lists advance() works from, given the pairs and eval_pair (after a restore)
 void rebuild_pair_lists(Simulation& sim);
 // The contact search of advance()'s step 6: the contacts after the bonds replaced by the
-// candidates now within 2 r0 + skin (keeping the history of those that persist), the pairs
-// to evaluate until the next search chosen, and the lists rebuilt.
+// candidates now within 2 r0 + skin (keeping the history of those that persist), then
+// schedule_pairs().
 void search_contacts(Simulation& sim);
+// The pairs to evaluate until the next search chosen from the pairs and u_at_search just after
+// a search (the idle ones' zeros written), and the lists rebuilt
+void schedule_pairs(Simulation& sim);
+// eval_pair, a set of pairs in any order (a restored checkpoint's: ascending), put in the
+// schedule's order with the pairs' states now standing for those at the search (the order
+// changes no bit; the lists are rebuilt after by the caller)
+void reorder_pairs_to_evaluate(Simulation& sim);
 
 // The ledger's exact sums over the integrated elements, and the ledger they round to
 struct LedgerSums {
