@@ -14,7 +14,7 @@ file is read. The measured inputs, made on an otherwise idle machine:
 
     build/lib/rockdem bench cases/case_a.toml --scale-threads 1 --rounds 3 > reports/scaling/bench.txt
     mpirun -np 2 build/cases/halo_exchange --rounds 5 > reports/scaling/halo_exchange.txt
-    mpirun -np 4 build/lib/rockdem bench runs/convergence/h4/case_a.case.toml --steps 5 > reports/scaling/search.txt
+    mpirun -np 2 build/lib/rockdem bench runs/convergence/h4/case_a.case.toml --steps 5 > reports/scaling/search.txt
 """
 import argparse
 import json
@@ -103,14 +103,17 @@ def halo_costs(text):
 
 
 def search_cost(text):
-    """(elements, seconds, bytes) of one contact search over processes, from `mpirun rockdem
-    bench`'s output: the whole's elements (the table's own elements summed), process 0's time
-    and the bytes through process 0."""
-    m = re.search(r"^one contact search: ([\d.]+) s on process 0.*; ([\d.]+) MB through process 0$", text, flags=re.M)
-    rows = re.findall(r"^\d+\s+(\d+)\s+\d+\s+\d+\s+[\d.]+", text, flags=re.M)
+    """(seconds, bytes) per element held of one contact search over processes, from `mpirun rockdem
+    bench`'s output: the slowest process's time over the most elements one process holds (the
+    table's own and halo elements), and the bytes per element of the process that moved the most."""
+    m = re.search(r"^one contact search: ([\d.]+) s at most.*?; [\d.]+ MB at most to or from one process, (\d+) bytes"
+                  r" per element it holds$", text, flags=re.M)
+    rows = re.findall(r"^\d+\s+(\d+)\s+(\d+)\s+\d+\s+[\d.]+", text, flags=re.M)
     if not m or not rows:
         sys.exit("make_scaling.py: reports/scaling/search.txt is not the output of rockdem bench under mpirun")
-    return sum(int(e) for e in rows), float(m.group(1)), float(m.group(2)) * 1e6
+    held = max(int(e) + int(h) for e, h in rows)
+    return {"processes": len(rows), "held": held, "per_element_s": float(m.group(1)) / held,
+            "bytes_per_element": float(m.group(2))}
 
 
 def steps_per_search(runs):
@@ -124,15 +127,19 @@ def steps_per_search(runs):
     return sorted(out)
 
 
-def search_time(elements, search, net):
-    """Seconds of one contact search over processes: process 0's work, measured on one node, in
-    proportion to the elements (every part of it is linear in them), and on the network the
-    whole's bytes through process 0's link at the assumed bandwidth."""
-    measured_elements, seconds, moved = search
-    t = seconds * elements / measured_elements
-    if net is not None:
-        t += moved * elements / measured_elements / net["bandwidth_Bps"]
-    return t
+def search_time(d, search, net):
+    """Seconds of one contact search over processes: the slowest process's, its part's work in
+    proportion to the elements it holds (each piece of it is linear in them), its bytes over the
+    network at the assumed bandwidth, and its messages: four exchanges with its neighbours (the
+    migrants, their pairs, the halo, the far ends asked and sent) and five collectives of small
+    counts (log2 P latencies each)."""
+    worst = 0.0
+    collectives = 5 * math.ceil(math.log2(d["processes"])) * net["latency_s"]
+    for owned, h, pairs, msgs in d["process"]:
+        held = owned + h
+        t = held * search["per_element_s"] + held * search["bytes_per_element"] / net["bandwidth_Bps"]
+        worst = max(worst, t + 4 * msgs * net["latency_s"] + collectives)
+    return worst
 
 
 def step_time(d, rates, halo, net):
@@ -207,12 +214,16 @@ def main():
           " processes sharing a port get a share of it).",
           f"- Memory: {per_element:.0f} bytes per element held (the largest sample's peak resident size over its"
           " elements: state, pairs, the step's scratch), times the process's owned and halo elements. Process 0"
-          " holds the whole sample as well, and at a search the whole gathered and one part being sent.",
-          f"- Contact search, measured (`rockdem bench` on {search[0]:,} elements over 4 processes on this machine):"
-          f" {search[1]:.3f} s, {search[2] / search[0]:.0f} bytes per element through process 0. Process 0"
-          " gathers the whole, searches it, and makes and sends each part (lib/MODEL.md, \"Processes\"), while the"
-          " others wait: a serial term. Scaled in proportion to the elements, plus on the network those bytes"
-          " through process 0's link. It falls due every "
+          " holds the whole sample only at the start (made, or restored, and cut into parts) and while it"
+          " writes a snapshot or a checkpoint; every process keeps a table of each element's owner, 4 bytes"
+          " per element of the sample.",
+          f"- Contact search, measured (`rockdem bench` over {search['processes']} processes on this machine, the"
+          f" largest part {search['held']:,} elements held): {search['per_element_s'] * 1e6:.2f} us per element held,"
+          f" on one thread, and {search['bytes_per_element']:.0f} bytes per element held to or from other processes."
+          " Each process searches its own part (lib/MODEL.md, \"Processes\"): the migrants and their pairs to"
+          " their new owners, the halo made again, the cell search over the held elements, the lists. So its"
+          " time is the slowest process's, in proportion to the elements it holds, plus those bytes on the"
+          " network and its messages. It falls due every "
           + ", ".join(f"{n:.0f} steps at r0/{k}" for k, n in intervals)
           + f" (case A of the convergence family); beyond r0/{intervals[-1][0]} the last is taken. A step's"
           " share is the search's time over the steps between searches. The one-process run's own search"
@@ -233,12 +244,12 @@ def main():
         n, bonds = runs[0]["elements"], runs[0]["bonds"]
         serial = bonds * rate_at(rates, n) * 1e-9
         L += [f"## r0/{k}: {n:,} elements, {bonds:,} bonds; one process {serial * 1e3:.1f} ms per step", "",
-              f"Process 0 holds the whole as well: {n * per_element / 2 ** 20:.0f} MB more than its part.", "",
+              f"Process 0 holds the whole at the start and while writing: {n * per_element / 2 ** 20:.0f} MB more"
+              " than its part then.", "",
               "| processes | grid | owned (max) | halo (max) | pairs (max) | neighbours (max) | halo bytes/step (max) |"
               " memory MB (max) | compute ms | halo ms, node | halo ms, network | efficiency, node | efficiency, network |"
               " search ms per step, network | efficiency, network, with the search |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-        search_share = search_time(n, search, NETWORK) / interval_at(k)
         stop_search = None
         stop = None
         for d in runs:
@@ -249,6 +260,7 @@ def main():
             eff_node, eff_net = serial / (p * t_node), serial / (p * t_net)
             if stop is None and eff_net < EFFICIENCY_FLOOR:
                 stop = p
+            search_share = search_time(d, search, NETWORK) / interval_at(k)
             eff_search = serial / (p * (t_net + search_share))
             if stop_search is None and eff_search < EFFICIENCY_FLOOR:
                 stop_search = p
@@ -271,11 +283,9 @@ def main():
           " while the halo's share of it grows as P^(1/3) for a sample of N elements (a brick's surface over"
           " its volume), so it stops falling in proportion once the halo is as large as the brick.",
           "",
-          "The contact search is what stops it first: process 0 does it for the whole sample while the others"
-          " wait, so its share of a step does not fall with P at all (Amdahl's serial term), and it moves"
-          " the whole sample through one process's link. A search made by each process on its own brick and"
-          " halo, with the elements that cross a cut sent to their new owner, would divide it as the step is"
-          " divided; rockdem does not do that yet.",
+          "The contact search is divided as the step is: each process searches the elements it holds, so its"
+          " share of a step falls with P as the step's compute does, until its messages (four exchanges with"
+          " the neighbours, five collectives) are what is left of it. It moves the stopping point little.",
           "",
           "Why the step alone stops: a process's compute falls as 1/P while its halo falls only as the surface of its brick,"
           " (1/P)^(2/3), and its messages and the reduction's latencies do not fall at all. The halo is"

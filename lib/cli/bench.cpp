@@ -226,27 +226,33 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
   std::printf("rockdem bench: %s, %ld steps (timed after one step) on %d processes of %d thread(s)\n",
               cfg.name.c_str(), steps, size, threads);
   std::printf("step kernel %s; cpu: %s\n", rockdem::step_kernel().target, cpu_model().c_str());
-  std::printf("%-8s %9s %7s %9s %10s %10s %10s %10s %14s %12s\n", "process", "elements", "halo", "pairs",
-              "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step", "peak_rss_mb");
+  std::printf("%-8s %9s %7s %9s %10s %10s %10s %10s %14s %12s %8s\n", "process", "elements", "halo", "pairs",
+              "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step", "peak_rss_mb", "rss_mb");
   double wall = 0.0;
   for (int q = 0; q < size; ++q) {
     const rockdem::ProcessTiming& p = t[q];
     wall = std::max(wall, p.wall);
     // its own pairs' rate: the compute time per step over the pairs it evaluates
-    std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f %12.1f\n", q, p.elements, p.halo,
+    std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f %12.1f %8.1f\n", q, p.elements, p.halo,
                 p.pairs, p.compute, p.wait, p.exchange, p.search,
-                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb);
+                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb,
+                p.rss_mb);
   }
   std::printf("all: %.3f s wall, %.2f ns per bond-step (wall over steps x the %ld pairs evaluated, "
               "a pair across a cut once), %.1f us per step\n",
               wall, 1e9 * wall / (static_cast<double>(steps) * static_cast<double>(pairs)), pairs,
               1e6 * wall / static_cast<double>(steps));
-  double waited = 0.0;
-  for (int q = 1; q < size; ++q) waited = std::max(waited, t[q].one_search);
-  std::printf("one contact search: %.3f s on process 0 (the whole gathered, searched, each part made and "
-              "sent), %.3f s at most on the others (waiting, their part received and its lists made); "
-              "%.1f MB through process 0\n",
-              t[0].one_search, waited, t[0].search_bytes / 1e6);
+  // the slowest process's search, and the most bytes one process moved, per element it then holds
+  double slowest = 0.0, fastest = t[0].one_search, bytes = 0.0, held = 1.0;
+  for (const rockdem::ProcessTiming& p : t) {
+    slowest = std::max(slowest, p.one_search);
+    fastest = std::min(fastest, p.one_search);
+    if (p.search_bytes >= bytes) bytes = p.search_bytes, held = static_cast<double>(std::max(1L, p.held_after));
+  }
+  std::printf("one contact search: %.3f s at most, %.3f s at least over the processes (each its part: "
+              "migrants, halo, cell search, lists); %.2f MB at most to or from one process, %.0f bytes per "
+              "element it holds\n",
+              slowest, fastest, bytes / 1e6, bytes / held);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 #endif

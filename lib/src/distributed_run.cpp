@@ -2,12 +2,14 @@
 
 #include <omp.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <tuple>
 #include <type_traits>
@@ -44,8 +46,7 @@ struct PairRecord {
   PairState state;
   char evaluated;  // among the pairs evaluated until the next search
   double cohesion, fn;
-  Triple fs;
-  double force[8];  // the PairForce record
+  Triple fs;  // (not its force record: the step writes it before any step reads it, as after a restore)
 };
 // the global pair order: the bonds by index, then the contacts by (i, j)
 bool in_pair_order(const PairRecord& a, const PairRecord& b) {
@@ -246,6 +247,7 @@ class DistributedStepper final : public Stepper {
   // the part's step; then, agreed in one reduction, the search test, a non-finite value, the
   // requests and whether any bond broke; the halo; the search when due
   StepOutcome advance(int request) override {
+    if (whole_.el.size() > 0) whole_ = Simulation{};  // the whole last put together: written by now
     Simulation& s = part_.sim;
     Laps lap(timing_);
     const double moved2 = advance_without_search(s);
@@ -578,13 +580,8 @@ class DistributedStepper final : public Stepper {
   PairRecord pair_record(std::size_t k, const std::vector<char>& evaluated) const {
     const Pairs& P = part_.sim.pairs;
     const int p = part_.pair[k];
-    PairRecord r{p >= 0 && p < bonds_ ? p : -1, part_.element[P.i[k]], part_.element[P.j[k]], P.state[k],
-                 evaluated[k], P.cohesion[k], P.fn[k], put(P.fs[k]), {}};
-    const PairForce& f = P.force[k];
-    const double record[8] = {f.f_on_i.x(), f.f_on_i.y(), f.f_on_i.z(), f.viscous,
-                              f.m_on_ij.x(), f.m_on_ij.y(), f.m_on_ij.z(), f.friction};
-    std::copy(record, record + 8, r.force);
-    return r;
+    return {p >= 0 && p < bonds_ ? p : -1, part_.element[P.i[k]], part_.element[P.j[k]], P.state[k],
+            evaluated[k], P.cohesion[k], P.fn[k], put(P.fs[k])};
   }
   template <class Local>
   static void put_pair(Pairs& P, std::size_t k, const PairRecord& r, Local&& local) {
@@ -594,8 +591,6 @@ class DistributedStepper final : public Stepper {
     P.cohesion[k] = r.cohesion;
     P.fn[k] = r.fn;
     P.fs[k] = get(r.fs);
-    P.force[k] = {Vec3(r.force[0], r.force[1], r.force[2]), r.force[3], Vec3(r.force[4], r.force[5], r.force[6]),
-                  r.force[7]};
   }
 
   // The whole on process 0, put together from every own element and every pair (from the owner
@@ -678,7 +673,7 @@ class DistributedStepper final : public Stepper {
   }
 
   CaseConfig cfg_;
-  Simulation whole_;  // on process 0: the whole as last put together (for a snapshot, a checkpoint)
+  Simulation whole_;  // on process 0: the whole put together for a snapshot or a checkpoint, until the next step
   Reference ref_;     // end layers sorted
   long bonds_ = 0;    // t = 0 bonds
   Decomposition d_;
@@ -791,6 +786,13 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   t.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
+  t.held_after = static_cast<long>(stepper.part().sim.el.size());
+  long pages_total = 0, pages_resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages_total, &pages_resident) != 2) pages_resident = 0;
+    std::fclose(f);
+  }
+  t.rss_mb = static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
   return gathered(std::vector<ProcessTiming>{t}, comm);
 }
 

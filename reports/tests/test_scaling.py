@@ -50,22 +50,27 @@ class Model(unittest.TestCase):
 
 class Search(unittest.TestCase):
     TEXT = ("rockdem bench: case_a, 5 steps (timed after one step) on 2 processes of 1 thread(s)\n"
-            "process   elements    halo     pairs  compute_s     wait_s exchange_s   search_s   ns/bond-step  peak_rss_mb\n"
-            "0             1000     100      6000      0.100      0.010      0.001      0.000          34.80        814.0\n"
-            "1             3000     100      6000      0.100      0.010      0.001      0.000          34.80        349.7\n"
+            "process   elements    halo     pairs  compute_s     wait_s exchange_s   search_s   ns/bond-step  peak_rss_mb   rss_mb\n"
+            "0             1000     100      6000      0.100      0.010      0.001      0.000          34.80        814.0    400.0\n"
+            "1             3000     200      6000      0.100      0.010      0.001      0.000          34.80        349.7    300.0\n"
             "all: 0.1 s wall, 24.63 ns per bond-step (...), 33835.3 us per step\n"
-            "one contact search: 0.500 s on process 0 (the whole gathered, ...); 8.0 MB through process 0\n")
+            "one contact search: 0.320 s at most, 0.100 s at least over the processes (each its part: ...); "
+            "0.03 MB at most to or from one process, 10 bytes per element it holds\n")
 
     def test_the_benchmarks_search_is_read(self):
-        # the whole's elements are the own elements summed (halos not counted twice)
-        self.assertEqual(ms.search_cost(self.TEXT), (4000, 0.5, 8.0e6))
+        # the slowest process's time over the largest part held (own and halo: 3200 elements)
+        c = ms.search_cost(self.TEXT)
+        self.assertEqual((c["processes"], c["held"], c["bytes_per_element"]), (2, 3200, 10.0))
+        self.assertAlmostEqual(c["per_element_s"], 1e-4, delta=1e-18)
 
-    def test_a_search_scales_with_the_elements_and_moves_its_bytes_through_one_link(self):
-        search = (4000, 0.5, 8.0e6)
-        self.assertEqual(ms.search_time(8000, search, None), 1.0)  # twice the elements, twice the time
-        net = {"latency_s": 2e-6, "bandwidth_Bps": 4e9}
-        # 16 MB at 4 GB/s: 4 ms more (1e-15: rounding)
-        self.assertAlmostEqual(ms.search_time(8000, search, net), 1.004, delta=1e-15)
+    def test_a_search_is_the_slowest_part_s_elements_bytes_and_messages(self):
+        search = {"per_element_s": 1e-6, "bytes_per_element": 100.0}
+        net = {"latency_s": 2e-6, "bandwidth_Bps": 1e9}
+        # parts of (owned, halo, pairs, neighbours): the second holds 3000 elements, 26 neighbours
+        d = {"processes": 8, "process": [[1000, 500, 0, 7], [2000, 1000, 0, 26]]}
+        # 3000 x 1 us + 3000 x 100 B at 1 GB/s + (4 x 26 + 5 x log2 8) x 2 us (1e-15: rounding)
+        expected = 3e-3 + 3e-4 + (4 * 26 + 5 * 3) * 2e-6
+        self.assertAlmostEqual(ms.search_time(d, search, net), expected, delta=1e-15)
 
     def test_the_steps_between_searches_are_case_a_runs_own(self):
         runs = [{"case": "case_a", "k": 2, "summary": {"steps": 1000, "contact_searches": 4}},

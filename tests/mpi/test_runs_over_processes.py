@@ -145,6 +145,7 @@ class Bench(unittest.TestCase):
         for x in rows:
             self.assertTrue(all(float(v) >= 0 for v in x[4:]), r.stdout)
         self.assertRegex(r.stdout, r"all: [0-9.]+ s wall, [0-9.]+ ns per bond-step")
+        self.assertRegex(r.stdout, r"one contact search: [0-9.]+ s at most, [0-9.]+ s at least .*; [0-9.]+ MB at most")
 
 
 class Refusals(unittest.TestCase):

@@ -33,9 +33,12 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
 struct ProcessTiming {
   long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
   double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s
-  double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage)
+  double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage; on
+                             // process 0 the whole made at the start)
+  double rss_mb = 0.0;       // its resident memory at the end (/proc/self/statm): its part
   double one_search = 0.0;   // s, one contact search after the steps, timed from its start
   double search_bytes = 0.0; // what it brought to the process or sent from it, bytes
+  long held_after = 0;       // elements it holds after that search (own and halo)
 };
 // The case's first `steps` steps after one untimed step, on `threads` threads per process,
 // then one contact search (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
