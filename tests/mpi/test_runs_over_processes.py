@@ -59,13 +59,17 @@ def breaks_in(folder):
 
 class SameBytes(unittest.TestCase):
     """The small fracturing block of the command-line tests (5 x 5 x 11, cohesion 5), loaded to
-    4x its peak strain so that fragments move between processes; case B with 5% weak bonds."""
+    4x its peak strain so that fragments move between processes; case B with 5% weak bonds, and
+    with the other reading of held rotation (held until an element's first bond breaks: its
+    broken bonds count, however far their other ends have gone)."""
 
     @classmethod
     def setUpClass(cls):
         cls.cases = {
             "a": small_case(WORK / "mpi_a.toml", final_strain="0.003"),
             "b": small_case(WORK / "mpi_b.toml", final_strain="0.003", weak_fraction="0.05"),
+            "b_first_break": small_case(WORK / "mpi_b_first_break.toml", final_strain="0.003", weak_fraction="0.05",
+                                        rotation_constraint='"held_until_first_break"'),
         }
         cls.serial = {}
         for name, case in cls.cases.items():
@@ -80,7 +84,8 @@ class SameBytes(unittest.TestCase):
         # breaks, and contact searches after them (the fragments' elements change process)
         for name in self.cases:
             self.assertGreater(breaks_in(self.serial[name]), 300, name)
-        for name, n, threads in (("a", 2, 1), ("a", 3, 2), ("a", 4, 1), ("b", 2, 2), ("b", 4, 1), ("b", 8, 1)):
+        for name, n, threads in (("a", 2, 1), ("a", 3, 2), ("a", 4, 1), ("b", 2, 2), ("b", 4, 1), ("b", 8, 1),
+                                   ("b_first_break", 3, 1)):
             with self.subTest(case=name, processes=n, threads=threads):
                 out = WORK / f"mpi_{name}_{n}x{threads}"
                 shutil.rmtree(out, ignore_errors=True)
