@@ -23,7 +23,10 @@ namespace rockdem {
 struct LocalState {
   Simulation sim;            // the held elements and pairs; sim.halo_begin = own elements
   std::vector<int> element;  // global number of each held element
-  std::vector<int> pair;     // global number of each held pair
+  std::vector<int> pair;     // global number of each held pair: a bond's index; a contact's
+                             // number in the whole the part was taken from, or -1 once the
+                             // processes have searched their own contacts (a contact is then
+                             // known by its two elements)
   // each halo element's owner and its place there: (process, held index)
   std::vector<std::pair<int, int>> halo_from;
 };
