@@ -283,143 +283,14 @@ class DistributedStepper final : public Stepper {
   void time_into(ProcessTiming* t) { timing_ = t; }
   const LocalState& part() const { return part_; }
 
-  // The contact search, each process over its part (when a step finds it due; collective).
-  // Own elements that left the brick go to their new owner with every pair they hold; the halo
-  // is made again, from the owners of the elements near the brick and of the far ends of own
-  // elements' pairs; the candidates with an own element are found among the held elements, each
-  // contact keeping its history as the one-process search does (simulation.cpp).
+  // The contact search, each process over its part (when a step finds it due; collective), in
+  // three phases: the migrants to their new owners, the halo made again, the search over the
+  // held elements (MODEL.md, "Processes").
   void search() {
     moved_ = 0;
-    const Simulation& s = part_.sim;
-    const std::size_t own = s.halo_begin;
-    // where each own element goes; what it takes there
-    std::vector<int> dest(own);
-    std::vector<ElementRecord> mine_e;
-    std::vector<std::vector<ElementRecord>> out_e(size_);
-    std::vector<std::array<int, 2>> moves;  // (element, its new owner)
-    for (std::size_t k = 0; k < own; ++k) {
-      dest[k] = d_.owner(s.el.u[k]);
-      (dest[k] == rank_ ? mine_e : out_e[dest[k]]).push_back(element_record(k));
-      if (dest[k] != rank_) moves.push_back({part_.element[k], dest[k]});
-    }
-    const std::vector<char> evaluated = evaluated_pairs();
-    std::vector<PairRecord> mine_p;
-    std::vector<std::vector<PairRecord>> out_p(size_);
-    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-      const std::size_t a = s.pairs.i[k], b = s.pairs.j[k];
-      const int da = a < own ? dest[a] : -1, db = b < own ? dest[b] : -1;
-      const PairRecord r = pair_record(k, evaluated);
-      if (da == rank_ || db == rank_) mine_p.push_back(r);
-      if (da >= 0 && da != rank_) out_p[da].push_back(r);
-      if (db >= 0 && db != rank_ && db != da) out_p[db].push_back(r);
-    }
-    for (const ElementRecord& r : exchanged(out_e, comm_, moved_)) mine_e.push_back(r);
-    for (const PairRecord& r : exchanged(out_p, comm_, moved_)) mine_p.push_back(r);
-    std::sort(mine_e.begin(), mine_e.end(), [](const ElementRecord& a, const ElementRecord& b) { return a.id < b.id; });
-    std::sort(mine_p.begin(), mine_p.end(), in_pair_order);
-    mine_p.erase(std::unique(mine_p.begin(), mine_p.end(), same_pair), mine_p.end());  // (equal copies)
-    for (const auto& [e, q] : everyones(moves, comm_)) owner_of_[e] = q;
-    std::vector<int> mine_ids(mine_e.size());
-    for (std::size_t m = 0; m < mine_e.size(); ++m) mine_ids[m] = mine_e[m].id;
-    const auto place_of = [&](int e) { return static_cast<int>(std::lower_bound(mine_ids.begin(), mine_ids.end(), e) - mine_ids.begin()); };
-
-    // the halo: the elements near the brick, from their owners
-    std::vector<std::vector<HaloRecord>> out_h(size_);
-    for (std::size_t m = 0; m < mine_e.size(); ++m)
-      for (int q : d_.needed_by(get(mine_e[m].u))) out_h[q].push_back(halo_record(mine_e[m], static_cast<int>(m)));
-    std::vector<HaloRecord> halo = exchanged(out_h, comm_, moved_);
-    const auto by_id = [](const HaloRecord& a, const HaloRecord& b) { return a.id < b.id; };
-    std::sort(halo.begin(), halo.end(), by_id);
-    // ... and the far ends of own elements' pairs, asked of their owners
-    std::vector<std::vector<int>> ask(size_);
-    const auto held = [&](int e) {
-      if (std::binary_search(mine_ids.begin(), mine_ids.end(), e)) return true;
-      const auto at = std::lower_bound(halo.begin(), halo.end(), HaloRecord{e, 0, {}, {}, {}, {}}, by_id);
-      return at != halo.end() && at->id == e;
-    };
-    for (const PairRecord& r : mine_p)
-      for (int e : {r.i, r.j})
-        if (!held(e)) ask[owner_of_[e]].push_back(e);
-    for (std::vector<int>& a : ask) {
-      std::sort(a.begin(), a.end());
-      a.erase(std::unique(a.begin(), a.end()), a.end());
-    }
-    std::vector<int> from;
-    const std::vector<int> asked = exchanged(ask, comm_, moved_, &from);
-    std::vector<std::vector<HaloRecord>> reply(size_);
-    for (int q = 0; q < size_; ++q)
-      for (int k = from[q]; k < from[q + 1]; ++k) {
-        const int m = place_of(asked[k]);
-        reply[q].push_back(halo_record(mine_e[m], m));
-      }
-    for (const HaloRecord& r : exchanged(reply, comm_, moved_)) halo.push_back(r);
-    std::sort(halo.begin(), halo.end(), by_id);
-
-    // the new part: own elements, then the halo
-    LocalState L;
-    Simulation& t = L.sim;
-    t.cfg = cfg_;
-    const std::size_t n_own = mine_e.size(), n = n_own + halo.size();
-    t.el.resize(n);
-    for (auto& wc : t.wall_contacts) wc.resize(n);
-    for (std::size_t m = 0; m < n_own; ++m) put_element(t, m, mine_e[m]);
-    for (std::size_t h = 0; h < halo.size(); ++h) {
-      const std::size_t k = n_own + h;
-      t.el.u[k] = get(halo[h].u);
-      t.el.u_prev[k] = get(halo[h].u_prev);
-      t.el.phi[k] = get(halo[h].phi);
-      t.el.phi_prev[k] = get(halo[h].phi_prev);
-      L.halo_from.emplace_back(owner_of_[halo[h].id], halo[h].at);
-    }
-    L.element = mine_ids;
-    for (const HaloRecord& r : halo) L.element.push_back(r.id);
-    t.walls = s.walls;
-    t.step = s.step;
-    t.halo_begin = n_own;
-    t.schedule.skin = s.schedule.skin;
-    t.schedule.searches = s.schedule.searches + 1;
-    const auto local = [&](int e) {
-      auto at = std::lower_bound(L.element.begin(), L.element.begin() + static_cast<long>(n_own), e);
-      if (at == L.element.begin() + static_cast<long>(n_own) || *at != e)
-        at = std::lower_bound(L.element.begin() + static_cast<long>(n_own), L.element.end(), e);
-      return static_cast<int>(at - L.element.begin());
-    };
-
-    // the bonds held, in index order; the candidates with an own element, in (i, j) order, but
-    // the bonds; a contact that was one before keeps its history
-    const auto contacts_from = std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; });
-    std::vector<std::pair<int, int>> bond_ends, found;
-    for (auto r = mine_p.begin(); r != contacts_from; ++r) bond_ends.emplace_back(r->i, r->j);
-    std::sort(bond_ends.begin(), bond_ends.end());
-    for (const auto& [a, b] : pairs_within_cells(t.el.u, 2.0 * cfg_.material.r0 + s.schedule.skin))
-      if (static_cast<std::size_t>(a) < n_own || static_cast<std::size_t>(b) < n_own) {
-        const auto c = std::minmax(L.element[a], L.element[b]);
-        if (!std::binary_search(bond_ends.begin(), bond_ends.end(), std::pair{c.first, c.second})) found.emplace_back(c);
-      }
-    std::sort(found.begin(), found.end());
-    const std::size_t nb = static_cast<std::size_t>(contacts_from - mine_p.begin());
-    t.pairs.resize(nb + found.size());
-    t.pairs.bonds_initial = nb;
-    for (std::size_t k = 0; k < nb; ++k) {
-      put_pair(t.pairs, k, mine_p[k], local);
-      L.pair.push_back(mine_p[k].bond);
-    }
-    auto old = contacts_from;  // the old contacts, in (i, j) order: one walk
-    for (std::size_t c = 0; c < found.size(); ++c) {
-      const std::size_t k = nb + c;
-      t.pairs.i[k] = local(found[c].first);
-      t.pairs.j[k] = local(found[c].second);
-      t.pairs.state[k] = PairState::contact;
-      t.pairs.cohesion[k] = 0.0;
-      while (old != mine_p.end() && std::make_pair(old->i, old->j) < found[c]) ++old;
-      const bool kept = old != mine_p.end() && old->i == found[c].first && old->j == found[c].second;
-      t.pairs.fn[k] = kept ? old->fn : 0.0;
-      t.pairs.fs[k] = kept ? get(old->fs) : Vec3::Zero();
-      L.pair.push_back(-1);
-    }
-    t.schedule.u_at_search = t.el.u;
-    schedule_pairs(t);
-    part_ = std::move(L);
+    Arrivals own = migrate();
+    const std::vector<HaloRecord> halo = make_halo(own);
+    part_ = searched_part(own, halo);
     settle_part();
   }
   // bytes the last search brought to this process or sent from it
@@ -533,6 +404,160 @@ class DistributedStepper final : public Stepper {
     for (std::size_t k = 0; k < layer_.size(); ++k)
       layer_[k] = in(ref_.top_layer, part_.element[k]) ? top_z : in(ref_.bottom_layer, part_.element[k]) ? bottom_z : -1;
     x_ = plan_halo_exchange(part_, comm_);
+  }
+
+  // What a process owns after the migration: its elements' records and the pairs they are in,
+  // in global order, and the elements' global numbers
+  struct Arrivals {
+    std::vector<ElementRecord> elements;
+    std::vector<PairRecord> pairs;
+    std::vector<int> ids;
+  };
+  // Own elements that left the brick, with every pair they hold, sent to their new owners (each
+  // process's table of owners told); what stays and what arrives, in global order
+  Arrivals migrate() {
+    const Simulation& s = part_.sim;
+    const std::size_t own = s.halo_begin;
+    // where each own element goes; what it takes there
+    std::vector<int> dest(own);
+    std::vector<ElementRecord> mine_e;
+    std::vector<std::vector<ElementRecord>> out_e(size_);
+    std::vector<std::array<int, 2>> moves;  // (element, its new owner)
+    for (std::size_t k = 0; k < own; ++k) {
+      dest[k] = d_.owner(s.el.u[k]);
+      (dest[k] == rank_ ? mine_e : out_e[dest[k]]).push_back(element_record(k));
+      if (dest[k] != rank_) moves.push_back({part_.element[k], dest[k]});
+    }
+    const std::vector<char> evaluated = evaluated_pairs();
+    std::vector<PairRecord> mine_p;
+    std::vector<std::vector<PairRecord>> out_p(size_);
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      const std::size_t a = s.pairs.i[k], b = s.pairs.j[k];
+      const int da = a < own ? dest[a] : -1, db = b < own ? dest[b] : -1;
+      const PairRecord r = pair_record(k, evaluated);
+      if (da == rank_ || db == rank_) mine_p.push_back(r);
+      if (da >= 0 && da != rank_) out_p[da].push_back(r);
+      if (db >= 0 && db != rank_ && db != da) out_p[db].push_back(r);
+    }
+    for (const ElementRecord& r : exchanged(out_e, comm_, moved_)) mine_e.push_back(r);
+    for (const PairRecord& r : exchanged(out_p, comm_, moved_)) mine_p.push_back(r);
+    std::sort(mine_e.begin(), mine_e.end(), [](const ElementRecord& a, const ElementRecord& b) { return a.id < b.id; });
+    std::sort(mine_p.begin(), mine_p.end(), in_pair_order);
+    mine_p.erase(std::unique(mine_p.begin(), mine_p.end(), same_pair), mine_p.end());  // (equal copies)
+    for (const auto& [e, q] : everyones(moves, comm_)) owner_of_[e] = q;
+    Arrivals out{std::move(mine_e), std::move(mine_p), {}};
+    for (const ElementRecord& r : out.elements) out.ids.push_back(r.id);
+    return out;
+  }
+
+  // The halo of the elements `own` owns now: the elements near the brick, sent by their owners,
+  // and the far ends of own elements' pairs, asked of theirs; in global order
+  std::vector<HaloRecord> make_halo(const Arrivals& own) {
+    const std::vector<ElementRecord>& mine_e = own.elements;
+    const std::vector<int>& mine_ids = own.ids;
+    const auto place_of = [&](int e) { return static_cast<int>(std::lower_bound(mine_ids.begin(), mine_ids.end(), e) - mine_ids.begin()); };
+    std::vector<std::vector<HaloRecord>> out_h(size_);
+    for (std::size_t m = 0; m < mine_e.size(); ++m)
+      for (int q : d_.needed_by(get(mine_e[m].u))) out_h[q].push_back(halo_record(mine_e[m], static_cast<int>(m)));
+    std::vector<HaloRecord> halo = exchanged(out_h, comm_, moved_);  // the elements near the brick
+    const auto by_id = [](const HaloRecord& a, const HaloRecord& b) { return a.id < b.id; };
+    std::sort(halo.begin(), halo.end(), by_id);
+    // ... and the far ends of own elements' pairs, asked of their owners
+    std::vector<std::vector<int>> ask(size_);
+    const auto held = [&](int e) {
+      if (std::binary_search(mine_ids.begin(), mine_ids.end(), e)) return true;
+      const auto at = std::lower_bound(halo.begin(), halo.end(), HaloRecord{e, 0, {}, {}, {}, {}}, by_id);
+      return at != halo.end() && at->id == e;
+    };
+    for (const PairRecord& r : own.pairs)
+      for (int e : {r.i, r.j})
+        if (!held(e)) ask[owner_of_[e]].push_back(e);
+    for (std::vector<int>& a : ask) {
+      std::sort(a.begin(), a.end());
+      a.erase(std::unique(a.begin(), a.end()), a.end());
+    }
+    std::vector<int> from;
+    const std::vector<int> asked = exchanged(ask, comm_, moved_, &from);
+    std::vector<std::vector<HaloRecord>> reply(size_);
+    for (int q = 0; q < size_; ++q)
+      for (int k = from[q]; k < from[q + 1]; ++k) {
+        const int m = place_of(asked[k]);
+        reply[q].push_back(halo_record(mine_e[m], m));
+      }
+    for (const HaloRecord& r : exchanged(reply, comm_, moved_)) halo.push_back(r);
+    std::sort(halo.begin(), halo.end(), by_id);
+    return halo;
+  }
+
+  // The part of the elements `own` owns and its halo: the bonds held, in index order; the
+  // candidates with an own element among the held elements, in (i, j) order, but the bonds, each
+  // contact keeping the history it had, as the one-process search does (simulation.cpp); the
+  // pairs to evaluate chosen and the lists made
+  LocalState searched_part(const Arrivals& own, const std::vector<HaloRecord>& halo) const {
+    const Simulation& s = part_.sim;
+    const std::vector<ElementRecord>& mine_e = own.elements;
+    const std::vector<PairRecord>& mine_p = own.pairs;
+    LocalState L;
+    Simulation& t = L.sim;
+    t.cfg = cfg_;
+    const std::size_t n_own = mine_e.size(), n = n_own + halo.size();
+    t.el.resize(n);
+    for (auto& wc : t.wall_contacts) wc.resize(n);
+    for (std::size_t m = 0; m < n_own; ++m) put_element(t, m, mine_e[m]);
+    for (std::size_t h = 0; h < halo.size(); ++h) {
+      const std::size_t k = n_own + h;
+      t.el.u[k] = get(halo[h].u);
+      t.el.u_prev[k] = get(halo[h].u_prev);
+      t.el.phi[k] = get(halo[h].phi);
+      t.el.phi_prev[k] = get(halo[h].phi_prev);
+      L.halo_from.emplace_back(owner_of_[halo[h].id], halo[h].at);
+    }
+    L.element = own.ids;
+    for (const HaloRecord& r : halo) L.element.push_back(r.id);
+    t.walls = s.walls;
+    t.step = s.step;
+    t.halo_begin = n_own;
+    t.schedule.skin = s.schedule.skin;
+    t.schedule.searches = s.schedule.searches + 1;
+    const auto local = [&](int e) {
+      auto at = std::lower_bound(L.element.begin(), L.element.begin() + static_cast<long>(n_own), e);
+      if (at == L.element.begin() + static_cast<long>(n_own) || *at != e)
+        at = std::lower_bound(L.element.begin() + static_cast<long>(n_own), L.element.end(), e);
+      return static_cast<int>(at - L.element.begin());
+    };
+    const auto contacts_from = std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; });
+    std::vector<std::pair<int, int>> bond_ends, found;
+    for (auto r = mine_p.begin(); r != contacts_from; ++r) bond_ends.emplace_back(r->i, r->j);
+    std::sort(bond_ends.begin(), bond_ends.end());
+    for (const auto& [a, b] : pairs_within_cells(t.el.u, 2.0 * cfg_.material.r0 + s.schedule.skin))
+      if (static_cast<std::size_t>(a) < n_own || static_cast<std::size_t>(b) < n_own) {
+        const auto c = std::minmax(L.element[a], L.element[b]);
+        if (!std::binary_search(bond_ends.begin(), bond_ends.end(), std::pair{c.first, c.second})) found.emplace_back(c);
+      }
+    std::sort(found.begin(), found.end());
+    const std::size_t nb = static_cast<std::size_t>(contacts_from - mine_p.begin());
+    t.pairs.resize(nb + found.size());
+    t.pairs.bonds_initial = nb;
+    for (std::size_t k = 0; k < nb; ++k) {
+      put_pair(t.pairs, k, mine_p[k], local);
+      L.pair.push_back(mine_p[k].bond);
+    }
+    auto old = contacts_from;  // the old contacts, in (i, j) order: one walk
+    for (std::size_t c = 0; c < found.size(); ++c) {
+      const std::size_t k = nb + c;
+      t.pairs.i[k] = local(found[c].first);
+      t.pairs.j[k] = local(found[c].second);
+      t.pairs.state[k] = PairState::contact;
+      t.pairs.cohesion[k] = 0.0;
+      while (old != mine_p.end() && std::make_pair(old->i, old->j) < found[c]) ++old;
+      const bool kept = old != mine_p.end() && old->i == found[c].first && old->j == found[c].second;
+      t.pairs.fn[k] = kept ? old->fn : 0.0;
+      t.pairs.fs[k] = kept ? get(old->fs) : Vec3::Zero();
+      L.pair.push_back(-1);
+    }
+    t.schedule.u_at_search = t.el.u;
+    schedule_pairs(t);
+    return L;
   }
 
   ElementRecord element_record(std::size_t k) const {
