@@ -74,43 +74,38 @@ struct OrderedTerm {
 };
 enum TermKind { top_z = 0, bottom_z = 1, force_top = 2, force_bottom = 3 };
 
-// The pieces `mine` of every process of `comm`, concatenated in process order, on process 0
-// (elsewhere empty).
+// An MPI type of sizeof(T) bytes, for records sent as they lie in memory
 template <class T>
-std::vector<T> gathered(const std::vector<T>& mine, MPI_Comm comm) {
+struct RecordType {
   static_assert(std::is_trivially_copyable_v<T>, "sent as bytes");
+  MPI_Datatype type;
+  RecordType() {
+    MPI_Type_contiguous(static_cast<int>(sizeof(T)), MPI_BYTE, &type);
+    MPI_Type_commit(&type);
+  }
+  ~RecordType() { MPI_Type_free(&type); }
+  RecordType(const RecordType&) = delete;
+  RecordType& operator=(const RecordType&) = delete;
+};
+
+// The pieces `mine` of every process of `comm`, concatenated in process order, on process 0
+// (elsewhere empty), or on every process
+template <class T>
+std::vector<T> gathered(const std::vector<T>& mine, MPI_Comm comm, bool on_every_process = false) {
   int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
   MPI_Comm_rank(comm, &rank);
-  MPI_Datatype type;
-  MPI_Type_contiguous(static_cast<int>(sizeof(T)), MPI_BYTE, &type);
-  MPI_Type_commit(&type);
+  const RecordType<T> t;
   const int n = static_cast<int>(mine.size());
   std::vector<int> counts(size), at(size + 1, 0);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  if (on_every_process) MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  else MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
   for (int q = 0; q < size; ++q) at[q + 1] = at[q] + counts[q];
-  std::vector<T> all(rank == 0 ? at[size] : 0);
-  MPI_Gatherv(mine.data(), n, type, all.data(), counts.data(), at.data(), type, 0, comm);
-  MPI_Type_free(&type);
-  return all;
-}
-
-// The pieces `mine` of every process of `comm`, concatenated in process order, on every process
-template <class T>
-std::vector<T> everyones(const std::vector<T>& mine, MPI_Comm comm) {
-  static_assert(std::is_trivially_copyable_v<T>, "sent as bytes");
-  int size = 1;
-  MPI_Comm_size(comm, &size);
-  MPI_Datatype type;
-  MPI_Type_contiguous(static_cast<int>(sizeof(T)), MPI_BYTE, &type);
-  MPI_Type_commit(&type);
-  const int n = static_cast<int>(mine.size());
-  std::vector<int> counts(size), at(size + 1, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int q = 0; q < size; ++q) at[q + 1] = at[q] + counts[q];
-  std::vector<T> all(at[size]);
-  MPI_Allgatherv(mine.data(), n, type, all.data(), counts.data(), at.data(), type, comm);
-  MPI_Type_free(&type);
+  std::vector<T> all(rank == 0 || on_every_process ? at[size] : 0);
+  if (on_every_process)
+    MPI_Allgatherv(mine.data(), n, t.type, all.data(), counts.data(), at.data(), t.type, comm);
+  else
+    MPI_Gatherv(mine.data(), n, t.type, all.data(), counts.data(), at.data(), t.type, 0, comm);
   return all;
 }
 
@@ -120,13 +115,10 @@ std::vector<T> everyones(const std::vector<T>& mine, MPI_Comm comm) {
 template <class T>
 std::vector<T> exchanged(const std::vector<std::vector<T>>& to, MPI_Comm comm, std::uint64_t& moved,
                          std::vector<int>* from = nullptr) {
-  static_assert(std::is_trivially_copyable_v<T>, "sent as bytes");
   int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
   MPI_Comm_rank(comm, &rank);
-  MPI_Datatype type;
-  MPI_Type_contiguous(static_cast<int>(sizeof(T)), MPI_BYTE, &type);
-  MPI_Type_commit(&type);
+  const RecordType<T> t;
   std::vector<int> out_n(size), in_n(size), out_at(size + 1, 0), in_at(size + 1, 0);
   for (int q = 0; q < size; ++q) out_n[q] = static_cast<int>(to[q].size());
   MPI_Alltoall(out_n.data(), 1, MPI_INT, in_n.data(), 1, MPI_INT, comm);
@@ -136,8 +128,7 @@ std::vector<T> exchanged(const std::vector<std::vector<T>>& to, MPI_Comm comm, s
   }
   std::vector<T> out(out_at[size]), in(in_at[size]);
   for (int q = 0; q < size; ++q) std::copy(to[q].begin(), to[q].end(), out.begin() + out_at[q]);
-  MPI_Alltoallv(out.data(), out_n.data(), out_at.data(), type, in.data(), in_n.data(), in_at.data(), type, comm);
-  MPI_Type_free(&type);
+  MPI_Alltoallv(out.data(), out_n.data(), out_at.data(), t.type, in.data(), in_n.data(), in_at.data(), t.type, comm);
   moved += sizeof(T) * static_cast<std::uint64_t>(out_at[size] - out_n[rank] + in_at[size] - in_n[rank]);
   if (from) *from = in_at;
   return in;
@@ -444,7 +435,7 @@ class DistributedStepper final : public Stepper {
     std::sort(mine_e.begin(), mine_e.end(), [](const ElementRecord& a, const ElementRecord& b) { return a.id < b.id; });
     std::sort(mine_p.begin(), mine_p.end(), in_pair_order);
     mine_p.erase(std::unique(mine_p.begin(), mine_p.end(), same_pair), mine_p.end());  // (equal copies)
-    for (const auto& [e, q] : everyones(moves, comm_)) owner_of_[e] = q;
+    for (const auto& [e, q] : gathered(moves, comm_, true)) owner_of_[e] = q;
     Arrivals out{std::move(mine_e), std::move(mine_p), {}};
     for (const ElementRecord& r : out.elements) out.ids.push_back(r.id);
     return out;
