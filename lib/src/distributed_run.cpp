@@ -442,7 +442,7 @@ class DistributedStepper final : public Stepper {
   }
 
   // The halo of the elements `own` owns now: the elements near the brick, sent by their owners,
-  // and the far ends of own elements' pairs, asked of theirs; in global order
+  // and the far ends of own elements' bonds, asked of theirs; in global order
   std::vector<HaloRecord> make_halo(const Arrivals& own) {
     const std::vector<ElementRecord>& mine_e = own.elements;
     const std::vector<int>& mine_ids = own.ids;
@@ -453,7 +453,8 @@ class DistributedStepper final : public Stepper {
     std::vector<HaloRecord> halo = exchanged(out_h, comm_, moved_);  // the elements near the brick
     const auto by_id = [](const HaloRecord& a, const HaloRecord& b) { return a.id < b.id; };
     std::sort(halo.begin(), halo.end(), by_id);
-    // ... and the far ends of own elements' pairs, asked of their owners
+    // ... and the far ends of own elements' bonds, asked of their owners (a contact's other end
+    // is near, or it is no candidate any more)
     std::vector<std::vector<int>> ask(size_);
     const auto held = [&](int e) {
       if (std::binary_search(mine_ids.begin(), mine_ids.end(), e)) return true;
@@ -462,7 +463,7 @@ class DistributedStepper final : public Stepper {
     };
     for (const PairRecord& r : own.pairs)
       for (int e : {r.i, r.j})
-        if (!held(e)) ask[owner_of_[e]].push_back(e);
+        if (r.bond >= 0 && !held(e)) ask[owner_of_[e]].push_back(e);
     for (std::vector<int>& a : ask) {
       std::sort(a.begin(), a.end());
       a.erase(std::unique(a.begin(), a.end()), a.end());
