@@ -511,12 +511,7 @@ class DistributedStepper final : public Stepper {
     t.halo_begin = n_own;
     t.schedule.skin = s.schedule.skin;
     t.schedule.searches = s.schedule.searches + 1;
-    const auto local = [&](int e) {
-      auto at = std::lower_bound(L.element.begin(), L.element.begin() + static_cast<long>(n_own), e);
-      if (at == L.element.begin() + static_cast<long>(n_own) || *at != e)
-        at = std::lower_bound(L.element.begin() + static_cast<long>(n_own), L.element.end(), e);
-      return static_cast<int>(at - L.element.begin());
-    };
+    const auto local = [&](int e) { return held_index(L.element, n_own, e); };
     const auto contacts_from = std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; });
     std::vector<std::pair<int, int>> bond_ends, found;
     for (auto r = mine_p.begin(); r != contacts_from; ++r) bond_ends.emplace_back(r->i, r->j);
@@ -612,7 +607,8 @@ class DistributedStepper final : public Stepper {
 
   // The whole on process 0, put together from every own element and every pair (from the owner
   // of its element i): the bonds in index order, then the contacts numbered in (i, j) order,
-  // as one process holds them; the evaluated pairs as a set (in ascending order)
+  // as one process holds them; the evaluated pairs as a set (in ascending order). It is for
+  // writing only: the step's lists are not made for it.
   void gather_whole() {
     const Simulation& s = part_.sim;
     std::vector<ElementRecord> els;
@@ -647,8 +643,6 @@ class DistributedStepper final : public Stepper {
     w.step = s.step;
     w.schedule.skin = s.schedule.skin;
     w.schedule.searches = s.schedule.searches;
-    reorder_pairs_to_evaluate(w);
-    rebuild_pair_lists(w);
   }
 
   // the element of least global number with a non-finite value, and which value

@@ -78,18 +78,20 @@ std::vector<PartLists> part_lists(const Simulation& g, const Decomposition& d) {
   return out;
 }
 
+int held_index(const std::vector<int>& element, std::size_t owned, int e) {
+  const auto own_end = element.begin() + static_cast<long>(owned);
+  auto at = std::lower_bound(element.begin(), own_end, e);
+  if (at == own_end || *at != e) at = std::lower_bound(own_end, element.end(), e);
+  return static_cast<int>(at - element.begin());
+}
+
 LocalState local_state(const Simulation& g, const PartLists& lists) {
   LocalState L;
   L.element = lists.element;
   L.pair = lists.pair;
   L.halo_from = lists.halo_from;
   // held index of an element (own and halo each ascending), of a pair (ascending)
-  const auto own_end = L.element.begin() + static_cast<long>(lists.owned);
-  const auto local = [&](int e) {
-    auto at = std::lower_bound(L.element.begin(), own_end, e);
-    if (at == own_end || *at != e) at = std::lower_bound(own_end, L.element.end(), e);
-    return static_cast<int>(at - L.element.begin());
-  };
+  const auto local = [&](int e) { return held_index(L.element, lists.owned, e); };
   const auto local_pair = [&](int p) {
     return static_cast<int>(std::lower_bound(L.pair.begin(), L.pair.end(), p) - L.pair.begin());
   };

@@ -110,6 +110,9 @@ void rebuild_pair_lists(Simulation& s) {
 
 namespace {
 
+// An evaluated pair's kind in the schedule's order: 0 intact bond, 1 unbonded in contact, 2 apart
+char evaluated_kind(const Pairs& P, long p) { return P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2; }
+
 // The evaluated pairs, group by group: a block of bonds and the contacts (sorted by i) whose i
 // is at least its first bond's, below the next block's: its intact bonds (kind 0), its unbonded
 // pairs in contact at the search (1), then those apart (2), each in pair order; idle pairs (3)
@@ -163,7 +166,7 @@ void schedule_pairs(Simulation& s) {
       P.fs[p] = Vec3::Zero();
       P.force[p] = PairForce{};
     }
-    kind[p] = idle ? 3 : P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+    kind[p] = idle ? 3 : evaluated_kind(P, p);
   }
   order_pairs_to_evaluate(s, kind);
   rebuild_pair_lists(s);
@@ -172,8 +175,7 @@ void schedule_pairs(Simulation& s) {
 void reorder_pairs_to_evaluate(Simulation& s) {
   const Pairs& P = s.pairs;
   std::vector<char> kind(P.size(), 3);
-  for (int p : s.schedule.eval_pair)
-    kind[p] = P.state[p] == PairState::bonded ? 0 : P.fn[p] != 0.0 ? 1 : 2;
+  for (int p : s.schedule.eval_pair) kind[p] = evaluated_kind(P, p);
   order_pairs_to_evaluate(s, kind);
 }
 

@@ -41,6 +41,10 @@ struct PartLists {
 };
 std::vector<PartLists> part_lists(const Simulation& global, const Decomposition& d);
 
+// The held index of global element `e` in a part's `element` list, whose first `owned` are its
+// own elements ascending and the rest its halo ascending (e must be held)
+int held_index(const std::vector<int>& element, std::size_t owned, int e);
+
 // A process's part of `global` (its lists from part_lists()), taken at a contact search; the
 // lists the step works from are made by rebuild_pair_lists(part.sim) where it is stepped.
 LocalState local_state(const Simulation& global, const PartLists& lists);
