@@ -19,6 +19,10 @@
 //   2. the scale series, fcc blocks of ~4k, 36k, 280k and 1M elements, `scale_steps` steps
 //      each with the given threads, with the peak resident memory (getrusage) after each:
 //      sizes grow, so the peak after a size is that size's (set-up included).
+// With --kernels, instead of 1 and 2: every step kernel of the build that the CPU runs
+// (step_kernel.hpp), on the case's state, 1 and 2 threads, the kernels' windows alternated;
+// each kernel's time against the widest's and the baseline's, and whether all gave the same
+// bits.
 #include "bench.hpp"
 
 #include <omp.h>
@@ -29,7 +33,9 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -74,18 +80,86 @@ struct Timing {
   std::size_t pairs, elements;
 };
 
+// the wall time of `steps` steps
+double time_window(rockdem::Simulation& s, long steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) rockdem::advance(s);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // the fastest of `rounds` consecutive windows of `steps` steps, after one warm-up step
 Timing time_steps(rockdem::Simulation& s, long steps, int rounds) {
   rockdem::advance(s);  // warm the caches and the thread pool
   double best = 0.0;
   for (int r = 0; r < rounds; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < steps; ++k) rockdem::advance(s);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = time_window(s, steps);
     best = r == 0 ? wall : std::min(best, wall);
   }
   return {best, s.pairs.size(), s.el.size()};
+}
+
+// whether two states hold the same bits: elements' motion, pairs' states and forces, walls
+template <class T>
+bool same_bytes(const T& a, const T& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof a[0]) == 0;
+}
+bool same_state(const rockdem::Simulation& a, const rockdem::Simulation& b) {
+  const rockdem::Elements &x = a.el, &y = b.el;
+  return a.step == b.step && same_bytes(x.u, y.u) && same_bytes(x.v, y.v) &&
+         same_bytes(x.phi, y.phi) && same_bytes(x.omega, y.omega) &&
+         same_bytes(x.viscous, y.viscous) && same_bytes(x.friction, y.friction) &&
+         same_bytes(a.pairs.state, b.pairs.state) && same_bytes(a.pairs.fn, b.pairs.fn) &&
+         same_bytes(a.pairs.fs, b.pairs.fs) && a.walls[1].z == b.walls[1].z &&
+         same_bytes(a.wall_contacts[1].fs, b.wall_contacts[1].fs);
+}
+
+// --kernels: every kernel of the build that this CPU runs, on the same state, with 1 and 2
+// threads. The windows alternate kernel by kernel (a VM's speed drifts from one minute to the
+// next: each figure is a kernel's fastest window among windows of the same minutes). Then each
+// kernel's time against the widest kernel's and the baseline's, and whether all of them, on
+// either thread count, reached the same bits.
+bool compare_kernels(const std::function<rockdem::Simulation()>& start, long steps, int rounds) {
+  std::vector<const rockdem::StepKernel*> here;
+  for (const rockdem::StepKernel* k : rockdem::step_kernels())
+    if (k->runs_here()) here.push_back(k);
+  const std::size_t n = here.size();
+  std::vector<rockdem::Simulation> runs;  // [2 kernel + (threads - 1)]
+  long from = 0;  // the step they start from
+  for (const rockdem::StepKernel* k : here)
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      runs.push_back(start());
+      from = runs.back().step;
+      rockdem::use_kernel(runs.back(), *k);
+      rockdem::advance(runs.back());  // warm the caches and the thread pool
+    }
+  std::vector<double> best(2 * n, 0.0);
+  for (int r = 0; r < rounds; ++r)
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t at = 2 * k + (threads - 1);
+        const double wall = time_window(runs[at], steps);
+        best[at] = r == 0 ? wall : std::min(best[at], wall);
+      }
+    }
+  const double per = 1e9 / (static_cast<double>(steps) * static_cast<double>(runs[0].pairs.size()));
+  const std::size_t base = n - 1;  // the narrowest: the baseline where the CPU runs it
+  std::printf("\nkernels alternated window by window, %ld steps each, fastest of %d window(s): ns per "
+              "bond-step, and the 1-thread time over the %s kernel's and the %s kernel's\n",
+              steps, rounds, here[0]->target, here[base]->target);
+  std::printf("%-12s %6s %10s %10s %12s %12s\n", "kernel", "lanes", "1 thread", "2 threads",
+              (std::string("/ ") + here[0]->target).c_str(), (std::string("/ ") + here[base]->target).c_str());
+  for (std::size_t k = 0; k < n; ++k)
+    std::printf("%-12s %6d %10.2f %10.2f %12.2f %12.2f\n", here[k]->target, here[k]->lanes,
+                per * best[2 * k], per * best[2 * k + 1], best[2 * k] / best[0], best[2 * k] / best[2 * base]);
+  bool same = true;
+  for (const rockdem::Simulation& s : runs) same = same && same_state(s, runs[0]);
+  std::printf("after %ld steps from the same state: %s\n", runs[0].step - from,
+              same ? "the same bits from every kernel and thread count"
+                   : "the states DIFFER between kernels or thread counts (a defect: please report it)");
+  std::fflush(stdout);
+  return same;
 }
 
 // One more window of `steps` steps timed by parts (StepPhases), printed as microseconds per
@@ -137,7 +211,7 @@ std::vector<std::pair<int, double>> pinned_rates(const rockdem::Simulation& star
 }  // namespace
 
 int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
-               bool full_run, long scale_steps, int scale_threads, int rounds) {
+               bool full_run, bool compare, long scale_steps, int scale_threads, int rounds) {
   // the case's initial state, or the checkpoint's
   const auto start = [&] {
     rockdem::Simulation s = rockdem::make_simulation(cfg);
@@ -159,6 +233,7 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
   if (!checkpoint.empty())
     std::printf("from step %ld (%s): %zu of %zu pairs evaluated\n", first.step,
                 checkpoint.c_str(), first.schedule.eval_pair.size(), first.pairs.size());
+  if (compare) return compare_kernels(start, steps, rounds) ? 0 : 1;
   std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
               "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
   double ns_two = 0.0;  // the 2-thread figure

@@ -7,10 +7,12 @@
 // Prints the timings of `cfg` for 1 and 2 threads, from its initial state or from
 // `checkpoint` if not empty (with full_run, also the rest of the run's step loop, measured)
 // and, unless scale_steps is 0, the scale series; each timing the fastest of `rounds`
-// consecutive windows; returns the exit code. Throws std::runtime_error for a checkpoint that
+// consecutive windows; returns the exit code. With `compare`, instead: every kernel this CPU
+// runs, alternated, against each other, and whether they gave the same bits (exit code 1 if
+// not). Throws std::runtime_error for a checkpoint that
 // is missing, corrupt or of another sample.
 int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
-               bool full_run, long scale_steps, int scale_threads, int rounds);
+               bool full_run, bool compare, long scale_steps, int scale_threads, int rounds);
 
 #ifdef ROCKDEM_WITH_MPI
 // Under mpirun: per process, its elements, halo and pairs, its seconds computing, waiting for

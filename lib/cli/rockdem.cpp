@@ -165,6 +165,10 @@ int run_main(int argc, char** argv) {
   bool bench_no_scale = false, bench_full = false;
   bench->add_flag("--no-scale", bench_no_scale, "only the case, no scale series");
   bench->add_flag("--full-run", bench_full, "also time the case's whole step loop (every step, no output)");
+  bool bench_kernels = false;
+  bench->add_flag("--kernels", bench_kernels,
+                  "instead, time every step kernel of the build this CPU runs, alternated, against each other "
+                  "(and check that they give the same bits)");
 
   int processes = 1;
   std::vector<int> grid;
@@ -199,6 +203,9 @@ int run_main(int argc, char** argv) {
   if (over_processes && *bench && !bench_from.empty())
     return bad_input("started as one of " + std::to_string(launched) +
                      " processes (mpirun): --from times one process; start it without mpirun");
+  if (over_processes && *bench && bench_kernels)
+    return bad_input("started as one of " + std::to_string(launched) +
+                     " processes (mpirun): --kernels times one process; start it without mpirun");
   std::optional<MpiSession> mpi;  // held to the end of the command: destroyed last
   if (over_processes && (*run || *bench)) mpi.emplace(argc, argv);
   if (over_processes && *bench) {
@@ -235,7 +242,7 @@ int run_main(int argc, char** argv) {
         return bad_input(bench_from + ": no checkpoint.bin to time from");
       return bench_main(rockdem::read_case_file(bench_from.empty() ? bench_case
                                                                    : bench_from + "/case.toml"),
-                        checkpoint, bench_steps, bench_full, bench_no_scale ? 0 : bench_scale_steps,
+                        checkpoint, bench_steps, bench_full, bench_kernels, bench_no_scale ? 0 : bench_scale_steps,
                         bench_threads, bench_rounds);
     } catch (const rockdem::CaseError& e) {
       return bad_input(e.what());

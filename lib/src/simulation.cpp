@@ -43,7 +43,7 @@ void rebuild_pair_lists(Simulation& s) {
     s.schedule.eval_i[k] = P.i[s.schedule.eval_pair[k]];
     s.schedule.eval_j[k] = P.j[s.schedule.eval_pair[k]];
   }
-  const std::size_t lanes = static_cast<std::size_t>(step_kernel().lanes);
+  const std::size_t lanes = static_cast<std::size_t>(kernel_of(s).lanes);
   s.schedule.eval_consecutive.assign(slots / lanes, 1);
   for (std::size_t k = 0; k < slots - slots % lanes; ++k)
     if (s.schedule.eval_pair[k] != s.schedule.eval_pair[k - k % lanes] + static_cast<int>(k % lanes))
@@ -106,6 +106,11 @@ void rebuild_pair_lists(Simulation& s) {
   for (std::size_t e = 0; e < n; ++e)
     s.rotation_held[e] =
         rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
+}
+
+void use_kernel(Simulation& s, const StepKernel& kernel) {
+  s.kernel = &kernel;
+  rebuild_pair_lists(s);
 }
 
 namespace {
@@ -304,7 +309,7 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
 // The step kernel's step (step_kernel.cpp), then what follows it on one thread: the break
 // events in pair order, a non-finite value located.
 double advance_without_search(Simulation& s, StepPhases* phases) {
-  const StepEnd end = step_kernel().step(s, phases);
+  const StepEnd end = kernel_of(s).step(s, phases);
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
   for (const BreakEvent& b : s.breaks)  // booked where element i is integrated
@@ -381,7 +386,7 @@ StateSums state_sums(const Simulation& s) {
   const Pairs& P = s.pairs;
   const std::size_t n = s.integrated(), np = P.size();
   const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
-  const std::size_t lanes = static_cast<std::size_t>(step_kernel().lanes);
+  const std::size_t lanes = static_cast<std::size_t>(kernel_of(s).lanes);
   StateSums all;
 #pragma omp parallel
   {
@@ -407,7 +412,7 @@ StateSums state_sums(const Simulation& s) {
           mine.intact_bonds += bonded;
           mine.contacts += !bonded && P.fn[p] > 0.0;
         }
-      step_kernel().add_pair_energies(P, k, n, first, end, mine.elastic_stored);
+      kernel_of(s).add_pair_energies(P, k, n, first, end, mine.elastic_stored);
     }
 #pragma omp critical
     all.add(mine);

@@ -73,4 +73,6 @@ const StepKernel& step_kernel() {
   return chosen;
 }
 
+const StepKernel& kernel_of(const Simulation& s) { return s.kernel ? *s.kernel : step_kernel(); }
+
 }  // namespace rockdem

@@ -366,6 +366,31 @@ class Watchdog(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("checkpoint of another rockdem version (format 2, this one reads 5)", r.stderr)
 
+    def test_bench_compares_kernels(self):
+        # every kernel this CPU runs, from a fracturing block's checkpoint (small_case stopped
+        # at step 6000, past its first breaks: chunks of broken and unbonded pairs), one row
+        # each, widest first; each ratio is the row's 1-thread figure over the widest's and
+        # the baseline's (2-decimal figures: 0.01, and 1% for the ns figures' rounding), and
+        # the kernels and thread counts agree to the bit
+        case = small_case(WORK / "bench_kernels.toml")
+        out = WORK / "bench_kernels"
+        r = run("run", case, "--out", out, "--force", "--quiet", "--stop-at-step", "6000")
+        self.assertEqual(r.returncode, 4, r.stderr)
+        r = run("bench", "--from", out, "--kernels", "--steps", "20", "--rounds", "2")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        built = re.search(r"\(built: (.*); ROCKDEM_KERNEL picks one\)", r.stdout).group(1).split(", ")
+        here = [k for k in built if not k.endswith("(not on this CPU)")]
+        rows = [l.split() for l in r.stdout.splitlines() if l.split() and l.split()[0] in here]
+        self.assertEqual([row[0] for row in rows], here, r.stdout)
+        ns = [float(row[2]) for row in rows]
+        for row, t in zip(rows, ns):
+            self.assertGreater(float(row[3]), 0.0)
+            self.assertAlmostEqual(float(row[4]), t / ns[0], delta=0.01 + 0.01 * t / ns[0])
+            self.assertAlmostEqual(float(row[5]), t / ns[-1], delta=0.01 + 0.01 * t / ns[-1])
+        self.assertIn("after 41 steps from the same state: the same bits from every kernel and "
+                      "thread count", r.stdout)
+        self.assertNotIn("1 thread pinned", r.stdout)  # the comparison only
+
 
 if __name__ == "__main__":
     WORK.mkdir(parents=True, exist_ok=True)

@@ -73,7 +73,7 @@ TEST_CASE("processes' parts step every element and pair to the one-process run's
       double moved2 = 0.0;
       std::set<int> broken;  // this step's break events of every part, by global pair
       for (LocalState& L : parts) {
-        moved2 = std::max(moved2, step_kernel().step(L.sim, nullptr).moved2);
+        moved2 = std::max(moved2, kernel_of(L.sim).step(L.sim, nullptr).moved2);
         for (const BreakEvent& b : L.sim.breaks) broken.insert(L.pair[b.pair]);
       }
       refresh_halos(parts);

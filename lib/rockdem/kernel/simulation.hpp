@@ -37,6 +37,8 @@
 
 namespace rockdem {
 
+struct StepKernel;  // step_kernel.hpp
+
 struct BreakEvent {
   long step;
   int pair, i, j;
@@ -88,6 +90,9 @@ struct Simulation {
   // are not integrated, walls do not touch them, and their state comes from the process that
   // owns them. Past the last element (the default): every element is integrated.
   std::size_t halo_begin = SIZE_MAX;
+  // The step kernel that steps it, for which its lists are laid out (chunks of its lanes), if
+  // use_kernel() chose one; else the process's (kernel_of(), step_kernel.hpp)
+  const StepKernel* kernel = nullptr;
   std::size_t integrated() const { return std::min(halo_begin, el.size()); }
   double time() const { return static_cast<double>(step) * cfg.loading.dt; }
   double nominal_strain() const { return cfg.loading.strain_rate * time(); }
@@ -125,6 +130,9 @@ void advance(Simulation& sim, StepPhases* phases = nullptr);
 double advance_without_search(Simulation& sim, StepPhases* phases = nullptr);
 // The lists advance() works from, given the pairs and eval_pair (after a restore)
 void rebuild_pair_lists(Simulation& sim);
+// From now on `sim` is stepped by `kernel` (rockdem bench times each kernel of the build): its
+// lists laid out again for that kernel's lanes. The results are the same bits.
+void use_kernel(Simulation& sim, const StepKernel& kernel);
 // The contact search of advance()'s step 6: the contacts after the bonds replaced by the
 // candidates now within 2 r0 + skin (keeping the history of those that persist), then
 // schedule_pairs().

@@ -63,5 +63,7 @@ const std::vector<const StepKernel*>& step_kernels();
 // The kernel of this process, chosen at the first call: ROCKDEM_KERNEL's, else the widest this
 // CPU runs. Throws KernelError when ROCKDEM_KERNEL names one not built in or not runnable here.
 const StepKernel& step_kernel();
+// The kernel that steps `sim`: the one use_kernel() chose (simulation.hpp), else the process's.
+const StepKernel& kernel_of(const Simulation& sim);
 
 }  // namespace rockdem
