@@ -110,6 +110,7 @@ bool same_state(const rockdem::Simulation& a, const rockdem::Simulation& b) {
          same_bytes(x.viscous, y.viscous) && same_bytes(x.friction, y.friction) &&
          same_bytes(a.pairs.state, b.pairs.state) && same_bytes(a.pairs.fn, b.pairs.fn) &&
          same_bytes(a.pairs.fs, b.pairs.fs) && a.walls[1].z == b.walls[1].z &&
+         same_bytes(a.wall_contacts[0].fs, b.wall_contacts[0].fs) &&
          same_bytes(a.wall_contacts[1].fs, b.wall_contacts[1].fs);
 }
 

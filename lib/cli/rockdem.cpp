@@ -168,7 +168,8 @@ int run_main(int argc, char** argv) {
   bool bench_kernels = false;
   bench->add_flag("--kernels", bench_kernels,
                   "instead, time every step kernel of the build this CPU runs, alternated, against each other "
-                  "(and check that they give the same bits)");
+                  "(and check that they give the same bits)")
+      ->excludes("--full-run");
 
   int processes = 1;
   std::vector<int> grid;

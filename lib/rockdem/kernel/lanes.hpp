@@ -154,11 +154,11 @@ inline void store_components(double* c, const LaneV& v) {
 // kLanes consecutive vectors v[0 .. kLanes) (3 kLanes doubles), and back: three register loads
 // or stores and a transpose by shuffles. Double k of the array is component k % 3 of lane k / 3.
 namespace detail {
-// The shuffle masks of the transpose, as constant tables (GCC does not fold them from a loop).
-// Transpose: component c gathers from registers 0 and 1 (`first`), then fills in from 2.
-// Inverse: register k of the array gathers from x and y, then fills in from z.
+// The shuffle masks of the transposes, as constant tables. Transpose: component c gathers from
+// registers 0 and 1 (`first`), then fills in from 2. Inverse: register k of the array gathers
+// from x and y, then fills in from z.
 struct TransposeMasks {
-  std::int64_t to_lanes[3][2][kLanes], to_memory[3][2][kLanes];
+  int to_lanes[3][2][kLanes], to_memory[3][2][kLanes];
   constexpr TransposeMasks() : to_lanes{}, to_memory{} {
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < kLanes; ++l) {
@@ -175,31 +175,69 @@ struct TransposeMasks {
   }
 };
 inline constexpr TransposeMasks kTranspose{};
-inline LaneB mask(const std::int64_t (&m)[kLanes]) {
-  LaneB r;
-  std::memcpy(&r, m, sizeof r);
-  return r;
+// The butterfly's masks (store_records): stage s swaps the off-diagonal blocks of size 2^s
+struct ButterflyMasks {
+  int low[3][kLanes], high[3][kLanes];
+  constexpr ButterflyMasks() : low{}, high{} {
+    for (int s = 0; (1 << s) < kLanes; ++s)
+      for (int c = 0; c < kLanes; ++c) {
+        const int h = 1 << s;
+        low[s][c] = (c & h) ? kLanes + c - h : c;
+        high[s][c] = (c & h) ? kLanes + c : c + h;
+      }
+  }
+};
+inline constexpr ButterflyMasks kButterfly{};
+// The rows of those tables as types, so that a shuffle's indices are constants of its call
+// (__builtin_shufflevector): the compiler then picks the target's own instructions for them (an
+// unpack, a blend, a lane permute) where a mask in a register would be a general permute, which
+// AVX2 and SSE2 lack for doubles and build from several instructions.
+template <int c, int part> struct ToLanes { static constexpr int at(int l) { return kTranspose.to_lanes[c][part][l]; } };
+template <int k, int part> struct ToMemory { static constexpr int at(int l) { return kTranspose.to_memory[k][part][l]; } };
+template <int s> struct ButterflyLow { static constexpr int at(int l) { return kButterfly.low[s][l]; } };
+template <int s> struct ButterflyHigh { static constexpr int at(int l) { return kButterfly.high[s][l]; } };
+// lane l of the result: lane Row::at(l) of (a, b), a's lanes first
+template <class Row, std::size_t... L>
+inline LaneS shuffle(const LaneS& a, const LaneS& b, std::index_sequence<L...>) {
+  return __builtin_shufflevector(a, b, Row::at(L)...);
+}
+template <class Row>
+inline LaneS shuffle(const LaneS& a, const LaneS& b) {
+  return shuffle<Row>(a, b, std::make_index_sequence<kLanes>{});
+}
+template <int k>
+inline LaneS component_in_lanes(const LaneS (&c)[3]) {
+  return shuffle<ToLanes<k, 1>>(shuffle<ToLanes<k, 0>>(c[0], c[1]), c[2]);
+}
+template <int k>
+inline LaneS register_in_memory(const LaneV& x) {
+  return shuffle<ToMemory<k, 1>>(shuffle<ToMemory<k, 0>>(x.x, x.y), x.z);
+}
+// stage s of the butterfly on the eight rows of store_records
+template <int s>
+inline void butterfly_stage(LaneS (&row)[8]) {
+  if constexpr ((1 << s) < kLanes) {
+    constexpr int h = 1 << s;
+    for (int a = 0; a < 8; ++a)
+      if (!((a % kLanes) & h)) {
+        const LaneS low = shuffle<ButterflyLow<s>>(row[a], row[a + h]);
+        row[a + h] = shuffle<ButterflyHigh<s>>(row[a], row[a + h]);
+        row[a] = low;
+      }
+  }
 }
 }  // namespace detail
 
 // kLanes vectors loaded as they lie in memory (load_components(v->data()): x, y, z, x, ... in
 // three registers), in lanes
 inline LaneV in_lanes(const LaneV& a) {
-  const auto& t = detail::kTranspose.to_lanes;
   const LaneS c[3] = {a.x, a.y, a.z};
-  LaneS r[3];
-  for (int k = 0; k < 3; ++k)
-    r[k] = __builtin_shuffle(__builtin_shuffle(c[0], c[1], detail::mask(t[k][0])), c[2],
-                             detail::mask(t[k][1]));
-  return {r[0], r[1], r[2]};
+  return {detail::component_in_lanes<0>(c), detail::component_in_lanes<1>(c), detail::component_in_lanes<2>(c)};
 }
 inline LaneV load_lanes(const Vec3* v) { return in_lanes(load_components(v->data())); }
 inline void store_lanes(Vec3* v, const LaneV& x) {
-  const auto& t = detail::kTranspose.to_memory;
-  LaneS a[3];
-  for (int k = 0; k < 3; ++k)
-    a[k] = __builtin_shuffle(__builtin_shuffle(x.x, x.y, detail::mask(t[k][0])), x.z,
-                             detail::mask(t[k][1]));
+  const LaneS a[3] = {detail::register_in_memory<0>(x), detail::register_in_memory<1>(x),
+                      detail::register_in_memory<2>(x)};
   for (int k = 0; k < 3; ++k) store_lanes(v->data() + k * kLanes, a[k]);  // one register each
 }
 
@@ -232,34 +270,14 @@ inline Record record(const double (&x)[8]) { return record(&x[0]); }
 inline Record load_record(const PairForce* r) { return record(reinterpret_cast<const double*>(r)); }
 // The records out[idx[l]] of kLanes pairs from their force, moment and energy terms in lanes:
 // a transpose of the eight rows (x y z viscous, x y z friction) in blocks of kLanes rows by
-// butterfly shuffles (stage s swaps the off-diagonal blocks of size 2^s), one store per kLanes
-// doubles
-namespace detail {
-struct ButterflyMasks {
-  std::int64_t low[3][kLanes], high[3][kLanes];
-  constexpr ButterflyMasks() : low{}, high{} {
-    for (int s = 0; (1 << s) < kLanes; ++s)
-      for (int c = 0; c < kLanes; ++c) {
-        const int h = 1 << s;
-        low[s][c] = (c & h) ? kLanes + c - h : c;
-        high[s][c] = (c & h) ? kLanes + c : c + h;
-      }
-  }
-};
-inline constexpr ButterflyMasks kButterfly{};
-}  // namespace detail
+// butterfly shuffles, one store per kLanes doubles
 inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneS& viscous,
                           const LaneV& m, const LaneS& friction) {
   LaneS row[8] = {f.x, f.y, f.z, viscous, m.x, m.y, m.z, friction};
-  for (int s = 0; (1 << s) < kLanes; ++s) {
-    const int h = 1 << s;
-    for (int a = 0; a < 8; ++a)
-      if (!((a % kLanes) & h)) {
-        const LaneS low = __builtin_shuffle(row[a], row[a + h], detail::mask(detail::kButterfly.low[s]));
-        row[a + h] = __builtin_shuffle(row[a], row[a + h], detail::mask(detail::kButterfly.high[s]));
-        row[a] = low;
-      }
-  }
+  detail::butterfly_stage<0>(row);
+  detail::butterfly_stage<1>(row);
+  detail::butterfly_stage<2>(row);
+  static_assert(kLanes <= 8, "three stages");
   // row b kLanes + l: doubles b kLanes .. of the record of lane l
   for (int a = 0; a < 8; ++a)
     store_lanes(out[idx[a % kLanes]].f_on_i.data() + kLanes * (a / kLanes), row[a]);
