@@ -134,8 +134,7 @@ template <RotationSlip reading, bool consecutive>
   const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q], *pair = &s.schedule.eval_pair[q];
   const long p = consecutive ? pair[0] : 0;  // lane l holds pair p + at[l]
   const int* at = consecutive ? kLaneIndex : pair;
-  LaneB bonded;
-  for (int l = 0; l < kLanes; ++l) bonded[l] = P.state[p + at[l]] == PairState::bonded ? -1 : 0;
+  const LaneB bonded = mask_of([&](int l) { return P.state[p + at[l]] == PairState::bonded; });
   LaneS cohesion, fn;
   LaneV fs;
   if constexpr (consecutive) {

@@ -345,7 +345,16 @@ template <class F>
 inline LaneS lanes_of(F&& f) {
   return lanes_of(f, std::make_index_sequence<kLanes>{});
 }
+template <class F, std::size_t... L>
+inline LaneB mask_of(F&& f, std::index_sequence<L...>) {
+  return LaneB{(f(static_cast<int>(L)) ? std::int64_t{-1} : std::int64_t{0})...};
+}
 }  // namespace detail
+// the mask true in the lanes l where f(l) holds, built in registers as the lanes above
+template <class F>
+inline LaneB mask_of(F&& f) {
+  return detail::mask_of(f, std::make_index_sequence<kLanes>{});
+}
 #if !defined(__AVX512F__)
 inline LaneV gather_lanes(const Vec3* v, const int* idx) {
   return {detail::lanes_of([&](int l) { return v[idx[l]].x(); }),
