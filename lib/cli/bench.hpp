@@ -9,8 +9,8 @@
 // and, unless scale_steps is 0, the scale series; each timing the fastest of `rounds`
 // consecutive windows; returns the exit code. With `compare`, instead: every kernel this CPU
 // runs, alternated, against each other, and whether they gave the same bits (exit code 1 if
-// not). Throws std::runtime_error for a checkpoint that
-// is missing, corrupt or of another sample.
+// not). Throws std::runtime_error for a checkpoint that is missing, corrupt or of another
+// sample.
 int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
                bool full_run, bool compare, long scale_steps, int scale_threads, int rounds);
 

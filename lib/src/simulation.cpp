@@ -386,7 +386,8 @@ StateSums state_sums(const Simulation& s) {
   const Pairs& P = s.pairs;
   const std::size_t n = s.integrated(), np = P.size();
   const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
-  const std::size_t lanes = static_cast<std::size_t>(kernel_of(s).lanes);
+  const StepKernel& kernel = kernel_of(s);
+  const std::size_t lanes = static_cast<std::size_t>(kernel.lanes);
   StateSums all;
 #pragma omp parallel
   {
@@ -412,7 +413,7 @@ StateSums state_sums(const Simulation& s) {
           mine.intact_bonds += bonded;
           mine.contacts += !bonded && P.fn[p] > 0.0;
         }
-      kernel_of(s).add_pair_energies(P, k, n, first, end, mine.elastic_stored);
+      kernel.add_pair_energies(P, k, n, first, end, mine.elastic_stored);
     }
 #pragma omp critical
     all.add(mine);

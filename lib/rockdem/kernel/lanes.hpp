@@ -273,11 +273,11 @@ inline Record load_record(const PairForce* r) { return record(reinterpret_cast<c
 // butterfly shuffles, one store per kLanes doubles
 inline void store_records(PairForce* out, const int* idx, const LaneV& f, const LaneS& viscous,
                           const LaneV& m, const LaneS& friction) {
+  static_assert(kLanes <= 8, "three stages");
   LaneS row[8] = {f.x, f.y, f.z, viscous, m.x, m.y, m.z, friction};
   detail::butterfly_stage<0>(row);
   detail::butterfly_stage<1>(row);
   detail::butterfly_stage<2>(row);
-  static_assert(kLanes <= 8, "three stages");
   // row b kLanes + l: doubles b kLanes .. of the record of lane l
   for (int a = 0; a < 8; ++a)
     store_lanes(out[idx[a % kLanes]].f_on_i.data() + kLanes * (a / kLanes), row[a]);
