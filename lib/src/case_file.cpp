@@ -105,6 +105,9 @@ const std::vector<CaseKey>& case_keys() {
        [](CaseConfig& c) { return at(c.output.snapshot_strains); }},
       {"output.snapshot_broken", K::reals, "", false, 0.0, 1.0, true, false, {},
        "fractions of broken bonds that also take a snapshot", [](CaseConfig& c) { return at(c.output.snapshot_broken); }},
+      {"output.snapshot_drop", K::reals, "", false, 0.0, 1.0, true, false, {},
+       "fractions of the peak stress: a snapshot when the stress, after its largest value so far, first falls below each",
+       [](CaseConfig& c) { return at(c.output.snapshot_drop); }},
   };
   return t;
 }
@@ -586,8 +589,8 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
     if (!(steps >= 0.5)) e.push_back("loading.final_strain: reached in less than one time step");
     if (steps > 1e10) e.push_back("loading.time_step: more than 1e10 steps to final_strain (got " + fmt(steps) + ")");
   }
-  if (c.output.snapshot_strains.size() + c.output.snapshot_broken.size() > 1000)
-    e.push_back("output.snapshot_strains: more than 1000 snapshots with output.snapshot_broken");
+  if (c.output.snapshot_strains.size() + c.output.snapshot_broken.size() + c.output.snapshot_drop.size() > 1000)
+    e.push_back("output.snapshot_strains: more than 1000 snapshots with output.snapshot_broken and output.snapshot_drop");
   for (double s : c.output.snapshot_strains)
     if (s > c.loading.final_strain)
       e.push_back("output.snapshot_strains: " + fmt(s) + " is beyond loading.final_strain");

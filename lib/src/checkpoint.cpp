@@ -15,7 +15,7 @@ namespace rockdem {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x726f636b64656d35ULL;  // "rockdem5"
+constexpr std::uint64_t kMagic = 0x726f636b64656d36ULL;  // "rockdem6"
 
 // Every byte written goes into the digest that closes the file.
 struct Writer {
@@ -88,6 +88,8 @@ void fields(IO& io, Sim& s, Drv& d) {
   io.pod(d.broken);
   io.pod(d.next_snap);
   io.pod(d.next_broken_snap);
+  io.pod(d.next_drop_snap);
+  io.pod(d.peak_stress);
   io.pod(d.curve_bytes);
   io.pod(d.breaks_bytes);
   io.pod(d.curve_digest);

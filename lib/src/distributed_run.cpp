@@ -724,7 +724,7 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
   const Decomposition d = case_decomposition(cfg, size);
   Simulation s;
   DriverState dr;
-  long counts[5] = {0, 0, 0, 0, 0};  // bonds, broken, first_break, next_snap, next_broken_snap
+  long counts[6] = {0, 0, 0, 0, 0, 0};  // bonds, broken, first_break, next_snap, next_broken_snap, next_drop_snap
   enum Restored { restored = 0, refused = 1, unreadable = 2 };
   int restore = restored;
   std::exception_ptr why;
@@ -743,18 +743,21 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
     counts[2] = dr.first_break;
     counts[3] = static_cast<long>(dr.next_snap);
     counts[4] = static_cast<long>(dr.next_broken_snap);
+    counts[5] = static_cast<long>(dr.next_drop_snap);
   }
   MPI_Bcast(&restore, 1, MPI_INT, 0, comm);
   if (why) std::rethrow_exception(why);
   if (restore == refused) throw CheckpointError("the checkpoint was refused by process 0");
   if (restore == unreadable) throw std::runtime_error("process 0 could not read the checkpoint");
-  MPI_Bcast(counts, 5, MPI_LONG, 0, comm);
+  MPI_Bcast(counts, 6, MPI_LONG, 0, comm);
+  MPI_Bcast(&dr.peak_stress, 1, MPI_DOUBLE, 0, comm);
   if (rank != 0) {
     dr.break_step.assign(counts[0], -1);  // (its length, the bonds, is what the others use)
     dr.broken = counts[1];
     dr.first_break = counts[2];
     dr.next_snap = static_cast<std::uint64_t>(counts[3]);
     dr.next_broken_snap = static_cast<std::uint64_t>(counts[4]);
+    dr.next_drop_snap = static_cast<std::uint64_t>(counts[5]);
   }
   Reference ref = s.ref;
   share_reference(ref, comm);

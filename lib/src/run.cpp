@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -105,6 +106,8 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
   std::sort(targets.begin(), targets.end());
   std::vector<double> broken_targets = cfg.output.snapshot_broken;
   std::sort(broken_targets.begin(), broken_targets.end());
+  std::vector<double> drop_targets = cfg.output.snapshot_drop;  // falling: the largest first
+  std::sort(drop_targets.begin(), drop_targets.end(), std::greater<>());
   const std::string checkpoint = dir + "/checkpoint.bin";
   const long bonds_initial = static_cast<long>(d.break_step.size());
   if (opt.resume && opt.stop_at_step >= 0 && opt.stop_at_step <= st.step())
@@ -139,8 +142,13 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
   }
   const long resumed_at = opt.resume ? st.step() : -1;
   bool stop_asked = false;  // by on_row
+  bool dropped = false;  // the last row's stress fell below the next fraction of the peak
   auto record = [&]() {
     d.rows.push_back(st.row());
+    const double stress = d.rows.back().o.force_top / stress_area(st.reference(), cfg.model.stress_area);
+    d.peak_stress = std::max(d.peak_stress, stress);
+    while (d.next_drop_snap < drop_targets.size() && stress < drop_targets[d.next_drop_snap] * d.peak_stress)
+      ++d.next_drop_snap, dropped = true;
     write([&] { out->row(st.reference(), d.rows.back()); });
     if (opt.on_row && !opt.on_row(st.whole(), d.rows.back())) stop_asked = true;
   };
@@ -195,6 +203,7 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
              static_cast<double>(d.broken) >=
                  broken_targets[d.next_broken_snap] * static_cast<double>(bonds_initial))
         ++d.next_broken_snap, snap = true;
+      if (dropped) dropped = false, snap = true;
       if (snap) snapshot();
       if (step.request == StepOutcome::stop_asked || stop_asked || at == opt.stop_at_step) {
         result = {RunStatus::interrupted, "interrupted at step " + std::to_string(at) +

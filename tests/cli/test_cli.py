@@ -254,6 +254,39 @@ class Restart(unittest.TestCase):
         self.assertEqual(run("run", case, "--out", ref, "--force", "--quiet").returncode, 0)
         self.assertIsNone(same_outputs(ref, out))
 
+    def test_snapshots_at_the_stress_drop(self):
+        # Expected from the curve alone: for each fraction f of output.snapshot_drop, the first
+        # row whose stress (top wall, envelope area) is below f times the largest stress of the
+        # rows up to it. The small case's curve is sampled every 10 steps, the snapshot step is
+        # that row's step exactly (no tolerance: both come from the same rows).
+        case = small_case(WORK / "drop.toml", snapshot_strains="[]", snapshot_broken="[]",
+                          snapshot_drop="[0.9, 0.5, 0.1]")
+        out = WORK / "drop"
+        r = run("run", case, "--out", out, "--force", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lines = (out / "stress_strain.csv").read_text().splitlines()[1:]
+        head = lines[0].split(",")
+        rows = [dict(zip(head, map(float, l.split(",")))) for l in lines[1:]]
+        expected, peak, fractions = [], 0.0, [0.9, 0.5, 0.1]
+        for row in rows:
+            stress = row["stress_top_envelope_pa"]
+            peak = max(peak, stress)
+            while fractions and stress < fractions[0] * peak:
+                fractions.pop(0)
+                if not expected or expected[-1] != int(row["step"]):
+                    expected.append(int(row["step"]))
+        self.assertGreaterEqual(len(expected), 2, "the small case's stress must drop below half its peak")
+        dt = float(re.search(r"^time_step = ([0-9.e+-]+)", case.read_text(), re.M).group(1))
+        pvd = (out / "snapshots.pvd").read_text()
+        steps = sorted({round(float(t) / dt) for t in re.findall(r'timestep="([^"]+)"', pvd)})
+        self.assertEqual(steps, expected)
+        # a resume from a checkpoint taken after the peak finds the same drop snapshots
+        split = WORK / "drop_split"
+        self.assertEqual(run("run", case, "--out", split, "--force", "--quiet", "--stop-at-step",
+                             expected[0] + 5).returncode, 4)
+        self.assertEqual(run("run", "--resume", split, "--quiet").returncode, 0)
+        self.assertIsNone(same_outputs(out, split))
+
     def test_resume_without_checkpoint_is_an_error(self):
         r = run("run", "--resume", self.full)
         self.assertEqual(r.returncode, 2)

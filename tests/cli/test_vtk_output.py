@@ -41,7 +41,7 @@ class ParaViewOutput(unittest.TestCase):
     def setUpClass(cls):
         t = CASE_A.read_text()
         for k, v in [("grid", "[5, 5, 11]"), ("cohesion", "5.0"), ("final_strain", "0.0008"),
-                     ("snapshot_strains", "[0.0002, 0.0005, 0.0008]"), ("snapshot_broken", "[]")]:
+                     ("snapshot_strains", "[0.0002, 0.0005, 0.0008]"), ("snapshot_broken", "[]"), ("snapshot_drop", "[]")]:
             t = re.sub(rf"^{k} = .*$", f"{k} = {v}", t, flags=re.M)
         case = WORK / "vtk_case.toml"
         WORK.mkdir(parents=True, exist_ok=True)

@@ -29,6 +29,8 @@ struct DriverState {
   std::vector<SnapshotRecord> snaps;
   std::uint64_t next_snap = 0;        // next of the snapshot strains
   std::uint64_t next_broken_snap = 0; // next of the broken-bond fractions
+  std::uint64_t next_drop_snap = 0;   // next of the fractions of the peak stress
+  double peak_stress = 0;             // the largest top-wall stress so far (configured area)
   std::uint64_t curve_bytes = 0, breaks_bytes = 0;  // lengths of the two CSVs at the checkpoint
   std::uint64_t curve_digest = 0, breaks_digest = 0;  // and digests of those first bytes
 };

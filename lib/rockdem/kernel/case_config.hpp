@@ -115,6 +115,7 @@ struct OutputSpec {
   long checkpoint_every = 10000;         // steps between checkpoints (for --resume)
   std::vector<double> snapshot_strains;  // nominal strains at which VTK snapshots are written
   std::vector<double> snapshot_broken;   // and the fractions of broken bonds at which they are
+  std::vector<double> snapshot_drop;     // and the fractions of the peak stress, falling after it
 };
 
 struct CaseConfig {
