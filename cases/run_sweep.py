@@ -3,7 +3,8 @@
 then regenerates the report. `cases/sweep.toml` (the ambiguity sweep, into runs/sweep/) changes
 one choice at a time; `cases/readings.toml` (into runs/readings/) runs each rotation reading
 with case B over the same weak-bond draws (a file's or variant's `seeds` list: case B once per
-`sample.weak_seed`, into case_b_seed<N>/).
+`sample.weak_seed`, into case_b_seed<N>/). A file's own `set` list applies to every run, before
+the variant's.
 
 A variant already run (summary.json with status "completed", or "failed": stopped by the
 energy watchdog or a non-finite state) is not run again, so an interrupted sweep continues
@@ -63,7 +64,7 @@ def main():
                 continue
             cmd = [str(args.rockdem), "run", str(ROOT / "cases" / case), "--out", str(out), "--force",
                    "--quiet", "--threads", str(args.threads)]
-            for s in v["set"]:
+            for s in sweep.get("set", []) + v["set"]:  # the file's overrides, then the variant's
                 cmd += ["--set", s]
             if seed is not None:
                 cmd += ["--set", f"sample.weak_seed={seed}"]

@@ -124,14 +124,14 @@ def _thinnest_along(Q, normals, h):
     return 0.5 * widths[k, m], 0.5 * (proj[k, m] + proj[k + h - 1, m])
 
 
-def _half_band(Q, directions=256, refine=3, iters=20):
+def _half_band(Q, directions=256, refine=3, iters=20, share=0.5):
     """The thinnest band around a hyperplane of Q's space (a line in 2-D, a plane in 3-D)
-    holding half of the points: the exact thinnest slab for each of `directions` normals,
-    then, from the best `refine`, normals re-fitted (total least squares) to the points in
-    the slab while that makes it thinner. Deterministic. Returns (half-width, offset, normal):
-    the band is |Q . normal - offset| <= half-width."""
+    holding a share (default half) of the points: the exact thinnest slab for each of
+    `directions` normals, then, from the best `refine`, normals re-fitted (total least
+    squares) to the points in the slab while that makes it thinner. Deterministic. Returns
+    (half-width, offset, normal): the band is |Q . normal - offset| <= half-width."""
     n, dim = Q.shape
-    h = (n + 1) // 2
+    h = min(n, max(2, int(math.ceil(share * n)))) if share != 0.5 else (n + 1) // 2
     N = _directions(dim, directions)
     w, off = _thinnest_along(Q, N, h)
     best = (math.inf, None, None)
