@@ -101,81 +101,6 @@ def fig_stress_strain(runs, paper, path, definitions, marks=None):
     plt.close(fig)
 
 
-# --------------------------------------------------------------------- Figs. 3 and 4
-
-def fig_units_and_cracks(run, k, title, path):
-    """Fig. 3: elements coloured by unit (units of > 4 elements) and the disconnection lines,
-    whole block and the central slab |x - x_mid| < 0.75 r0 seen along x."""
-    r0 = run.radius()
-    lo, hi = _box(run)
-    el = run.elements(k)
-    cr = run.cracks(k)
-    p = el["points"]
-    unit = el["unit_id"]
-    seg = cr["points"][cr["lines"]] if len(cr["lines"]) else np.zeros((0, 2, 3))
-    cmap = plt.get_cmap("tab20")
-    colors = np.where(unit[:, None] >= 0, cmap(np.mod(unit, 20)), (0.85, 0.85, 0.85, 1.0))
-    fig = plt.figure(figsize=(10, 8.5))
-    ax = fig.add_subplot(2, 2, 1, projection="3d")
-    ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=colors, s=4, depthshade=False, linewidths=0)
-    _frame3d(ax, lo, hi, r0)
-    ax.set_title(f"units of > 4 elements ({int(unit.max()) + 1} units)", fontsize=9)
-    ax = fig.add_subplot(2, 2, 2, projection="3d")
-    _lines3d(ax, seg)
-    _frame3d(ax, lo, hi, r0)
-    ax.set_title(f"disconnection lines ({len(seg)})", fontsize=9)
-    s = slab_mask_points(p, lo, hi, r0)
-    ax = fig.add_subplot(2, 2, 3)
-    ax.scatter(p[s, 1], p[s, 2], c=colors[s], s=14, linewidths=0)
-    _frame2d(ax, lo, hi, r0)
-    ax.set_title("central slab |x - x_mid| < 0.75 r0, seen along x", fontsize=9)
-    ax = fig.add_subplot(2, 2, 4)
-    _lines2d(ax, _seg_slab(seg, lo, hi, r0))
-    _frame2d(ax, lo, hi, r0)
-    ax.set_title("disconnection lines with midpoint in the slab", fontsize=9)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-
-
-def crack_segments_from_breaks(run, upto_step):
-    """Disconnection lines of the bonds broken up to a step, between the element centres of
-    the first snapshot (the sample has strained < 1% by then, so this is the paper's picture
-    to well under an element radius)."""
-    b = run.breaks
-    p0 = run.elements(run.snapshots()[0][0])["points"]
-    sel = b["step"] <= upto_step
-    i = b["i"][sel].astype(int)
-    j = b["j"][sel].astype(int)
-    return np.stack([p0[i], p0[j]], axis=1)
-
-
-def fig_crack_development(run, stages, title, path):
-    """Fig. 4: disconnection lines at stages [(label, step)], 3-D block and central slab."""
-    r0 = run.radius()
-    lo, hi = _box(run)
-    n = len(stages)
-    fig = plt.figure(figsize=(2.3 * n, 8.2))
-    for c, (label, step) in enumerate(stages):
-        seg = crack_segments_from_breaks(run, step)
-        ax = fig.add_subplot(2, n, c + 1, projection="3d")
-        _lines3d(ax, seg, lw=0.25)
-        _frame3d(ax, lo, hi, r0)
-        ax.set_title(f"{label}\n{len(seg)} broken", fontsize=8)
-        ax = fig.add_subplot(2, n, n + c + 1)
-        _lines2d(ax, _seg_slab(seg, lo, hi, r0), lw=0.6)
-        _frame2d(ax, lo, hi, r0)
-        ax.set_xticks([])
-        ax.set_yticks([])
-        ax.set_xlabel("")
-        ax.set_ylabel("")
-    fig.suptitle(title + "\n(top: whole block; bottom: central slab |x - x_mid| < 0.75 r0 seen along x)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-
-
 # --------------------------------------------------------------------- Figs. 5 and 6
 
 def _sphere_panels(run, snaps, values_fn, style_fn, title, path, scale_note):
@@ -223,19 +148,21 @@ def fig_stress_spheres(run, snaps, title, path):
 
 def fig_rotation_spheres(run, snaps, title, path):
     """Fig. 6: sphere radius proportional to |rotation about x|, light grey clockwise (negative
-    phi_x seen from +x), dark grey counterclockwise; scaled per stage to its 99th percentile
-    (rotations grow by orders of magnitude after the fracture, and a few corner elements would
-    dominate), the largest written on each panel."""
+    phi_x seen from +x), dark grey counterclockwise; one scale for the figure, full size at the
+    99th percentile of |phi_x| over all its panels (a few spinning fragments would otherwise
+    set it), the largest written on each panel."""
     smax = 40.0
+    m = max(float(np.percentile(np.concatenate([np.abs(run.elements(k)["rotation_x"]) for k, _ in snaps]), 99)),
+            1e-30)
 
     def style(v, k):
-        m = max(float(np.percentile(np.abs(v), 99)), 1e-30)
         f = np.clip(np.abs(v) / m, 0, 1)
         col = np.where(v < 0, LIGHT, DARK)
         return smax * f ** 2, col, f"max |phi_x| {np.degrees(np.abs(v).max()):.3g} deg"
 
     _sphere_panels(run, snaps, lambda el: el["rotation_x"], style, title, path,
-                   "radius ~ |phi_x| per stage, full size at its 99th percentile;\nlight: clockwise, dark: counterclockwise seen from +x")
+                   f"radius ~ |phi_x|, one scale: full size at {np.degrees(m):.2g} deg (99th percentile of all panels);\n"
+                   "light: clockwise, dark: counterclockwise seen from +x")
 
 
 # --------------------------------------------------------------------- Fig. 7

@@ -96,15 +96,13 @@ def load(runs_dir, sweep_file):
 
 
 def localisation_cells(stages):
-    """One cell per stage: units of more than four elements / largest unit's share / share of
-    the elements in the band holding half of the breaks (rockdem_report/localisation.py)."""
+    """One cell per stage: units of more than four elements / largest unit's share / the
+    pattern class (rockdem_report/pattern.py) of the breaks up to the stage."""
     by = {label: x for label, e, x, cls in stages}
     cells = []
     for label in lo.STAGE_LABELS:
         x = by.get(label)
-        band = x["band"] if x else None
-        cells.append("n/a" if x is None else f"{x['units']} / {x['largest_share']:.2f} / "
-                     + (f"{band['element_share']:.2f}" if band else "n/a"))
+        cells.append("n/a" if x is None else f"{x['units']} / {x['largest_share']:.2f} / {x['class']}")
     return cells
 
 
@@ -131,13 +129,13 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
                 cells.append(f"{fmt(x)} ({d:+.1%})" if d is not None and v["name"] != "defaults" else fmt(x))
         d = rel_change(r["ratio"], ref["ratio"] if ref else None)
         cells.append(f"{fmt(r['ratio'])} ({d:+.1%})" if d is not None and v["name"] != "defaults" else fmt(r["ratio"]))
-        cells.append(" / ".join(f"{pat[c]:.2f}" if pat.get(c) is not None else "n/a" for c in ("case_a", "case_b")))
+        cells.append(" / ".join(pat.get(c) or "n/a" for c in ("case_a", "case_b")))
         m, _ = paper_misfit(r, paper)
         cells.append(f"{m:.1%}" if m is not None else "n/a")
         cells.append(" / ".join(r["status"].get(c, "not run") for c in ("case_a", "case_b")))
         trows.append(cells)
     out.append(table(["variant", "ambiguity", "E A (Pa)", "peak A (Pa)", "drop A", "E B (Pa)", "peak B (Pa)",
-                      "drop B", "B/A", "off-axis A / B", "misfit to paper", "run A / B"], trows))
+                      "drop B", "B/A", "class at 20% of breaks, A / B", "misfit to paper", "run A / B"], trows))
     failing = [r["variant"]["name"] for r in rows
                if any(x.startswith("creates energy") for x in r["status"].values())]
     if failing:
@@ -145,7 +143,7 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
                    "stopped by the runner's energy watchdog, or, for runs made with `--allow-unstable`, found "
                    "in their ledger; lib/MODEL.md, \"Energy watchdog\"): " + ", ".join(f"**{n}**" for n in failing) +
                    ". Their rows have no headline numbers: that reading or step is not a usable model.\n")
-    out.append("\n*Off-axis*: the fracture-pattern index of section 3 (0 cone-like, towards 1 one oblique plane). "
+    out.append("\n*Class*: the pattern class of section 4.1 of the breaks up to 20% of them. "
                "*Misfit*: mean |relative deviation| from the paper's modulus, both drop strains and B/A.\n")
     if localisation_of:
         lrows = []
@@ -160,8 +158,8 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
                 lrows.append([r["variant"]["name"], case] + localisation_cells(stages)
                              + [fmt(rotation, 3), cls])
         if lrows:
-            out.append("Localisation per stage of the fracture (section 3): *units of more than four elements / "
-                       "largest unit's share / share of the elements in the band holding half of the breaks*, after "
+            out.append("Localisation per stage of the fracture (section 4.1): *units of more than four elements / "
+                       "largest unit's share / pattern class*, after "
                        "5, 20, 50% of the breaks, at the end of the drop (n/a where the stress never falls below 10% "
                        "of the peak) and at the end of the run; *max rotation*: the largest |phi| from the peak to the end of "
                        "the drop (degrees; the paper: 20-30); *class*: the "

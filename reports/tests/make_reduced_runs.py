@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Test fixture: runs reduced variants of case A and B (grid [5,5,11], low cohesion so the
-small sample fractures within e = 0.004, about a second each) and two ensemble seeds of B,
-into OUT/case_a, OUT/case_b, OUT/case_b_seed1, OUT/case_b_seed2, and one sweep variant
-(OUT/sweep/wall_stiffness_x2/, with OUT/sweep/defaults/ linking the reduced A and B).
-Checks that they fractured."""
+small sample fractures within e = 0.004, about a second each) into OUT/case_a and OUT/case_b;
+two readings with A and two weak-bond draws of B (OUT/readings/<reading>/case_a, case_b_seed1,
+case_b_seed2); and one sweep variant (OUT/sweep/wall_stiffness_x2/, with OUT/sweep/defaults/
+linking the reduced A and B). Checks that they fractured."""
 import argparse
 import json
 import re
@@ -37,8 +37,11 @@ def main():
     ap.add_argument("--out", type=Path, required=True)
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
-    jobs = [("case_a", ROOT / "cases/case_a.toml", None), ("case_b", ROOT / "cases/case_b.toml", None),
-            ("case_b_seed1", ROOT / "cases/case_b.toml", 1), ("case_b_seed2", ROOT / "cases/case_b.toml", 2)]
+    jobs = [("case_a", ROOT / "cases/case_a.toml", None), ("case_b", ROOT / "cases/case_b.toml", None)]
+    for reading in ("held_while_bonded", "none"):
+        jobs += [(f"readings/{reading}/case_a", ROOT / "cases/case_a.toml", None),
+                 (f"readings/{reading}/case_b_seed1", ROOT / "cases/case_b.toml", 1),
+                 (f"readings/{reading}/case_b_seed2", ROOT / "cases/case_b.toml", 2)]
     sweep = args.out / "sweep"
     jobs += [("sweep/wall_stiffness_x2/case_a", ROOT / "cases/case_a.toml", None),
              ("sweep/wall_stiffness_x2/case_b", ROOT / "cases/case_b.toml", None)]
@@ -46,6 +49,8 @@ def main():
         toml = args.out / f"{name.replace('/', '_')}.toml"
         toml.write_text(reduced(base, Path(name).name, seed))
         extra = ["--set", "walls.stiffness_factor=2.0"] if name.startswith("sweep/") else []
+        if name.startswith("readings/"):
+            extra = ["--set", f'model.rotation_constraint="{Path(name).parent.name}"']
         subprocess.run([args.rockdem, "run", str(toml), "--out", str(args.out / name), "--force", "--quiet",
                         "--threads", "1", *extra], check=True)
         s = json.loads((args.out / name / "summary.json").read_text())

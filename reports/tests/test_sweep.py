@@ -12,12 +12,15 @@ PAPER = json.loads((Path(__file__).resolve().parents[1] / "paper_values.json").r
 
 class Sweep(unittest.TestCase):
     def test_localisation_cells_keep_their_stage_column_when_a_stage_is_missing(self):
-        def x(units, share, band):
-            return {"units": units, "largest_share": share, "band": {"element_share": band} if band else None}
-        stages = [("5% of breaks", 0.005, x(1, 1.0, None), "n/a"), ("20% of breaks", 0.0055, x(1, 0.99, 0.41), "mixed"),
-                  ("50% of breaks", 0.006, x(3, 0.5, 0.12), "mixed"), ("end of run", 0.01, x(7, 0.25, 0.1), "mixed")]
+        def x(units, share, cls):
+            return {"units": units, "largest_share": share, "class": cls}
+        stages = [("5% of breaks", 0.005, x(1, 1.0, "n/a"), "n/a"),
+                  ("20% of breaks", 0.0055, x(1, 0.99, "oblique plane"), "oblique plane"),
+                  ("50% of breaks", 0.006, x(3, 0.5, "diffuse"), "diffuse"),
+                  ("end of run", 0.01, x(7, 0.25, "diffuse"), "diffuse")]
         self.assertEqual(sw.localisation_cells(stages),
-                         ["1 / 1.00 / n/a", "1 / 0.99 / 0.41", "3 / 0.50 / 0.12", "n/a", "7 / 0.25 / 0.10"])
+                         ["1 / 1.00 / n/a", "1 / 0.99 / oblique plane", "3 / 0.50 / diffuse", "n/a",
+                          "7 / 0.25 / diffuse"])
 
     def test_relative_change(self):
         self.assertAlmostEqual(sw.rel_change(1.1, 1.0), 0.1, places=15)
