@@ -5,15 +5,15 @@ numbers, the localisation numbers of its fracture stages and a decimated stress-
 The report's section is made from those files alone, so it can be regenerated on a machine
 without the run folders.
 
-Per quantity Q and case, against the element size h (in units of the paper's r0):
-Q(h) = Q0 + C h^p (Richardson), fitted to the sizes run. With three sizes the fit is exact; with
-four it is least squares. The uncertainty of Q0 and p comes from the scatter of Q over the
-weak-bond draws (case B's seeds at a size), propagated through the fit by Monte Carlo, and, with
-four sizes, from the fit's residual.
+Per quantity and case, against the element size h (in units of the paper's r0): the change
+from one size to the next, judged against the scatter of the weak-bond draws; an observed order
+and an extrapolated limit only through Roache's grid convergence index on the three finest sizes
+where its assumptions hold as far as the data can show (assess), otherwise the trend in words.
 """
 import hashlib
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -180,49 +180,6 @@ def size_values(runs, get):
     return out
 
 
-P_GRID = np.r_[np.linspace(-2.0, -0.05, 40), np.linspace(0.05, 8.0, 160)]
-
-
-def _solve(h, q, p):
-    """Least squares of Q0 + C h^p for each order p (shape (..., 1)) and data q (shape (..., n)):
-    (Q0, C, residual sum of squares), in closed form."""
-    x = h ** p
-    n = h.shape[-1]
-    sx, sxx = x.sum(-1), (x * x).sum(-1)
-    sy, sxy = q.sum(-1), (x * q).sum(-1)
-    c = (n * sxy - sx * sy) / (n * sxx - sx * sx)
-    q0 = (sy - c * sx) / n
-    r = q0[..., None] + c[..., None] * x - q
-    return q0, c, (r * r).sum(-1)
-
-
-def fit_power(h, q):
-    """Q(h) = Q0 + C h^p by least squares: (Q0, C, p, residual sum of squares) for data q of shape
-    (n,) or (draws, n); the order p searched over [-2, 8], then refined by golden section around
-    the best grid point. None with fewer than three sizes."""
-    h = np.asarray(h, float)
-    q = np.asarray(q, float)
-    if h.size < 3:
-        return None
-    single = q.ndim == 1
-    Q = q[None, :] if single else q
-    rss = _solve(h, Q[:, None, :], P_GRID[None, :, None])[2]
-    i = np.argmin(rss, axis=1)
-    a = P_GRID[np.maximum(i - 1, 0)]
-    b = P_GRID[np.minimum(i + 1, len(P_GRID) - 1)]
-    g = (math.sqrt(5) - 1) / 2
-    for _ in range(60):
-        c1, c2 = b - g * (b - a), a + g * (b - a)
-        left = _solve(h, Q, c1[:, None])[2] < _solve(h, Q, c2[:, None])[2]
-        b = np.where(left, c2, b)
-        a = np.where(left, a, c1)
-    p = 0.5 * (a + b)
-    q0, c, r = _solve(h, Q, p[:, None])
-    if single:
-        return float(q0[0]), float(c[0]), float(p[0]), float(r[0])
-    return q0, c, p, r
-
-
 def one_run_sd(values, h):
     """The scatter of one run's value at size h: the seeds' standard deviation at the nearest size
     (in log h) that has seeds, None where no size has."""
@@ -236,49 +193,227 @@ def scatter(values):
     return [sd / math.sqrt(n) if sd is not None else one_run_sd(values, h) for h, m, sd, n in values]
 
 
-def richardson(values, proxy_sd=None, draws=2000, seed=1):
-    """The fit and its uncertainty. values: [(h, mean, sd, n)]; proxy_sd: per-size scatter to use
-    where values have none (case A takes case B's). Returns a dict or None (< 3 sizes)."""
-    if len(values) < 3:
-        return None
-    h = np.array([v[0] for v in values])
-    q = np.array([v[1] for v in values])
-    sig = scatter(values)
+# ---------------------------------------------------------------- the grid convergence index
+
+FS = 1.25       # Roache's safety factor for a GCI from three sizes whose order is observed
+RESOLVED = 2.0  # a change from one size to the next counts when it exceeds twice its scatter
+P_MAX = 20.0    # the orders searched, (0, P_MAX]
+P_SPREAD = 0.5  # an order is claimed when the scatter moves it by at most half of itself (16-84%)
+P_DRIFT = 0.25  # with four sizes, the coarser three's order within a quarter of the finer three's
+DRAWS = 2000
+
+
+def _ratio(h, p):
+    """(h3^p - h2^p) / (h2^p - h1^p) for h1 < h2 < h3: eps32 / eps21 of Q0 + C h^p."""
+    return (h[2] ** p - h[1] ** p) / (h[1] ** p - h[0] ** p)
+
+
+def observed_order(h, q):
+    """The order p > 0 of Q = Q0 + C h^p through three sizes (Celik et al. 2008, J. Fluids Eng.
+    130, 078001, its form for a non-constant refinement ratio), by bisection: nan where no
+    positive order passes through them, that is where the two changes differ in sign (not
+    monotone) or do not shrink fast enough (the ratio of the changes at or below its p -> 0 limit
+    ln r32 / ln r21). q: shape (3,) or (draws, 3); h in any order."""
+    h = np.asarray(h, float)
+    i = np.argsort(h)
+    h = h[i]
+    q = np.asarray(q, float)[..., i]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        R = (q[..., 2] - q[..., 1]) / (q[..., 1] - q[..., 0])
+    ok = np.isfinite(R) & (R > math.log(h[2] / h[1]) / math.log(h[1] / h[0])) & (R < _ratio(h, P_MAX))
+    R = np.where(ok, R, _ratio(h, 1.0))  # any value inside the bracket for the rows without an order
+    lo, hi = np.zeros_like(R), np.full_like(R, P_MAX)
+    for _ in range(64):
+        m = 0.5 * (lo + hi)
+        above = _ratio(h, m) > R
+        hi, lo = np.where(above, m, hi), np.where(above, lo, m)
+    p = np.where(ok, 0.5 * (lo + hi), np.nan)
+    return float(p) if p.ndim == 0 else p
+
+
+def gci(h, q, p):
+    """Roache's grid convergence index of the finest of three sizes at order p: (the extrapolated
+    value (r21^p Q1 - Q2) / (r21^p - 1), U = FS |Q1 - Q2| / (r21^p - 1), the band Q1 +- U that
+    holds the limit under the index's assumptions)."""
+    i = np.argsort(np.asarray(h, float))
+    (h1, h2), (q1, q2) = np.asarray(h, float)[i][:2], np.asarray(q, float)[i][:2]
+    rp = (h2 / h1) ** p
+    return float((rp * q1 - q2) / (rp - 1)), float(FS * abs(q1 - q2) / (rp - 1))
+
+
+def _half_range(x):
+    return 0.5 * float(np.percentile(x, 84) - np.percentile(x, 16))
+
+
+def assess(values, proxy_sd=None, draws=DRAWS, seed=1):
+    """What the sizes say of one quantity. values: [(h, mean, sd, n)]; proxy_sd: per-size scatter
+    where the values have none (case A takes case B's). A dict: kind (few, flat, oscillates,
+    settles, approaches, order, grows), words, the finest three's order p (nan where none) and,
+    where an order is claimed, its spread u_p, the limit and the GCI band U.
+
+    An order is claimed when the finest three sizes' two changes both exceed RESOLVED times
+    their scatter, an order p > 0 passes through them, at least 84% of the draws of each size's
+    value from its scatter give one, their 16-84% range is at most P_SPREAD p, and with a fourth
+    size the coarser three's order is within P_DRIFT p of it (the asymptotic range)."""
+    vals = sorted(values, key=lambda v: -v[0])  # coarse to fine
+    out = {"kind": "few", "words": "fewer than three sizes", "p": math.nan, "h": [v[0] for v in vals],
+           "q": [v[1] for v in vals]}
+    if len(vals) < 3:
+        return out
+    h = np.array([v[0] for v in vals])
+    q = np.array([v[1] for v in vals])
+    sig = scatter(vals)
     if any(s is None for s in sig):
-        sig = proxy_sd if proxy_sd is not None else [0.0] * len(values)
+        sig = proxy_sd if proxy_sd is not None else [0.0] * len(vals)
     sig = np.array([0.0 if s is None else s for s in sig], float)
-    best = fit_power(h, q)
-    q0, c, p, rss = best
-    resid_sd = math.sqrt(rss / (len(h) - 3)) if len(h) > 3 else 0.0
-    tot = np.sqrt(sig ** 2 + resid_sd ** 2)
-    rng = np.random.default_rng(seed)
-    Q0s, ps = [], []
-    if tot.max() > 0:
-        Q0s, _, ps, _ = fit_power(h, q + rng.normal(0.0, 1.0, (draws, len(q))) * tot)
-    half = lambda x: 0.5 * float(np.percentile(x, 84) - np.percentile(x, 16)) if len(x) else 0.0  # noqa: E731
     d = np.diff(q)  # from each size to the next finer one
-    sd_d = np.sqrt(tot[1:] ** 2 + tot[:-1] ** 2)
-    significant = np.abs(d) > 2 * sd_d
-    if not significant.any():
-        verdict = "converges: every refinement changes it by less than twice the scatter"
-    elif len(set(np.sign(d[significant]))) > 1:
-        verdict = "cannot tell: not monotone in h beyond the scatter"
-    elif p > 0 and abs(d[-1]) < abs(d[0]):
-        if p >= P_GRID[-2]:  # at the end of the orders searched
-            verdict = f"cannot tell: the changes shrink, but faster than any order up to {P_GRID[-1]:.0f}: no power law fits them"
-        elif len(ps) == 0 or np.percentile(ps, 16) > 0:
-            verdict = f"converges, order {p:.2g}"
-        else:
-            verdict = "cannot tell: the changes shrink, but the scatter leaves the order open"
-    else:
-        verdict = "does not converge at these sizes: the changes do not shrink"
-    return {"Q0": q0, "C": c, "p": p, "u_Q0": half(Q0s), "u_p": half(ps), "resid_sd": resid_sd,
-            "verdict": verdict, "coarse_vs_Q0": (q[0] - q0) / q0 if q0 else None,
-            "sigma": [float(s) for s in sig]}
+    resolved = np.abs(d) > RESOLVED * np.sqrt(sig[1:] ** 2 + sig[:-1] ** 2)
+    p = observed_order(h[-3:], q[-3:])
+    out.update(p=p, sigma=[float(s) for s in sig], resolved=[bool(r) for r in resolved])
+    way = "rises" if (d[resolved] > 0).all() else "falls"
+    if not resolved.any():
+        out.update(kind="flat", words="holds within the scatter at every refinement: no order")
+        return out
+    if len(set(np.sign(d[resolved]))) > 1:
+        out.update(kind="oscillates", words="not monotone beyond the scatter: no order")
+        return out
+    if not resolved[-1]:
+        out.update(kind="settles", words=f"{way} on refinement, the last change within the scatter: no order")
+        return out
+    if not math.isfinite(p):
+        words = f"{way} on refinement, the changes not shrinking against the refinement ratio: no limit at these sizes"
+        if (q > 0).all():
+            out["slope"] = float(np.polyfit(np.log(h), np.log(q), 1)[0])
+            words += f" (~ h^{out['slope']:.2g} over the sizes run)"
+        out.update(kind="grows", words=words)
+        return out
+    rng = np.random.default_rng(seed)
+    ps = observed_order(h[-3:], q[-3:] + rng.normal(0.0, 1.0, (draws, 3)) * sig[-3:]) if sig[-3:].max() > 0 \
+        else np.full(draws, p)
+    share = float(np.isfinite(ps).mean())
+    u_p = _half_range(ps[np.isfinite(ps)]) if share > 0 else math.inf
+    p_coarse = observed_order(h[-4:-1], q[-4:-1]) if len(h) > 3 else None
+    out.update(u_p=u_p, p_coarse=p_coarse)
+    why = None
+    if not resolved[-2]:
+        why = "its coarser change is within the scatter"
+    elif share < 0.84:
+        why = f"the scatter leaves no order in {1 - share:.0%} of the draws"
+    elif u_p > P_SPREAD * p:
+        why = f"the scatter moves it by +- {u_p:.2g}"
+    elif p_coarse is not None and not abs(p_coarse - p) <= P_DRIFT * p:
+        why = "the coarser three give " + (f"{p_coarse:.2g}" if math.isfinite(p_coarse) else "none") + \
+              ": not in the asymptotic range"
+    if why:
+        out.update(kind="approaches", words=f"{way} on refinement, the changes shrinking; order {p:.2g} on "
+                                            f"the finest three, but {why}: no order claimed")
+        return out
+    limit, U = gci(h[-3:], q[-3:], p)
+    out.update(kind="order", limit=limit, U=U, gci=U / abs(q[-1]) if q[-1] else math.inf,
+               words=f"converges, order {p:.2g}")
+    return out
+
+
+def fit_curve(a, points=60):
+    """The claimed power law through the finest three sizes, over their range of h only:
+    (h, Q) arrays, or None where no order is claimed."""
+    if a["kind"] != "order":
+        return None
+    h = np.sort(np.asarray(a["h"], float))[:3]
+    q1 = a["q"][-1]
+    c = (q1 - a["limit"]) / h[0] ** a["p"]
+    hh = np.linspace(h[0], h[-1], points)
+    return hh, a["limit"] + c * hh ** a["p"]
 
 
 def _fmt(x, fmt):
     return "n/a" if x is None else fmt(x)
+
+
+def _size(k):
+    return "r0" if k == 1 else f"r0/{k}"
+
+
+# what the family's rule lets a quantity do (the section's text says why)
+HELD = ("E", "peak", "strain_at_peak", "drop", "first_break", "broken", "ratio")
+FRAGMENTATION = ("rotation", "units", "largest", "band_5%", "band_20%", "band_50%", "band_end of drop", "w50_m")
+SCALES = {"E": (1e-6, "MPa"), "peak": (1e-3, "kPa")}
+
+
+def _paper_of(pv):
+    """{(key, case) or key: (value or [lo, hi], words)} of the paper's values the quantities have."""
+    return {"E": (pv["youngs_modulus_pa"]["value"], "paper"),
+            "peak": (pv["peak_stress_pa"]["value"], "paper (order of magnitude)"),
+            ("drop", "case_a"): (pv["strain_at_drop_a"]["value"], "paper A"),
+            ("drop", "case_b"): (pv["strain_at_drop_b"]["value"], "paper B"),
+            "ratio": (pv["strength_ratio_b_over_a"]["value"], "paper"),
+            "rotation": (pv["max_rotation_during_drop_deg"]["value"], "paper, during the drop")}
+
+
+def _paper_cell(pp, fmt):
+    if pp is None:
+        return ""
+    v, words = pp
+    text = f"{fmt(v[0])}-{fmt(v[1])}" if isinstance(v, list) else fmt(v)
+    return ("order " + text) if "order" in words else text
+
+
+def _short_answer(fits, labels, paper_of, fmt):
+    """The section's first paragraph, from the assessments."""
+    def name(key):
+        return re.sub(r" \([^)]*\)$", "", labels[key])
+
+    def who(case):
+        return case.replace("case_", "").upper() if case.startswith("case") else ""
+
+    def of(keys, kinds):
+        return [(k, c, a) for key in keys for (k, c), (_, a) in fits.items()
+                if k == key and a["kind"] in kinds and (k, c) != ("first_break", "case_b")]  # by construction
+
+    def listed(items, detail=lambda a: ""):
+        groups = {}
+        for k, c, a in items:
+            groups.setdefault(k, []).append(" ".join(x for x in (who(c), detail(a)) if x))
+        return "; ".join(name(k) + (f" ({', '.join(v)})" if any(v) else "") for k, v in groups.items())
+
+    s = ["**Short answer.**"]
+    order = of(HELD, ("order",))
+    if order:
+        s.append("Converges with an observed order and a grid convergence index: " + listed(
+            order, lambda a: f"order {a['p']:.2g}, limit {fmt(a['limit'])}, the finest size within {a['gci']:.0%} "
+                             "of it") + ".")
+    settled = of(HELD, ("flat", "settles"))
+    if settled:
+        s.append("Settle to within the scatter of the weak-bond draws, with no order claimed: " + listed(settled) + ".")
+    open_ = of(HELD, ("approaches",))
+    if open_:
+        s.append("Approach a limit monotonically, with no order the scatter supports: " + listed(open_) + ".")
+    no = of(HELD, ("grows", "oscillates"))
+    if no:
+        s.append("Not settled at these sizes: " + listed(no) + ".")
+    frag = of(FRAGMENTATION, ("few", "flat", "settles", "approaches", "order", "grows", "oscillates"))
+    grows = [x for x in frag if x[2]["kind"] == "grows"]
+    flat = [x for x in frag if x[2]["kind"] == "flat"]
+    s.append("The measures of fragmentation are not expected to converge under the family's rule, which holds the "
+             "bond strength per area and so makes the fracture energy per area scale as h (below)"
+             + ((": " + listed(grows, lambda a: f"~ h^{a['slope']:.2g}" if "slope" in a else "") + " change on "
+                 "refinement without a limit") if grows else "")
+             + (f"; of the other {len(frag) - len(grows)} (measure, case) pairs {len(flat)} stay within the scatter "
+                "of the draws at every size and the rest change without an order" if len(frag) > len(grows) else "")
+             + ".")
+    paper = []
+    for key, case in (("drop", "case_a"), ("drop", "case_b"), ("ratio", "B/A")):
+        if (key, case) in fits and fits[(key, case)][0]:
+            vals = fits[(key, case)][0]
+            pp = paper_of.get((key, case), paper_of.get(key))
+            h_f = min(v[0] for v in vals)
+            q = [v[1] for v in vals]
+            paper.append(f"{name(key)}{' of ' + who(case) if who(case) else ''} {fmt(min(q))}-{fmt(max(q))} over the "
+                         f"sizes, {fmt(next(v[1] for v in vals if v[0] == h_f))} at the finest, the paper's "
+                         f"{fmt(pp[0])}")
+    if paper:
+        s.append("Against the paper: " + "; ".join(paper) + ".")
+    return " ".join(s) + "\n"
 
 
 def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_maps=None):
@@ -288,16 +423,110 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                 "    /usr/bin/python3 cases/run_convergence.py --plan   # the runs and how long each takes\n"
                 "    /usr/bin/python3 cases/run_convergence.py          # then this report\n")
     pv = paper["values"]
+    paper_of = _paper_of(pv)
     ks = sorted({k for c in runs.values() for k in c})
     readings = sorted({", ".join(f"{k} = {v}" for k, v in d["summary"]["options"].items()
                                  if k in ("rotation_slip", "rotation_constraint"))
                        for c in runs.values() for v in c.values() for d in v})
-    out = ["The family of `cases/convergence.toml` (lib/MODEL.md, \"Element size\"): the paper's block and material "
-           "at element radius h = r0 / k, run to e = 0.008, from the small data each run leaves in "
-           "`reports/convergence/` (made by `cases/run_convergence.py`). Reading: " + "; ".join(readings) +
-           " (the paper cases' defaults; held rotation is also the reading whose fracture looks like the paper's, "
-           "lib/MODEL.md \"Constrained rotation\"). Case B is the mean over its weak-bond draws at a size "
-           "(+- their standard deviation, n draws).\n"]
+
+    # the assessment per quantity and case
+    fits = {}
+    b_vals_of = {}
+    for key, label, get, paper_key in QUANTITIES:
+        b_vals = size_values(runs["case_b"], get) if "case_b" in runs else []
+        b_vals_of[key] = b_vals
+        for case in ("case_a", "case_b"):
+            if case not in runs:
+                continue
+            vals = b_vals if case == "case_b" else size_values(runs[case], get)
+            # case A has no draws: one run's scatter of case B at the nearest size stands for it,
+            # except for the first break, which in case B is an extreme of its weak bonds
+            proxy = [one_run_sd(b_vals, h) for h, *_ in vals] if case == "case_a" and key != "first_break" else None
+            fits[(key, case)] = (vals, assess(vals, proxy))
+    if "case_a" in runs and "case_b" in runs:
+        a = {round(h, 9): m for h, m, *_ in size_values(runs["case_a"], QUANTITIES[1][2])}
+        bv = {k: [d["summary"]["peak_stress_pa"] for d in runs["case_b"][k] if d["summary"]["status"] == "completed"]
+              for k in runs["case_b"]}
+        vals = []
+        for k in sorted(bv):
+            h = 1.0 / k
+            if round(h, 9) in a and bv[k]:
+                r = np.array(bv[k]) / a[round(h, 9)]
+                vals.append((h, float(r.mean()), float(r.std(ddof=1)) if len(r) > 1 else None, len(r)))
+        fits[("ratio", "B/A")] = (vals, assess(vals))
+    labels = dict((k, l) for k, l, *_ in QUANTITIES)
+    labels["ratio"] = "peak B / peak A"
+
+    out = [_short_answer(fits, labels, paper_of, fmt)]
+    out.append(
+        "*Why fragmentation cannot converge here.* The family (`cases/convergence.toml`, lib/MODEL.md \"Element "
+        "size\") refines the element radius h = r0 / k and holds the bond strength per area: the cohesion scales as "
+        "c ~ h^2 and the stiffnesses as kn, ks ~ h. That holds the modulus (kn / h), the stress at which a bond "
+        "fails (c / h^2), and with them the sample's elastic response and strength; it also holds the energy per "
+        "volume that breaking every bond would take (1/h^3 bonds per volume, each storing c^2 / 2kn ~ h^3 when it "
+        "breaks), so the share of bonds broken may settle. It does not hold the fracture energy per area: a unit "
+        "area of crack cuts ~ 1/h^2 bonds, each worth c^2 / 2kn ~ h^3, so G ~ h, and at r0/4 a crack costs a quarter "
+        "of what it costs at r0. The elastic energy released at the drop, which the held modulus and strength keep "
+        "the same, therefore opens more crack area the finer the sample: finer samples are more brittle by "
+        "construction, and the number of units, the band's widths and shares and the largest single rotation are "
+        "not expected to converge under this rule. No rule with the element as the only length holds both: "
+        "holding G would need c ~ h^1.5, which lets the strength per area grow as h^-0.5.\n")
+    out.append(
+        "*How the sizes are judged.* For each quantity the change from one size to the next counts when it exceeds "
+        f"{RESOLVED:g} times its scatter (case B: the standard error of the mean of its weak-bond draws, a size of "
+        "one run the standard deviation of the nearest size with draws; case A, which has no draws, the scatter of "
+        "one run of case B at the nearest size: a 1% perturbation of the bonds taken as the scale of its "
+        "realisation noise). An observed order p and a limit are given only through Roache's grid convergence index "
+        "(GCI) on the three finest sizes, in the form for a non-constant refinement ratio (Celik et al. 2008; the "
+        "ratios here are 2, 1.5 and 4/3), and only when its assumptions hold as far as the data can show: both "
+        "changes resolved, of one sign and shrinking so that an order p > 0 passes through the three (monotone "
+        f"convergence), at least 84% of {DRAWS} draws of the sizes' values from their scatter giving an order, "
+        f"whose 16-84% range is at most {P_SPREAD:.0%} of p, and with a fourth size the coarser three's order within "
+        f"{P_DRIFT:.0%} of the finer three's (the asymptotic range). The limit is the extrapolated value "
+        f"(r21^p Q1 - Q2) / (r21^p - 1), and the GCI's band Q1 +- U, U = {FS:g} |Q1 - Q2| / (r21^p - 1) (the safety "
+        f"factor {FS:g} of three sizes with an observed order), holds it. Otherwise the trend is given in words, with "
+        "the order of the finest three in parentheses where one exists but is not claimed.\n")
+    out.append("Runs: the paper's block and material at h = r0 / k, run to e = 0.008, from the small data each run "
+               "leaves in `reports/convergence/` (made by `cases/run_convergence.py`). Reading: " + "; ".join(readings) +
+               " (the paper cases' defaults). Case B is the mean over its weak-bond draws at a size (+- their "
+               "standard deviation, number of draws).\n")
+
+    head = ["quantity", "case"] + [_size(k) for k in ks] + ["paper", "order p", "limit (GCI band)", "trend"]
+    trows = []
+    order = [(key, case) for key, *_ in QUANTITIES for case in ("case_a", "case_b")] + [("ratio", "B/A")]
+    for key, case in (x for x in order if x in fits):
+        vals, a = fits[(key, case)]
+        by_h = {round(h, 9): (m, sd, n) for h, m, sd, n in vals}
+        cells = [labels[key], case.replace("case_", "")]
+        for k in ks:
+            v = by_h.get(round(1.0 / k, 9))
+            cells.append("" if v is None else fmt(v[0]) + (f" +- {fmt(v[1], 2)} ({v[2]})" if v[1] is not None else ""))
+        cells.append(_paper_cell(paper_of.get((key, case), paper_of.get(key)), fmt))
+        if a["kind"] == "order":
+            spread = f"{a['p']:.2f} +- {a['u_p']:.2f}" if max(a["sigma"]) > 0 else f"{a['p']:.2f} (no scatter)"
+            cells += [spread, f"{fmt(a['limit'])} ({fmt(a['q'][-1])} +- {a['gci']:.1%})"]
+        else:
+            cells += [f"({a['p']:.2g})" if math.isfinite(a["p"]) else "", ""]
+        cells.append(a["words"])
+        trows.append(cells)
+    out.append(table(head, trows))
+    out.append("\n*order p*: claimed, +- half its 16-84% range over the draws; in parentheses: the order through the "
+               "finest three sizes where one exists but is not claimed (the trend says why). *limit (GCI band)*: the "
+               "extrapolated value, and in parentheses the finest size's value +- U as a share of it. Case B's "
+               "first-break strain is the extreme of its draw: the weakest of round(0.01 bonds) bonds of cohesion "
+               "c U[0,1) breaks first, and there are k^3 times more of them at r0 / k, so it falls with the element "
+               "size by construction and says nothing of the rock.\n")
+    if fig_convergence is not None:
+        for name, keys, words in (("convergence.png", HELD, "the quantities the rule holds"),
+                                  ("convergence_fragmentation.png", FRAGMENTATION,
+                                   "the measures of fragmentation, not expected to converge")):
+            f = Path(figdir) / name
+            fig_convergence(_panels(fits, labels, paper_of, keys), f)
+            out.append(f"\nAgainst h, {words} (case A circles, case B squares +- the standard deviation of its "
+                       "draws; dashed: the paper's value where it gives one, grey band: its range; lines: the "
+                       "claimed power law over the three sizes it passes through; at h = 0 the GCI band of the "
+                       f"limit where one is claimed):\n\n![]({rel(f)})\n")
+
     rows = []
     for case in sorted(runs):
         for k in sorted(runs[case]):
@@ -309,6 +538,7 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                              _fmt(d["drop_end_strain"], lambda x: f"{x:.5f}"),
                              f"{end['surface']} / {end['class']}" if end else "n/a", s["status"],
                              f"{s['wall_seconds']:.0f}", s["threads"], s["kernel"], s["version"]])
+    out.append("\n### The runs\n")
     out.append(table(["run", "elements", "bonds", "dt (s)", "dt / bound", "steps", "end of drop",
                       "band surface / class at the end of the drop", "status", "wall (s)", "threads", "kernel",
                       "version"], rows))
@@ -319,78 +549,46 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
         for case, by_k in runs.items():  # one draw per case: the seed run at every size
             common = set.intersection(*({d["seed"] for d in v} for v in by_k.values()))
             rep[case] = {k: [min(v, key=lambda d: (d["seed"] not in common, d["seed"]))] for k, v in by_k.items()}
-        fig_maps(rep, f)
+        marks = {"peak_pa": pv["peak_stress_pa"]["value"],
+                 "drop": {"case_a": pv["strain_at_drop_a"]["value"], "case_b": pv["strain_at_drop_b"]["value"]}}
+        fig_maps(rep, f, marks)
         seeds = ", ".join(f"{c.replace('case_', 'case ')} seed {next(iter(v.values()))[0]['seed']}" for c, v in sorted(rep.items()))
         out.append(f"The fracture at the end of the drop at each size ({seeds}), as the share "
                    f"of the bonds broken in a vertical section through the middle 30% of the block's depth, on cells of "
                    f"{MAP_BIN_M:g} m (twice the paper's r0), by the bonds' t = 0 midpoints; right: the stress-strain "
-                   f"curves.\n\n![]({rel(f)})\n")
-
-    # the fit per quantity and case
-    fits = {}
-    for key, label, get, paper_key in QUANTITIES:
-        b_vals = size_values(runs["case_b"], get) if "case_b" in runs else []
-        for case in ("case_a", "case_b"):
-            if case not in runs:
-                continue
-            vals = b_vals if case == "case_b" else size_values(runs[case], get)
-            # case A has no draws: one run's scatter of case B at the nearest size stands for it
-            proxy = [one_run_sd(b_vals, h) for h, *_ in vals] if case == "case_a" else None
-            fits[(key, case)] = (vals, richardson(vals, proxy))
-    if "case_a" in runs and "case_b" in runs:
-        a = {round(h, 9): m for h, m, *_ in size_values(runs["case_a"], QUANTITIES[1][2])}
-        bv = {k: [d["summary"]["peak_stress_pa"] for d in runs["case_b"][k]] for k in runs["case_b"]}
-        vals = []
-        for k in sorted(bv):
-            h = 1.0 / k
-            if round(h, 9) in a and bv[k]:
-                r = np.array(bv[k]) / a[round(h, 9)]
-                vals.append((h, float(r.mean()), float(r.std(ddof=1)) if len(r) > 1 else None, len(r)))
-        fits[("ratio", "B/A")] = (vals, richardson(vals))
-    head = ["quantity", "case"] + [f"r0/{k}" if k > 1 else "r0" for k in ks] + \
-           ["order p", "extrapolated Q0", "r0 vs Q0", "paper", "verdict"]
-    trows = []
-    labels = dict((k, l) for k, l, *_ in QUANTITIES)
-    labels["ratio"] = "peak B / peak A"
-    paper_of = {"E": pv["youngs_modulus_pa"]["value"], "peak": pv["peak_stress_pa"]["value"],
-                ("drop", "case_a"): pv["strain_at_drop_a"]["value"], ("drop", "case_b"): pv["strain_at_drop_b"]["value"],
-                "ratio": pv["strength_ratio_b_over_a"]["value"]}
-    order = [(key, case) for key, *_ in QUANTITIES for case in ("case_a", "case_b")] + [("ratio", "B/A")]
-    for key, case in (x for x in order if x in fits):
-        vals, f = fits[(key, case)]
-        by_h = {round(h, 9): (m, sd, n) for h, m, sd, n in vals}
-        cells = [labels[key], case.replace("case_", "")]
-        for k in ks:
-            v = by_h.get(round(1.0 / k, 9))
-            cells.append("" if v is None else fmt(v[0]) + (f" +- {fmt(v[1], 2)} ({v[2]})" if v[1] is not None else ""))
-        if f:
-            cells += [f"{f['p']:.2f} +- {f['u_p']:.2f}", f"{fmt(f['Q0'])} +- {fmt(f['u_Q0'], 2)}",
-                      _fmt(f["coarse_vs_Q0"], lambda x: f"{x:+.1%}")]
-        else:
-            cells += ["", "", ""]
-        pp = paper_of.get((key, case), paper_of.get(key))
-        cells.append(fmt(pp) if pp is not None else "")
-        cells.append(f["verdict"] if f else "cannot tell: fewer than three sizes")
-        trows.append(cells)
-    out.append("\n### Richardson fit per quantity\n")
-    out.append("Q(h) = Q0 + C h^p (h in units of r0) fitted to every size with a value: exact with three sizes, least "
-               "squares with four. *+-*: half the 16-84% range of Q0 and p when each size's value is drawn from its "
-               "scatter (2000 draws): case B's seed scatter (the standard error of a size's mean; one run: the "
-               "standard deviation of the nearest size with seeds), for case A the scatter of one run of case B at "
-               "the nearest size with seeds (a homogeneous sample has no draws; a 1% perturbation of its bonds is "
-               "taken as the scale of its realisation noise), and with four sizes the fit's residual. *r0 vs Q0*: how far the paper's "
-               "resolution is from the extrapolated value. *Verdict*: *converges* when the changes from one size to "
-               "the next are all below twice their scatter, or of one sign, shrinking, with an order p above zero in "
-               "84% of the draws; *does not* when they do not shrink; *cannot tell* when they change sign beyond the "
-               "scatter, when they shrink with an order the scatter leaves open or faster than the orders searched (up to 8), "
-               "or when fewer than three sizes have run.\n")
-    out.append(table(head, trows))
-    out.append("\nCase B's first-break strain is the extreme of its draw: the weakest of round(0.01 bonds) bonds of "
-               "cohesion c U[0,1) breaks first, and there are k^3 times more of them at r0 / k, so it falls with the "
-               "element size by construction and says nothing of the rock.\n")
-    if fig_convergence is not None:
-        f = Path(figdir) / "convergence.png"
-        fig_convergence(fits, labels, f)
-        out.append(f"\nEach quantity against h (case A circles, case B squares with the seed scatter; lines: the fits, "
-                   f"band: Q0 +- its uncertainty):\n\n![]({rel(f)})\n")
+                   f"curves, with the paper's drop strain (dashed) and the order of its peak (dotted).\n\n![]({rel(f)})\n")
     return "\n".join(out)
+
+
+def _panels(fits, labels, paper_of, keys):
+    """The figure's panels (figures.fig_convergence) for the quantities `keys`."""
+    style = {"case_a": ("case A", "C0", "o"), "case_b": ("case B", "C1", "s"), "B/A": ("B / A of the peak", "C2", "D")}
+    panels = []
+    for key in keys:
+        series = []
+        for (k, case), (vals, a) in fits.items():
+            if k != key or not vals:
+                continue
+            scale = SCALES.get(key, (1.0, ""))[0]
+            label, color, marker = style[case]
+            curve = fit_curve(a)
+            series.append({"label": label, "color": color, "marker": marker,
+                           "h": [v[0] for v in vals], "m": [v[1] * scale for v in vals],
+                           "sd": [(v[2] or 0.0) * scale for v in vals],
+                           "curve": None if curve is None else (curve[0], curve[1] * scale),
+                           "limit": (a["limit"] * scale, a["U"] * scale, a["q"][-1] * scale) if a["kind"] == "order" else None})
+        if not series:
+            continue
+        scale, unit = SCALES.get(key, (1.0, ""))
+        marks = []
+        for case in ("case_a", "case_b", None):
+            pp = paper_of.get((key, case)) if case else paper_of.get(key)
+            if pp is not None:
+                v, words = pp
+                marks.append({"value": [x * scale for x in v] if isinstance(v, list) else v * scale, "label": words,
+                              "color": style[case][1] if case else "k"})
+        title = labels[key]
+        if unit:
+            title = title.replace("(Pa)", f"({unit})")
+        panels.append({"title": title, "series": series, "paper": marks, "log": key in ("units", "first_break")})
+    return panels

@@ -374,38 +374,47 @@ def fig_sweep_curves(groups, ref, path):
     _save_panels(fig, axes, len(groups), path)
 
 
-def fig_convergence(fits, labels, path):
-    """One panel per quantity against the element size h / r0: case A circles, case B squares
-    with the seed scatter, the fit Q0 + C h^p and the band Q0 +- its uncertainty."""
-    keys = list(dict.fromkeys(k for k, _ in fits))
-    cols = 4
-    rows = (len(keys) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
-    hh = np.linspace(0.02, 1.05, 200)  # h = 0 diverges for an order below zero
-    for ax, key in zip(axes.flat, keys):
-        for (k, case), (vals, f) in fits.items():
-            if k != key or not vals:
-                continue
-            color, marker = ("C0", "o") if case == "case_a" else ("C1", "s")
-            h = np.array([v[0] for v in vals])
-            m = np.array([v[1] for v in vals])
-            sd = np.array([v[2] if v[2] is not None else 0.0 for v in vals])
-            ax.errorbar(h, m, yerr=sd, fmt=marker, color=color, ms=5, capsize=3,
-                        label=case.replace("case_", "case ") if case.startswith("case") else case)
-            if f:
-                ax.plot(hh, f["Q0"] + f["C"] * hh ** f["p"], "-", color=color, lw=0.9)
-                ax.axhspan(f["Q0"] - f["u_Q0"], f["Q0"] + f["u_Q0"], color=color, alpha=0.12)
-        ax.set_title(labels[key], fontsize=9)
-        ax.set_xlim(0.0, 1.08)
-        ax.set_xlabel("h / r0")
-        ax.legend(fontsize=7)
-    _save_panels(fig, axes, len(keys), path)
+def fig_convergence(panels, path):
+    """One panel per quantity against the element size h / r0 (rockdem_report/convergence.py
+    _panels): each case's values +- the standard deviation of its draws, the claimed power law
+    over the sizes it passes through only, the GCI band of its limit at h = 0, and the paper's
+    value (dashed) or range (grey band)."""
+    cols = 3
+    rows = max(1, (len(panels) + cols - 1) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.9 * cols, 3.0 * rows), squeeze=False)
+    for ax, pan in zip(axes.flat, panels):
+        for n, s in enumerate(pan["series"]):
+            ax.errorbar(s["h"], s["m"], yerr=s["sd"], fmt=s["marker"], color=s["color"], ms=5, capsize=3,
+                        label=s["label"])
+            if s["curve"] is not None:
+                ax.plot(s["curve"][0], s["curve"][1], "-", color=s["color"], lw=1.0)
+            if s["limit"] is not None:
+                limit, u, q1 = s["limit"]
+                x0 = 0.025 * (n - 0.5 * (len(pan["series"]) - 1))  # the cases' bands side by side
+                ax.errorbar([x0], [q1], yerr=[u], fmt="none", color=s["color"], capsize=4, lw=1.4)
+                ax.plot([x0], [limit], marker=s["marker"], mfc="white", color=s["color"], ms=5)
+        for m in pan["paper"]:
+            v = m["value"]
+            if isinstance(v, list):
+                ax.axhspan(v[0], v[1], color="0.6", alpha=0.25, lw=0, label=m["label"])
+            else:
+                ax.axhline(v, color=m["color"], ls=":" if "order of" in m["label"] else "--", lw=1.0, label=m["label"])
+        if pan["log"]:
+            ax.set_yscale("log")
+        ax.set_title(pan["title"], fontsize=10)
+        ax.set_xlim(-0.06, 1.06)
+        ax.set_xlabel("h / r0", fontsize=9)
+        ax.tick_params(labelsize=8)
+        ax.legend(fontsize=7, frameon=False)
+    _save_panels(fig, axes, len(panels), path)
 
 
-def fig_convergence_maps(runs, path):
+def fig_convergence_maps(runs, path, paper=None):
     """Per case (rows) and element size (columns): the damage map at the end of the drop (the
     share of bonds broken in a vertical section, rockdem_report/convergence.py damage_map), and
-    in the last column the stress-strain curves of every size."""
+    in the last column the stress-strain curves of every size, with the paper's drop strain of the
+    case (dashed) and the order of its peak (dotted) where `paper` gives them ({"peak_pa": x,
+    "drop": {case: strain}})."""
     cases = sorted(runs)
     ks = sorted({k for c in runs.values() for k in c})
     fig, axes = plt.subplots(len(cases), len(ks) + 1, figsize=(2.1 * len(ks) + 4.5, 4.6 * len(cases)),
@@ -434,6 +443,11 @@ def fig_convergence_maps(runs, path):
             for d in runs[case].get(k, [])[:1]:
                 ax.plot(d["curve"]["strain"], np.array(d["curve"]["stress_pa"]) / 1e3, lw=1.0,
                         label=f"r0/{k}" if k > 1 else "r0")
+        if paper:
+            if case in paper.get("drop", {}):
+                ax.axvline(paper["drop"][case], color="k", ls="--", lw=0.8, label="paper's drop")
+            if "peak_pa" in paper:
+                ax.axhline(paper["peak_pa"] / 1e3, color="k", ls=":", lw=0.8, label="paper's peak (order)")
         ax.set_xlabel("strain (wall gap)")
         ax.set_ylabel("stress (kPa)")
         ax.legend(fontsize=8)
