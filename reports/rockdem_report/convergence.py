@@ -373,15 +373,21 @@ def _short_answer(fits, labels, paper_of, fmt):
     def listed(items, detail=lambda a: ""):
         groups = {}
         for k, c, a in items:
-            groups.setdefault(k, []).append(" ".join(x for x in (who(c), detail(a)) if x))
-        return "; ".join(name(k) + (f" ({', '.join(v)})" if any(v) else "") for k, v in groups.items())
+            groups.setdefault(k, []).append((who(c), detail(a)))
+        out = []
+        for k, v in groups.items():
+            if any(d for _, d in v):
+                out.append(name(k) + " (" + "; ".join(": ".join(x for x in (w, d) if x) for w, d in v) + ")")
+            else:
+                out.append(name(k) + (" (" + ", ".join(w for w, _ in v if w) + ")" if any(w for w, _ in v) else ""))
+        return "; ".join(out)
 
     s = ["**Short answer.**"]
     order = of(HELD, ("order",))
     if order:
-        s.append("Converges with an observed order and a grid convergence index: " + listed(
-            order, lambda a: f"order {a['p']:.2g}, limit {fmt(a['limit'])}, the finest size within {a['gci']:.0%} "
-                             "of it") + ".")
+        s.append("Converge with an observed order and a grid convergence index: " + listed(
+            order, lambda a: f"order {a['p']:.2g}, limit {fmt(a['limit'])}, GCI of the finest size "
+                             f"{a['gci']:.0%}") + ".")
     settled = of(HELD, ("flat", "settles"))
     if settled:
         s.append("Settle to within the scatter of the weak-bond draws, with no order claimed: " + listed(settled) + ".")
@@ -392,14 +398,15 @@ def _short_answer(fits, labels, paper_of, fmt):
     if no:
         s.append("Not settled at these sizes: " + listed(no) + ".")
     frag = of(FRAGMENTATION, ("few", "flat", "settles", "approaches", "order", "grows", "oscillates"))
-    grows = [x for x in frag if x[2]["kind"] == "grows"]
+    grows = [x for x in frag if x[2]["kind"] == "grows" and abs(x[2].get("slope", 0.0)) >= 1]  # steeply
     flat = [x for x in frag if x[2]["kind"] == "flat"]
     s.append("The measures of fragmentation are not expected to converge under the family's rule, which holds the "
              "bond strength per area and so makes the fracture energy per area scale as h (below)"
-             + ((": " + listed(grows, lambda a: f"~ h^{a['slope']:.2g}" if "slope" in a else "") + " change on "
+             + ((": " + listed(grows, lambda a: f"~ h^{a['slope']:.2g}" if "slope" in a else "") + " grow on "
                  "refinement without a limit") if grows else "")
-             + (f"; of the other {len(frag) - len(grows)} (measure, case) pairs {len(flat)} stay within the scatter "
-                "of the draws at every size and the rest change without an order" if len(frag) > len(grows) else "")
+             + (f"; of the other {len(frag) - len(grows)} (measure, case) pairs, {len(flat)} stay within the scatter "
+                f"of the draws at every size and {len(frag) - len(grows) - len(flat)} change without an order"
+                if len(frag) > len(grows) else "")
              + ".")
     paper = []
     for key, case in (("drop", "case_a"), ("drop", "case_b"), ("ratio", "B/A")):
@@ -503,7 +510,7 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
             cells.append("" if v is None else fmt(v[0]) + (f" +- {fmt(v[1], 2)} ({v[2]})" if v[1] is not None else ""))
         cells.append(_paper_cell(paper_of.get((key, case), paper_of.get(key)), fmt))
         if a["kind"] == "order":
-            spread = f"{a['p']:.2f} +- {a['u_p']:.2f}" if max(a["sigma"]) > 0 else f"{a['p']:.2f} (no scatter)"
+            spread = f"{a['p']:.2f} +- {a['u_p']:.2g}" if max(a["sigma"]) > 0 else f"{a['p']:.2f} (no scatter)"
             cells += [spread, f"{fmt(a['limit'])} ({fmt(a['q'][-1])} +- {a['gci']:.1%})"]
         else:
             cells += [f"({a['p']:.2g})" if math.isfinite(a["p"]) else "", ""]
@@ -552,7 +559,7 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
         marks = {"peak_pa": pv["peak_stress_pa"]["value"],
                  "drop": {"case_a": pv["strain_at_drop_a"]["value"], "case_b": pv["strain_at_drop_b"]["value"]}}
         fig_maps(rep, f, marks)
-        seeds = ", ".join(f"{c.replace('case_', 'case ')} seed {next(iter(v.values()))[0]['seed']}" for c, v in sorted(rep.items()))
+        seeds = ", ".join(f"case {c.replace('case_', '').upper()} seed {next(iter(v.values()))[0]['seed']}" for c, v in sorted(rep.items()))
         out.append(f"The fracture at the end of the drop at each size ({seeds}), as the share "
                    f"of the bonds broken in a vertical section through the middle 30% of the block's depth, on cells of "
                    f"{MAP_BIN_M:g} m (twice the paper's r0), by the bonds' t = 0 midpoints; right: the stress-strain "

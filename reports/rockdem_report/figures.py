@@ -432,7 +432,7 @@ def fig_convergence_maps(runs, path, paper=None):
             m = d["damage_map"]
             im = ax.imshow(np.array(m["broken_share"]), origin="lower", cmap="magma_r", vmin=0, vmax=1,
                            extent=m["x_range_m"] + m["z_range_m"], aspect="equal")
-            ax.set_title(f"{case.replace('case_', 'case ')}, r0/{k}" if k > 1 else f"{case.replace('case_', 'case ')}, r0",
+            ax.set_title(f"case {case.replace('case_', '').upper()}, " + (f"r0/{k}" if k > 1 else "r0"),
                          fontsize=9)
             if c:
                 ax.set_yticks([])

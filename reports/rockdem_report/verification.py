@@ -107,7 +107,10 @@ def inconsistent(rows, slack=0.01):
 
 
 def _cell(text):
-    return text.replace("|", "\\|")
+    """Text for a table cell: | escaped outside code spans (the table extension leaves a | inside
+    backticks alone, and would print an escape there)."""
+    parts = text.split("`")
+    return "`".join(p if i % 2 else p.replace("|", "\\|") for i, p in enumerate(parts))
 
 
 def _margin(x, passed_check=False):

@@ -33,8 +33,8 @@ if "2 runs of case B" not in md:
 if "### Localisation per stage" not in md or "| case_a | 50% of breaks |" not in md:
     errors.append("section 3 has no localisation table")
 conv = md.split("## 8. Convergence in element size")[1].split("## 9.")[0]
-if "### Richardson fit per quantity" not in conv or "| Young's modulus E (Pa) | a |" not in conv:
-    errors.append("convergence section has no fit table (reports/convergence/*.json)")
+if not conv.strip().startswith("**Short answer.**") or "| Young's modulus E (Pa) | a |" not in conv:
+    errors.append("convergence section has no short answer or no table (reports/convergence/*.json)")
 if "| variant | case | 5% | 20% | 50% | end of drop | end |" not in sweep:
     errors.append("sweep section has no localisation table")
 if len(sys.argv) > 2:
