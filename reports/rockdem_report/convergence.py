@@ -137,26 +137,26 @@ def write_data(folder, label, k, data_dir):
 
 STAGE_KEYS = (("5% of breaks", "5%"), ("20% of breaks", "20%"), ("50% of breaks", "50%"), ("end of drop", "end of drop"))
 
-# (key, label, value of one run's data or None, paper value key)
 def _stage(d, stage, field):
     s = next((x for x in d["stages"] if x["stage"] == stage), None)
     return None if s is None or s[field] is None else float(s[field])
 
 
+# (key, label, the value of one run's small data or None)
 QUANTITIES = [
-    ("E", "Young's modulus E (Pa)", lambda d: d["summary"]["youngs_modulus_pa"], "youngs_modulus_pa"),
-    ("peak", "peak stress (Pa)", lambda d: d["summary"]["peak_stress_pa"], "peak_stress_pa"),
-    ("strain_at_peak", "strain at peak", lambda d: d["summary"]["strain_at_peak"], None),
-    ("drop", "strain at drop", lambda d: d["summary"]["strain_at_drop"], "strain_at_drop"),
-    ("first_break", "first-break strain", lambda d: d["summary"]["first_break_strain"], None),
-    ("broken", "bonds broken at the end of the drop", lambda d: d["broken_share_at_drop_end"], None),
-    ("rotation", "largest rotation, peak to end of drop (deg)", lambda d: d["max_rotation_drop_deg"], None),
-    ("units", "units at the end of the drop", lambda d: _stage(d, "end of drop", "units"), None),
-    ("largest", "largest unit's share, end of drop", lambda d: _stage(d, "end of drop", "largest_share"), None),
-] + [(f"band_{short}", f"share in the half-breaks band, {short}", (lambda st: lambda d: _stage(d, st, "band_element_share"))(stage), None)
+    ("E", "Young's modulus E (Pa)", lambda d: d["summary"]["youngs_modulus_pa"]),
+    ("peak", "peak stress (Pa)", lambda d: d["summary"]["peak_stress_pa"]),
+    ("strain_at_peak", "strain at peak", lambda d: d["summary"]["strain_at_peak"]),
+    ("drop", "strain at drop", lambda d: d["summary"]["strain_at_drop"]),
+    ("first_break", "first-break strain", lambda d: d["summary"]["first_break_strain"]),
+    ("broken", "bonds broken at the end of the drop", lambda d: d["broken_share_at_drop_end"]),
+    ("rotation", "largest rotation, peak to end of drop (deg)", lambda d: d["max_rotation_drop_deg"]),
+    ("units", "units at the end of the drop", lambda d: _stage(d, "end of drop", "units")),
+    ("largest", "largest unit's share, end of drop", lambda d: _stage(d, "end of drop", "largest_share")),
+] + [(f"band_{short}", f"share in the half-breaks band, {short}", (lambda st: lambda d: _stage(d, st, "band_element_share"))(stage))
      for stage, short in STAGE_KEYS] + [
     ("w50_m", "band half-width at the end of the drop (m)",
-     lambda d: None if _stage(d, "end of drop", "w50_r0") is None else _stage(d, "end of drop", "w50_r0") * d["radius_m"], None),
+     lambda d: None if _stage(d, "end of drop", "w50_r0") is None else _stage(d, "end of drop", "w50_r0") * d["radius_m"]),
 ]
 
 
@@ -438,10 +438,8 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
 
     # the assessment per quantity and case
     fits = {}
-    b_vals_of = {}
-    for key, label, get, paper_key in QUANTITIES:
+    for key, label, get in QUANTITIES:
         b_vals = size_values(runs["case_b"], get) if "case_b" in runs else []
-        b_vals_of[key] = b_vals
         for case in ("case_a", "case_b"):
             if case not in runs:
                 continue
@@ -517,7 +515,10 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
         cells.append(a["words"])
         trows.append(cells)
     out.append(table(head, trows))
-    out.append("\n*order p*: claimed, +- half its 16-84% range over the draws; in parentheses: the order through the "
+    out.append("\n*strain at drop*: the first strain after the peak with the stress below half the peak; *end of the "
+               f"drop*: the first below {an.DROP_END_FRACTION:.0%} of it; strains are the wall gap's, stresses over the "
+               "sample's outer cross-section. "
+               "*order p*: claimed, +- half its 16-84% range over the draws; in parentheses: the order through the "
                "finest three sizes where one exists but is not claimed (the trend says why). *limit (GCI band)*: the "
                "extrapolated value, and in parentheses the finest size's value +- U as a share of it. Case B's "
                "first-break strain is the extreme of its draw: the weakest of round(0.01 bonds) bonds of cohesion "
