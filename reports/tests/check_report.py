@@ -47,8 +47,8 @@ if "| variant | case | 5% | 20% | 50% | end of drop | end |" not in sweep:
 if "| case_a | 20% of breaks |" not in md.split("### 4.1")[1]:
     errors.append("section 4.1 has no pattern table")
 conv = md.split("## 8. Convergence in element size")[1].split("## 9.")[0]
-if "Young's modulus" not in conv:
-    errors.append("convergence section has no table (reports/convergence/*.json)")
+if not conv.strip().startswith("**Short answer.**") or "| Young's modulus E (Pa) | a |" not in conv:
+    errors.append("convergence section has no short answer or no table (reports/convergence/*.json)")
 if len(sys.argv) > 2:
     import numpy as np
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
