@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, runs the verification cases and the paper's
 # case A and case B into runs/, and writes the comparison report into runs/report/
-# (comparison.md and .html, figures/): the headline numbers against the paper under every
-# strain and area definition, figures in the manner of the paper's Figs. 3-8, the fracture
-# pattern as numbers, and the verification summary.
+# (comparison.md and .html, figures/): whether the paper is reproduced, claim by claim and
+# under which reading (the readings' and the element-size family's committed small data),
+# the headline numbers, figures in the manner of the paper's Figs. 2-8 staged by each run's
+# own fracture, and the verification appendix.
 #
 #   bash cases/run_paper_cases.sh          # the main job
-#   bash cases/run_paper_cases.sh --full   # also the case B ensemble and the ambiguity sweep,
-#                                          # and the complete report into reports/ (committed)
+#   bash cases/run_paper_cases.sh --full   # also the rotation readings over ten weak-bond draws and
+#                                          # the ambiguity sweep, and the complete report into
+#                                          # reports/ (committed, with the readings' small data)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 full=0
 case "${1:-}" in
   "") ;;
   --full) full=1 ;;
-  -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
   *) echo "run_paper_cases.sh: unknown option $1 (--full, --help)" >&2; exit 2 ;;
 esac
 bash tests/install_deps.sh
@@ -32,9 +34,10 @@ wait "$a"
 wait "$b"
 out=runs/report
 if [ "$full" = 1 ]; then
-  bash cases/run_ensemble.sh --no-report
+  /usr/bin/python3 cases/run_sweep.py --sweep cases/readings.toml --no-report
   /usr/bin/python3 cases/run_sweep.py --no-report
   out=reports
 fi
-/usr/bin/python3 reports/make_report.py --runs runs --out "$out" --verification build/verification
+update=(); [ "$full" = 1 ] && update=(--update-readings)
+/usr/bin/python3 reports/make_report.py --runs runs --out "$out" --verification build/verification "${update[@]}"
 echo "run_paper_cases.sh: report written to $out/comparison.md (and comparison.html)"

@@ -10,7 +10,7 @@ A variant already run (summary.json with status "completed", or "failed": stoppe
 energy watchdog or a non-finite state) is not run again, so an interrupted sweep continues
 where it stopped. Usage:
     /usr/bin/python3 cases/run_sweep.py [--sweep FILE] [--into NAME] [--runs runs] [--jobs N]
-                                        [--threads N] [--skip-expensive] [--only NAME ...]
+                                        [--threads N] [--only NAME ...]
 Runs go side by side, one per core (--jobs), one thread each (--threads); README gives the
 durations.
 """
@@ -36,7 +36,6 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="threads per run (default 1)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="runs at the same time (default: one per core)")
-    ap.add_argument("--skip-expensive", action="store_true")
     ap.add_argument("--only", nargs="*", help="variant names to run")
     ap.add_argument("--no-report", action="store_true")
     args = ap.parse_args()
@@ -47,9 +46,6 @@ def main():
         if v.get("recorded"):
             continue  # read from the default runs
         if args.only and v["name"] not in args.only:
-            continue
-        if v.get("expensive") and args.skip_expensive:
-            print(f"{into.name}: skipping expensive variant {v['name']}")
             continue
         seeds = v.get("seeds", sweep.get("seeds"))
         runs = [(case, None) for case in v.get("only", sweep["cases"])]
@@ -85,7 +81,7 @@ def main():
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         list(pool.map(run, jobs))
     if not args.no_report:
-        return subprocess.run(["/usr/bin/python3", str(ROOT / "reports" / "make_report.py"),
+        return subprocess.run(["/usr/bin/python3", str(ROOT / "reports" / "make_report.py"), "--update-readings",
                                "--runs", str(args.runs), "--out", str(ROOT / "reports")]).returncode
     return 0
 

@@ -11,7 +11,6 @@ reports/convergence/. Every number comes from the run outputs, that small data, 
 reports/paper_values.json (the paper's stated values, each with its citation).
 """
 import argparse
-import csv
 import datetime
 import json
 import platform
@@ -29,13 +28,13 @@ from rockdem_report import analysis as an  # noqa: E402
 from rockdem_report import convergence as cv  # noqa: E402
 from rockdem_report import figures as fg  # noqa: E402
 from rockdem_report import fracture_figures as ff  # noqa: E402
-from rockdem_report import localisation as lo  # noqa: E402
 from rockdem_report import pattern as pt  # noqa: E402
 from rockdem_report import readings as rg  # noqa: E402
 from rockdem_report import rundata as rd  # noqa: E402
 from rockdem_report import stages as sg  # noqa: E402
 from rockdem_report import sweep as sw  # noqa: E402
 from rockdem_report import verdict as vd  # noqa: E402
+from rockdem_report import verification as vf  # noqa: E402
 from rockdem_report import weak_bonds as wb  # noqa: E402
 from rockdem_report.runio import Run  # noqa: E402
 
@@ -332,25 +331,6 @@ def rotation_section(fr):
 
 # ------------------------------------------------------------------------- appendix
 
-def verification_section(vdir, figdir, rel):
-    vdir = Path(vdir)
-    files = sorted(vdir.glob("*.csv")) if vdir.is_dir() else []
-    if not files:
-        return f"Verification: not run (no CSV files in `{vdir}`; the verification cases write `<build>/verification/<case>.csv`).\n"
-    rows = []
-    for f in files:
-        with f.open() as fh:
-            lines = [ln for ln in fh if not ln.startswith("#")]
-        for r in csv.DictReader(lines):
-            rows.append(r)
-    npass = sum(str(r["pass"]).strip().lower() in ("1", "true", "yes", "pass") for r in rows)
-    out = [f"{len(rows)} checks from {len(files)} files in `{vdir}`: **{npass} pass, {len(rows) - npass} fail**.\n"]
-    out.append(table(["case", "quantity", "measured", "expected", "rel_tol", "abs_tol", "pass"],
-                     [[r["case"], r["quantity"], r["measured"], r["expected"], r["rel_tol"], r["abs_tol"], r["pass"]]
-                      for r in rows]))
-    return "\n".join(out)
-
-
 def provenance(runs):
     out = []
     try:
@@ -433,7 +413,9 @@ def main(argv=None):
     ap.add_argument("--sweep", type=Path, default=HERE.parent / "cases" / "sweep.toml",
                     help="sweep file whose runs (runs/sweep/) fill the ambiguity section")
     ap.add_argument("--readings", type=Path, default=HERE / "readings",
-                    help="small data of the readings' runs (made from runs/readings/ when present)")
+                    help="small data of the readings' runs (default: the committed reports/readings/)")
+    ap.add_argument("--update-readings", action="store_true",
+                    help="first make the readings' small data from the runs under --runs/readings/")
     ap.add_argument("--convergence", type=Path, default=HERE / "convergence",
                     help="small data of the element-size family (cases/run_convergence.py)")
     ap.add_argument("--no-html", action="store_true")
@@ -452,7 +434,8 @@ def main(argv=None):
     A, B = an_["case_a"], an_["case_b"]
     fr = {n: sg.Fracture(r) for n, r in runs.items()}
     main_data = {n: rd.extract(r.folder) for n, r in runs.items()}
-    rd.collect(args.runs / "readings", args.readings)
+    if args.update_readings:
+        rd.collect(args.runs / "readings", args.readings)
     summary = rg.summarise(rd.load(args.readings))
     if not summary:  # no readings runs: the paper cases alone stand for the default reading
         summary = rg.summarise({rg.DEFAULT: {"case_a": main_data["case_a"], "case_b": main_data["case_b"]}})
@@ -524,7 +507,7 @@ def main(argv=None):
     md.append(cv.section(args.convergence, figdir, rel, paper, fmt, table, fg.fig_convergence, fg.fig_convergence_maps))
 
     md.append(f"\n## 9. {SECTIONS[8]}\n")
-    md.append(verification_section(args.verification, figdir, rel))
+    md.append(vf.section(args.verification, figdir, rel, fmt, table))
 
     md.append(f"\n## 10. {SECTIONS[9]}\n")
     md.append(provenance(runs))

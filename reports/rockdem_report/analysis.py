@@ -86,100 +86,12 @@ def central_span(values, central=0.9):
 
 # ---------------------------------------------------------------- fracture pattern
 
-def plane_fit(points):
-    """Best-fit plane (total least squares) of points (n,3): dict with centroid, unit normal
-    (z component >= 0), tilt_deg (angle between the normal and z; 0 = horizontal plane,
-    90 = vertical), rms distance to the plane, eigenvalues (descending) and planarity
-    1 - l3/l2 (1 for points on a plane, ~0 for a volume or a closed surface)."""
-    P = np.asarray(points, float)
-    c = P.mean(axis=0)
-    Q = P - c
-    C = Q.T @ Q / max(1, len(P))
-    w, V = np.linalg.eigh(C)  # ascending
-    normal = V[:, 0]
-    if normal[2] < 0:
-        normal = -normal
-    tilt = math.degrees(math.acos(min(1.0, abs(normal[2]))))
-    l = w[::-1]
-    return {
-        "centroid": c, "normal": normal, "tilt_deg": tilt,
-        "rms_distance": float(math.sqrt(max(w[0], 0.0))),
-        "eigenvalues": l, "planarity": float(1.0 - l[2] / l[1]) if l[1] > 0 else 0.0,
-    }
-
-
-def slab_offaxis_index(points, axis_xy, nslabs=10, min_points=5):
-    """Axisymmetry measure about the vertical axis through axis_xy. The points are cut into
-    nslabs equal slabs in z; in each slab with at least min_points points, the distance of the
-    x-y centroid from the axis is divided by the rms distance of the points from the axis.
-    Returns the count-weighted mean over the slabs, in [0, 1]: 0 when every slab is balanced
-    around the axis (a cone or any axisymmetric system), near 1 when each slab's points sit on
-    one side (the trace of an oblique plane moving across the section)."""
-    P = np.asarray(points, float)
-    if len(P) < min_points:
-        return None
-    xy = P[:, :2] - np.asarray(axis_xy, float)
-    z = P[:, 2]
-    edges = np.linspace(z.min(), z.max() + 1e-12, nslabs + 1)
-    num = den = 0.0
-    for a, b in zip(edges[:-1], edges[1:]):
-        s = (z >= a) & (z < b)
-        n = int(s.sum())
-        if n < min_points:
-            continue
-        q = xy[s]
-        rms = math.sqrt(float((q ** 2).sum(axis=1).mean()))
-        if rms <= 0:
-            continue
-        num += n * float(np.linalg.norm(q.mean(axis=0))) / rms
-        den += n
-    return num / den if den else None
-
-
-def xy_anisotropy(points, axis_xy):
-    """Ratio of the principal second moments (min/max) of the x-y positions about the axis:
-    1 for a distribution with no preferred horizontal direction."""
-    q = np.asarray(points, float)[:, :2] - np.asarray(axis_xy, float)
-    M = q.T @ q / max(1, len(q))
-    w = np.linalg.eigvalsh(M)
-    return float(w[0] / w[1]) if w[1] > 0 else None
-
-
 def end_fractions(points, z0, z1):
     """Fractions of the points in the bottom, middle and top thirds of [z0, z1]."""
     z = (np.asarray(points, float)[:, 2] - z0) / (z1 - z0)
     n = max(1, len(z))
     return (float((z < 1 / 3).sum() / n), float(((z >= 1 / 3) & (z < 2 / 3)).sum() / n),
             float((z >= 2 / 3).sum() / n))
-
-
-def pattern_metrics(points, axis_xy, z0, z1):
-    """All pattern numbers for a set of crack midpoints."""
-    P = np.asarray(points, float)
-    if len(P) < 10:
-        return None
-    pf = plane_fit(P)
-    bot, mid, top = end_fractions(P, z0, z1)
-    return {
-        "n": int(len(P)), "plane_tilt_deg": pf["tilt_deg"], "planarity": pf["planarity"],
-        "plane_rms_m": pf["rms_distance"], "plane_normal": pf["normal"].tolist(),
-        "offaxis_index": slab_offaxis_index(P, axis_xy),
-        "xy_anisotropy": xy_anisotropy(P, axis_xy),
-        "frac_bottom": bot, "frac_middle": mid, "frac_top": top,
-    }
-
-
-def classify_pattern(m, offaxis_cone=0.2, planarity_plane=0.6):
-    """'cone / axisymmetric' when off-axis index < offaxis_cone and planarity below
-    planarity_plane; 'oblique plane' when off-axis index >= offaxis_cone and planarity >=
-    planarity_plane; else 'mixed'."""
-    if m is None or m["offaxis_index"] is None:
-        return "n/a"
-    if m["offaxis_index"] < offaxis_cone and m["planarity"] < planarity_plane:
-        return "axisymmetric (cone-like)"
-    if m["offaxis_index"] >= offaxis_cone and m["planarity"] >= planarity_plane:
-        return "oblique plane"
-    return "mixed"
 
 
 # ---------------------------------------------------------------- correlation

@@ -20,6 +20,7 @@ import numpy as np
 
 from . import analysis as an
 from . import localisation as lo
+from . import pattern as pt
 from .runio import Run
 
 CURVE_POINTS = 600        # decimated curve: every n-th sample, plus the peak
@@ -62,12 +63,12 @@ def _stages(run, pos, bonds, drop_end_step):
     dt = float(run.summary["time_step_s"])
     lo_, hi_ = pos.min(axis=0), pos.max(axis=0)
     axis = (0.5 * (lo_[0] + hi_[0]), 0.5 * (lo_[1] + hi_[1]))
-    P = np.c_[b["x"], b["y"], b["z"]]
     out = []
     for label, step in lo.stage_steps(b["step"], drop_end_step, int(run.summary["steps"])):
         x = lo.stage_numbers(pos, bonds, which, b["step"], step, r0)
-        sel = b["step"] <= step - 1  # the breaks before the state at `step`
-        cls = an.classify_pattern(an.pattern_metrics(P[sel], axis, lo_[2], hi_[2])) if sel.any() else "n/a"
+        sel = (b["step"] < step) & (which >= 0)  # the breaks before the state at `step`
+        mids = 0.5 * (pos[bonds[which[sel], 0]] + pos[bonds[which[sel], 1]])
+        cls = pt.classify(mids, pos, axis, 0.5 * (lo_[2] + hi_[2]))["class"]
         band = x["band"]
         out.append({"stage": label, "strain": run.strain_rate() * dt * step, "breaks": x["breaks"],
                     "units": x["units"], "largest_share": x["largest_share"],
@@ -544,11 +545,11 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                 rows.append([d["label"], s["elements"], s["bonds_initial"], f"{s['time_step_s']:.4g}",
                              f"{s['time_step_s'] / s['stable_time_step_bound_s']:.3f}", s["steps"],
                              _fmt(d["drop_end_strain"], lambda x: f"{x:.5f}"),
-                             f"{end['surface']} / {end['class']}" if end else "n/a", s["status"],
+                             end["surface"] if end else "n/a", s["status"],
                              f"{s['wall_seconds']:.0f}", s["threads"], s["kernel"], s["version"]])
     out.append("\n### The runs\n")
     out.append(table(["run", "elements", "bonds", "dt (s)", "dt / bound", "steps", "end of drop",
-                      "band surface / class at the end of the drop", "status", "wall (s)", "threads", "kernel",
+                      "band surface at the end of the drop", "status", "wall (s)", "threads", "kernel",
                       "version"], rows))
     out.append("\nWall times: one thread per run, two runs side by side on the 2-core development VM.\n")
     if fig_maps is not None:

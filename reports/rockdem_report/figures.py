@@ -4,7 +4,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402,F401  (registers 3d)
+import mpl_toolkits.mplot3d  # noqa: E402,F401  (registers the 3d projection)
 from matplotlib.collections import LineCollection  # noqa: E402
 
 DPI = 110
@@ -57,11 +57,6 @@ def _frame2d(ax, lo, hi, r0):
 def slab_mask_points(p, lo, hi, r0):
     xm = 0.5 * (lo[0] + hi[0])
     return np.abs(p[:, 0] - xm) <= 0.75 * r0
-
-
-def _lines3d(ax, seg, color="k", lw=0.3):
-    if len(seg):
-        ax.add_collection3d(Line3DCollection(seg, colors=color, linewidths=lw))
 
 
 def _lines2d(ax, seg, color="k", lw=0.5):
@@ -200,61 +195,7 @@ def fig_fn_fs(run, snaps, c, mu, title, path):
     plt.close(fig)
 
 
-# --------------------------------------------------------------------- ensemble, verification
-
-def fig_ensemble(quantities, path):
-    """quantities: [(name, values, reference_run_value or None, paper value or None)]."""
-    n = len(quantities)
-    fig, axes = plt.subplots(1, n, figsize=(3.3 * n, 3.2), squeeze=False)
-    for ax, (name, vals, ref, pap) in zip(axes.flat, quantities):
-        v = np.asarray(vals, float)
-        jitter = np.random.default_rng(0).uniform(-0.15, 0.15, len(v))
-        ax.scatter(jitter, v, s=14, c="k", label="seeds")
-        if len(v):
-            ax.errorbar([0.4], [v.mean()], yerr=[v.std(ddof=1) if len(v) > 1 else 0], fmt="s", color="tab:blue",
-                        capsize=4, label="mean +- std")
-        if ref is not None:
-            ax.scatter([0], [ref], marker="*", s=120, c="tab:orange", label="case_b (seed of case file)", zorder=3)
-        if pap is not None:
-            ax.axhline(pap, color="tab:red", ls="--", lw=1, label="paper (its single draw)")
-        ax.set_xlim(-0.6, 0.8)
-        ax.set_xticks([])
-        ax.set_title(name, fontsize=9)
-    axes.flat[0].legend(fontsize=7, frameon=False)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-
-
-def fig_verification(rows, path):
-    """Relative deviation |measured - expected| / max(|expected|, abs_tol) per row, with the
-    tolerance."""
-    if not rows:
-        return False
-    labels = [f"{r['case']}: {r['quantity']}" for r in rows]
-    dev, tol, ok = [], [], []
-    for r in rows:
-        m, e = float(r["measured"]), float(r["expected"])
-        rt, at = float(r.get("rel_tol") or 0), float(r.get("abs_tol") or 0)
-        allowed = max(rt * abs(e), at)
-        dev.append(abs(m - e) / allowed if allowed > 0 else 0.0)
-        ok.append(str(r["pass"]).strip().lower() in ("1", "true", "yes", "pass"))
-        tol.append(1.0)
-    h = max(2.5, 0.22 * len(rows) + 1)
-    fig, ax = plt.subplots(figsize=(7, h))
-    y = np.arange(len(rows))
-    ax.barh(y, np.maximum(dev, 1e-6), color=["tab:green" if o else "tab:red" for o in ok])
-    ax.axvline(1.0, color="k", ls="--", lw=0.8)
-    ax.set_xscale("log")
-    ax.set_yticks(y)
-    ax.set_yticklabels(labels, fontsize=6)
-    ax.invert_yaxis()
-    ax.set_xlabel("|measured - expected| / allowed (1 = tolerance)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return True
-
+# --------------------------------------------------------------------- sweep and convergence
 
 def _save_panels(fig, axes, used, path):
     """A grid of panels written out, the panels past the first `used` left blank."""

@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis as an
 from . import localisation as lo
 from .runio import Run
 
@@ -111,8 +110,7 @@ def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pa
     done = [r for r in rows if r["a"] or r["b"] or r["status"]]
     if not done:
         return ("No sweep runs found (`runs/sweep/`). Produce them with\n\n"
-                "    /usr/bin/python3 cases/run_sweep.py                   # every variant of cases/sweep.toml, then this report\n"
-                "    /usr/bin/python3 cases/run_sweep.py --skip-expensive  # without the finer sample\n")
+                "    /usr/bin/python3 cases/run_sweep.py   # every variant of cases/sweep.toml, then this report\n")
     ref = next((r for r in rows if r["variant"]["name"] == "defaults"), None)
     out = [f"{len(done)} of {len(rows)} variants of `cases/sweep.toml` have runs (under `runs/sweep/`). "
            "Each changes one choice from the defaults (`--set` overrides); the strain definition and stress area "

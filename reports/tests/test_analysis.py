@@ -76,44 +76,7 @@ class PeakAndDrop(unittest.TestCase):
         self.assertAlmostEqual(hi, 0.95, places=6)
 
 
-def double_cone(n=4000, seed=3, half_height=1.0, slope=1.0):
-    """Points on two cones with apices at the centre, axis z (a two-ended cone system)."""
-    rng = np.random.default_rng(seed)
-    z = rng.uniform(-half_height, half_height, n)
-    phi = rng.uniform(0, 2 * math.pi, n)
-    r = slope * (half_height - np.abs(z)) + 0.02 * rng.normal(size=n)
-    return np.c_[r * np.cos(phi), r * np.sin(phi), z]
-
-
-def oblique_plane(n=4000, seed=4, tilt_deg=60.0, half=1.0):
-    """Points on a plane through the origin whose normal is tilted tilt_deg from z about y."""
-    rng = np.random.default_rng(seed)
-    u = rng.uniform(-half, half, n)
-    v = rng.uniform(-half, half, n)
-    t = math.radians(tilt_deg)
-    nrm = np.array([math.sin(t), 0.0, math.cos(t)])
-    a = np.array([math.cos(t), 0.0, -math.sin(t)])
-    b = np.array([0.0, 1.0, 0.0])
-    return u[:, None] * a + v[:, None] * b + 0.01 * rng.normal(size=(n, 1)) * nrm
-
-
 class Pattern(unittest.TestCase):
-    def test_plane_tilt_recovered(self):
-        for tilt in (30.0, 60.0):
-            pf = an.plane_fit(oblique_plane(tilt_deg=tilt))
-            self.assertAlmostEqual(pf["tilt_deg"], tilt, delta=0.5)
-            self.assertGreater(pf["planarity"], 0.98)
-
-    def test_cone_is_axisymmetric_plane_is_not(self):
-        mc = an.pattern_metrics(double_cone(), (0, 0), -1, 1)
-        mp = an.pattern_metrics(oblique_plane(), (0, 0), -1, 1)
-        self.assertLess(mc["offaxis_index"], 0.1)
-        self.assertGreater(mp["offaxis_index"], 0.3)
-        self.assertLess(mc["planarity"], 0.5)
-        self.assertGreater(mc["xy_anisotropy"], 0.9)
-        self.assertEqual(an.classify_pattern(mc), "axisymmetric (cone-like)")
-        self.assertEqual(an.classify_pattern(mp), "oblique plane")
-
     def test_end_fractions(self):
         pts = np.c_[np.zeros(6), np.zeros(6), [0.1, 0.2, 0.5, 0.8, 0.9, 0.95]]
         self.assertEqual(an.end_fractions(pts, 0, 1), (2 / 6, 1 / 6, 3 / 6))
