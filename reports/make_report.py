@@ -245,9 +245,9 @@ def stage_snapshot_list(F, name):
         if label in st:
             k, e, step = st[label]
             after = (step - F.peak_step) * F.dt if F.peak_step is not None else None
-            when = f"e = {e:.5f}" + (f", t - t_peak = {after:+.3f} s" if after is not None and label != "elastic" else "")
-            ps = f" (paper e ~ {paper[label]:.5f})" if label in paper else ""
-            out.append((k, f"{label}: {when}{ps}"))
+            when = f"e = {e:.5f}" + (f"\nt - t_peak = {after:+.3f} s" if after is not None and label != "elastic" else "")
+            ps = f"\n(paper: e ~ {paper[label]:.5f})" if label in paper else ""
+            out.append((k, f"{label}\n{when}{ps}"))
     return out
 
 
@@ -288,11 +288,11 @@ def figures_for(name, run, F, figdir, paper, rel):
     out.append(f"**Fig. 5 analogue** (sphere radius ~ the element's normal force sum, one scale), {stage_note}:"
                f"\n\n![]({rel(f5)})\n")
     f6 = figdir / f"fig6_{name}_rotation_spheres.png"
-    fg.fig_rotation_spheres(run, snaps, f"Fig. 6 analogue, {name}: rotation about x", f6)
+    fg.fig_rotation_spheres(run, snaps[:-1], f"Fig. 6 analogue, {name}: rotation about x", f6)
     out.append(f"**Fig. 6 analogue** (radius ~ |rotation about x|, one scale for the figure; light grey clockwise, "
-               f"dark grey counterclockwise seen from +x). The largest rotations at the end of the run belong to "
-               f"fragments that spin freely for 3.5 s after the drop (below); the paper's 20-30 degrees are during the "
-               f"drop.\n\n![]({rel(f6)})\n")
+               f"dark grey counterclockwise seen from +x), from the elastic stage to the end of the drop, where the "
+               f"paper's 20-30 degrees are; after it the fragments spin freely to the end of the run (section 5).\n\n"
+               f"![]({rel(f6)})\n")
     c = run.material("cohesion", pv["cohesion_n"]["value"])
     mu = run.material("friction", pv["friction"]["value"])
     f7 = figdir / f"fig7_{name}_fn_fs.png"

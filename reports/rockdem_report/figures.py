@@ -121,7 +121,7 @@ def _sphere_panels(run, snaps, values_fn, style_fn, title, path, scale_note):
         ax.set_yticks([])
         ax.set_xlabel("")
         ax.set_ylabel("")
-    fig.suptitle(f"{title}\n(top: whole block; bottom: central slab seen along x; {scale_note})", fontsize=10)
+    fig.suptitle(f"{title}\n(top: whole block; bottom: central slab seen along x)\n{scale_note}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
@@ -156,7 +156,7 @@ def fig_rotation_spheres(run, snaps, title, path):
         return smax * f ** 2, col, f"max |phi_x| {np.degrees(np.abs(v).max()):.3g} deg"
 
     _sphere_panels(run, snaps, lambda el: el["rotation_x"], style, title, path,
-                   f"radius ~ |phi_x|, one scale: full size at {np.degrees(m):.2g} deg (99th percentile of all panels);\n"
+                   f"radius ~ |phi_x|, one scale: full size at {np.degrees(m):.2g} deg (99th percentile of all panels);"
                    "light: clockwise, dark: counterclockwise seen from +x")
 
 
@@ -182,7 +182,7 @@ def fig_fn_fs(run, snaps, c, mu, title, path):
         ax.plot(x, mu * x, ":", color="tab:red", lw=0.8, label="fs = mu fn")
         ax.set_xlim(*xl)
         ax.set_ylim(*yl)
-        ax.set_title(f"{label}: {int(b.sum())} bonded, {int((~b).sum())} contacts", fontsize=7)
+        ax.set_title(f"{label}\n{int(b.sum())} bonded, {int((~b).sum())} contacts", fontsize=7)
         ax.set_xlabel("fn (N)", fontsize=8)
         ax.set_ylabel("fs (N)", fontsize=8)
         ax.tick_params(labelsize=7)
