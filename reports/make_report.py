@@ -154,7 +154,8 @@ def verdict_section(rows, readings, tradeoff):
     out.append(f"**What stays unexplained.** Not reproduced: {_listing(by('not', 'not measurable'))}; our drop comes "
                "later than the paper's, at a peak above the paper's modulus times its drop strain, and the largest "
                "rotations during the drop stay below its 20-30 degrees at the paper's element size.\n")
-    out.append("Rules. " + VERDICT_RULE + " " + " ".join(f"<sup>{i + 1}</sup> {r[5]}." for i, r in enumerate(rows)) + "\n")
+    out.append("Rules. " + VERDICT_RULE + "\n\n" + "\n".join(f"{i + 1}. {r[5][0].upper() + r[5][1:]}."
+                                                           for i, r in enumerate(rows)) + "\n")
     return "\n\n".join(out[:1]) + "\n\n" + "\n\n".join(out[1:])
 
 
@@ -380,7 +381,8 @@ GLOSSARY = [
 
 
 def toc(titles):
-    return "\n".join(f"{i}. [{t}](#{re.sub(r'[^a-z0-9 -]', '', t.lower()).strip().replace(' ', '-')})"
+    """Links to the numbered headings "N. title", by the ids python-markdown's toc gives them."""
+    return "\n".join(f"{i}. [{t}](#{i}-{re.sub(r'[^a-z0-9 -]', '', t.lower()).strip().replace(' ', '-')})"
                      for i, t in titles)
 
 

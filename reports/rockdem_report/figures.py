@@ -156,7 +156,7 @@ def fig_rotation_spheres(run, snaps, title, path):
         return smax * f ** 2, col, f"max |phi_x| {np.degrees(np.abs(v).max()):.3g} deg"
 
     _sphere_panels(run, snaps, lambda el: el["rotation_x"], style, title, path,
-                   f"radius ~ |phi_x|, one scale: full size at {np.degrees(m):.2g} deg (99th percentile of all panels);"
+                   f"radius ~ |phi_x|, one scale: full size at {np.degrees(m):.2g} deg (99th percentile of all panels); "
                    "light: clockwise, dark: counterclockwise seen from +x")
 
 
