@@ -121,6 +121,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS rockdem EXPORT rockdemTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rockdem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY rockdem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(EXPORT rockdemTargets NAMESPACE rockdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rockdem)
 configure_package_config_file(rockdemConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/rockdemConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rockdem)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -73,6 +74,37 @@ int launched_processes() {
   return 1;
 }
 
+// After a parse error: "did you mean" for each word of the command line that is not a
+// subcommand or option but is close to one (`rockdem rn`, `run --thread 2`).
+void print_suggestions(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    commands.push_back(sub->get_name());
+  const CLI::App* in = nullptr;  // the subcommand the words belong to
+  for (int a = 1; a < argc; ++a) {
+    const std::string word = argv[a];
+    if (word.rfind("--", 0) == 0 && word.size() > 2) {
+      const std::string name = word.substr(0, word.find('='));
+      std::vector<std::string> options;
+      for (const CLI::Option* o : (in ? in : &app)->get_options())
+        for (const std::string& n : o->get_lnames()) options.push_back("--" + n);
+      if (std::find(options.begin(), options.end(), name) == options.end()) {
+        const std::string hint = rockdem::suggestion(name, options);
+        if (!hint.empty() && g_speaks) std::cerr << "rockdem: " << name << ": unknown option" << hint << "\n";
+      }
+      continue;
+    }
+    if (in || word.empty() || word[0] == '-') continue;
+    if (std::find(commands.begin(), commands.end(), word) != commands.end()) {
+      in = app.get_subcommand(word);
+      continue;
+    }
+    const std::string hint = rockdem::suggestion(word, commands);
+    if (!hint.empty() && g_speaks) std::cerr << "rockdem: " << word << ": unknown command" << hint << "\n";
+    return;
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -130,20 +162,24 @@ int run_main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
-  run->add_option("--set", overrides,
-                  "override a case value, key=value in TOML syntax (repeatable), e.g. "
-                  "--set model.rotation_slip='\"unbonded_only\"' --set walls.friction=0")
-      ->excludes(resume_opt);
+  const char* set_help =
+      "override a case value, key=value (repeatable), the value in TOML syntax or, for a word "
+      "key, a bare word: --set model.rotation_slip=unbonded_only --set walls.friction=0";
+  run->add_option("--set", overrides, set_help)->excludes(resume_opt);
   run->add_flag("--quiet", quiet, "nothing on stderr but errors (no progress, no result lines)");
-  run->add_flag("--force", force, "replace an existing, non-empty run folder");
+  run->add_flag("--force", force,
+                "replace an existing run folder (only one that rockdem wrote and that holds nothing but a "
+                "run's files)");
   run->add_flag("--allow-unstable", allow_unstable,
-                "run a time step above the stability bound, and on when the run creates energy");
+                "run a time step above the stability bound, and do not stop a run that creates energy "
+                "(the energy watchdog)");
 
   bool print_key_table = false;
   auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
   auto* check_case_opt = check->add_option("case", case_path, "case file (TOML)");
   check->add_flag("--keys", print_key_table, "print every key's documented range instead")
       ->excludes(check_case_opt);
+  check->add_option("--set", overrides, "override a case value, as for run (validated, nothing run)");
   check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
 
   long bench_steps = 2000, bench_scale_steps = 200;
@@ -188,6 +224,7 @@ int run_main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
+    if (code != 0) print_suggestions(app, argc, argv);
     return code == 0 ? 0 : 2;
   }
   try {  // the step kernel first: a ROCKDEM_KERNEL this build or CPU lacks changes nothing
@@ -264,6 +301,9 @@ int run_main(int argc, char** argv) {
     case_path = resume_dir + "/case.toml";
     if (!fs::exists(resume_dir + "/checkpoint.bin"))
       return bad_input(resume_dir + ": no checkpoint.bin to resume from");
+    if (fs::exists(resume_dir + "/centres.csv"))
+      return bad_input(resume_dir + ": a run of a sample of given centres (centres.csv), which case.toml alone "
+                       "does not make; continue it in Python: rockdem.Simulation.from_checkpoint(DIR)");
   }
   rockdem::CaseConfig cfg;
   try {

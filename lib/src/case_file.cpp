@@ -1,6 +1,7 @@
 #include "rockdem/io/case_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cfloat>
 #include <charconv>
@@ -165,6 +166,34 @@ void set_number(CaseConfig& c, const std::string& key, double value) {
 }
 
 namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t k = 0; k <= b.size(); ++k) row[k] = k;
+  for (std::size_t x = 1; x <= a.size(); ++x) {
+    std::size_t diag = row[0];
+    row[0] = x;
+    for (std::size_t y = 1; y <= b.size(); ++y) {
+      const std::size_t up = row[y];
+      row[y] = std::min({row[y] + 1, row[y - 1] + 1, diag + (a[x - 1] == b[y - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& choices) {
+  std::string best;
+  std::size_t best_d = 3;  // suggest only close matches
+  for (const auto& c : choices) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+namespace {
 
 constexpr std::size_t kMaxCaseBytes = 1u << 20;  // case files are a few kB
 
@@ -201,31 +230,6 @@ std::vector<std::string> sections() {
       names.push_back(section);
   }
   return names;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t k = 0; k <= b.size(); ++k) row[k] = k;
-  for (std::size_t x = 1; x <= a.size(); ++x) {
-    std::size_t diag = row[0];
-    row[0] = x;
-    for (std::size_t y = 1; y <= b.size(); ++y) {
-      const std::size_t up = row[y];
-      row[y] = std::min({row[y] + 1, row[y - 1] + 1, diag + (a[x - 1] == b[y - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string suggestion(const std::string& word, const std::vector<std::string>& choices) {
-  std::string best;
-  std::size_t best_d = 3;  // suggest only close matches
-  for (const auto& c : choices) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_d) best_d = d, best = c;
-  }
-  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
 std::string where(const toml::value& v, const std::string& origin) {
@@ -410,9 +414,22 @@ void apply_override(toml::value& root, const std::string& item) {
     throw CaseError("--set " + item + ": expected key=value, e.g. material.cohesion=100");
   const std::string origin = "--set " + item;  // messages quote the override as given
   check_shape(item, origin);
+  const CaseKey* k = find_case_key(key);
+  if (!k) {  // blamed on the override, not on the file it changes
+    std::vector<std::string> all;
+    for (const CaseKey& c : case_keys()) all.push_back(c.key);
+    throw CaseError(origin + ": " + key + ": unknown key" + suggestion(key, all));
+  }
+  // A word key's value as typed on a command line, a bare word: the key table knows it is a
+  // string (a quoted one, or anything else, is read as TOML)
+  std::string text = item.substr(eq + 1);
+  const bool bare = !text.empty() && std::all_of(text.begin(), text.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+';
+  });
+  if ((k->type == KeyType::word || k->type == KeyType::name) && bare) text = '"' + text + '"';
   toml::value snippet;
   try {
-    std::istringstream in("v = " + item.substr(eq + 1) + "\n");
+    std::istringstream in("v = " + text + "\n");
     snippet = toml::parse(in, origin);
   } catch (const std::exception& e) {
     throw CaseError(origin + ": not a TOML value: " + e.what());
@@ -579,7 +596,12 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
       if (n > 100000) e.push_back("sample.diameter: more than 100000 sites across or up (sample.height)");
   }
   const double cells = static_cast<double>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
-  if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
+  // the sites with even index sum: half the cells, and the corner's extra one when all are odd
+  const double elements = std::floor((cells + 1.0) / 2.0);
+  if (c.sample.shape == SampleShape::block && elements < 2 && e.empty())
+    e.push_back("sample.grid: the sample must hold at least two elements (got " + fmt(elements) + " in [" +
+                std::to_string(c.sample.grid[0]) + ", " + std::to_string(c.sample.grid[1]) + ", " +
+                std::to_string(c.sample.grid[2]) + "])");
   if (cells > 2e8) e.push_back("sample.grid: more than 1e8 elements (got " + fmt(cells / 2) + ")");
   if (e.empty()) {
     const double steps = c.loading.final_strain / (c.loading.strain_rate * c.loading.dt);

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -81,7 +82,41 @@ class SerialStepper final : public Stepper {
 
 }  // namespace
 
+namespace {
+void make_run_folder(const std::string& dir) {  // as the command line makes it
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the run folder (" + ec.message() + ")");
+}
+}  // namespace
+
+RunResult run_simulation(Simulation& s, const std::vector<long>& break_step, const RunOptions& opt) {
+  if (break_step.size() != s.pairs.bonds_initial)
+    throw std::invalid_argument("run_simulation: one break step per initial bond");
+  make_run_folder(opt.out_dir);
+  DriverState d;
+  d.break_step = break_step;
+  for (const long b : break_step)
+    if (b >= 0) ++d.broken, d.first_break = d.first_break < 0 ? b : std::min(d.first_break, b);
+  // the snapshots already passed are not taken again
+  std::vector<double> strains = s.cfg.output.snapshot_strains, broken = s.cfg.output.snapshot_broken;
+  std::sort(strains.begin(), strains.end());
+  std::sort(broken.begin(), broken.end());
+  if (s.step > 0) {
+    while (d.next_snap < strains.size() && s.nominal_strain() >= strains[d.next_snap] - 1e-12) ++d.next_snap;
+    while (d.next_broken_snap < broken.size() &&
+           static_cast<double>(d.broken) >= broken[d.next_broken_snap] * static_cast<double>(break_step.size()))
+      ++d.next_broken_snap;
+  }
+  RunOptions o = opt;
+  o.resume = false;
+  if (!o.initial_state) o.initial_state = [start = s]() { return start; };
+  SerialStepper stepper(s);
+  return drive_run(s.cfg, o, stepper, d);
+}
+
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt) {
+  if (!opt.resume) make_run_folder(opt.out_dir);
   Simulation s = make_simulation(cfg);
   DriverState d;
   d.break_step.assign(s.pairs.bonds_initial, -1);
@@ -148,8 +183,8 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
     const Simulation& whole = st.whole();
     write([&] { out->snapshot(whole, d); });
   };
-  // On an I/O error the CSVs' temporaries stay as they are: with the last checkpoint they
-  // let a resume continue the run.
+  // On an I/O error the CSVs' temporaries stay as they are when there is a checkpoint: with
+  // it they let a resume continue the run. Without one they are removed.
   try {
     if (!opt.resume) record();
     auto last_print = t0;
@@ -241,7 +276,7 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
       out->commit_csvs();
       if (result.status == RunStatus::failed_non_finite) {
         // the last good state: the latest checkpoint, or the start when there is none yet
-        Simulation good = make_simulation(cfg);
+        Simulation good = opt.initial_state ? opt.initial_state() : make_simulation(cfg);
         DriverState gd;
         gd.break_step.assign(good.pairs.bonds_initial, -1);
         if (std::ifstream(checkpoint).good()) read_checkpoint(checkpoint, good, gd);
@@ -261,8 +296,8 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
     }
   } catch (const std::exception& e) {
     if (!out) throw;
-    out->keep_partial();
     const long at = out->checkpoint_step() >= 0 ? out->checkpoint_step() : resumed_at;
+    if (at >= 0) out->keep_partial();  // else the temporaries go: nothing could resume from them
     throw std::runtime_error(std::string(e.what()) +
                              (at >= 0 ? "; the run can continue from its checkpoint at step " +
                                             std::to_string(at) + ": rockdem run --resume " + dir

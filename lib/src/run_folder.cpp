@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 bool is_run_file(const std::string& name) {
   static const std::regex names(
-      "(case\\.toml|summary\\.json|stress_strain\\.csv|breaks\\.csv|checkpoint\\.bin|"
+      "(case\\.toml|summary\\.json|stress_strain\\.csv|breaks\\.csv|checkpoint\\.bin|centres\\.csv|"
       "snapshots\\.pvd|(elements|cracks)_[0-9]{4,}\\.vtu|pairs_[0-9]{4,}\\.csv)(\\.part)?");
   return std::regex_match(name, names);
 }

@@ -25,7 +25,8 @@ void csv_header(std::ostream& o, const CaseConfig& cfg) {
     << "step,time_s,strain_wall_gap,strain_end_layers,stress_top_envelope_pa,"
        "stress_bottom_envelope_pa,stress_top_centres_pa,stress_bottom_centres_pa,intact_bonds,"
        "contacts,kinetic_translation_j,kinetic_rotation_j,elastic_stored_j,wall_work_j,"
-       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg\n";
+       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg,force_top_n,"
+       "force_bottom_n\n";
 }
 
 // Everything a resume continues must be as the checkpoint left it; checked before a byte of
@@ -119,7 +120,8 @@ void RunWriter::row(const Reference& ref, const CurveRow& r) {
     << format_double(ob.kinetic_translation) << ',' << format_double(ob.kinetic_rotation) << ','
     << format_double(ob.elastic_stored) << ',' << format_double(r.l.wall_work) << ','
     << format_double(r.l.viscous) << ',' << format_double(r.l.friction) << ','
-    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << '\n';
+    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << ','
+    << format_double(ob.force_top) << ',' << format_double(ob.force_bottom) << '\n';
 }
 
 void RunWriter::breaks(const std::vector<BreakRecord>& events, const Strains& o, DriverState& d) {

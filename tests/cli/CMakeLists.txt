@@ -21,3 +21,8 @@ add_test(NAME step_kernels_same_bits
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/work_kernels)
 set_tests_properties(step_kernels_same_bits PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME cli_toolkit
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_toolkit_cli.py
+                 $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/work_toolkit)
+set_tests_properties(cli_toolkit PROPERTIES LABELS unit TIMEOUT 300)

@@ -12,3 +12,12 @@ add_test(NAME convergence_family
                  ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/convergence)
 set_tests_properties(convergence_family PROPERTIES LABELS python TIMEOUT 300
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# The module as a toolkit: refusals, get(), advance(until=), save/load, run folders of any
+# sample and read_run() (label: python).
+add_test(NAME python_toolkit
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_toolkit.py
+                 $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/work_toolkit)
+set_tests_properties(python_toolkit PROPERTIES LABELS python TIMEOUT 300
+                     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:rockdem_python>;OMP_WAIT_POLICY=PASSIVE")

@@ -20,8 +20,9 @@ struct CaseError : std::runtime_error {
 };
 
 // Parse TOML text; `origin` names the file in messages. `overrides` are "section.key=value"
-// (value in TOML syntax, e.g. model.rotation_slip="unbonded_only" or material.cohesion=100),
-// applied before validation, so they are checked like the file (the command line's --set).
+// (value in TOML syntax, e.g. material.cohesion=100; a word key's value may be a bare word,
+// model.rotation_slip=unbonded_only), applied before validation, so they are checked like the
+// file (the command line's --set); an unknown key is blamed on its override.
 // Throws CaseError.
 CaseConfig parse_case(const std::string& text, const std::string& origin,
                       const std::vector<std::string>& overrides = {});
@@ -79,6 +80,9 @@ double number_of(const CaseKey& k, const CaseConfig& cfg);
 // keys this way). Throws CaseError for an unknown key or one of another type; the value is
 // not validated (a study may use what a case file may not, e.g. fixed walls).
 void set_number(CaseConfig& cfg, const std::string& key, double value);
+
+// " (did you mean 'x'?)" for the choice closest to `word` (at most two edits), else "".
+std::string suggestion(const std::string& word, const std::vector<std::string>& choices);
 
 // Problems of a config, each as "key: reason". Empty when valid. Does not check the
 // time step against the stability bound (see stability.hpp).

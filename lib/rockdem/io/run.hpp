@@ -4,6 +4,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rockdem/kernel/case_config.hpp"
 #include "rockdem/io/checkpoint.hpp"
@@ -32,6 +33,9 @@ struct RunOptions {
   // called with each row of stress_strain.csv as it is written (the Python module's progress);
   // returning false ends the run as interrupted, as SIGINT does
   std::function<bool(const Simulation&, const CurveRow&)> on_row = nullptr;
+  // the state at the start of the run, for the snapshot of the last good state when a run
+  // fails with no checkpoint yet; nullptr: the case's own sample at t = 0
+  std::function<Simulation()> initial_state = nullptr;
 };
 
 enum class RunStatus { completed, failed_non_finite, failed_energy, interrupted };
@@ -66,5 +70,12 @@ struct RunRefused : std::runtime_error {
 // during the run, naming the file (the CSVs' temporaries and the last checkpoint are kept,
 // and the message says how to resume).
 RunResult run_case(const CaseConfig& cfg, const RunOptions& opt);
+
+// A run of a simulation the caller made (a sample of its own centres, say), from its current
+// state to the case's final strain, into a new run folder as run_case writes it (made when
+// absent): the curve from the current step on, the snapshots of the strains not yet passed.
+// `break_step` is the step each initial bond broke at, -1 while intact. `s` ends in the run's
+// last state. Throws as run_case does.
+RunResult run_simulation(Simulation& s, const std::vector<long>& break_step, const RunOptions& opt);
 
 }  // namespace rockdem

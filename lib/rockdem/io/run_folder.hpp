@@ -2,7 +2,8 @@
 //
 // A run folder holds case.toml whose first line begins "# as run by rockdem" (a run writes it
 // before any other file) and nothing but the files a run writes: case.toml, summary.json,
-// stress_strain.csv, breaks.csv, checkpoint.bin, snapshots.pvd, elements_NNNN.vtu,
+// stress_strain.csv, breaks.csv, checkpoint.bin, centres.csv (a sample of given centres, made
+// in Python), snapshots.pvd, elements_NNNN.vtu,
 // cracks_NNNN.vtu, pairs_NNNN.csv, each possibly as its ".part" temporary. `run --force`
 // replaces such a folder file by file; any other folder, or a file, is refused.
 #pragma once
