@@ -299,11 +299,11 @@ int run_main(int argc, char** argv) {
     if (!out_dir.empty() && out_dir != resume_dir) return bad_input("--out and --resume name different folders");
     out_dir = resume_dir;
     case_path = resume_dir + "/case.toml";
-    if (!fs::exists(resume_dir + "/checkpoint.bin"))
-      return bad_input(resume_dir + ": no checkpoint.bin to resume from");
     if (fs::exists(resume_dir + "/centres.csv"))
       return bad_input(resume_dir + ": a run of a sample of given centres (centres.csv), which case.toml alone "
-                       "does not make; continue it in Python: rockdem.Simulation.from_checkpoint(DIR)");
+                       "does not make; its state is read in Python: rockdem.Simulation.from_checkpoint(DIR)");
+    if (!fs::exists(resume_dir + "/checkpoint.bin"))
+      return bad_input(resume_dir + ": no checkpoint.bin to resume from");
   }
   rockdem::CaseConfig cfg;
   try {

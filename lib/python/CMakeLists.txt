@@ -5,3 +5,13 @@ pybind11_add_module(rockdem_python MODULE NO_EXTRAS rockdem_module.cpp)
 set_target_properties(rockdem_python PROPERTIES OUTPUT_NAME rockdem
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(rockdem_python PRIVATE rockdem)
+
+# `cmake --install` puts the module where the interpreter looks under the prefix: for Debian's
+# /usr/bin/python3 with the default prefix /usr/local, /usr/local/lib/python3.X/dist-packages.
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+          "import sys, sysconfig; v = sys.version_info; d = 'dist-packages' if sysconfig.get_path('platlib').endswith('dist-packages') else 'site-packages'; print(f'lib/python{v[0]}.{v[1]}/{d}')"
+  OUTPUT_VARIABLE ROCKDEM_PYTHON_DEFAULT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(ROCKDEM_PYTHON_INSTALL_DIR "${ROCKDEM_PYTHON_DEFAULT_DIR}" CACHE STRING
+    "where cmake --install puts the Python module, relative to the prefix")
+install(TARGETS rockdem_python LIBRARY DESTINATION ${ROCKDEM_PYTHON_INSTALL_DIR})

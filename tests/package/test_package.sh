@@ -28,3 +28,13 @@ printed = float(re.search(r"stable time step bound ([0-9.e+-]+) s", sys.argv[2])
 assert abs(bound - printed) <= 1e-5 * printed, (bound, printed)  # the CLI prints 6 digits
 print(f"downstream: kr {kr} N, I0 {i0} kg m^2, bound {bound} s (CLI {printed} s)")
 PY
+# the Python module, installed where the interpreter looks under the prefix
+if [ -n "$(find "$build/lib/python" -maxdepth 1 -name 'rockdem*.so' 2>/dev/null)" ]; then
+  site=$(/usr/bin/python3 -c "import sys, sysconfig; v = sys.version_info; d = 'dist-packages' if sysconfig.get_path('platlib').endswith('dist-packages') else 'site-packages'; print(f'lib/python{v[0]}.{v[1]}/{d}')")
+  (cd "$work" && PYTHONPATH="$work/prefix/$site" /usr/bin/python3 -c "
+import rockdem, sys
+assert rockdem.__file__.startswith(sys.argv[1]), rockdem.__file__
+c = rockdem.Case.from_toml(sys.argv[2])
+assert c.get('walls.friction') == 0.6
+print('installed module', rockdem.__version__, rockdem.__file__)" "$work/prefix" "$src/cases/case_a.toml")
+fi
