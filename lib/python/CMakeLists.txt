@@ -5,6 +5,13 @@ pybind11_add_module(rockdem_python MODULE NO_EXTRAS rockdem_module.cpp)
 set_target_properties(rockdem_python PROPERTIES OUTPUT_NAME rockdem
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(rockdem_python PRIVATE rockdem)
+# read_run.py, the module's run-folder reader in Python, compiled in as text and run at import
+set(ROCKDEM_READ_RUN_PY ${CMAKE_CURRENT_SOURCE_DIR}/read_run.py)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ROCKDEM_READ_RUN_PY})
+file(READ ${ROCKDEM_READ_RUN_PY} ROCKDEM_READ_RUN_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/read_run_py.inc
+     CONTENT "R\"rockdem_py(@ROCKDEM_READ_RUN_TEXT@)rockdem_py\"\n" @ONLY)
+target_include_directories(rockdem_python PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # `cmake --install` puts the module where the interpreter looks under the prefix: for Debian's
 # /usr/bin/python3 with the default prefix /usr/local, /usr/local/lib/python3.X/dist-packages.

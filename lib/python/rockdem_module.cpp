@@ -5,6 +5,7 @@
 //   sim = rockdem.Simulation(case, threads=2); sim.advance(1000); sim.positions[:3]
 //   summary = rockdem.run(case, out="runs/a", threads=2, progress=print)
 #include <omp.h>
+#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -747,6 +748,10 @@ PYBIND11_MODULE(rockdem, m) {
   const std::string full_version = version();  // "0.1.0 (git <describe>)"
   m.attr("__version__") = full_version.substr(0, full_version.find(' '));
   m.attr("version") = full_version;
+  // read_run() and its classes (read_run.py), defined in the module's namespace
+  py::exec(
+#include "read_run_py.inc"
+      , m.attr("__dict__"));
   m.def("run", &run, py::arg("case"), py::arg("out") = "", py::arg("threads") = 1,
         py::arg("progress") = py::none(), py::arg("force") = false, py::arg("allow_unstable") = false,
         py::arg("centres") = py::none(), py::arg("tolerance") = 1e-6, py::arg("area") = py::none(),

@@ -132,6 +132,14 @@ SnapshotRecord write_snapshot(const std::string& dir, int index, const Simulatio
   std::vector<int> cluster_size(n, 0), unit(n);
   for (int c : cluster) ++cluster_size[c];
   for (std::size_t e = 0; e < n; ++e) unit[e] = cluster_size[cluster[e]] > 4 ? cluster[e] : -1;
+  // for ParaView's Point Gaussian (scale by radius), selections by id, damage per element
+  const std::vector<double> radius(n, s.cfg.material.r0);
+  std::vector<int> id(n), broken(n, 0), intact(n, 0);
+  for (std::size_t e = 0; e < n; ++e) id[e] = static_cast<int>(e);
+  for (std::size_t p = 0; p < P.bonds_initial; ++p) {
+    std::vector<int>& count = P.state[p] == PairState::broken ? broken : intact;
+    ++count[P.i[p]], ++count[P.j[p]];
+  }
 
   {
     AtomicFile f(dir + "/" + rec.elements_file);
@@ -149,6 +157,10 @@ SnapshotRecord write_snapshot(const std::string& dir, int index, const Simulatio
     vec_array(o, "velocity", s.el.v);
     scalar_array(o, "Int32", "cluster_id", cluster);
     scalar_array(o, "Int32", "unit_id", unit);  // clusters of more than four elements, else -1
+    scalar_array(o, "Float64", "radius", radius);
+    scalar_array(o, "Int32", "element_id", id);
+    scalar_array(o, "Int32", "broken_bonds", broken);  // the element's initial bonds now broken
+    scalar_array(o, "Int32", "intact_bonds", intact);  // and those still intact
     o << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
     f.commit();
   }

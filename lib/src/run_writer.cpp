@@ -189,6 +189,8 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
   r.wall_seconds = wall_seconds;
 
   using Json = nlohmann::ordered_json;  // keys in the order written; NaN and inf as null
+  // a strain the curve does not have (no drop, no break yet) is null
+  const auto strain_or_null = [](double e) { return e >= 0.0 ? Json(e) : Json(nullptr); };
   const char* status = r.status == RunStatus::completed     ? "completed"
                        : r.status == RunStatus::interrupted ? "interrupted"
                                                             : "failed";
@@ -198,8 +200,8 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       const Headline hd = headline(d.rows, s, sd, sa, d.first_break);
       by_definition[std::string(to_string(sd)) + "/" + to_string(sa)] = {
           {"youngs_modulus_pa", hd.f.youngs_modulus}, {"peak_stress_pa", hd.f.peak_stress},
-          {"strain_at_peak", hd.f.strain_at_peak},    {"strain_at_drop", hd.f.strain_at_drop},
-          {"first_break_strain", hd.first_break_strain}};
+          {"strain_at_peak", hd.f.strain_at_peak},    {"strain_at_drop", strain_or_null(hd.f.strain_at_drop)},
+          {"first_break_strain", strain_or_null(hd.first_break_strain)}};
     }
   const Json j = {
       {"name", cfg_.name},
@@ -216,8 +218,8 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       {"youngs_modulus_fit", "least squares over pre-peak points with 10-50% of peak stress"},
       {"peak_stress_pa", h.f.peak_stress},
       {"strain_at_peak", h.f.strain_at_peak},
-      {"strain_at_drop", h.f.strain_at_drop},
-      {"first_break_strain", h.first_break_strain},
+      {"strain_at_drop", strain_or_null(h.f.strain_at_drop)},
+      {"first_break_strain", strain_or_null(h.first_break_strain)},
       {"bonds_broken_final", d.broken},
       {"max_rotation_deg", h.max_rotation_deg},
       {"wall_seconds", wall_seconds},

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import analysis as an
 from . import localisation as lo
-from .runio import Run
+from .runio import Run, absent_as_none
 
 CURVE_POINTS = 600        # decimated curve: every n-th sample, plus the peak
 MAP_BIN_M = 0.1           # damage map bins: twice the paper's r0, the same at every size
@@ -165,6 +165,7 @@ def load(data_dir):
     out = {}
     for f in sorted(Path(data_dir).glob("*.json")):
         d = json.loads(f.read_text())
+        absent_as_none(d["summary"])  # files of earlier runs hold -1.0 for "no drop"
         out.setdefault(d["case"], {}).setdefault(int(d["k"]), []).append(d)
     return out
 

@@ -82,12 +82,25 @@ def read_case_toml(path):
         return tomllib.load(f)
 
 
+ABSENT_STRAINS = ("strain_at_drop", "first_break_strain")
+
+
+def absent_as_none(summary):
+    """summary.json with the strains a curve does not have (no drop, no break) as None: rockdem
+    writes them as null; run folders of earlier versions hold -1.0 there."""
+    for d in [summary, *summary.get("by_definition", {}).values()]:
+        for k in ABSENT_STRAINS:
+            if k in d and d[k] is not None and d[k] < 0:
+                d[k] = None
+    return summary
+
+
 class Run:
     """One run folder, lazily loaded."""
 
     def __init__(self, folder):
         self.folder = Path(folder)
-        self.summary = json.loads((self.folder / "summary.json").read_text())
+        self.summary = absent_as_none(json.loads((self.folder / "summary.json").read_text()))
         self.name = self.summary.get("name", self.folder.name)
         self._curve = self._breaks = None
         self._snaps = {}

@@ -280,7 +280,7 @@ class Runs(unittest.TestCase):
         shutil.rmtree(out, ignore_errors=True)
         out.mkdir()
         (out / "precious.txt").write_text("keep me")
-        with self.assertRaisesRegex(rockdem.CaseError, "--force|not a run folder|holds"):
+        with self.assertRaisesRegex(rockdem.CaseError, "force=True|not a rockdem run folder|holds"):
             rockdem.run(case, out=str(out), force=True)
         self.assertEqual((out / "precious.txt").read_text(), "keep me")
 

@@ -291,5 +291,55 @@ class SamplesOfCentres(unittest.TestCase):
 
 
 
+class ReadRun(unittest.TestCase):
+    def test_read_run_gives_the_files_as_numpy(self):
+        case_path = small_case(WORK / "read.toml")
+        out = WORK / "read_run"
+        self.assertEqual(run("run", case_path, "--out", out, "--force", "--quiet").returncode, 0)
+        r = rockdem.read_run(str(out))
+        # the curve: what genfromtxt reads once told to skip the provenance line
+        ref = np.genfromtxt(out / "stress_strain.csv", delimiter=",", names=True, skip_header=1)
+        self.assertEqual(r.curve.dtype.names, ref.dtype.names)
+        for k in ref.dtype.names:
+            self.assertTrue(np.array_equal(r.curve[k].astype(float), ref[k]), k)
+        self.assertEqual(r.curve["step"].dtype, np.int64)
+        self.assertTrue(r.provenance.startswith("rockdem "))
+        self.assertEqual(r.summary, json.loads((out / "summary.json").read_text()))
+        self.assertEqual(r.case["sample"]["grid"], [5, 5, 11])
+        self.assertEqual(len(r.breaks), r.summary["bonds_broken_final"])
+        self.assertGreater(len(r.breaks), 10)
+        self.assertEqual([s.strain for s in r.snapshots[:1]], [0.0002])  # output.snapshot_strains
+        n, r0 = r.summary["elements"], 0.05
+        initial = r.initial_bonds()
+        self.assertEqual(initial.sum(), 2 * r.summary["bonds_initial"], "each bond has two elements")
+        for snap in r.snapshots:
+            e = snap.elements
+            self.assertEqual(e["position"].shape, (n, 3))
+            self.assertTrue(np.array_equal(e["element_id"], np.arange(n)))
+            self.assertTrue((e["radius"] == r0).all())
+            # the VTU's count from the pair states against breaks.csv's events up to its step
+            self.assertTrue(np.array_equal(e["broken_bonds"], r.broken_bonds(snap.step)), snap)
+            self.assertEqual(e["broken_bonds"].sum(), 2 * len(snap.cracks["break_step"]))
+            self.assertTrue(np.array_equal(e["broken_bonds"] + e["intact_bonds"], initial))
+            self.assertEqual(set(snap.pairs.dtype.names), {"i", "j", "bonded", "fn_n", "fs_n"})
+        d = r.damage()
+        self.assertTrue(np.allclose(d * initial, r.broken_bonds(), rtol=1e-15, atol=1e-12))
+        self.assertTrue(((d >= 0) & (d <= 1)).all())
+        self.assertEqual(r.damage(0).max(), 0.0, "nothing broken at t = 0")
+
+    def test_absent_values_are_null(self):
+        case_path = small_case(WORK / "early.toml", final_strain="0.0001", snapshot_strains="[]")
+        out = WORK / "read_early"
+        self.assertEqual(run("run", case_path, "--out", out, "--force", "--quiet").returncode, 0)
+        text = (out / "summary.json").read_text()
+        self.assertIn('"strain_at_drop": null', text)  # no drop, no break by e = 0.0001
+        self.assertIn('"first_break_strain": null', text)
+        self.assertNotIn("-1.0", text)
+        r = rockdem.read_run(str(out))
+        self.assertIsNone(r.summary["strain_at_drop"])
+        self.assertEqual(len(r.breaks), 0)
+        self.assertEqual(r.snapshots, [])
+
+
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0]], verbosity=2)
