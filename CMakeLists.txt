@@ -9,6 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ROCKDEM_WERROR "Treat warnings as errors (CI)" OFF)
+# The library as a shared object (librockdem.so): a program built on it then needs none of the
+# library's private dependencies (GSL, toml11, nlohmann-json, xxhash), only Eigen's headers and
+# OpenMP. Off: a static library, as the command line and the module are built by default.
+option(BUILD_SHARED_LIBS "Build librockdem as a shared library" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 if(ROCKDEM_WERROR)
   add_compile_options(-Werror)

@@ -14,6 +14,7 @@ add_library(rockdem
   src/curve_analysis.cpp
   src/decomposition.cpp
   src/exact_sum.cpp
+  src/facade.cpp
   src/local_state.cpp
   src/digest.cpp
   src/output.cpp
@@ -30,8 +31,12 @@ add_library(rockdem::rockdem ALIAS rockdem)
 add_dependencies(rockdem rockdem_version)
 target_include_directories(rockdem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rockdem PUBLIC Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX
-                              PRIVATE toml11::toml11 PkgConfig::XXHASH nlohmann_json::nlohmann_json)
+target_link_libraries(rockdem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+                              PRIVATE GSL::gsl toml11::toml11 PkgConfig::XXHASH nlohmann_json::nlohmann_json)
+set_target_properties(rockdem PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+get_target_property(ROCKDEM_LIBRARY_TYPE rockdem TYPE)
+# installed programs find an installed shared library beside them
+file(RELATIVE_PATH ROCKDEM_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 # No FMA contraction, whatever CXXFLAGS say (-march=native, say), in the library and in every
 # file that includes its headers: the one-pair laws are inline functions that each such file
 # compiles, the linker keeps one copy, and the step loop's lanes must round as that copy does
@@ -108,7 +113,7 @@ if(ROCKDEM_MPI)
 endif()
 
 add_executable(rockdem_cli cli/rockdem.cpp cli/bench.cpp cli/decompose.cpp)
-set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem)
+set_target_properties(rockdem_cli PROPERTIES OUTPUT_NAME rockdem INSTALL_RPATH "$ORIGIN/${ROCKDEM_BIN_TO_LIB}")
 target_link_libraries(rockdem_cli PRIVATE rockdem CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(ROCKDEM_MPI)
   target_link_libraries(rockdem_cli PRIVATE rockdem_mpi)
@@ -118,7 +123,8 @@ endif()
 # The package: `find_package(rockdem)` then `target_link_libraries(app PRIVATE rockdem::rockdem)`
 # (tests/package builds such a project against an install).
 include(CMakePackageConfigHelpers)
-install(TARGETS rockdem EXPORT rockdemTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS rockdem EXPORT rockdemTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+                                              LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rockdem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY rockdem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})

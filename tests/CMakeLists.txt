@@ -48,3 +48,9 @@ add_test(NAME cmake_package_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package)
 set_tests_properties(cmake_package_find_package PROPERTIES LABELS unit TIMEOUT 300)
+# the same with the library built shared (BUILD_SHARED_LIBS) here: its consumer needs no
+# private dependency of the library
+add_test(NAME cmake_package_shared_library
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package_shared shared)
+set_tests_properties(cmake_package_shared_library PROPERTIES LABELS unit TIMEOUT 1500)
