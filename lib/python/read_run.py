@@ -78,14 +78,17 @@ class Snapshot:
 
     @property
     def elements(self):
+        """elements_NNNN.vtu: position (n, 3) and the point data arrays, by name."""
         return self._read("elements", lambda: _vtu_arrays(self.folder / self.elements_file))
 
     @property
     def cracks(self):
+        """cracks_NNNN.vtu: position (both ends of each broken bond) and break_step."""
         return self._read("cracks", lambda: _vtu_arrays(self.folder / self.cracks_file))
 
     @property
     def pairs(self):
+        """pairs_NNNN.csv as a structured array: i, j, bonded, fn_n, fs_n."""
         return self._read("pairs", lambda: read_csv(self.folder / self.pairs_file)[0])
 
     def __repr__(self):

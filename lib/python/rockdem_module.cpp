@@ -593,6 +593,8 @@ PYBIND11_MODULE(rockdem, m) {
   static py::exception<std::runtime_error> run_failed(m, "RunFailed", PyExc_RuntimeError);
   g_case_error = case_error.ptr();
   g_run_failed = run_failed.ptr();
+  case_error.attr("__doc__") = "Bad input: a case, a sample, a run folder (a ValueError); the message names file, line and key";
+  run_failed.attr("__doc__") = "A run or advance() that produced a non-finite value or created energy";
   m.attr("BONDED") = static_cast<int>(PairState::bonded);
   m.attr("BROKEN") = static_cast<int>(PairState::broken);
   m.attr("CONTACT") = static_cast<int>(PairState::contact);
@@ -671,12 +673,13 @@ PYBIND11_MODULE(rockdem, m) {
           py::arg("key"),
           "The value of one key, e.g. get('walls.friction') -> 0.6, as to_dict() holds it; None for "
           "a key of another sample shape")
-      .def("to_toml", [](const Case& c) { return case_to_toml(c.cfg); })
+      .def("to_toml", [](const Case& c) { return case_to_toml(c.cfg); }, "The case as the text of a case file")
       .def("to_dict", [](const Case& c) {
         return py::module_::import("tomllib").attr("loads")(case_to_toml(c.cfg));
       }, "The case as from_dict takes it: edit it, e.g. to change the sample's shape")
-      .def_property_readonly("name", [](const Case& c) { return c.cfg.name; })
-      .def_property_readonly("total_steps", [](const Case& c) { return c.cfg.total_steps(); })
+      .def_property_readonly("name", [](const Case& c) { return c.cfg.name; }, "the case's name")
+      .def_property_readonly("total_steps", [](const Case& c) { return c.cfg.total_steps(); },
+                             "the steps to loading.final_strain")
       .def_property_readonly("stable_time_step", [](const Case& c) { return stable_time_step(c.cfg); },
                              "the stability bound of the time step, s")
       .def("__repr__", [](const Case& c) {
@@ -723,11 +726,12 @@ PYBIND11_MODULE(rockdem, m) {
       .def("write_snapshot", &write_snapshot_files, py::arg("dir"),
            "Write the current state as elements_NNNN.vtu, cracks_NNNN.vtu and pairs_NNNN.csv into "
            "`dir`, NNNN the first free index; returns the three paths")
-      .def_property_readonly("step", [](const PySimulation& ps) { return ps.s.step; })
-      .def_property_readonly("time", [](const PySimulation& ps) { return ps.s.time(); })
+      .def_property_readonly("step", [](const PySimulation& ps) { return ps.s.step; }, "steps done since t = 0")
+      .def_property_readonly("time", [](const PySimulation& ps) { return ps.s.time(); }, "simulated time, s")
       .def_property_readonly("strain", [](const PySimulation& ps) { return ps.s.nominal_strain(); },
                              "nominal strain: strain rate times time")
-      .def_property_readonly("bonds_initial", [](const PySimulation& ps) { return ps.s.pairs.bonds_initial; })
+      .def_property_readonly("bonds_initial", [](const PySimulation& ps) { return ps.s.pairs.bonds_initial; },
+                             "bonds at t = 0 (the first entries of pairs())")
       .def_property_readonly("positions", [](py::object self) {
         return vec3_view(self.cast<PySimulation&>().s.el.u, self);
       }, "element centres at t, (n, 3), m")
