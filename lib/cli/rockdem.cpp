@@ -105,6 +105,37 @@ void print_suggestions(const CLI::App& app, int argc, char** argv) {
   }
 }
 
+// Processes times threads beyond the machine's hardware threads (mpirun -np 3 ... --threads 2
+// on 2 cores): a thread that spins while it waits, as OpenMP's threads and Open MPI's
+// processes do by default, holds a core that another needs, and a run slows a hundredfold.
+// Then the waits are made passive (OMP_WAIT_POLICY=passive, which libgomp reads when it loads,
+// so the program runs itself again with it; Open MPI's mpi_yield_when_idle), unless the user
+// has set OMP_WAIT_POLICY, and a warning names the setting. One process alone needs nothing:
+// libgomp spins less by itself when its threads outnumber the cores.
+void wait_passively_when_oversubscribed(int argc, char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY")) return;  // the user's choice, or set below
+  const long processes = launched_processes();
+  if (processes < 2) return;
+  long threads = 1;
+  for (int a = 1; a < argc; ++a) {
+    const std::string word = argv[a];
+    if (word == "--threads" && a + 1 < argc) threads = std::strtol(argv[a + 1], nullptr, 10);
+    else if (word.rfind("--threads=", 0) == 0) threads = std::strtol(word.c_str() + 10, nullptr, 10);
+  }
+  const long cores = omp_get_num_procs();
+  if (threads < 1 || processes * threads <= cores) return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (!rank || std::string(rank) == "0")
+    std::fprintf(stderr,
+                 "rockdem: warning: %ld processes of %ld threads on %ld hardware threads: waiting threads "
+                 "and processes yield their cores (OMP_WAIT_POLICY=passive, OMPI_MCA_mpi_yield_when_idle=1); "
+                 "set OMP_WAIT_POLICY to choose otherwise\n",
+                 processes, threads, cores);
+  ::execv("/proc/self/exe", argv);  // on failure the run goes on as it is, only slower
+}
+
 }  // namespace
 
 namespace {
@@ -388,6 +419,7 @@ int run_main(int argc, char** argv) {
 // No exception leaves the program: each is a message and exit code 1.
 int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // past a file size limit, a write fails and is reported
+  wait_passively_when_oversubscribed(argc, argv);
   try {
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {
