@@ -176,6 +176,12 @@ int run_main(int argc, char** argv) {
   CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
   app.set_version_flag("--version", rockdem::version());
   app.require_subcommand(1);
+  app.footer(
+      "Examples:\n  rockdem run cases/case_a.toml --out runs/case_a --threads 2\n"
+      "  rockdem run cases/case_a.toml --set walls.friction=0 --set model.rotation_slip=unbonded_only\n"
+      "  rockdem check cases/case_a.toml --set loading.time_step=2e-4\n  rockdem check --keys\n"
+      "Exit codes: 0 done, 1 I/O or internal error, 2 bad input, 3 the run failed (non-finite value or "
+      "energy created), 4 interrupted (continue with run --resume DIR).");
 
   std::string case_path, out_dir, resume_dir;
   long stop_at_step = -1;
@@ -208,10 +214,10 @@ int run_main(int argc, char** argv) {
   bool print_key_table = false;
   auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
   auto* check_case_opt = check->add_option("case", case_path, "case file (TOML)");
-  check->add_flag("--keys", print_key_table, "print every key's documented range instead")
+  check->add_flag("--keys", print_key_table, "print every key instead: its range, its default and its meaning")
       ->excludes(check_case_opt);
   check->add_option("--set", overrides, "override a case value, as for run (validated, nothing run)");
-  check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
+  check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the stability bound");
 
   long bench_steps = 2000, bench_scale_steps = 200;
   int bench_threads = 2, bench_rounds = 1;

@@ -113,6 +113,9 @@ class CommandLine(unittest.TestCase):
         self.assertIn("do not stop a run that creates energy", text)
         self.assertIn("--set model.rotation_slip=unbonded_only", text)
         self.assertIn("--set", " ".join(run("check", "--help").stdout.split()))
+        top = run("--help").stdout
+        self.assertIn("Exit codes: 0 done", top)
+        self.assertIn("rockdem check --keys", top)
 
 
 if __name__ == "__main__":
