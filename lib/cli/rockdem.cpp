@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -73,6 +74,68 @@ int launched_processes() {
   return 1;
 }
 
+// After a parse error: "did you mean" for each word of the command line that is not a
+// subcommand or option but is close to one (`rockdem rn`, `run --thread 2`).
+void print_suggestions(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    commands.push_back(sub->get_name());
+  const CLI::App* in = nullptr;  // the subcommand the words belong to
+  for (int a = 1; a < argc; ++a) {
+    const std::string word = argv[a];
+    if (word.rfind("--", 0) == 0 && word.size() > 2) {
+      const std::string name = word.substr(0, word.find('='));
+      std::vector<std::string> options;
+      for (const CLI::Option* o : (in ? in : &app)->get_options())
+        for (const std::string& n : o->get_lnames()) options.push_back("--" + n);
+      if (std::find(options.begin(), options.end(), name) == options.end()) {
+        const std::string hint = rockdem::suggestion(name, options);
+        if (!hint.empty() && g_speaks) std::cerr << "rockdem: " << name << ": unknown option" << hint << "\n";
+      }
+      continue;
+    }
+    if (in || word.empty() || word[0] == '-') continue;
+    if (std::find(commands.begin(), commands.end(), word) != commands.end()) {
+      in = app.get_subcommand(word);
+      continue;
+    }
+    const std::string hint = rockdem::suggestion(word, commands);
+    if (!hint.empty() && g_speaks) std::cerr << "rockdem: " << word << ": unknown command" << hint << "\n";
+    return;
+  }
+}
+
+// Processes times threads beyond the machine's hardware threads (mpirun -np 3 ... --threads 2
+// on 2 cores): a thread that spins while it waits, as OpenMP's threads and Open MPI's
+// processes do by default, holds a core that another needs, and a run slows a hundredfold.
+// Then the waits are made passive (OMP_WAIT_POLICY=passive, which libgomp reads when it loads,
+// so the program runs itself again with it; Open MPI's mpi_yield_when_idle), unless the user
+// has set OMP_WAIT_POLICY, and a warning names the setting. One process alone needs nothing:
+// libgomp spins less by itself when its threads outnumber the cores.
+void wait_passively_when_oversubscribed(int argc, char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY")) return;  // the user's choice, or set below
+  const long processes = launched_processes();
+  if (processes < 2) return;
+  long threads = 1;
+  for (int a = 1; a < argc; ++a) {
+    const std::string word = argv[a];
+    if (word == "--threads" && a + 1 < argc) threads = std::strtol(argv[a + 1], nullptr, 10);
+    else if (word.rfind("--threads=", 0) == 0) threads = std::strtol(word.c_str() + 10, nullptr, 10);
+  }
+  const long cores = omp_get_num_procs();
+  if (threads < 1 || processes * threads <= cores) return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (!rank || std::string(rank) == "0")
+    std::fprintf(stderr,
+                 "rockdem: warning: %ld processes of %ld threads on %ld hardware threads: waiting threads "
+                 "and processes yield their cores (OMP_WAIT_POLICY=passive, OMPI_MCA_mpi_yield_when_idle=1); "
+                 "set OMP_WAIT_POLICY to choose otherwise\n",
+                 processes, threads, cores);
+  ::execv("/proc/self/exe", argv);  // on failure the run goes on as it is, only slower
+}
+
 }  // namespace
 
 namespace {
@@ -113,6 +176,12 @@ int run_main(int argc, char** argv) {
   CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
   app.set_version_flag("--version", rockdem::version());
   app.require_subcommand(1);
+  app.footer(
+      "Examples:\n  rockdem run cases/case_a.toml --out runs/case_a --threads 2\n"
+      "  rockdem run cases/case_a.toml --set walls.friction=0 --set model.rotation_slip=unbonded_only\n"
+      "  rockdem check cases/case_a.toml --set loading.time_step=2e-4\n  rockdem check --keys\n"
+      "Exit codes: 0 done, 1 I/O or internal error, 2 bad input, 3 the run failed (non-finite value or "
+      "energy created), 4 interrupted (continue with run --resume DIR).");
 
   std::string case_path, out_dir, resume_dir;
   long stop_at_step = -1;
@@ -130,21 +199,25 @@ int run_main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
-  run->add_option("--set", overrides,
-                  "override a case value, key=value in TOML syntax (repeatable), e.g. "
-                  "--set model.rotation_slip='\"unbonded_only\"' --set walls.friction=0")
-      ->excludes(resume_opt);
+  const char* set_help =
+      "override a case value, key=value (repeatable), the value in TOML syntax or, for a word "
+      "key, a bare word: --set model.rotation_slip=unbonded_only --set walls.friction=0";
+  run->add_option("--set", overrides, set_help)->excludes(resume_opt);
   run->add_flag("--quiet", quiet, "nothing on stderr but errors (no progress, no result lines)");
-  run->add_flag("--force", force, "replace an existing, non-empty run folder");
+  run->add_flag("--force", force,
+                "replace an existing run folder (only one that rockdem wrote and that holds nothing but a "
+                "run's files)");
   run->add_flag("--allow-unstable", allow_unstable,
-                "run a time step above the stability bound, and on when the run creates energy");
+                "run a time step above the stability bound, and do not stop a run that creates energy "
+                "(the energy watchdog)");
 
   bool print_key_table = false;
   auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
   auto* check_case_opt = check->add_option("case", case_path, "case file (TOML)");
-  check->add_flag("--keys", print_key_table, "print every key's documented range instead")
+  check->add_flag("--keys", print_key_table, "print every key instead: its range, its default and its meaning")
       ->excludes(check_case_opt);
-  check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the bound");
+  check->add_option("--set", overrides, "override a case value, as for run (validated, nothing run)");
+  check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the stability bound");
 
   long bench_steps = 2000, bench_scale_steps = 200;
   int bench_threads = 2, bench_rounds = 1;
@@ -188,6 +261,7 @@ int run_main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
+    if (code != 0) print_suggestions(app, argc, argv);
     return code == 0 ? 0 : 2;
   }
   try {  // the step kernel first: a ROCKDEM_KERNEL this build or CPU lacks changes nothing
@@ -262,6 +336,9 @@ int run_main(int argc, char** argv) {
     if (!out_dir.empty() && out_dir != resume_dir) return bad_input("--out and --resume name different folders");
     out_dir = resume_dir;
     case_path = resume_dir + "/case.toml";
+    if (fs::exists(resume_dir + "/centres.csv"))
+      return bad_input(resume_dir + ": a run of a sample of given centres (centres.csv), which case.toml alone "
+                       "does not make; its state is read in Python: rockdem.Simulation.from_checkpoint(DIR)");
     if (!fs::exists(resume_dir + "/checkpoint.bin"))
       return bad_input(resume_dir + ": no checkpoint.bin to resume from");
   }
@@ -348,6 +425,7 @@ int run_main(int argc, char** argv) {
 // No exception leaves the program: each is a message and exit code 1.
 int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // past a file size limit, a write fails and is reported
+  wait_passively_when_oversubscribed(argc, argv);
   try {
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {

@@ -25,7 +25,8 @@ void csv_header(std::ostream& o, const CaseConfig& cfg) {
     << "step,time_s,strain_wall_gap,strain_end_layers,stress_top_envelope_pa,"
        "stress_bottom_envelope_pa,stress_top_centres_pa,stress_bottom_centres_pa,intact_bonds,"
        "contacts,kinetic_translation_j,kinetic_rotation_j,elastic_stored_j,wall_work_j,"
-       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg\n";
+       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg,force_top_n,"
+       "force_bottom_n\n";
 }
 
 // Everything a resume continues must be as the checkpoint left it; checked before a byte of
@@ -119,7 +120,8 @@ void RunWriter::row(const Reference& ref, const CurveRow& r) {
     << format_double(ob.kinetic_translation) << ',' << format_double(ob.kinetic_rotation) << ','
     << format_double(ob.elastic_stored) << ',' << format_double(r.l.wall_work) << ','
     << format_double(r.l.viscous) << ',' << format_double(r.l.friction) << ','
-    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << '\n';
+    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << ','
+    << format_double(ob.force_top) << ',' << format_double(ob.force_bottom) << '\n';
 }
 
 void RunWriter::breaks(const std::vector<BreakRecord>& events, const Strains& o, DriverState& d) {
@@ -187,6 +189,8 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
   r.wall_seconds = wall_seconds;
 
   using Json = nlohmann::ordered_json;  // keys in the order written; NaN and inf as null
+  // a strain the curve does not have (no drop, no break yet) is null
+  const auto strain_or_null = [](double e) { return e >= 0.0 ? Json(e) : Json(nullptr); };
   const char* status = r.status == RunStatus::completed     ? "completed"
                        : r.status == RunStatus::interrupted ? "interrupted"
                                                             : "failed";
@@ -196,8 +200,8 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       const Headline hd = headline(d.rows, s, sd, sa, d.first_break);
       by_definition[std::string(to_string(sd)) + "/" + to_string(sa)] = {
           {"youngs_modulus_pa", hd.f.youngs_modulus}, {"peak_stress_pa", hd.f.peak_stress},
-          {"strain_at_peak", hd.f.strain_at_peak},    {"strain_at_drop", hd.f.strain_at_drop},
-          {"first_break_strain", hd.first_break_strain}};
+          {"strain_at_peak", hd.f.strain_at_peak},    {"strain_at_drop", strain_or_null(hd.f.strain_at_drop)},
+          {"first_break_strain", strain_or_null(hd.first_break_strain)}};
     }
   const Json j = {
       {"name", cfg_.name},
@@ -214,8 +218,8 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       {"youngs_modulus_fit", "least squares over pre-peak points with 10-50% of peak stress"},
       {"peak_stress_pa", h.f.peak_stress},
       {"strain_at_peak", h.f.strain_at_peak},
-      {"strain_at_drop", h.f.strain_at_drop},
-      {"first_break_strain", h.first_break_strain},
+      {"strain_at_drop", strain_or_null(h.f.strain_at_drop)},
+      {"first_break_strain", strain_or_null(h.first_break_strain)},
       {"bonds_broken_final", d.broken},
       {"max_rotation_deg", h.max_rotation_deg},
       {"wall_seconds", wall_seconds},
