@@ -4,7 +4,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import mpl_toolkits.mplot3d  # noqa: E402,F401  (registers the 3d projection)
 from matplotlib.collections import LineCollection  # noqa: E402
 
 DPI = 110
