@@ -88,7 +88,7 @@ const std::vector<CaseKey>& case_keys() {
        "how rotations enter the shear slip (eqs. 6, 9, 11; MODEL.md)",
        [](CaseConfig& c) { return at(c.model.rotation_slip); }},
       {"model.rotation_constraint", K::word, "", false, unbounded, unbounded, false, false,
-       {"none", "held_while_bonded", "held_until_first_break"},
+       {"none", "held_while_bonded", "held_until_first_break", "bond_moment"},
        "whether a bonded element rotates (\"constrained rotation\"; MODEL.md)",
        [](CaseConfig& c) { return at(c.model.rotation_constraint); }},
       {"model.strain_definition", K::word, "", false, unbounded, unbounded, false, false,

@@ -47,6 +47,8 @@ struct PairRecord {
   char evaluated;  // among the pairs evaluated until the next search
   double cohesion, fn;
   Triple fs;  // (not its force record: the step writes it before any step reads it, as after a restore)
+  Triple bend;  // the bond moment (zero but under model.rotation_constraint = "bond_moment")
+  double twist;
 };
 // the global pair order: the bonds by index, then the contacts by (i, j)
 bool in_pair_order(const PairRecord& a, const PairRecord& b) {
@@ -376,8 +378,9 @@ class DistributedStepper final : public Stepper {
       const std::vector<char> bytes = received_bytes(comm_);
       Unpacker u{bytes};
       part_ = LocalState{};
+      part_.sim.cfg = cfg_;  // (state_fields reads the bond moments under their reading)
       part_fields(u, part_);
-      part_.sim.cfg = cfg_;
+      zero_moments_not_stored(part_.sim);
     }
     long n = static_cast<long>(owners.size());
     MPI_Bcast(&n, 1, MPI_LONG, 0, comm_);
@@ -593,7 +596,7 @@ class DistributedStepper final : public Stepper {
     const Pairs& P = part_.sim.pairs;
     const int p = part_.pair[k];
     return {p >= 0 && p < bonds_ ? p : -1, part_.element[P.i[k]], part_.element[P.j[k]], P.state[k],
-            evaluated[k], P.cohesion[k], P.fn[k], put(P.fs[k])};
+            evaluated[k], P.cohesion[k], P.fn[k], put(P.fs[k]), put(P.bend[k]), P.twist[k]};
   }
   template <class Local>
   static void put_pair(Pairs& P, std::size_t k, const PairRecord& r, Local&& local) {
@@ -603,6 +606,8 @@ class DistributedStepper final : public Stepper {
     P.cohesion[k] = r.cohesion;
     P.fn[k] = r.fn;
     P.fs[k] = get(r.fs);
+    P.bend[k] = get(r.bend);
+    P.twist[k] = r.twist;
   }
 
   // The whole on process 0, put together from every own element and every pair (from the owner

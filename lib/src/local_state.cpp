@@ -31,6 +31,9 @@ void copy_pair(Pairs& to, std::size_t k, const Pairs& from, std::size_t p) {
   to.cohesion[k] = from.cohesion[p];
   to.fn[k] = from.fn[p];
   to.fs[k] = from.fs[p];
+  to.bend[k] = from.bend[p];
+  to.twist[k] = from.twist[p];
+  to.bond_moment[k] = from.bond_moment[p];
   to.force[k] = from.force[p];
 }
 

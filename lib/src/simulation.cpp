@@ -24,6 +24,9 @@ void Pairs::resize(std::size_t n) {
   cohesion.resize(n, 0.0);
   fn.resize(n, 0.0);
   fs.resize(n, Vec3::Zero());
+  bend.resize(n, Vec3::Zero());
+  twist.resize(n, 0.0);
+  bond_moment.resize(n, Vec3::Zero());
   force.resize(n);
 }
 void WallContacts::resize(std::size_t n) {
@@ -388,6 +391,7 @@ StateSums state_sums(const Simulation& s) {
   const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
   const StepKernel& kernel = kernel_of(s);
   const std::size_t lanes = static_cast<std::size_t>(kernel.lanes);
+  const bool moments = s.cfg.model.rotation_constraint == RotationConstraint::bond_moment;
   StateSums all;
 #pragma omp parallel
   {
@@ -413,7 +417,7 @@ StateSums state_sums(const Simulation& s) {
           mine.intact_bonds += bonded;
           mine.contacts += !bonded && P.fn[p] > 0.0;
         }
-      kernel.add_pair_energies(P, k, n, first, end, mine.elastic_stored);
+      kernel.add_pair_energies(P, k, moments, n, first, end, mine.elastic_stored);
     }
 #pragma omp critical
     all.add(mine);

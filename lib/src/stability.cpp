@@ -16,6 +16,7 @@ namespace {
 // slip; per wall contact, along its normal and its slip.
 struct Coefficients {
   double normal, slip, wall_normal, wall_slip;
+  double bend = 0.0, twist = 0.0;  // the bond moment's, on phi_j - phi_i (bond_moment_law.hpp)
 };
 
 // A = M^-1/2 X M^-1/2 of the bonds and wall contacts, X = sum B^T diag(coefficients) B, applied
@@ -50,6 +51,7 @@ class Network {
       wall_entry_[wall_fill[walls[c].element]++] = static_cast<int>(c);
     force_.resize(bonds.size());
     moment_.resize(bonds.size());
+    bond_moment_.resize(bonds.size());
   }
   long dofs() const { return 6 * n_elements_; }
 
@@ -69,6 +71,11 @@ class Network {
         const Vec3 slip = k.slip * (du - n * n.dot(du) + r0_ * n.cross(Vec3(phi(i) + phi(j))));
         force_[b] = -n * stretch - (slip - n * n.dot(slip));
         moment_[b] = -r0_ * n.cross(slip);
+        if (k.bend != 0.0 || k.twist != 0.0) {  // on phi_i; phi_j gets minus it
+          const Vec3 turn = phi(j) - phi(i);
+          const double t = n.dot(turn);
+          bond_moment_[b] = -(k.bend * (turn - n * t) + k.twist * t * n);
+        }
       }
 #pragma omp for schedule(static)
       for (long e = 0; e < n_elements_; ++e) {
@@ -77,6 +84,7 @@ class Network {
           const int g = entry_[q], b = std::abs(g) - 1;
           f += g > 0 ? force_[b] : Vec3(-force_[b]);
           m += moment_[b];
+          if (k.bend != 0.0 || k.twist != 0.0) m += g > 0 ? bond_moment_[b] : Vec3(-bond_moment_[b]);
         }
         for (int q = wall_start_[e]; q < wall_start_[e + 1]; ++q) {
           const Vec3& w = walls_[wall_entry_[q]].normal;
@@ -96,7 +104,7 @@ class Network {
   long n_elements_;
   const std::vector<std::pair<int, int>>& bonds_;
   const std::vector<WallTouch>& walls_;
-  std::vector<Vec3> normal_, force_, moment_;
+  std::vector<Vec3> normal_, force_, moment_, bond_moment_;
   std::vector<int> start_, entry_, wall_start_, wall_entry_;
 };
 
@@ -154,14 +162,19 @@ double largest_eigenvalue(Network& A, const Coefficients& coefficients, int& ite
 
 StabilityBound stability_bound(const std::vector<Vec3>& positions,
                                const std::vector<std::pair<int, int>>& bonds, const Material& m,
-                               const Walls& w, const std::vector<WallTouch>& walls) {
+                               const Walls& w, const std::vector<WallTouch>& walls,
+                               bool bond_moments) {
   // springs and dampers on the same rows; where the law has two shear constants (ks on the
   // translational slip, kr / 2 r0 on the rotational one; a_s and b / r0) the larger acts on
   // the whole slip (equal for Table 2: kr = 2 r0 ks, hr = hs)
   const PairConstants p(m);
   const WallConstants wc(m, w);
-  const Coefficients springs{p.kn, std::max(p.ks, p.ks_rot), wc.kw, wc.ksw};
-  const Coefficients dampers{p.an, std::max(p.as, p.b_over_r0), wc.an, wc.as};
+  Coefficients springs{p.kn, std::max(p.ks, p.ks_rot), wc.kw, wc.ksw};
+  Coefficients dampers{p.an, std::max(p.as, p.b_over_r0), wc.an, wc.as};
+  if (bond_moments) {
+    springs.bend = p.k_bend, springs.twist = p.k_twist;
+    dampers.bend = p.c_bend, dampers.twist = p.c_twist;
+  }
   StabilityBound out{};
   Network network(positions, bonds, walls, m);
   out.omega2_max = largest_eigenvalue(network, springs, out.iterations);
@@ -170,7 +183,8 @@ StabilityBound stability_bound(const std::vector<Vec3>& positions,
   // c_max = r w_max^2 on the same mode, and the bound is the exact limit (no second solve)
   const double r = springs.normal > 0.0 ? dampers.normal / springs.normal : 0.0;
   auto same_ratio = [r](double a, double k) { return std::fabs(a - r * k) <= 1e-12 * std::fabs(a); };
-  if (same_ratio(dampers.slip, springs.slip) &&
+  if (same_ratio(dampers.slip, springs.slip) && same_ratio(dampers.bend, springs.bend) &&
+      same_ratio(dampers.twist, springs.twist) &&
       (walls.empty() || (same_ratio(dampers.wall_normal, springs.wall_normal) &&
                          same_ratio(dampers.wall_slip, springs.wall_slip)))) {
     out.damping_rate = r * out.omega2_max;
@@ -195,7 +209,8 @@ StabilityBound stability_bound(const CaseConfig& cfg, const std::vector<Vec3>& p
     if (positions[e].z() < lo + 1e-9) walls.push_back({el, Vec3(0, 0, -1)});
     if (positions[e].z() > hi - 1e-9) walls.push_back({el, Vec3(0, 0, 1)});
   }
-  return stability_bound(positions, bonds, cfg.material, cfg.walls, walls);
+  return stability_bound(positions, bonds, cfg.material, cfg.walls, walls,
+                         cfg.model.rotation_constraint == RotationConstraint::bond_moment);
 }
 
 StabilityBound stability_bound(const CaseConfig& cfg) {

@@ -18,6 +18,7 @@
 #include "rockdem/kernel/lanes.hpp"
 #include "rockdem/kernel/simulation.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
+#include "rockdem/laws/bond_moment_law.hpp"
 #include "rockdem/laws/leapfrog.hpp"
 #include "rockdem/laws/pair_law.hpp"
 #include "rockdem/laws/rotation_constraint.hpp"
@@ -125,9 +126,37 @@ void book_breaks(Simulation& s, const int* pair, int count, const PairResult<Lan
 constexpr int kLaneIndex[8] = {0, 1, 2, 3, 4, 5, 6, 7};  // the first kLanes are used
 static_assert(kLanes <= 8, "kLaneIndex covers every lane");
 
+// The bond moments of a chunk's pairs (bond_moment_law.hpp): their dampers' work and the
+// energy of those that broke added to the pair law's, the moments stored (bend, twist,
+// bond_moment) at pairs p + at[l] (as in pair_chunk; the tail's last lanes repeat its last
+// pair). Only where a lane held an intact bond at t - dt: the others' moments are zero and stay so.
+inline void chunk_bond_moments(Pairs& P, long p, const int* at, const PairKinematics<LaneV>& k,
+                               const PairSpins<LaneV>& spins, const LaneB& bonded,
+                               PairResult<LaneV>& r, const PairConstants& pc, double dt,
+                               int count) {
+  if (!any(bonded)) return;
+  LaneV bend;
+  LaneS twist;
+  for (int l = 0; l < kLanes; ++l) {
+    const long q = p + at[std::min(l, count - 1)];
+    set_lane(bend, l, P.bend[q]);
+    twist[l] = P.twist[q];
+  }
+  const BondMoment<LaneV> m =
+      bond_moment(k, spins.dphi_i, spins.dphi_j, bend, twist, bonded && !r.broke, r.broke, pc, dt);
+  r.viscous = r.viscous + m.viscous;
+  r.released = r.released + m.released;
+  for (int l = 0; l < count; ++l) {
+    const long q = p + at[l];
+    P.bend[q] = lane(m.bend, l);
+    P.twist[q] = m.twist[l];
+    P.bond_moment[q] = lane(m.on_i, l);
+  }
+}
+
 // The chunk's state is read and written in whole registers where its slots hold consecutive
 // pairs (every chunk until bonds break), else pair by pair.
-template <RotationSlip reading, bool consecutive>
+template <RotationSlip reading, bool consecutive, bool moments>
 [[gnu::flatten]] void pair_chunk(Simulation& s, long q, const PairKinematics<LaneV>& k,
                                  const PairConstants& pc, double dt, std::vector<BreakEvent>& mine) {
   Pairs& P = s.pairs;
@@ -146,9 +175,10 @@ template <RotationSlip reading, bool consecutive>
     fn = gather_lanes(P.fn.data(), pair);
     fs = gather_lanes(P.fs.data(), pair);
   }
-  const PairResult<LaneV> r =
-      pair_law(k, {gather_lanes(s.schedule.dphi.data(), i), gather_lanes(s.schedule.dphi.data(), j)},
-               {bonded, cohesion, fn, fs}, pc, reading, dt);
+  const PairSpins<LaneV> spins{gather_lanes(s.schedule.dphi.data(), i),
+                               gather_lanes(s.schedule.dphi.data(), j)};
+  PairResult<LaneV> r = pair_law(k, spins, {bonded, cohesion, fn, fs}, pc, reading, dt);
+  if constexpr (moments) chunk_bond_moments(P, p, at, k, spins, bonded, r, pc, dt, kLanes);
   if constexpr (consecutive) {
     store_lanes(&P.fn[p], r.fn);
     store_lanes(&P.fs[p], r.fs);
@@ -162,7 +192,7 @@ template <RotationSlip reading, bool consecutive>
 
 // The last `count` < kLanes slots from q, lane by lane (the last lanes repeat a pair), with d'
 // from u_prev.
-template <RotationSlip reading>
+template <RotationSlip reading, bool moments>
 void pair_tail(Simulation& s, long q, int count, const PairConstants& pc, double dt,
                std::vector<BreakEvent>& mine) {
   const Elements& E = s.el;
@@ -183,8 +213,9 @@ void pair_tail(Simulation& s, long q, int count, const PairConstants& pc, double
     cohesion[l] = P.cohesion[p];
     bonded[l] = P.state[p] == PairState::bonded ? -1 : 0;
   }
-  const PairResult<LaneV> r =
-      pair_law(d, d_prev, {dphi_i, dphi_j}, {bonded, cohesion, fn, fs}, pc, reading, dt);
+  const PairKinematics<LaneV> k = pair_kinematics(d, d_prev);
+  PairResult<LaneV> r = pair_law(k, {dphi_i, dphi_j}, {bonded, cohesion, fn, fs}, pc, reading, dt);
+  if constexpr (moments) chunk_bond_moments(P, 0, pair, k, {dphi_i, dphi_j}, bonded, r, pc, dt, count);
   for (int l = 0; l < count; ++l) {
     P.fn[pair[l]] = r.fn[l];
     P.fs[pair[l]] = lane(r.fs, l);
@@ -204,6 +235,7 @@ struct Step {
   double called;  // when advance() was called (for phases)
   PairConstants pc;
   WallConstants wc;
+  bool moments;    // intact bonds carry a moment (model.rotation_constraint = "bond_moment")
   Chunk chunk[2];  // by chunk of slots not holding / holding consecutive pairs
   Tail tail;
   double dt, dz0, dz1, dt_over_m0, dt_over_I0;
@@ -225,26 +257,34 @@ struct Step {
   bool bad = false;             // a thread met a non-finite value
   double moved2 = 0.0;          // largest squared displacement since the last contact search
 
-  // the reading is a constant inside the kernel, so its branches fold away
-  template <bool consecutive>
+  // the readings are constants inside the kernel, so their branches fold away
+  template <bool consecutive, bool m>
   static Chunk chunk_for(RotationSlip r) {
-    return r == RotationSlip::contact_point   ? pair_chunk<RotationSlip::contact_point, consecutive>
-           : r == RotationSlip::unbonded_only ? pair_chunk<RotationSlip::unbonded_only, consecutive>
-                                              : pair_chunk<RotationSlip::relative_rotation, consecutive>;
+    return r == RotationSlip::contact_point   ? pair_chunk<RotationSlip::contact_point, consecutive, m>
+           : r == RotationSlip::unbonded_only ? pair_chunk<RotationSlip::unbonded_only, consecutive, m>
+                                              : pair_chunk<RotationSlip::relative_rotation, consecutive, m>;
   }
+  template <bool consecutive>
+  static Chunk chunk_for(RotationSlip r, bool m) {
+    return m ? chunk_for<consecutive, true>(r) : chunk_for<consecutive, false>(r);
+  }
+  template <bool m>
   static Tail tail_for(RotationSlip r) {
-    return r == RotationSlip::contact_point   ? pair_tail<RotationSlip::contact_point>
-           : r == RotationSlip::unbonded_only ? pair_tail<RotationSlip::unbonded_only>
-                                              : pair_tail<RotationSlip::relative_rotation>;
+    return r == RotationSlip::contact_point   ? pair_tail<RotationSlip::contact_point, m>
+           : r == RotationSlip::unbonded_only ? pair_tail<RotationSlip::unbonded_only, m>
+                                              : pair_tail<RotationSlip::relative_rotation, m>;
   }
+  static Tail tail_for(RotationSlip r, bool m) { return m ? tail_for<true>(r) : tail_for<false>(r); }
   Step(Simulation& sim, StepPhases* ph)
       : s(sim), phases(ph), called(ph ? omp_get_wtime() : 0.0), pc(sim.cfg.material),
         wc(sim.cfg.material, sim.cfg.walls),
-        chunk{chunk_for<false>(sim.cfg.model.rotation_slip), chunk_for<true>(sim.cfg.model.rotation_slip)},
-        tail(tail_for(sim.cfg.model.rotation_slip)), dt(sim.cfg.loading.dt),
+        moments(sim.cfg.model.rotation_constraint == RotationConstraint::bond_moment),
+        chunk{chunk_for<false>(sim.cfg.model.rotation_slip, moments),
+              chunk_for<true>(sim.cfg.model.rotation_slip, moments)},
+        tail(tail_for(sim.cfg.model.rotation_slip, moments)), dt(sim.cfg.loading.dt),
         dz0(sim.walls[0].vz * dt), dz1(sim.walls[1].vz * dt), dt_over_m0(dt / sim.cfg.material.m0),
         dt_over_I0(dt / sim.cfg.material.I0()),
-        holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
+        holds(sim.cfg.model.rotation_constraint != RotationConstraint::none && !moments),
         np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
         integrated(static_cast<long>(sim.integrated())),
         tiles(static_cast<long>(sim.schedule.tile_first.size()) - 1), pairs_left(tiles),
@@ -435,6 +475,10 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
       }
       force[e] = Vec3(sum[0], sum[1], sum[2]);
       moment[e] = Vec3(sum[4], sum[5], sum[6]);
+      if (c.moments)  // the bond moments, in the same order: +on_i on the i side, minus on j
+        for (int r = runs[e]; r < runs[e + 1]; ++r)
+          for (int k = run_first[r]; k < run_first[r + 1]; ++k)
+            moment[e] += run_side[r] ? Vec3(-P.bond_moment[entry[k]]) : P.bond_moment[entry[k]];
       viscous[e] += sum[3];
       friction[e] += sum[7];
     }
@@ -519,7 +563,7 @@ StepEnd step(Simulation& s, StepPhases* phases) {
 
 // the elastic energies of pairs first .. end whose element i is below `integrated`, kLanes at
 // a time (bitwise each pair's own); zeros (pairs apart) change no sum and are passed over
-void add_pair_energies(const Pairs& P, const PairConstants& pc, std::size_t integrated,
+void add_pair_energies(const Pairs& P, const PairConstants& pc, bool moments, std::size_t integrated,
                        std::size_t first, std::size_t end, ExactSum& sum) {
   const auto add = [&](std::size_t p, double energy) {
     if (energy != 0.0 && static_cast<std::size_t>(P.i[p]) < integrated) sum.add(energy);
@@ -530,6 +574,8 @@ void add_pair_energies(const Pairs& P, const PairConstants& pc, std::size_t inte
     for (int l = 0; l < kLanes; ++l) add(p + l, energy[l]);
   }
   for (; p < end; ++p) add(p, elastic_energy(P.fn[p], P.fs[p], pc));
+  if (moments)  // the bond moments' energy (bond_moment_law.hpp), a term of its own per pair
+    for (p = first; p < end; ++p) add(p, moment_energy(P.bend[p], P.twist[p], pc));
 }
 
 bool runs_here() { return ROCKDEM_KERNEL_RUNS_HERE; }

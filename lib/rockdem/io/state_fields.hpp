@@ -4,6 +4,8 @@
 // of indices whose order the writer may choose (a checkpoint writes it ascending, so that it
 // does not depend on how the pairs were scheduled): the same calls write and read.
 #pragma once
+#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/kernel/state.hpp"
 
 namespace rockdem {
 
@@ -35,7 +37,22 @@ void state_fields(IO& io, Sim& s) {
   io.vec(s.pairs.cohesion);
   io.vec(s.pairs.fn);
   io.vec(s.pairs.fs);
+  if (s.cfg.model.rotation_constraint == RotationConstraint::bond_moment) {  // else all zero
+    io.vec(s.pairs.bend);
+    io.vec(s.pairs.twist);
+  }
   io.set(s.schedule.eval_pair);
+}
+
+// After reading: the bond moments that state_fields did not store (every other reading) are
+// zero, and this step's moments are written by the step before it reads them.
+template <class Sim>
+void zero_moments_not_stored(Sim& s) {
+  if (s.cfg.model.rotation_constraint != RotationConstraint::bond_moment) {
+    s.pairs.bend.assign(s.pairs.size(), Vec3::Zero());
+    s.pairs.twist.assign(s.pairs.size(), 0.0);
+  }
+  s.pairs.bond_moment.assign(s.pairs.size(), Vec3::Zero());
 }
 
 }  // namespace rockdem

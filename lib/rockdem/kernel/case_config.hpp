@@ -23,6 +23,8 @@ enum class RotationConstraint {
   none,                    // every element rotates under its moment (eq. 1)
   held_while_bonded,       // an element with at least one intact bond does not rotate
   held_until_first_break,  // an element rotates once any of its bonds has broken
+  bond_moment,             // every element rotates; an intact bond resists the relative
+                           // rotation of its elements with an elastic moment (bond_moment_law.hpp)
 };
 // Which strain the headline numbers use (both are always recorded).
 enum class StrainDefinition { wall_gap, end_layers };
@@ -73,6 +75,14 @@ struct Material {
   double b() const { return 2.0 * hr * std::sqrt(m0 * r0 * kr / 2.0); }  // eq. (17), kg m/s
   // Stiffness of the rotational part of the slip: eq. (11)'s kr/r0 read as kr/(2 r0) (MODEL.md).
   double ks_rot() const { return kr / (2.0 * r0); }                 // N/m
+  // The bond's bending and twisting stiffness under model.rotation_constraint = "bond_moment":
+  // the spring kr / (2 r0) spread over a disc of radius r0, times its second moments of area
+  // pi r0^4 / 4 and pi r0^4 / 2 (MODEL.md, "bond moment")
+  double k_bend() const { return kr * r0 / 8.0; }                    // N m / rad
+  double k_twist() const { return kr * r0 / 4.0; }                   // N m / rad
+  // their dampers, 2 hr sqrt(I0 k) as eqs. (15)-(17) build theirs
+  double c_bend() const { return 2.0 * hr * std::sqrt(I0() * k_bend()); }    // N m s / rad
+  double c_twist() const { return 2.0 * hr * std::sqrt(I0() * k_twist()); }  // N m s / rad
 };
 
 struct Walls {
@@ -84,9 +94,11 @@ struct Walls {
 struct PairConstants {
   double r0, kn, ks, ks_rot, mu;
   double an, as, b_over_r0;  // eqs. (15), (16), (17) / r0
+  double k_bend, k_twist, c_bend, c_twist;  // the bond moment's springs and dampers
   PairConstants(const Material& m)  // implicit: a law may be called with a Material
       : r0(m.r0), kn(m.kn), ks(m.ks), ks_rot(m.ks_rot()), mu(m.mu), an(m.an()), as(m.as()),
-        b_over_r0(m.b() / m.r0) {}
+        b_over_r0(m.b() / m.r0), k_bend(m.k_bend()), k_twist(m.k_twist()), c_bend(m.c_bend()),
+        c_twist(m.c_twist()) {}
 };
 
 // The constants of the wall contact: a flat element with stiffness factor * (kn, ks).

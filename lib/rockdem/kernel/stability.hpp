@@ -37,10 +37,12 @@ struct StabilityBound {
   int iterations;       // Lanczos steps taken, both solves
 };
 
-// The bound for any arrangement: `bonds` all intact, `walls` the wall contacts.
+// The bound for any arrangement: `bonds` all intact, `walls` the wall contacts; with the bonds'
+// moments where `bond_moments` (model.rotation_constraint = "bond_moment").
 StabilityBound stability_bound(const std::vector<Vec3>& positions,
                                const std::vector<std::pair<int, int>>& bonds, const Material& m,
-                               const Walls& w, const std::vector<WallTouch>& walls);
+                               const Walls& w, const std::vector<WallTouch>& walls,
+                               bool bond_moments = false);
 
 // For the case's material and walls and a sample of it, its end layers on the walls.
 StabilityBound stability_bound(const CaseConfig& cfg, const std::vector<Vec3>& positions,

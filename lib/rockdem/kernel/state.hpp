@@ -69,6 +69,12 @@ struct Pairs {
   Array<double> cohesion;        // c of the bond, N (0 for contacts)
   Array<double> fn;              // normal force, compression positive, N
   Array<Vec3> fs;                // shear force on i from j, N (history, in the tangent plane)
+  // the bond moment on i from j (model.rotation_constraint = "bond_moment"; zero otherwise and
+  // for every pair but an intact bond): bending, N m (history, in the tangent plane), and
+  // twisting about n, N m; and this step's total moment on i (elastic + damper; j gets minus it)
+  Array<Vec3> bend;
+  Array<double> twist;
+  Array<Vec3> bond_moment;
   std::vector<PairForce> force;   // this step's results of the pair law, gathered onto elements
   std::size_t bonds_initial = 0;
 

@@ -31,8 +31,8 @@ struct StepKernel {
   // one step up to the break events (unsorted) and the moved walls (advance() does the rest)
   StepEnd (*step)(Simulation&, StepPhases*);
   // adds to `sum` the elastic energy of each pair of first .. end whose element i is below
-  // `integrated` (observe())
-  void (*add_pair_energies)(const Pairs&, const PairConstants&, std::size_t integrated,
+  // `integrated` (observe()), with its bond moment's where `moments`
+  void (*add_pair_energies)(const Pairs&, const PairConstants&, bool moments, std::size_t integrated,
                             std::size_t first, std::size_t end, ExactSum& sum);
 };
 

@@ -16,6 +16,7 @@ inline bool rotation_held(RotationConstraint c, int intact_bonds, int broken_bon
     case RotationConstraint::none: return false;
     case RotationConstraint::held_while_bonded: return intact_bonds > 0;
     case RotationConstraint::held_until_first_break: return intact_bonds > 0 && broken_bonds == 0;
+    case RotationConstraint::bond_moment: return false;  // the bonds resist it instead
   }
   return false;
 }
