@@ -209,8 +209,11 @@ int main(int argc, char** argv) {
   }
   // held rotations (case 16): the held elements' moments do no work and their rotational
   // kinetic energy is zero, so the same derived terms close the ledger
+  // and the bond moments: their energy is stored, their dampers' work viscous, a broken bond's
+  // moment energy released (bond_moment_law.hpp): the same terms close the ledger
   for (const auto held : {rockdem::RotationConstraint::held_while_bonded,
-                          rockdem::RotationConstraint::held_until_first_break}) {
+                          rockdem::RotationConstraint::held_until_first_break,
+                          rockdem::RotationConstraint::bond_moment}) {
     rockdem::CaseConfig c = cfg;
     c.model.rotation_constraint = held;
     const Energies h = run(c, grid, T, t_probe);
