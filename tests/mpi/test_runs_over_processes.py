@@ -61,7 +61,8 @@ class SameBytes(unittest.TestCase):
     """The small fracturing block of the command-line tests (5 x 5 x 11, cohesion 5), loaded to
     4x its peak strain so that fragments move between processes; case B with 5% weak bonds, and
     with the other reading of held rotation (held until an element's first bond breaks: its
-    broken bonds count, however far their other ends have gone)."""
+    broken bonds count, however far their other ends have gone), and with the bond moments
+    (a per-bond moment carried in the pair records and checkpoints)."""
 
     @classmethod
     def setUpClass(cls):
@@ -70,6 +71,8 @@ class SameBytes(unittest.TestCase):
             "b": small_case(WORK / "mpi_b.toml", final_strain="0.003", weak_fraction="0.05"),
             "b_first_break": small_case(WORK / "mpi_b_first_break.toml", final_strain="0.003", weak_fraction="0.05",
                                         rotation_constraint='"held_until_first_break"'),
+            "b_bond_moment": small_case(WORK / "mpi_b_bond_moment.toml", final_strain="0.003", weak_fraction="0.05",
+                                        rotation_constraint='"bond_moment"'),
         }
         cls.serial = {}
         for name, case in cls.cases.items():
@@ -85,7 +88,7 @@ class SameBytes(unittest.TestCase):
         for name in self.cases:
             self.assertGreater(breaks_in(self.serial[name]), 300, name)
         for name, n, threads in (("a", 2, 1), ("a", 3, 2), ("a", 4, 1), ("b", 2, 2), ("b", 4, 1), ("b", 8, 1),
-                                   ("b_first_break", 3, 1)):
+                                   ("b_first_break", 3, 1), ("b_bond_moment", 3, 1), ("b_bond_moment", 4, 2)):
             with self.subTest(case=name, processes=n, threads=threads):
                 out = WORK / f"mpi_{name}_{n}x{threads}"
                 shutil.rmtree(out, ignore_errors=True)
@@ -96,7 +99,7 @@ class SameBytes(unittest.TestCase):
 
     def test_restart_on_another_process_count(self):
         # checkpointed on 3 processes, resumed on 2; checkpointed on one, resumed on 4
-        for name, first, then in (("b", 3, 2), ("a", 1, 4)):
+        for name, first, then in (("b", 3, 2), ("a", 1, 4), ("b_bond_moment", 2, 3)):
             with self.subTest(case=name, first=first, then=then):
                 out = WORK / f"mpi_{name}_restart_{first}_{then}"
                 shutil.rmtree(out, ignore_errors=True)

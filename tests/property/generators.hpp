@@ -86,7 +86,7 @@ inline rc::Gen<Material> material(bool paper_ratios) {
 
 inline rc::Gen<RotationConstraint> rotation_constraint() {
   return rc::gen::element(RotationConstraint::none, RotationConstraint::held_while_bonded,
-                          RotationConstraint::held_until_first_break);
+                          RotationConstraint::held_until_first_break, RotationConstraint::bond_moment);
 }
 inline rc::Gen<RotationSlip> rotation_reading() {
   return rc::gen::element(RotationSlip::contact_point, RotationSlip::unbonded_only,

@@ -211,3 +211,74 @@ TEST_CASE("leapfrog on lanes gives the one-element results bit for bit", "[lanes
         CHECK(check.non_finite);
       }
 }
+
+#include "rockdem/laws/bond_moment_law.hpp"
+
+// The bond moment (model.rotation_constraint = "bond_moment") on lanes against one pair, for
+// intact bonds, bonds failing now and pairs without a bond, with moments stored from earlier
+// steps: the same bits. And the law itself: a turn about the bond moves only the twist, one
+// normal to it only the bending moment, a rigid turn of both elements neither.
+TEST_CASE("bond_moment on lanes gives the one-pair results bit for bit", "[pair][lanes][moment]") {
+  const Material mat{};
+  const PairConstants m(mat);
+  const double dt = 1e-4;
+  std::mt19937_64 rng(4711);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  auto vec = [&](double s) { return Vec3(s * U(rng), s * U(rng), s * U(rng)); };
+  for (int trial = 0; trial < 2000; ++trial) {
+    Vec3 d[kLanes], dp[kLanes], ai[kLanes], aj[kLanes], bend[kLanes];
+    double twist[kLanes];
+    bool intact[kLanes], broke[kLanes];
+    LaneV D, DP, AI, AJ, BEND;
+    LaneS TWIST;
+    LaneB INTACT, BROKE;
+    for (int l = 0; l < kLanes; ++l) {
+      const Vec3 dir = vec(1.0).normalized();
+      d[l] = (2.0 * mat.r0 + 2e-4 * U(rng)) * dir;
+      dp[l] = d[l] + vec(1e-4);
+      ai[l] = vec(1e-3);
+      aj[l] = vec(1e-3);
+      bend[l] = vec(10.0);
+      bend[l] -= bend[l].dot(dp[l].normalized()) * dp[l].normalized();
+      twist[l] = 10.0 * U(rng);
+      const int kind = (trial + l) % 3;  // intact, failing now, no bond
+      intact[l] = kind == 0;
+      broke[l] = kind == 1;
+      set_lane(D, l, d[l]), set_lane(DP, l, dp[l]), set_lane(AI, l, ai[l]), set_lane(AJ, l, aj[l]);
+      set_lane(BEND, l, bend[l]);
+      TWIST[l] = twist[l];
+      INTACT[l] = intact[l] ? -1 : 0;
+      BROKE[l] = broke[l] ? -1 : 0;
+    }
+    const BondMoment<LaneV> r =
+        bond_moment(pair_kinematics(D, DP), AI, AJ, BEND, TWIST, INTACT, BROKE, m, dt);
+    for (int l = 0; l < kLanes; ++l) {
+      const BondMoment<Vec3> one = bond_moment(pair_kinematics(d[l], dp[l]), ai[l], aj[l], bend[l],
+                                               twist[l], intact[l], broke[l], m, dt);
+      REQUIRE(same_bits(lane(r.bend, l), one.bend));
+      REQUIRE(same_bits(r.twist[l], one.twist));
+      REQUIRE(same_bits(lane(r.on_i, l), one.on_i));
+      REQUIRE(same_bits(r.viscous[l], one.viscous));
+      REQUIRE(same_bits(r.released[l], one.released));
+      if (!intact[l]) REQUIRE((one.on_i == Vec3::Zero() && one.bend == Vec3::Zero() && one.twist == 0.0));
+      if (intact[l]) REQUIRE(one.viscous >= 0.0);  // the dampers only dissipate
+      if (broke[l]) REQUIRE(one.released > 0.0);
+    }
+  }
+  // one pair along x at rest, from zero moment, no damping
+  Material still = mat;
+  still.hr = 0.0;
+  const PairConstants s(still);
+  const Vec3 d(2.0 * mat.r0, 0, 0), z = Vec3::Zero();
+  const auto turn = [&](const Vec3& ai, const Vec3& aj) {
+    return bond_moment(pair_kinematics(d, d), ai, aj, z, 0.0, true, false, s, dt);
+  };
+  const BondMoment<Vec3> tw = turn(z, Vec3(1e-3, 0, 0)), be = turn(z, Vec3(0, 1e-3, 0)),
+                         rigid = turn(Vec3(1e-3, 2e-3, 3e-3), Vec3(1e-3, 2e-3, 3e-3));
+  CHECK(tw.twist == Approx(mat.kr * mat.r0 / 4.0 * 1e-3).epsilon(1e-14));  // k_twist dtheta
+  CHECK(tw.bend == Vec3::Zero());
+  CHECK(be.bend.y() == Approx(mat.kr * mat.r0 / 8.0 * 1e-3).epsilon(1e-14));  // k_bend dtheta
+  CHECK(be.twist == 0.0);
+  CHECK(rigid.on_i.norm() < 1e-12);  // objectivity: no relative turn, no moment
+  CHECK(moment_energy(be.bend, be.twist, s) == Approx(0.5 * be.bend.y() * 1e-3).epsilon(1e-13));
+}
