@@ -9,6 +9,7 @@ name instead of `convergence`), from which the report's section
     /usr/bin/python3 cases/run_convergence.py --plan     # the runs, their size and expected time
     /usr/bin/python3 cases/run_convergence.py            # every run not yet done, one per core
     /usr/bin/python3 cases/run_convergence.py --only h3/case_a h3/case_b_seed2002
+    /usr/bin/python3 cases/run_convergence.py --only fracture_energy/h2/case_a   # a [[rule]]'s run
 
 Resumable: a finished run (status completed or failed) whose case is the planned one is not run
 again, nor one whose folder is gone but whose small data names that case (the data is
@@ -47,15 +48,16 @@ def load_module(build):
     return rockdem
 
 
-def scaled_case(rockdem, config, base_file, k, seed):
-    """The base case at h = r0 / k (cases/convergence.toml [scaling]; lib/MODEL.md, "Element size")."""
+def scaled_case(rockdem, config, base_file, k, seed, scaling):
+    """The base case at h = r0 / k under a refinement rule's `scaling` (cases/convergence.toml
+    [scaling], or a [[rule]]'s changes to it; lib/MODEL.md, "Element size")."""
     case = rockdem.Case.from_toml(str(base_file))
     for override in config.get("set", []):  # the family's reading, before the scaling
         key, value = override.split("=", 1)
         case.set(key.strip(), tomllib.loads(f"v = {value}")["v"])
     d = case.to_dict()
     case.set("sample.grid", [k * (n - 1) + 1 for n in d["sample"]["grid"]])
-    for key, power in config["scaling"].items():
+    for key, power in scaling.items():
         section, name = key.split(".")
         v = d[section][name] * k ** power
         case.set(key, int(round(v)) if isinstance(d[section][name], int) else float(v))
@@ -68,16 +70,22 @@ def scaled_case(rockdem, config, base_file, k, seed):
 
 
 def planned_runs(config):
-    """[(label, k, base case file, seed)] in the order of cases/convergence.toml."""
+    """[(label, k, base case file, seed, scaling)] in the order of cases/convergence.toml: the
+    sizes under [scaling] (labels h<k>/<run>), then each [[rule]]'s sizes under [scaling] with
+    the rule's changes (labels <rule>/h<k>/<run>)."""
     out = []
-    for size in config["size"]:
-        k = int(size["k"])
-        for case in size.get("only", config["cases"]):
-            base = ROOT / "cases" / case
-            weak = tomllib.loads(base.read_text())["sample"].get("weak_fraction", 0.0) > 0
-            for seed in (size.get("seeds_b", []) if weak else [None]):
-                name = Path(case).stem + (f"_seed{seed}" if seed is not None else "")
-                out.append((f"h{k}/{name}", k, base, seed))
+    families = [("", config["size"], config["scaling"])]
+    for rule in config.get("rule", []):
+        families.append((rule["name"] + "/", rule["size"], {**config["scaling"], **rule["scaling"]}))
+    for prefix, sizes, scaling in families:
+        for size in sizes:
+            k = int(size["k"])
+            for case in size.get("only", config["cases"]):
+                base = ROOT / "cases" / case
+                weak = tomllib.loads(base.read_text())["sample"].get("weak_fraction", 0.0) > 0
+                for seed in (size.get("seeds_b", []) if weak else [None]):
+                    name = Path(case).stem + (f"_seed{seed}" if seed is not None else "")
+                    out.append((f"{prefix}h{k}/{name}", k, base, seed, scaling))
     return out
 
 
@@ -148,15 +156,15 @@ def main():
                  f"{sorted(set(args.only) - {r[0] for r in runs})}; planned: {' '.join(known)}")
     base_dir = args.runs / family
     jobs = []
-    for label, k, base, seed in runs:
-        case = scaled_case(rockdem, config, base, k, seed)
+    for label, k, base, seed, scaling in runs:
+        case = scaled_case(rockdem, config, base, k, seed, scaling)
         folder = base_dir / label
         jobs.append((label, k, case, folder, state_of(folder, case.to_toml(), cv.data_file(args.data, label))))
 
     if args.plan:
         exe = str(args.build / "lib" / "rockdem")
         slow = SIDE_BY_SIDE if args.jobs > 1 else 1.0
-        print(f"{'run':22} {'elements':>9} {'bonds':>9} {'steps':>7} {'dt (s)':>9} {'dt/bound':>8} "
+        print(f"{'run':32} {'elements':>9} {'bonds':>9} {'steps':>7} {'dt (s)':>9} {'dt/bound':>8} "
               f"{'ns/bond-step':>12} {'hours':>6}  state")
         sizes, rates, hours = {}, {}, {}
         for label, k, case, folder, st in jobs:
@@ -167,7 +175,7 @@ def main():
             d = case.to_dict()
             h = b * case.total_steps * rates[k] * slow * 1e-9 / 3600
             hours[label] = 0.0 if st == "done" else h
-            print(f"{label:22} {n:9d} {b:9d} {case.total_steps:7d} {d['loading']['time_step']:9.4g} "
+            print(f"{label:32} {n:9d} {b:9d} {case.total_steps:7d} {d['loading']['time_step']:9.4g} "
                   f"{d['loading']['time_step'] / case.stable_time_step:8.3f} {rates[k]:12.1f} {h:6.2f}  {st}")
         print(f"ns/bond-step: `rockdem bench` on this machine, one thread, the t = 0 lattice; hours: at that rate"
               + (f" x {SIDE_BY_SIDE} (two runs side by side on 2 cores)" if slow > 1 else "")
