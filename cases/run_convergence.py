@@ -89,6 +89,12 @@ def planned_runs(config):
     return out
 
 
+def data_of(data_dir, label):
+    """Where a run's small data goes: the family's folder, or for a [[rule]]'s run
+    (<rule>/h<k>/<run>) its subfolder, so that the rules' data are never mixed."""
+    return Path(data_dir) / label.split("/")[0] if label.count("/") == 2 else Path(data_dir)
+
+
 def state_of(folder, case_text, data_file):
     """'done' (a finished run of this case: its folder, or its small data where the folder is
     gone, e.g. on another machine), 'resume' (interrupted, checkpoint present), 'new', or
@@ -159,7 +165,7 @@ def main():
     for label, k, base, seed, scaling in runs:
         case = scaled_case(rockdem, config, base, k, seed, scaling)
         folder = base_dir / label
-        jobs.append((label, k, case, folder, state_of(folder, case.to_toml(), cv.data_file(args.data, label))))
+        jobs.append((label, k, case, folder, state_of(folder, case.to_toml(), cv.data_file(data_of(args.data, label), label))))
 
     if args.plan:
         exe = str(args.build / "lib" / "rockdem")
@@ -183,12 +189,13 @@ def main():
               f"{args.jobs} at a time, at least the longest, {max(hours.values(), default=0):.1f} h")
         return 0
 
-    args.data.mkdir(parents=True, exist_ok=True)
+    for label, *_ in jobs:
+        data_of(args.data, label).mkdir(parents=True, exist_ok=True)
     todo = []
     for label, k, case, folder, st in jobs:
         if st == "done":
             if (folder / "summary.json").exists():  # the small data again, from the folder
-                cv.write_data(folder, label, k, args.data)
+                cv.write_data(folder, label, k, data_of(args.data, label))
             continue
         todo.append((label, k, case, folder, st))
     kept = [j for j in todo if j[4] == "other case" and not args.rerun_changed]
@@ -218,7 +225,7 @@ def main():
             cmd = [exe, "run", str(case_file), "--out", str(folder), "--threads", str(args.threads)]
             if st == "other case":  # replaced only when asked (--rerun-changed)
                 cmd.append("--force")
-                cv.data_file(args.data, label).unlink(missing_ok=True)
+                cv.data_file(data_of(args.data, label), label).unlink(missing_ok=True)
         t0 = time.time()
         print(f"convergence: {label}: {' '.join(cmd[1:])}", flush=True)
         p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
@@ -228,7 +235,7 @@ def main():
         rc = p.wait()
         print(f"convergence: {label}: exit {rc}, {time.time() - t0:.0f} s", flush=True)
         if rc in (0, 3):  # completed, or failed as physics (watchdog, non-finite): both are results
-            cv.write_data(folder, label, k, args.data)
+            cv.write_data(folder, label, k, data_of(args.data, label))
         return rc
 
     def forward(signum, frame):  # Ctrl-C or SIGTERM: every run checkpoints and stops (exit 4)
