@@ -62,6 +62,7 @@ def fig_breaks(runs, path):
                 ax.plot(x, r["curve"]["weak"], color=c, ls="--", label=f"{READING[_reading(label)]}: weak bonds")
             ax.axvline(1e3 * r["strain_at_peak"], color=c, lw=0.8, ls=":")
         ax.set_yscale("symlog", linthresh=10)
+        ax.set_ylim(bottom=0)
         ax.set_xlim(0, 7)
         ax.set_xlabel("strain (1e-3); dotted: the peak")
         ax.set_ylabel("bonds broken")
@@ -78,11 +79,12 @@ def fig_neighbours(runs, path):
         if label[0] != "b":
             continue
         c = COLOR[_reading(label)]
-        snaps = [s for s in r["snapshots"] if s["strain"] <= 1.02 * r["strain_at_peak"]]
+        snaps = [s for s in r["snapshots"] if s["before_peak"]]
         x = [1e3 * s["strain"] for s in snaps]
-        ex = [neighbour_excess(s) for s in snaps]
-        axes[0].plot([a for a, e in zip(x, ex) if e is not None], [100 * e for e in ex if e is not None],
-                     "o-", color=c, label=READING[_reading(label)])
+        for get, style, what in ((neighbour_excess, "o-", "mean"), (p99_excess, "s--", "99th percentile")):
+            ex = [get(s) for s in snaps]
+            axes[0].plot([a for a, e in zip(x, ex) if e is not None], [100 * e for e in ex if e is not None],
+                         style, color=c, label=f"{READING[_reading(label)]}: {what}")
         rb = [s["rotation_deg"]["broken_weak_elements_mean"] for s in snaps]
         ra = [s["rotation_deg"]["all_mean"] for s in snaps]
         axes[1].plot([a for a, v in zip(x, rb) if v is not None], [v for v in rb if v is not None], "o-", color=c,
@@ -91,6 +93,8 @@ def fig_neighbours(runs, path):
     axes[0].axhline(0, color="k", lw=0.5)
     axes[0].set_xlabel("strain (1e-3), snapshots up to the peak")
     axes[0].set_ylabel("excess utilisation near broken weak bonds (%)")
+    axes[0].set_xlim(0, 7)
+    axes[1].set_xlim(0, 7)
     axes[0].set_title("B: load on the normal bonds within 2 r0")
     axes[0].legend(fontsize=7)
     axes[1].set_yscale("log")
@@ -155,9 +159,11 @@ def section(data_dir, figdir, rel):
     out.append("")
     out.append(f"![neighbours]({rel}/mechanism_neighbours.png)")
     out.append("")
-    out.append("*Case B at the snapshots up to the peak: left, how much more loaded the normal bonds "
-               "around the broken weak bonds are than the block's; right, the rotation of the elements "
-               "of the broken weak bonds and of all elements.*")
+    out.append("*Case B at the snapshots before the peak: left, how much more loaded (utilisation, mean "
+               "and 99th percentile) the intact normal bonds within 2 r0 of a broken weak bond are than all "
+               "intact normal bonds; right, the mean rotation of the elements of the broken weak bonds and of "
+               "all elements (held elements do not turn: `held_while_bonded`'s elements of broken weak bonds "
+               "stay at 0 and are off the log scale).*")
     out.append("")
     out.append(findings(runs))
     return "\n".join(out) + "\n"
@@ -169,37 +175,114 @@ def findings(runs):
     b = {_reading(k): v for k, v in runs.items() if k[0] == "b"}
     a = {_reading(k): v for k, v in runs.items() if k[0] == "a"}
     for rd, r in b.items():
-        pre = r["pre_peak"]
+        pre, npb = r["pre_peak"], r["normal_pre_peak_breaks"]
         s = last_before_peak(r)
-        ex = neighbour_excess(s) if s else None
+        ex, ex99 = neighbour_excess(s), p99_excess(s)
         ratio = f", B/A {r['peak_stress_pa'] / a[rd]['peak_stress_pa']:.3f}" if rd in a else ""
         sp = r["spread"]["weak"]["within"]
+        cs = [x["cohesion_share"] for x in r["first_breaks"] if x["weak"]]
         lines.append(
-            f"* **B, `{READING[rd]}`** (peak {r['peak_stress_pa'] / 1e3:.1f} kPa at {r['strain_at_peak']:.5f}{ratio}): "
-            f"of the first {len(r['first_breaks'])} breaks {sum(x['weak'] for x in r['first_breaks'])} are weak bonds; "
+            f"* **B, `{READING[rd]}`** (peak {r['peak_stress_pa'] / 1e3:.1f} kPa at e = {r['strain_at_peak']:.5f}{ratio}): "
+            f"the first {len(r['first_breaks'])} breaks include {sum(x['weak'] for x in r['first_breaks'])} weak bonds "
+            f"(cohesion {min(cs):.2f} to {max(cs):.2f} c), each failing in shear at its own strength, i.e. at a load "
+            f"(|fs| - mu fn) / c of {min(x['utilisation'] for x in r['first_breaks']):.2f} to "
+            f"{max(x['utilisation'] for x in r['first_breaks']):.2f} of a normal bond's strength; by the peak "
             f"{pre['weak']} of the {r['weak_bonds']} weak bonds ({pre['weak_broken_share_of_weak']:.0%}) and "
-            f"{pre['breaks'] - pre['weak']} normal bonds have broken by the peak; around a broken weak bond "
-            f"{sp['2']['mean']:.2f} other bonds have broken within 2 r0 ({sp['2']['ratio']:.1f} x an even spread) and "
-            f"{sp['4']['mean']:.2f} within 4 r0 ({sp['4']['ratio']:.1f} x); at the last snapshot before the peak "
-            f"(e = {s['strain']:.5f}) its normal neighbours are {_f(None if ex is None else 100 * ex, '{:+.1f}%')} more "
-            f"loaded than the block's and its elements have turned {_f(s['rotation_deg']['broken_weak_elements_mean'], '{:.3f}')} "
-            f"degrees on average (all elements {s['rotation_deg']['all_mean']:.3f}).")
+            f"{npb['count']} normal bonds have broken, the first normal one at e = {_f(npb['first_strain'], '{:.5f}')}. "
+            f"Those normal breaks lie a median {_f(npb['corner_distance_r0_median'], '{:.1f}')} r0 from a corner of the "
+            f"block and {_f(npb['z_share_from_nearer_end_median'], '{:.2f}')} of the height from the nearer end; "
+            f"{_f(npb['near_earlier_weak_break']['2'], '{:.0%}')} of them within 2 r0 and "
+            f"{_f(npb['near_earlier_weak_break']['4'], '{:.0%}')} within 4 r0 of a weak bond broken before them. "
+            f"Around a broken weak bond {sp['2']['mean']:.2f} other bonds have broken within 2 r0 by the peak "
+            f"({sp['2']['ratio']:.2f} x an even spread), {sp['4']['mean']:.2f} within 4 r0 ({sp['4']['ratio']:.2f} x). "
+            f"At the last snapshot before the peak (e = {s['strain']:.5f}) the normal bonds within 2 r0 of a broken weak "
+            f"bond are {_f(None if ex is None else 100 * ex, '{:+.1f}%')} more loaded than the block's on average and "
+            f"{_f(None if ex99 is None else 100 * ex99, '{:+.1f}%')} at their 99th percentile, and the elements of the "
+            f"broken weak bonds have turned {_f(s['rotation_deg']['broken_weak_elements_mean'], '{:.4f}')} degrees on "
+            f"average (all elements {s['rotation_deg']['all_mean']:.4f}).")
     for rd, r in a.items():
-        pre = r["pre_peak"]
+        npb = r["normal_pre_peak_breaks"]
         sp = r["spread"]["first 20"]["within"]
         lines.append(
-            f"* **A, `{READING[rd]}`** (peak {r['peak_stress_pa'] / 1e3:.1f} kPa at {r['strain_at_peak']:.5f}): "
-            f"{pre['breaks']} bonds broken by the peak, the first ones a median {pre['corner_distance_r0_median']:.1f} r0 "
-            f"from a corner of the block; around its first 20 breaks {sp['2']['mean']:.2f} others within 2 r0 "
-            f"({sp['2']['ratio']:.1f} x an even spread), {sp['4']['mean']:.2f} within 4 r0 ({sp['4']['ratio']:.1f} x).")
+            f"* **A, `{READING[rd]}`** (peak {r['peak_stress_pa'] / 1e3:.1f} kPa at e = {r['strain_at_peak']:.5f}): "
+            f"its first break at e = {r['first_break_strain']:.5f}; {npb['count']} bonds broken by the peak, a median "
+            f"{_f(npb['corner_distance_r0_median'], '{:.1f}')} r0 from a corner and "
+            f"{_f(npb['z_share_from_nearer_end_median'], '{:.2f}')} of the height from the nearer end; around its "
+            f"first 20 breaks {sp['2']['mean']:.2f} others within 2 r0 ({sp['2']['ratio']:.2f} x an even spread), "
+            f"{sp['4']['mean']:.2f} within 4 r0 ({sp['4']['ratio']:.2f} x).")
     lines.append("")
-    lines.append(MECHANISM_TEXT)
+    lines.append(mechanism_text(a, b))
     return "\n".join(lines)
 
 
-# The reading of the table above, written from the numbers of the runs it was made from
-# (reports/mechanism/mechanism.json); the bullet points above quote the data each time.
-MECHANISM_TEXT = ""
+def p99_excess(snap):
+    u = snap["utilisation"]
+    if not u["near_broken_weak_p99"]:
+        return None
+    return u["near_broken_weak_p99"] / u["normal_p99"] - 1.0
+
+
+def mechanism_text(a, b):
+    """Why, in words, with the numbers of the runs (only where the runs it compares are there)."""
+    if not ("none" in b and "held" in b):
+        return ""
+    n, h = b["none"], b["held"]
+    sn, sh = last_before_peak(n), last_before_peak(h)
+    nn, nh = n["normal_pre_peak_breaks"], h["normal_pre_peak_breaks"]
+    rn = sn["rotation_deg"]["broken_weak_elements_mean"] / sn["rotation_deg"]["all_mean"]
+    out = [
+        "**Why.** In every reading the weak bonds break first and alone: the first 50 breaks are weak "
+        "bonds, each at its own strength, and by the peak about half of them have broken in every reading "
+        f"({n['pre_peak']['weak']} under `none`, {h['pre_peak']['weak']} under `held_while_bonded`). So the "
+        "weakening is not in how many weak bonds break but in what a broken weak bond does to its neighbours, "
+        "and that depends on whether its two elements may turn.",
+        "",
+        f"* *Free rotation (`none`).* The elements of a broken weak bond turn {rn:.1f} times as much as the "
+        "block's elements on average (with one bond gone their moments no longer balance), and a turning element "
+        "gives way in the contact-point slip of its other bonds: a broken weak bond is a soft spot wider than "
+        "the one bond, and its neighbours carry the load it shed: "
+        f"{100 * neighbour_excess(sn):+.1f}% on average, {100 * p99_excess(sn):+.1f}% at the 99th percentile. "
+        f"The first normal bonds to break (from e = {nn['first_strain']:.5f}) do so there, inside the block "
+        f"({nn['corner_distance_r0_median']:.1f} r0 from a corner, "
+        f"{nn['z_share_from_nearer_end_median']:.2f} of the height from the nearer end), "
+        f"{100 * nn['near_earlier_weak_break']['2']:.0f}% of them within 2 r0 and "
+        f"{100 * nn['near_earlier_weak_break']['4']:.0f}% within 4 r0 of a broken weak bond; the damage "
+        f"clusters around the weak bonds ({n['spread']['weak']['within']['2']['ratio']:.2f} x an even spread "
+        "within 2 r0), and these clusters set off the failure of the block before its ends reach the stress at "
+        f"which case A fails: B's peak is {n['peak_stress_pa'] / 1e3:.1f} kPa"
+        + (f", {n['peak_stress_pa'] / a['none']['peak_stress_pa']:.3f} of A's under the same reading." if "none" in a else "."),
+        f"* *Held rotation (`held_while_bonded`).* The elements of a broken weak bond do not turn at all (they "
+        "keep their other bonds): the defect is one spring missing from a lattice that cannot rotate, whose "
+        f"load spreads over many neighbours ({100 * neighbour_excess(sh):+.1f}% on average, "
+        f"{100 * p99_excess(sh):+.1f}% at the 99th percentile), and the damage does not cluster around it "
+        f"({h['spread']['weak']['within']['2']['ratio']:.2f} x an even spread within 2 r0). The normal bonds "
+        f"that break before the peak (from e = {nh['first_strain']:.5f}) lie at the block's corners "
+        f"({nh['corner_distance_r0_median']:.1f} r0 from a corner, {nh['z_share_from_nearer_end_median']:.2f} "
+        f"of the height from the nearer end; only {100 * nh['near_earlier_weak_break']['2']:.0f}% within 2 r0 "
+        "of a broken weak bond), where case A breaks first: B fails as A does, from the corners and ends, at "
+        f"{h['peak_stress_pa'] / 1e3:.1f} kPa"
+        + (f", {h['peak_stress_pa'] / a['held']['peak_stress_pa']:.3f} of A's." if "held" in a else "."),
+    ]
+    if "bm" in b:
+        m = b["bm"]
+        sm, nm = last_before_peak(m), m["normal_pre_peak_breaks"]
+        rm = sm["rotation_deg"]["broken_weak_elements_mean"] / sm["rotation_deg"]["all_mean"]
+        out.append(
+            f"* *Bond moment (`bond_moment`).* The elements turn, but every intact bond resists their relative "
+            f"turn: the elements of a broken weak bond turn {rm:.1f} times the mean, their neighbours carry "
+            f"{100 * neighbour_excess(sm):+.1f}% ({100 * p99_excess(sm):+.1f}% at the 99th percentile), the damage "
+            f"clusters less ({m['spread']['weak']['within']['2']['ratio']:.2f} x within 2 r0), and the normal bonds "
+            f"that break before the peak lie near the ends ({nm['corner_distance_r0_median']:.1f} r0 from a corner, "
+            f"{nm['z_share_from_nearer_end_median']:.2f} of the height; "
+            f"{100 * nm['near_earlier_weak_break']['2']:.0f}% within 2 r0 of a broken weak bond): the bond moments "
+            "restore the stiffness against rotation that holding gave, and with it A's failure: B's peak is "
+            f"{m['peak_stress_pa'] / 1e3:.1f} kPa"
+            + (f", {m['peak_stress_pa'] / a['bm']['peak_stress_pa']:.3f} of A's." if "bm" in a else "."))
+    out += ["", "So the weak bonds weaken the block only where a broken one lets its elements turn freely: "
+            "what weakens B is the loss of rotational stiffness around a broken bond, not the broken bond. "
+            "A reading that holds or resists the rotation of bonded elements (and that is what gives the units "
+            "and A's end cones) makes a broken weak bond a point defect that the lattice bridges."]
+    return "\n".join(out)
 
 
 def main(argv):
