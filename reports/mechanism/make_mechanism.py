@@ -167,7 +167,7 @@ def analyse(folder, label):
             step=s_step, strain=s_strain, before_peak=bool(s_strain <= peak_strain),
             broken=int((~intact).sum()), broken_weak=int(len(broken_weak)),
             rotation_deg=dict(all_mean=float(rot.mean()), all_p99=float(np.percentile(rot, 99)),
-                              weak_elements_mean=float(rot[weak_elements].mean()),
+                              weak_elements_mean=float(rot[weak_elements].mean()) if len(weak_elements) else None,
                               broken_weak_elements_mean=float(rot[elements_bw].mean()) if len(elements_bw) else None,
                               broken_weak_elements_max=float(rot[elements_bw].max()) if len(elements_bw) else None),
             utilisation=dict(normal_mean=float(u_b[normal_intact].mean()),
@@ -178,7 +178,7 @@ def analyse(folder, label):
             compression_n=dict(normal_mean=float(fn_b[normal_intact].mean()),
                                near_broken_weak_mean=float(fn_b[ring].mean()) if ring.any() else None)))
 
-    edges = np.linspace(0.0, max(float(strain.max()) if len(strain) else 0.0, peak_strain) * 1.0001, 201)
+    edges = np.linspace(0.0, max(float(strain.max()) if len(strain) else 0.0, peak_strain) * 1.0001, 141)
     cum = lambda sel: np.searchsorted(np.sort(strain[sel]), edges, side="right").tolist()
     return dict(
         label=label, case=summary["name"], rotation_constraint=summary["options"]["rotation_constraint"],
@@ -206,7 +206,7 @@ def main():
         data[label] = analyse(folder, label)
         print(f"{label}: {data[label]['pre_peak']}", file=sys.stderr)
     tmp = args.out.with_suffix(".json.part")
-    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    tmp.write_text(json.dumps(data, indent=0, sort_keys=True, allow_nan=False) + "\n")
     tmp.replace(args.out)
 
 

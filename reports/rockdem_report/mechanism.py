@@ -242,7 +242,9 @@ def mechanism_text(a, b):
         "gives way in the contact-point slip of its other bonds: a broken weak bond is a soft spot wider than "
         "the one bond, and its neighbours carry the load it shed: "
         f"{100 * neighbour_excess(sn):+.1f}% on average, {100 * p99_excess(sn):+.1f}% at the 99th percentile. "
-        f"The first normal bonds to break (from e = {nn['first_strain']:.5f}) do so there, inside the block "
+        f"The first normal bonds to break (from e = {nn['first_strain']:.5f}"
+        + (f", before case A's first break under the same reading at e = {a['none']['first_break_strain']:.5f}"
+           if "none" in a else "") + ") do so there, inside the block "
         f"({nn['corner_distance_r0_median']:.1f} r0 from a corner, "
         f"{nn['z_share_from_nearer_end_median']:.2f} of the height from the nearer end), "
         f"{100 * nn['near_earlier_weak_break']['2']:.0f}% of them within 2 r0 and "
@@ -256,7 +258,9 @@ def mechanism_text(a, b):
         f"load spreads over many neighbours ({100 * neighbour_excess(sh):+.1f}% on average, "
         f"{100 * p99_excess(sh):+.1f}% at the 99th percentile), and the damage does not cluster around it "
         f"({h['spread']['weak']['within']['2']['ratio']:.2f} x an even spread within 2 r0). The normal bonds "
-        f"that break before the peak (from e = {nh['first_strain']:.5f}) lie at the block's corners "
+        f"that break before the peak (from e = {nh['first_strain']:.5f}"
+        + (f", the strain of case A's first break under the same reading, {a['held']['first_break_strain']:.5f}"
+           if "held" in a else "") + ") lie at the block's corners "
         f"({nh['corner_distance_r0_median']:.1f} r0 from a corner, {nh['z_share_from_nearer_end_median']:.2f} "
         f"of the height from the nearer end; only {100 * nh['near_earlier_weak_break']['2']:.0f}% within 2 r0 "
         "of a broken weak bond), where case A breaks first: B fails as A does, from the corners and ends, at "
@@ -275,13 +279,16 @@ def mechanism_text(a, b):
             f"that break before the peak lie near the ends ({nm['corner_distance_r0_median']:.1f} r0 from a corner, "
             f"{nm['z_share_from_nearer_end_median']:.2f} of the height; "
             f"{100 * nm['near_earlier_weak_break']['2']:.0f}% within 2 r0 of a broken weak bond): the bond moments "
-            "restore the stiffness against rotation that holding gave, and with it A's failure: B's peak is "
+            "restore most of the stiffness against rotation that holding gave, and with it most of the "
+            "distance to A: B's peak is "
             f"{m['peak_stress_pa'] / 1e3:.1f} kPa"
             + (f", {m['peak_stress_pa'] / a['bm']['peak_stress_pa']:.3f} of A's." if "bm" in a else "."))
     out += ["", "So the weak bonds weaken the block only where a broken one lets its elements turn freely: "
             "what weakens B is the loss of rotational stiffness around a broken bond, not the broken bond. "
-            "A reading that holds or resists the rotation of bonded elements (and that is what gives the units "
-            "and A's end cones) makes a broken weak bond a point defect that the lattice bridges."]
+            "A reading that holds or resists the rotation of bonded elements (the readings under which the "
+            "blocks split into units) makes a broken weak bond a point defect that the lattice bridges, and B "
+            "fails nearly as A does; a reading that lets bonded elements turn freely keeps the weak bonds' "
+            "weakening and loses the units. No reading here has both."]
     return "\n".join(out)
 
 
