@@ -10,10 +10,12 @@
 //   0. the rotation increments phi(t) - phi(t - dt) and d' of each pair evaluated;
 //   1. every pair but the idle ones (their law gives zero until the next search):
 //      pair_law() from u(t), u(t - dt), phi(t), phi(t - dt) -> force, moment, new history;
-//      bonds that meet eq. (12) are flagged broken (in parallel, per pair);
+//      bonds that meet eq. (12) are flagged broken (in parallel, per pair); under
+//      model.rotation_constraint = "bond_moment" each intact bond's moment too (bond_moment());
 //   2. every element: wall_law() against both walls;
 //   3. every element gathers its pairs' forces and moments in ascending pair order (fixed,
-//      so results do not depend on the thread count), plus the walls: F_i, M_i (eqs. 18-19);
+//      so results do not depend on the thread count), plus the walls: F_i, M_i (eqs. 18-19),
+//      then the bond moments, in the same order;
 //   4. v(t + dt/2) = v(t - dt/2) + dt F/m0,  u(t + dt) = u(t) + dt v(t + dt/2)   (eq. 1)
 //      omega likewise with M/I0, phi(t + dt) = phi(t) + dt omega(t + dt/2) (leapfrog());
 //      an element whose rotation is held (model.rotation_constraint, with the bond states
