@@ -94,3 +94,37 @@ TEST_CASE("the step in tiles of any size gives the one-tile step's bits") {
   }
   omp_set_num_threads(omp_get_num_procs());
 }
+
+TEST_CASE("with bond moments, the step in tiles and threads gives the one-tile, one-thread step's bits") {
+  // the block above with every element free and intact bonds carrying moments: the moments'
+  // gather comes after the pair records, in the same pair order, on every tile and thread
+  const CaseConfig cfg = read_case_file(ROCKDEM_CASES_DIR "/case_a.toml",
+                                        {"sample.grid=[11, 11, 25]", "sample.weak_fraction=0.05",
+                                         "sample.weak_seed=7", "loading.strain_rate=0.05",
+                                         "model.rotation_constraint=\"bond_moment\""});
+  omp_set_num_threads(1);
+  Simulation whole = make_simulation(cfg);
+  whole.schedule.tile_blocks = 1 << 20;
+  rebuild_pair_lists(whole);
+  omp_set_num_threads(3);
+  Simulation tiled = make_simulation(cfg);
+  tiled.schedule.tile_blocks = 1;
+  rebuild_pair_lists(tiled);
+  long differing = 0, breaks = 0, turning = 0;
+  for (long step = 0; step < 6000; ++step) {
+    omp_set_num_threads(1);
+    advance(whole);
+    omp_set_num_threads(3);
+    advance(tiled);
+    differing += !same_state(whole, tiled) || !same_breaks(whole, tiled) ||
+                 whole.pairs.bend != tiled.pairs.bend || whole.pairs.twist != tiled.pairs.twist;
+    breaks += static_cast<long>(whole.breaks.size());
+  }
+  for (std::size_t p = 0; p < whole.pairs.bonds_initial; ++p)
+    turning += whole.pairs.state[p] == PairState::bonded && whole.pairs.bend[p] != Vec3::Zero();
+  INFO(breaks << " breaks, " << turning << " intact bonds bent");
+  CHECK(breaks >= 500);
+  CHECK(turning >= 1000);  // the moments are at work, not all zero
+  CHECK(differing == 0);
+  omp_set_num_threads(omp_get_num_procs());
+}
