@@ -20,4 +20,4 @@ add_test(NAME step_kernels_same_bits
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_kernels.py
                  $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/work_kernels)
-set_tests_properties(step_kernels_same_bits PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(step_kernels_same_bits PROPERTIES LABELS unit TIMEOUT 600)

@@ -26,7 +26,10 @@ class EveryKernelSameBits(unittest.TestCase):
         shutil.rmtree(WORK, ignore_errors=True)
         WORK.mkdir(parents=True)
         cls.case = small_case(WORK / "kernels.toml", weak_fraction="0.05", weak_seed="7")
-        cls.ran = {}
+        # and the same block with bond moments (model.rotation_constraint = "bond_moment")
+        cls.moment_case = small_case(WORK / "kernels_moment.toml", weak_fraction="0.05", weak_seed="7",
+                                     rotation_constraint='"bond_moment"')
+        cls.ran, cls.ran_moment = {}, {}
         for k in KERNELS:
             out = WORK / k
             r = with_kernel(k, "run", cls.case, "--out", out, "--threads", "2", "--quiet")
@@ -34,6 +37,10 @@ class EveryKernelSameBits(unittest.TestCase):
                 continue  # not built, or not for this CPU
             assert r.returncode == 0, r.stderr
             cls.ran[k] = out
+            out = WORK / f"{k}_moment"
+            r = with_kernel(k, "run", cls.moment_case, "--out", out, "--threads", "2", "--quiet")
+            assert r.returncode == 0, r.stderr
+            cls.ran_moment[k] = out
 
     def test_at_least_two_kernels_ran(self):
         # every x86-64 build has three; a native or non-x86 build has one and this test cannot compare
@@ -48,6 +55,10 @@ class EveryKernelSameBits(unittest.TestCase):
             with self.subTest(kernel=k):
                 self.assertIsNone(same_outputs(ref, out))
                 self.assertEqual(json.loads((out / "summary.json").read_text())["kernel"], k)
+        ref = next(iter(self.ran_moment.values()))
+        for k, out in self.ran_moment.items():
+            with self.subTest(kernel=k, reading="bond_moment"):
+                self.assertIsNone(same_outputs(ref, out))
 
     def test_one_binary_runs_on_cpus_without_avx512(self):
         """The binary on emulated CPUs (qemu-user): Haswell (AVX2, no AVX-512) picks x86-64-v3,
