@@ -253,3 +253,40 @@ TEST_CASE("a bond survives exactly when its updated forces are inside the envelo
     }
   });
 }
+
+#include "rockdem/laws/bond_moment_law.hpp"
+
+// The bond moment (bond_moment_law.hpp) over random pair states: swapping i and j (d, d' and n
+// flip, the spins trade places, the stored bending moment on i becomes the one on j, minus it;
+// the twist about n is the same scalar) gives exactly the negated moment on the new i, the same
+// dissipation and energy; the dampers never create energy; a rigid turn of both elements
+// (dphi_i = dphi_j) adds nothing to the stored moment's size beyond its turn with the pair.
+TEST_CASE("the bond moment is antisymmetric in i and j, dissipative and objective") {
+  rc::prop("bond moment", [] {
+    const PairCase p = *pair_case(*rc::gen::arbitrary<bool>());
+    const PairConstants pc(p.m);
+    const Vec3 n_prev = p.d_prev.normalized();
+    const Vec3 bend = tangent_part(*vec(10.0), n_prev);
+    const double twist = *real(-10.0, 10.0);
+    const bool intact = *rc::gen::arbitrary<bool>(), broke = !intact && *rc::gen::arbitrary<bool>();
+    const BondMoment<Vec3> a = bond_moment(pair_kinematics(p.d, p.d_prev), p.dphi_i, p.dphi_j, bend,
+                                           twist, intact, broke, pc, p.dt);
+    const BondMoment<Vec3> b = bond_moment(pair_kinematics(Vec3(-p.d), Vec3(-p.d_prev)), p.dphi_j,
+                                           p.dphi_i, Vec3(-bend), twist, intact, broke, pc, p.dt);
+    RC_ASSERT(b.on_i == Vec3(-a.on_i));
+    RC_ASSERT(b.bend == Vec3(-a.bend));
+    RC_ASSERT(b.twist == a.twist);
+    RC_ASSERT(b.viscous == a.viscous);
+    RC_ASSERT(b.released == a.released);
+    RC_ASSERT(a.viscous >= 0.0);
+    RC_ASSERT(a.released >= 0.0);
+    // a rigid turn: no relative rotation, the moment only turned with the pair (its size kept to
+    // the twist's O(t^4) of shear_history.hpp, t = dphi . n, plus round-off; no damper moment)
+    const BondMoment<Vec3> r = bond_moment(pair_kinematics(p.d, p.d_prev), p.dphi_i, p.dphi_i, bend,
+                                           twist, true, false, pc, p.dt);
+    const double t = p.dphi_i.dot(p.d.normalized());
+    RC_ASSERT(std::abs(r.bend.norm() - bend.norm()) <= (0.25 * std::pow(t, 4) + 1e-12) * (1.0 + bend.norm()));
+    RC_ASSERT(r.twist == twist);
+    RC_ASSERT(r.viscous == 0.0);
+  });
+}
