@@ -28,6 +28,7 @@ from rockdem_report import analysis as an  # noqa: E402
 from rockdem_report import convergence as cv  # noqa: E402
 from rockdem_report import figures as fg  # noqa: E402
 from rockdem_report import fracture_figures as ff  # noqa: E402
+from rockdem_report import mechanism as mc  # noqa: E402
 from rockdem_report import pattern as pt  # noqa: E402
 from rockdem_report import readings as rg  # noqa: E402
 from rockdem_report import rundata as rd  # noqa: E402
@@ -401,7 +402,7 @@ def md_to_html(md):
 # ------------------------------------------------------------------------- main
 
 SECTIONS = ["The verdict", "Headline numbers and the stress-strain curves", "The rotation readings side by side",
-            "The fracture, stage by stage", "Rotation of the elements", "Readings of the paper in the model",
+            "The fracture, stage by stage", "Rotation of the elements", "Why case B weakens only when bonded elements turn",
             "Ambiguity sweep", "Convergence in element size", "Appendix A: verification", "Appendix B: provenance"]
 
 
@@ -418,6 +419,8 @@ def main(argv=None):
                     help="small data of the readings' runs (default: the committed reports/readings/)")
     ap.add_argument("--update-readings", action="store_true",
                     help="first make the readings' small data from the runs under --runs/readings/")
+    ap.add_argument("--mechanism", type=Path, default=HERE / "mechanism",
+                    help="small data of the mechanism study (reports/mechanism/make_mechanism.py)")
     ap.add_argument("--convergence", type=Path, default=HERE / "convergence",
                     help="small data of the element-size family (cases/run_convergence.py)")
     ap.add_argument("--no-html", action="store_true")
@@ -490,8 +493,7 @@ def main(argv=None):
     md.append(rotation_section(fr))
 
     md.append(f"\n## 6. {SECTIONS[5]}\n")
-    md.append("Which reading of the paper's ambiguities gives which result is the subject of sections 3 and 7; "
-              "lib/MODEL.md states each reading, equation by equation.\n")
+    md.append(mc.section(args.mechanism, figdir, rel(figdir)))
 
     md.append(f"\n## 7. {SECTIONS[6]}\n")
     def pattern_of(p):

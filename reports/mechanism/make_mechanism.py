@@ -15,7 +15,6 @@ a partial Fisher-Yates for the weak bonds, checked here against every break's co
 """
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -25,34 +24,10 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from rockdem_report import localisation as L  # noqa: E402
 from rockdem_report import runio  # noqa: E402
+from rockdem_report import weak_bonds  # noqa: E402
 
 RADII_R0 = (2.0, 4.0)   # the damage around a broken weak bond: breaks within 2 r0 and 4 r0
 FIRST = 50              # the first breaks described one by one
-
-
-def weak_cohesions(n_bonds, c, fraction, seed):
-    """Each bond's cohesion as lib/src/sample.cpp draws it: GSL's mt19937 seeded with `seed`
-    (MT19937's init_genrand, which numpy's legacy seeding also is), gsl_rng_uniform_int by
-    GSL's rejection of scaled 32-bit draws, gsl_rng_uniform = draw / 2^32."""
-    coh = np.full(n_bonds, float(c))
-    n_weak = int(round(fraction * n_bonds))
-    if n_weak == 0:
-        return coh
-    bg = np.random.MT19937()
-    bg._legacy_seeding(int(seed))
-    draws = iter(bg.random_raw(4 * n_weak + 1000).tolist())
-    order = np.arange(n_bonds)
-    for k in range(n_weak):
-        n = n_bonds - k
-        scale = 0xffffffff // n
-        while True:
-            pick = next(draws) // scale
-            if pick < n:
-                break
-        pick += k
-        order[k], order[pick] = order[pick], order[k]
-        coh[order[k]] = c * (next(draws) / 4294967296.0)
-    return coh
 
 
 def snapshots(folder):
@@ -76,7 +51,7 @@ def analyse(folder, label):
     mu = case["material"]["friction"]
     pos, bonds = L.fcc_block(case["sample"]["grid"], r0)
     n, nb = len(pos), len(bonds)
-    coh = weak_cohesions(nb, c0, case["sample"].get("weak_fraction", 0.0), case["sample"].get("weak_seed", 0))
+    coh = weak_bonds.cohesions(nb, c0, case["sample"].get("weak_fraction", 0.0), case["sample"].get("weak_seed", 0))
     weak = coh < c0
     mids = 0.5 * (pos[bonds[:, 0]] + pos[bonds[:, 1]])
     br, _ = runio.read_csv(folder / "breaks.csv")
@@ -84,7 +59,7 @@ def analyse(folder, label):
     keep = bond >= 0  # t = 0 bonds only (every break is one)
     if not np.allclose(coh[bond[keep]], br["cohesion_n"][keep], rtol=1e-12, atol=0):
         raise SystemExit(f"{folder}: the weak-bond draw rebuilt here differs from breaks.csv's cohesions")
-    step, strain = br["step"][keep].astype(int), br["strain_wall_gap"][keep]
+    strain = br["strain_wall_gap"][keep]
     bond, fn, fs = bond[keep], br["fn_n"][keep], br["fs_n"][keep]
     peak_strain = summary["strain_at_peak"]
     pre = strain <= peak_strain

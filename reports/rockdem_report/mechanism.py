@@ -139,7 +139,7 @@ def section(data_dir, figdir, rel):
     figdir.mkdir(parents=True, exist_ok=True)
     fig_breaks(runs, figdir / "mechanism_breaks.png")
     fig_neighbours(runs, figdir / "mechanism_neighbours.png")
-    out = ["## The mechanism: why the weak bonds weaken case B under one reading and not the other", ""]
+    out = []
     out.append(
         "Case B under each reading of constrained rotation (the same weak-bond draw, seed 2002: "
         f"{next(iter(runs.values()))['weak_bonds']} weak bonds of {next(iter(runs.values()))['bonds']}), "
@@ -171,7 +171,7 @@ def section(data_dir, figdir, rel):
 
 def findings(runs):
     """The section's reading of the numbers, each quoted from the data."""
-    lines = ["### What the numbers say", ""]
+    lines = ["### 6.1 What the numbers say", ""]
     b = {_reading(k): v for k, v in runs.items() if k[0] == "b"}
     a = {_reading(k): v for k, v in runs.items() if k[0] == "a"}
     for rd, r in b.items():

@@ -14,7 +14,8 @@ out = Path(sys.argv[1])
 md = (out / "comparison.md").read_text()
 errors = []
 sections = ["## 1. The verdict", "## 2. Headline numbers", "## 3. The rotation readings side by side",
-            "## 4. The fracture, stage by stage", "## 5. Rotation of the elements", "## 7. Ambiguity sweep",
+            "## 4. The fracture, stage by stage", "## 5. Rotation of the elements",
+            "## 6. Why case B weakens only when bonded elements turn", "## 7. Ambiguity sweep",
             "## 8. Convergence in element size", "## 9. Appendix A: verification", "## 10. Appendix B: provenance"]
 for section in sections:
     if section not in md:

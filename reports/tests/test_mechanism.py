@@ -1,6 +1,6 @@
 """The mechanism study's pieces: the weak-bond draw rebuilt as lib/src/sample.cpp draws it
-(reports/mechanism/make_mechanism.py), and the report section from the committed data
-(rockdem_report/mechanism.py)."""
+(rockdem_report/weak_bonds.py, used by reports/mechanism/make_mechanism.py and the report's
+Fig. 2), and the report section from the committed data (rockdem_report/mechanism.py)."""
 import json
 import sys
 import tempfile
@@ -11,9 +11,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "mechanism"))
-import make_mechanism as mm  # noqa: E402
 from rockdem_report import mechanism  # noqa: E402
+from rockdem_report import weak_bonds as wb  # noqa: E402
 
 
 class WeakDraw(unittest.TestCase):
@@ -25,13 +24,13 @@ class WeakDraw(unittest.TestCase):
         self.assertEqual(int(bg.random_raw()), 3499211612)
 
     def test_the_draw_weakens_one_percent_below_c(self):
-        coh = mm.weak_cohesions(22372, 127.0, 0.01, 2002)
+        coh = wb.cohesions(22372, 127.0, 0.01, 2002)
         weak = coh < 127.0
         self.assertEqual(weak.sum(), 224)  # round(0.01 x 22372), MODEL.md
         self.assertTrue((coh[weak] >= 0).all() and (coh[~weak] == 127.0).all())
-        other = mm.weak_cohesions(22372, 127.0, 0.01, 7)
+        other = wb.cohesions(22372, 127.0, 0.01, 7)
         self.assertFalse(np.array_equal(coh, other))  # the seed matters
-        self.assertTrue((mm.weak_cohesions(100, 5.0, 0.0, 1) == 5.0).all())
+        self.assertTrue((wb.cohesions(100, 5.0, 0.0, 1) == 5.0).all())
 
 
 class Section(unittest.TestCase):
