@@ -34,3 +34,5 @@ endforeach()
 # the full 4163-element block to its first break (60,433 steps): ~45 s on an idle core; more
 # headroom than the default 120 s for a loaded shared machine
 set_tests_properties(verification.13_static_agreement PROPERTIES TIMEOUT 300)
+# three samples, the disc of 8554 elements to 5000 steps: ~60 s on an idle core
+set_tests_properties(verification.17_laboratory PROPERTIES TIMEOUT 300)

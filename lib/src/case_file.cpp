@@ -31,21 +31,25 @@ const std::vector<CaseKey>& case_keys() {
       {"name", K::name, "", true, unbounded, unbounded, false, false, {},
        "a plain file name: 1 to 64 of [A-Za-z0-9._+-], not starting with '.' or '-' (the default run folder runs/<name>)",
        [](CaseConfig& c) { return at(c.name); }},
-      {"sample.shape", K::word, "", false, unbounded, unbounded, false, false, {"block", "cylinder"},
-       "the sample's outline: the fcc block of sample.grid, or a cylinder of sample.diameter and sample.height cut from the lattice",
+      {"sample.shape", K::word, "", false, unbounded, unbounded, false, false, {"block", "cylinder", "disc"},
+       "the sample's outline: the fcc block of sample.grid, or a cylinder of sample.diameter and sample.height, or a disc of sample.diameter and sample.thickness (axis along y, the Brazilian test), cut from the lattice",
        [](CaseConfig& c) { return at(c.sample.shape); }},
       {"sample.grid", K::grid, "", true, 1, 100000, false, false, {},
        "a block's fcc sites per axis [nx, ny, nz] (sites with even index sum; at most 1e8 elements and the memory this machine has)",
        [](CaseConfig& c) { return at(c.sample.grid); }, nullptr, "",
        [](const CaseConfig& c) { return c.sample.shape == SampleShape::block; }, "sample.shape = \"block\""},
       {"sample.diameter", K::real, "m", true, 1.09e-6, 1.09e6, false, false, {},
-       "diameter of a cylinder, every sphere inside it (the paper's block is 1.09 wide)",
+       "diameter of a cylinder or disc, every sphere inside it (the paper's block is 1.09 wide)",
        [](CaseConfig& c) { return at(c.sample.diameter); }, nullptr, "",
-       [](const CaseConfig& c) { return c.sample.shape == SampleShape::cylinder; }, "sample.shape = \"cylinder\""},
+       [](const CaseConfig& c) { return c.sample.shape != SampleShape::block; }, "sample.shape = \"cylinder\" or \"disc\""},
       {"sample.height", K::real, "m", true, 2.65e-6, 2.65e6, false, false, {},
        "height of a cylinder, every sphere inside it (the paper's block is 2.65 high)",
        [](CaseConfig& c) { return at(c.sample.height); }, nullptr, "",
        [](const CaseConfig& c) { return c.sample.shape == SampleShape::cylinder; }, "sample.shape = \"cylinder\""},
+      {"sample.thickness", K::real, "m", true, 1.09e-6, 1.09e6, false, false, {},
+       "thickness of a disc along its axis y, every sphere inside it (the laboratory's: half the diameter)",
+       [](CaseConfig& c) { return at(c.sample.thickness); }, nullptr, "",
+       [](const CaseConfig& c) { return c.sample.shape == SampleShape::disc; }, "sample.shape = \"disc\""},
       {"sample.radius", K::real, "m", true, 5e-8, 5e4, false, false, {},
        "element radius r0 (Table 2: 0.05)", [](CaseConfig& c) { return at(c.material.r0); }},
       {"sample.mass", K::real, "kg", true, 1.12e-6, 1.12e6, false, false, {},
@@ -83,6 +87,17 @@ const std::vector<CaseKey>& case_keys() {
        "strain at which the run ends (the text: 0.010)", [](CaseConfig& c) { return at(c.loading.final_strain); }},
       {"loading.time_step", K::real, "s", true, 1e-10, 100.0, false, false, {},
        "time step (Table 2: 1e-4; also below the stability bound)", [](CaseConfig& c) { return at(c.loading.dt); }},
+      {"loading.test", K::word, "", false, unbounded, unbounded, false, false, {"compression", "confined", "tension"},
+       "the laboratory test: compression between the platens (the paper's), the same with the lateral faces of a block under loading.confining_pressure, or the end layers held by the platens and pulled apart (MODEL.md)",
+       [](CaseConfig& c) { return at(c.loading.test); }},
+      {"loading.confining_pressure", K::real, "Pa", true, 0.0, 1e12, false, false, {},
+       "the confining pressure p on the lateral faces (the paper's UCS is about 1e5)",
+       [](CaseConfig& c) { return at(c.loading.confining_pressure); }, nullptr, "",
+       [](const CaseConfig& c) { return c.loading.test == LabTest::confined; }, "loading.test = \"confined\""},
+      {"loading.confining_ramp", K::real, "s", false, 0.0, 1e6, false, false, {},
+       "time over which p rises linearly from 0 before the platens move (many transits of a wave, 0.02 s at the paper's element)",
+       [](CaseConfig& c) { return at(c.loading.confining_ramp); }, nullptr, "",
+       [](const CaseConfig& c) { return c.loading.test == LabTest::confined; }, "loading.test = \"confined\""},
       {"model.rotation_slip", K::word, "", false, unbounded, unbounded, false, false,
        {"contact_point", "unbonded_only", "relative_rotation"},
        "how rotations enter the shear slip (eqs. 6, 9, 11; MODEL.md)",
@@ -137,6 +152,7 @@ const char* to_string(StrainDefinition v) {
 }
 const char* to_string(StressArea v) { return word_of("model.stress_area", static_cast<int>(v)); }
 const char* to_string(SampleShape v) { return word_of("sample.shape", static_cast<int>(v)); }
+const char* to_string(LabTest v) { return word_of("loading.test", static_cast<int>(v)); }
 
 double number_of(const CaseKey& k, const CaseConfig& c) {
   return std::visit(
@@ -449,6 +465,8 @@ CaseConfig parse_case(const std::string& text, const std::string& origin,
     for (const CaseKey& k : case_keys()) r.read(k, c);
     if (c.sample.shape == SampleShape::cylinder)
       c.sample.grid = Sample::cylinder_grid(c.sample.diameter, c.sample.height, c.material.r0);
+    if (c.sample.shape == SampleShape::disc)
+      c.sample.grid = Sample::disc_grid(c.sample.diameter, c.sample.thickness, c.material.r0);
   } catch (const toml::exception& e) {
     throw CaseError(origin + ": " + e.what());
   }
@@ -578,6 +596,19 @@ std::vector<std::string> validation_errors(const CaseConfig& c) {
     for (int n : c.sample.grid)
       if (n > 100000) e.push_back("sample.diameter: more than 100000 sites across or up (sample.height)");
   }
+  if (c.sample.shape == SampleShape::disc && e.empty()) {
+    const double r0 = c.material.r0, site = r0 * std::sqrt(2.0);
+    if (c.sample.diameter < 2.0 * (r0 + site))
+      e.push_back("sample.diameter: must be at least 2 (r0 + r0 sqrt 2) = " + fmt(2.0 * (r0 + site)) +
+                  " m, three sites across (got " + fmt(c.sample.diameter) + ")");
+    if (c.sample.thickness < 2.0 * r0)
+      e.push_back("sample.thickness: must be at least 2 r0 = " + fmt(2.0 * r0) + " m, one layer (got " +
+                  fmt(c.sample.thickness) + ")");
+    for (int n : c.sample.grid)
+      if (n > 100000) e.push_back("sample.diameter: more than 100000 sites across or thick (sample.thickness)");
+  }
+  if (c.loading.test == LabTest::confined && c.sample.shape != SampleShape::block)
+    e.push_back("loading.test: \"confined\" loads the lateral faces of a block: sample.shape must be \"block\"");
   const double cells = static_cast<double>(c.sample.grid[0]) * c.sample.grid[1] * c.sample.grid[2];
   if (cells < 2) e.push_back("sample.grid: the sample must hold at least two elements");
   if (cells > 2e8) e.push_back("sample.grid: more than 1e8 elements (got " + fmt(cells / 2) + ")");

@@ -721,6 +721,9 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
   int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
   MPI_Comm_rank(comm, &rank);
+  if (size > 1 && cfg.loading.test != LabTest::compression)  // the membrane and held layers are the whole's
+    throw RunRefused(std::string("loading.test = \"") + to_string(cfg.loading.test) +
+                     "\" runs on one process (every process refuses it before the folder is touched)");
   const Decomposition d = case_decomposition(cfg, size);
   Simulation s;
   DriverState dr;
@@ -768,6 +771,9 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   int size = 1, rank = 0;
   MPI_Comm_size(comm, &size);
   MPI_Comm_rank(comm, &rank);
+  if (size > 1 && cfg.loading.test != LabTest::compression)  // the membrane and held layers are the whole's
+    throw RunRefused(std::string("loading.test = \"") + to_string(cfg.loading.test) +
+                     "\" runs on one process (every process refuses it before the folder is touched)");
   const Decomposition d = case_decomposition(cfg, size);
   Simulation s;
   if (rank == 0) s = make_simulation(cfg);

@@ -65,7 +65,14 @@ std::string provenance_line(const CaseConfig& c) {
          "; strain_definition=" + to_string(c.model.strain_definition) +
          "; stress_area=" + to_string(c.model.stress_area) +
          "; wall_stiffness_factor=" + format_double(c.walls.stiffness_factor) +
-         "; wall_friction=" + format_double(c.walls.mu) + "; integrator=leapfrog";
+         "; wall_friction=" + format_double(c.walls.mu) + "; integrator=leapfrog" +
+         (c.loading.test == LabTest::compression
+              ? std::string()
+              : std::string("; test=") + to_string(c.loading.test) +
+                    (c.loading.test == LabTest::confined
+                         ? "; confining_pressure=" + format_double(c.loading.confining_pressure) +
+                               "; confining_ramp=" + format_double(c.loading.confining_ramp)
+                         : std::string()));
 }
 
 namespace {

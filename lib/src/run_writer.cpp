@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <cmath>
 #include <fstream>
+#include <gsl/gsl_fit.h>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <tuple>
@@ -20,12 +22,22 @@ namespace rockdem {
 namespace {
 
 
+// The laboratory's tests but the paper's compression record the lateral strains and stress
+bool lateral_columns(const CaseConfig& cfg) { return cfg.loading.test != LabTest::compression; }
+
+// The axial strain of the headline definition
+double axial_strain(const Observation& o, const CaseConfig& cfg) {
+  return cfg.model.strain_definition == StrainDefinition::wall_gap ? o.strain_wall_gap : o.strain_end_layers;
+}
+
 void csv_header(std::ostream& o, const CaseConfig& cfg) {
   o << "# " << provenance_line(cfg) << "\n"
     << "step,time_s,strain_wall_gap,strain_end_layers,stress_top_envelope_pa,"
        "stress_bottom_envelope_pa,stress_top_centres_pa,stress_bottom_centres_pa,intact_bonds,"
        "contacts,kinetic_translation_j,kinetic_rotation_j,elastic_stored_j,wall_work_j,"
-       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg\n";
+       "viscous_dissipated_j,friction_dissipated_j,break_released_j,max_rotation_deg"
+    << (lateral_columns(cfg) ? ",strain_lateral_x,strain_lateral_y,strain_volumetric,stress_lateral_pa" : "")
+    << "\n";
 }
 
 // Everything a resume continues must be as the checkpoint left it; checked before a byte of
@@ -66,23 +78,54 @@ struct Headline {
   double max_rotation_deg = 0.0, first_break_strain = -1.0;
 };
 
+// The laboratory's tests (MODEL.md, "The laboratory's tests"): tension's curve is read with
+// the signs turned (its peak is the tensile strength); the confined test's from the end of
+// the ramp on, as the deviator sigma_axial - p.
 Headline headline(const std::vector<CurveRow>& rows, const Simulation& s, StrainDefinition sd,
                   StressArea sa, long first_break_step) {
   std::vector<double> strain, stress;
   const double area = stress_area(s, sa);
+  const LabTest test = s.cfg.loading.test;
+  const double sign = test == LabTest::tension ? -1.0 : 1.0;
+  const long from = s.cfg.loading.ramp_steps();
   for (const CurveRow& r : rows) {
-    strain.push_back(sd == StrainDefinition::wall_gap ? r.o.strain_wall_gap : r.o.strain_end_layers);
-    stress.push_back(r.o.force_top / area);
+    if (r.step < from) continue;
+    strain.push_back(sign * (sd == StrainDefinition::wall_gap ? r.o.strain_wall_gap : r.o.strain_end_layers));
+    stress.push_back(sign * r.o.force_top / area - r.o.stress_lateral);
   }
   Headline h;
   h.f = analyse_curve(strain, stress);
   const double until = h.f.strain_at_drop >= 0.0 ? h.f.strain_at_drop : strain.back();
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (strain[k] <= until) h.max_rotation_deg = std::max(h.max_rotation_deg, rows[k].o.max_rotation_deg);
-    if (first_break_step >= 0 && h.first_break_strain < 0.0 && rows[k].step >= first_break_step)
+  const std::size_t skipped = rows.size() - strain.size();
+  for (std::size_t k = 0; k < strain.size(); ++k) {
+    const CurveRow& r = rows[skipped + k];
+    if (strain[k] <= until) h.max_rotation_deg = std::max(h.max_rotation_deg, r.o.max_rotation_deg);
+    if (first_break_step >= 0 && h.first_break_strain < 0.0 && r.step >= first_break_step)
       h.first_break_strain = strain[k];
   }
   return h;
+}
+
+// Poisson's ratio of the elastic part: minus the least-squares slope of the mean lateral strain
+// against the axial one over the rows of the modulus fit (10-50% of the peak, before it), with
+// the signs of the headline
+double poissons_ratio(const std::vector<CurveRow>& rows, const Simulation& s, const Headline& h) {
+  const double area = stress_area(s, s.cfg.model.stress_area);
+  const double sign = s.cfg.loading.test == LabTest::tension ? -1.0 : 1.0;
+  std::vector<double> axial, lateral;
+  for (const CurveRow& r : rows) {
+    if (r.step < s.cfg.loading.ramp_steps()) continue;
+    const double q = sign * r.o.force_top / area - r.o.stress_lateral;
+    const double e = sign * axial_strain(r.o, s.cfg);
+    if (e > h.f.strain_at_peak) break;
+    if (q < 0.1 * h.f.peak_stress || q > 0.5 * h.f.peak_stress) continue;
+    axial.push_back(e);
+    lateral.push_back(sign * 0.5 * (r.o.strain_lateral_x + r.o.strain_lateral_y));
+  }
+  if (axial.size() < 2) return std::nan("");
+  double intercept, slope, cov00, cov01, cov11, sumsq;
+  gsl_fit_linear(axial.data(), 1, lateral.data(), 1, axial.size(), &intercept, &slope, &cov00, &cov01, &cov11, &sumsq);
+  return -slope;
 }
 
 }  // namespace
@@ -119,7 +162,12 @@ void RunWriter::row(const Reference& ref, const CurveRow& r) {
     << format_double(ob.kinetic_translation) << ',' << format_double(ob.kinetic_rotation) << ','
     << format_double(ob.elastic_stored) << ',' << format_double(r.l.wall_work) << ','
     << format_double(r.l.viscous) << ',' << format_double(r.l.friction) << ','
-    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg) << '\n';
+    << format_double(r.l.released) << ',' << format_double(ob.max_rotation_deg);
+  if (lateral_columns(cfg_))  // volumetric: the sum of the three (small strains), compression positive
+    curve_->stream() << ',' << format_double(ob.strain_lateral_x) << ',' << format_double(ob.strain_lateral_y)
+                     << ',' << format_double(axial_strain(ob, cfg_) + ob.strain_lateral_x + ob.strain_lateral_y)
+                     << ',' << format_double(ob.stress_lateral);
+  curve_->stream() << '\n';
 }
 
 void RunWriter::breaks(const std::vector<BreakRecord>& events, const Strains& o, DriverState& d) {
@@ -238,8 +286,32 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
         {"integrator", "leapfrog"},
         {"moment_of_inertia", "2/5 m0 r0^2"}}},
       {"by_definition", by_definition}};
+  Json out = j;
+  if (cfg_.loading.test != LabTest::compression || cfg_.sample.shape == SampleShape::disc) {
+    // the laboratory's numbers (MODEL.md, "The laboratory's tests"), under the headline definitions
+    Json lab = {{"test", to_string(cfg_.loading.test)}, {"shape", to_string(cfg_.sample.shape)}};
+    if (cfg_.loading.test == LabTest::confined) {
+      lab["confining_pressure_pa"] = cfg_.loading.confining_pressure;
+      lab["confining_ramp_s"] = cfg_.loading.confining_ramp;
+      lab["peak_deviator_pa"] = h.f.peak_stress;
+      lab["peak_axial_stress_pa"] = h.f.peak_stress + cfg_.loading.confining_pressure;
+    }
+    if (cfg_.loading.test == LabTest::tension) lab["tensile_strength_pa"] = h.f.peak_stress;
+    if (cfg_.loading.test != LabTest::compression) {
+      lab["modulus_pa"] = h.f.youngs_modulus;
+      lab["poissons_ratio"] = poissons_ratio(d.rows, s, h);
+      lab["poissons_ratio_fit"] = "minus the slope of the mean lateral strain against the axial strain over the modulus fit's rows";
+    }
+    if (cfg_.sample.shape == SampleShape::disc) {
+      const double pi = std::acos(-1.0);
+      lab["peak_load_n"] = h.f.peak_stress * stress_area(s, cfg_.model.stress_area);
+      lab["brazilian_tensile_strength_pa"] = 2.0 * h.f.peak_stress / pi;
+      lab["brazilian_formula"] = "2 P / (pi D t), D t the diametral section of the headline stress area (area_envelope_m2 or area_centres_m2)";
+    }
+    out["laboratory"] = lab;
+  }
   AtomicFile f(dir_ + "/summary.json");
-  f.stream() << j.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
+  f.stream() << out.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
   f.commit();
 }
 

@@ -53,12 +53,14 @@ FccBlock case_sample(const CaseConfig& cfg) {
   if (cfg.sample.shape == SampleShape::block) return block;
   const double site = r0 * std::sqrt(2.0);
   const double cx = 0.5 * (cfg.sample.grid[0] - 1) * site, cy = 0.5 * (cfg.sample.grid[1] - 1) * site;
+  const double cz = 0.5 * (cfg.sample.grid[2] - 1) * site;
   const double reach = 0.5 * cfg.sample.diameter - r0 + 1e-9 * r0;  // of a centre from the axis
+  const bool disc = cfg.sample.shape == SampleShape::disc;  // axis along y, else along z
   FccBlock cut;
   std::vector<int> index(block.positions.size(), -1);  // in the cut, -1 when left out
   for (std::size_t e = 0; e < block.positions.size(); ++e) {
     const Vec3& p = block.positions[e];
-    if (std::hypot(p.x() - cx, p.y() - cy) > reach) continue;
+    if ((disc ? std::hypot(p.x() - cx, p.z() - cz) : std::hypot(p.x() - cx, p.y() - cy)) > reach) continue;
     index[e] = static_cast<int>(cut.positions.size());
     cut.positions.push_back(p);
   }

@@ -231,6 +231,76 @@ void search_contacts(Simulation& s) {
   schedule_pairs(s);
 }
 
+// The laboratory's boundaries (MODEL.md, "The laboratory's tests"): a block's lateral faces
+// (extreme centres along x and y) for its lateral strains and the membrane; in tension the
+// end layers held by the platens, which move apart.
+namespace {
+void set_up_laboratory(Simulation& s) {
+  const CaseConfig& cfg = s.cfg;
+  const std::size_t n = s.el.size();
+  if (cfg.sample.shape == SampleShape::block) {
+    Vec3 lo = s.el.u[0], hi = s.el.u[0];
+    for (std::size_t e = 0; e < n; ++e) {
+      lo = lo.cwiseMin(s.el.u[e]);
+      hi = hi.cwiseMax(s.el.u[e]);
+    }
+    const double tol = 1e-9 * cfg.material.r0;
+    for (std::size_t e = 0; e < n; ++e)
+      for (int a = 0; a < 2; ++a) {
+        if (s.el.u[e][a] < lo[a] + tol) s.ref.lateral_faces[2 * a].push_back(static_cast<int>(e));
+        if (s.el.u[e][a] > hi[a] - tol) s.ref.lateral_faces[2 * a + 1].push_back(static_cast<int>(e));
+      }
+    s.ref.lateral0 = {hi.x() - lo.x(), hi.y() - lo.y()};
+  }
+  if (cfg.loading.test == LabTest::confined) s.membrane.assign(n, Vec3::Zero());
+  if (cfg.loading.test == LabTest::tension) {
+    s.platen_held.assign(n, 0);
+    for (int e : s.ref.bottom_layer) s.platen_held[e] = 1;
+    for (int e : s.ref.top_layer) s.platen_held[e] = 2;
+    for (Wall& w : s.walls) w.vz = -w.vz;  // apart
+  }
+}
+}  // namespace
+
+double confining_pressure(const CaseConfig& cfg, long step) {
+  const long ramp = cfg.loading.ramp_steps();
+  const double p = cfg.loading.confining_pressure;
+  return step >= ramp ? p : p * static_cast<double>(step) / static_cast<double>(ramp);
+}
+
+namespace {
+// The mean centre coordinate `axis` of face f's elements, summed in their (ascending) order
+double face_mean(const Simulation& s, int f, int axis) {
+  double sum = 0.0;
+  for (int e : s.ref.lateral_faces[f]) sum += s.el.u[e][axis];
+  return sum / static_cast<double>(s.ref.lateral_faces[f].size());
+}
+}  // namespace
+
+std::array<double, 2> lateral_strains(const Simulation& s) {
+  if (s.ref.lateral_faces[0].empty()) return {0.0, 0.0};
+  std::array<double, 2> e{};
+  for (int a = 0; a < 2; ++a)
+    e[a] = (s.ref.lateral0[a] - (face_mean(s, 2 * a + 1, a) - face_mean(s, 2 * a, a))) / s.ref.lateral0[a];
+  return e;
+}
+
+void load_membrane(Simulation& s) {
+  const double p = confining_pressure(s.cfg, s.step), r0 = s.cfg.material.r0;
+  const double height = s.walls[1].z - s.walls[0].z;  // the envelope's height: the wall gap
+  const double span[2] = {face_mean(s, 1, 0) - face_mean(s, 0, 0), face_mean(s, 3, 1) - face_mean(s, 2, 1)};
+  for (const auto& face : s.ref.lateral_faces)
+    for (int e : face) s.membrane[e] = Vec3::Zero();
+  for (int f = 0; f < 4; ++f) {  // an edge element on two faces takes both, in face order
+    const int a = f / 2;  // the face's normal axis; its area spans the other lateral axis and z
+    const double area = (span[1 - a] + 2.0 * r0) * height;
+    const double per_element = p * area / static_cast<double>(s.ref.lateral_faces[f].size());
+    Vec3 inward = Vec3::Zero();
+    inward[a] = f % 2 == 0 ? per_element : -per_element;
+    for (int e : s.ref.lateral_faces[f]) s.membrane[e] += inward;
+  }
+}
+
 Simulation make_simulation(const CaseConfig& cfg) {
   const FccBlock sample = case_sample(cfg);
   Simulation s = make_simulation(cfg, sample.positions, sample.bonds,
@@ -248,6 +318,18 @@ Simulation make_simulation(const CaseConfig& cfg) {
     s.ref.area_envelope = pi * (reach + r0) * (reach + r0);
     s.ref.area_centres = pi * reach * reach;
   }
+  if (cfg.sample.shape == SampleShape::disc) {
+    // the stress areas of a disc: its diametral section, diameter times thickness (the
+    // Brazilian strength is 2 / pi times the envelope's stress at the peak; MODEL.md)
+    const double r0 = cfg.material.r0, site = r0 * std::sqrt(2.0);
+    const double cx = 0.5 * (cfg.sample.grid[0] - 1) * site, cz = 0.5 * (cfg.sample.grid[2] - 1) * site;
+    double reach = 0.0;  // of the centres from the axis
+    for (const Vec3& p : sample.positions) reach = std::max(reach, std::hypot(p.x() - cx, p.z() - cz));
+    const double span_y = (cfg.sample.grid[1] - 1) * site;
+    s.ref.area_envelope = 2.0 * (reach + r0) * (span_y + 2.0 * r0);
+    s.ref.area_centres = 2.0 * reach * span_y;
+  }
+  set_up_laboratory(s);
   return s;
 }
 
@@ -309,6 +391,7 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
 // The step kernel's step (step_kernel.cpp), then what follows it on one thread: the break
 // events in pair order, a non-finite value located.
 double advance_without_search(Simulation& s, StepPhases* phases) {
+  if (!s.membrane.empty()) load_membrane(s);
   const StepEnd end = kernel_of(s).step(s, phases);
   std::sort(s.breaks.begin(), s.breaks.end(),
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
@@ -428,10 +511,20 @@ Observation observe(const Simulation& s) {
   const Strains strain = strains(s);
   o.strain_wall_gap = strain.wall_gap;
   o.strain_end_layers = strain.end_layers;
-  for (std::size_t e = 0; e < s.integrated(); ++e) {
-    o.force_top -= s.wall_contacts[1].f[e].z();
-    o.force_bottom += s.wall_contacts[0].f[e].z();
-  }
+  if (s.platen_held.empty())
+    for (std::size_t e = 0; e < s.integrated(); ++e) {
+      o.force_top -= s.wall_contacts[1].f[e].z();
+      o.force_bottom += s.wall_contacts[0].f[e].z();
+    }
+  else  // the platens' forces hold the end layers against their pairs' (negative in tension)
+    for (std::size_t e = 0; e < s.integrated(); ++e) {
+      if (s.platen_held[e] == 2) o.force_top += s.el.force[e].z();
+      if (s.platen_held[e] == 1) o.force_bottom -= s.el.force[e].z();
+    }
+  const std::array<double, 2> lateral = lateral_strains(s);
+  o.strain_lateral_x = lateral[0];
+  o.strain_lateral_y = lateral[1];
+  o.stress_lateral = s.membrane.empty() ? 0.0 : confining_pressure(s.cfg, std::max(0L, s.step - 1));  // of the last step
   const StateSums sums = state_sums(s);
   o.intact_bonds = sums.intact_bonds;
   o.contacts = sums.contacts;

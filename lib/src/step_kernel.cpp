@@ -208,6 +208,10 @@ struct Step {
   Tail tail;
   double dt, dz0, dz1, dt_over_m0, dt_over_I0;
   bool holds;  // some element's rotation may be held (model.rotation_constraint)
+  // the laboratory's boundaries (MODEL.md, "The laboratory's tests"): the membrane's forces
+  // (Simulation::membrane) added to the elements', or the end layers held by the platens
+  // (Simulation::platen_held) and no wall contact
+  bool membrane, platens_hold;
   long np, ne, integrated, tiles;  // slots (pairs evaluated), elements, those integrated (the
                                    // rest a halo), tiles (PairSchedule::tile_first)
   bool have_last_d;
@@ -242,9 +246,10 @@ struct Step {
         wc(sim.cfg.material, sim.cfg.walls),
         chunk{chunk_for<false>(sim.cfg.model.rotation_slip), chunk_for<true>(sim.cfg.model.rotation_slip)},
         tail(tail_for(sim.cfg.model.rotation_slip)), dt(sim.cfg.loading.dt),
-        dz0(sim.walls[0].vz * dt), dz1(sim.walls[1].vz * dt), dt_over_m0(dt / sim.cfg.material.m0),
-        dt_over_I0(dt / sim.cfg.material.I0()),
+        dz0(platens_move(sim) ? sim.walls[0].vz * dt : 0.0), dz1(platens_move(sim) ? sim.walls[1].vz * dt : 0.0),
+        dt_over_m0(dt / sim.cfg.material.m0), dt_over_I0(dt / sim.cfg.material.I0()),
         holds(sim.cfg.model.rotation_constraint != RotationConstraint::none),
+        membrane(!sim.membrane.empty()), platens_hold(!sim.platen_held.empty()),
         np(static_cast<long>(sim.schedule.eval_pair.size())), ne(static_cast<long>(sim.el.size())),
         integrated(static_cast<long>(sim.integrated())),
         tiles(static_cast<long>(sim.schedule.tile_first.size()) - 1), pairs_left(tiles),
@@ -416,7 +421,7 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
       // the walls' force and moment, then the pairs': force and moment side by side (Record,
       // lanes.hpp), from +0
       Record sum{};
-      for (int w = 0; w < 2; ++w) {
+      for (int w = 0; w < (c.platens_hold ? 0 : 2); ++w) {
         const double gap = walls[w].outward * (walls[w].z - u[e].z());
         // apart now and at the last step: the contact's stored state is zero and stays so
         if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
@@ -434,6 +439,7 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
           for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
       }
       force[e] = Vec3(sum[0], sum[1], sum[2]);
+      if (c.membrane) force[e] += s.membrane[e];
       moment[e] = Vec3(sum[4], sum[5], sum[6]);
       viscous[e] += sum[3];
       friction[e] += sum[7];
@@ -450,6 +456,22 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
         if (s.rotation_held[e]) {
           E.omega[e] = Vec3::Zero();
           E.phi[e] = E.phi_prev[e];
+        }
+    // the membrane's work over the step, booked as the walls' (its force at t times du)
+    if (c.membrane)
+      for (e = blk * kElementBlock; e < end; ++e) E.wall_work[e] += s.membrane[e].dot(E.u[e] - E.u_prev[e]);
+    // an end layer held by its platen moves with it, without turning; the platen's force is
+    // the one that keeps it so, -F of its pairs (the layer does not accelerate), and its work
+    if (c.platens_hold)
+      for (e = blk * kElementBlock; e < end; ++e)
+        if (s.platen_held[e]) {
+          const int w = s.platen_held[e] - 1;
+          const double dz = w == 0 ? c.dz0 : c.dz1;
+          E.u[e] = E.u_prev[e] + Vec3(0.0, 0.0, dz);
+          E.v[e] = Vec3(0.0, 0.0, dz / c.dt);
+          E.omega[e] = Vec3::Zero();
+          E.phi[e] = E.phi_prev[e];
+          E.wall_work[e] -= E.force[e].z() * dz;
         }
   });
 }

@@ -49,7 +49,7 @@ enum class KeyType {
 // Where a key's value lives in a CaseConfig.
 using KeyField = std::variant<std::string*, std::array<int, 3>*, double*, int*, long*,
                               std::uint64_t*, std::vector<double>*, RotationSlip*,
-                              RotationConstraint*, StrainDefinition*, StressArea*, SampleShape*>;
+                              RotationConstraint*, StrainDefinition*, StressArea*, SampleShape*, LabTest*>;
 struct CaseKey {
   const char* key;             // "section.name", or "name" at the top
   KeyType type;

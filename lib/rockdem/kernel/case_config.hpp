@@ -29,20 +29,27 @@ enum class StrainDefinition { wall_gap, end_layers };
 // Which area divides the wall force for the headline numbers (both are always recorded).
 enum class StressArea { envelope, centres };
 // The sample's outline (sample.hpp): the fcc block of the paper, or a cylinder cut from the
-// same lattice (the laboratory's uniaxial specimen).
-enum class SampleShape { block, cylinder };
+// same lattice (the laboratory's uniaxial specimen), or a disc (a cylinder with its axis along
+// y, loaded across a diameter: the Brazilian test).
+enum class SampleShape { block, cylinder, disc };
+// The laboratory test (MODEL.md, "The laboratory's tests"): the paper's compression between
+// the platens; the same with the lateral faces under a confining pressure (a membrane); or the
+// end layers held by the platens and pulled apart.
+enum class LabTest { compression, confined, tension };
 
 const char* to_string(RotationSlip v);
 const char* to_string(RotationConstraint v);
 const char* to_string(StrainDefinition v);
 const char* to_string(StressArea v);
 const char* to_string(SampleShape v);
+const char* to_string(LabTest v);
 
 struct Sample {
   SampleShape shape = SampleShape::block;
   std::array<int, 3> grid{15, 15, 37};  // fcc sites per axis: grid points with even index sum
                                         // (a cylinder: the block it is cut from)
   double diameter = 0.0, height = 0.0;  // of a cylinder, m: every sphere lies inside it
+  double thickness = 0.0;               // of a disc (along y), m; its diameter is `diameter`
   double weak_fraction = 0.0;           // fraction of bonds whose cohesion is c * U[0,1)
   std::uint64_t weak_seed = 0;          // gsl_rng_mt19937 seed for the weak bonds
 
@@ -52,6 +59,11 @@ struct Sample {
     const double site = r0 * std::sqrt(2.0), slack = 1e-9;  // slack: a span of whole sites
     auto sites = [&](double span) { return static_cast<int>(std::floor(span / site + slack)) + 1; };
     return {sites(d - 2.0 * r0), sites(d - 2.0 * r0), sites(h - 2.0 * r0)};
+  }
+  // ... of a disc of diameter d (in x and z) and thickness t (along y)
+  static std::array<int, 3> disc_grid(double d, double t, double r0) {
+    const std::array<int, 3> g = cylinder_grid(d, t, r0);
+    return {g[0], g[2], g[1]};
   }
 };
 
@@ -101,6 +113,12 @@ struct Loading {
   double strain_rate = 1e-3;   // nominal rate of wall-gap closure / initial gap, 1/s
   double final_strain = 0.010; // run ends when the nominal strain reaches this
   double dt = 1e-4;            // time step, s
+  LabTest test = LabTest::compression;
+  double confining_pressure = 0.0;  // p of the confined test, Pa
+  double confining_ramp = 0.0;      // p rises linearly over this time before the platens move, s
+
+  // steps before the platens move: the confining pressure's ramp
+  long ramp_steps() const { return test == LabTest::confined ? std::lround(confining_ramp / dt) : 0; }
 };
 
 struct ModelOptions {
@@ -127,7 +145,7 @@ struct CaseConfig {
   OutputSpec output;
 
   long total_steps() const {
-    return std::lround(loading.final_strain / (loading.strain_rate * loading.dt));
+    return std::lround(loading.final_strain / (loading.strain_rate * loading.dt)) + loading.ramp_steps();
   }
 };
 

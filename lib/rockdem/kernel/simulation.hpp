@@ -59,6 +59,10 @@ struct Reference {  // initial geometry the observables refer to
   double area_envelope = 0.0;         // (Lx + 2 r0)(Ly + 2 r0), m^2
   double area_centres = 0.0;          // Lx Ly between extreme centres, m^2
   std::vector<int> top_layer, bottom_layer;
+  // the lateral faces' elements, x-, x+, y-, y+ (a block: extreme centres), and the spans of
+  // their centres at t = 0 along x and y, m (the lateral strains; MODEL.md, "The laboratory's tests")
+  std::array<std::vector<int>, 4> lateral_faces;
+  std::array<double, 2> lateral0{0.0, 0.0};
 };
 
 // Where a non-finite value first appeared.
@@ -90,16 +94,36 @@ struct Simulation {
   // are not integrated, walls do not touch them, and their state comes from the process that
   // owns them. Past the last element (the default): every element is integrated.
   std::size_t halo_begin = SIZE_MAX;
+  // The laboratory's boundaries (loading.test; MODEL.md, "The laboratory's tests"). Confined:
+  // each element's membrane force of this step, N (set by load_membrane() before it); empty
+  // otherwise. Tension: per element 1 (bottom) or 2 (top) where its end layer is held by that
+  // platen, else 0; empty otherwise.
+  std::vector<Vec3> membrane;
+  std::vector<char> platen_held;
   // The step kernel that steps it, for which its lists are laid out (chunks of its lanes), if
   // use_kernel() chose one; else the process's (kernel_of(), step_kernel.hpp)
   const StepKernel* kernel = nullptr;
   std::size_t integrated() const { return std::min(halo_begin, el.size()); }
   double time() const { return static_cast<double>(step) * cfg.loading.dt; }
-  double nominal_strain() const { return cfg.loading.strain_rate * time(); }
+  // the platens' strain: from the end of the confining ramp (loading.ramp_steps), else t = 0
+  double nominal_strain() const {
+    const long ramp = cfg.loading.ramp_steps();
+    return ramp == 0 ? cfg.loading.strain_rate * time()
+                     : cfg.loading.strain_rate * static_cast<double>(std::max(0L, step - ramp)) * cfg.loading.dt;
+  }
 };
 
 // The case's fcc block with its bonds, cohesions and the two walls.
 Simulation make_simulation(const CaseConfig& cfg);
+// Whether the platens move in this step: from the end of the confining ramp on
+inline bool platens_move(const Simulation& s) { return s.step >= s.cfg.loading.ramp_steps(); }
+// The confining pressure of a step, Pa: p rising linearly over the ramp, then p
+double confining_pressure(const CaseConfig& cfg, long step);
+// The membrane's forces of this step (Simulation::membrane): on each lateral face the pressure
+// times the face's area now over its elements, along the face's inward normal
+void load_membrane(Simulation& s);
+// The lateral strains (compression positive) from the spans of the lateral faces' centres
+std::array<double, 2> lateral_strains(const Simulation& s);
 
 // Any arrangement (tests, verification): elements at `positions`, the pairs `bonds` bonded
 // with `cohesion` each (zero force at their initial distance), and the walls touching the
@@ -161,6 +185,9 @@ struct Observation {
   long intact_bonds, contacts;     // contacts: unbonded pairs (and broken bonds) overlapping now
   double kinetic_translation, kinetic_rotation, elastic_stored;  // J
   double max_rotation_deg;
+  // the laboratory's tests: the lateral strains along x and y (compression positive) and the
+  // confining pressure the membrane applies, Pa (zero for the paper's compression)
+  double strain_lateral_x, strain_lateral_y, stress_lateral;
 };
 Observation observe(const Simulation& sim);
 // The part of observe() that does not depend on the order of its terms, over the integrated
