@@ -797,7 +797,7 @@ def case13():
 def case17():
     # the paper's element, damped, walls as the cases'; three small samples (README)
     p = dict(PAPER, hn=0.2, hs=0.2, hr=0.2, dt=1.0e-4, mu_wall=0.6, wall_factor=1.0,
-             grid_x=9, grid_z=19, pressure=2.0e4, ramp=0.2, hold=0.3, strain_rate=1.0e-3,
+             grid_x=9, grid_z=19, pressure=2.0e4, ramp=0.5, strain_rate=1.0e-3,
              axial_strain=1.0e-3, tension_strain=6.0e-4, disc_diameter=3.0, disc_thickness=1.0,
              disc_strain=5.0e-4, centre_radius_over_d=0.15, control_stiffness=0.03,
              control_arc=math.pi / 3)
@@ -808,13 +808,17 @@ def case17():
     ctrl = f"a static model with every stiffness {p['control_stiffness']:.0%} off moves the ratio by 3%: rejected"
     write("17_laboratory", p, dict(
         confined_bonds_broken=q(0.0, 0.0, 0.0, "p and the platens' 1e-3 strain stay below the first break: none breaks"),
+        confined_platen_force_during_ramp=q(0.0, 0.0, 0.0,
+            "during the ramp the platens follow the end layers at touching distance: no overlap, no force"),
         confined_lateral_stress_deviation=q(0.0, 0.0, 1e-9 * p["pressure"],
-            "after the ramp the membrane applies p exactly (round-off of p x 1)"),
+            "after the ramp, while the platens load, the membrane applies p exactly (round-off of p x 1)"),
         confined_membrane_force_over_p_area=q(0.0, 0.0, 1e-12,
             "each face's membrane forces sum to p times its area now, computed here from the positions: round-off"),
         confined_static_residual=q(0.0, 0.0, 1e-12, "|K q - f| / |f| of the CG solve: its tolerance 1e-13"),
-        confined_lateral_x_ratio=q(1.0, 0.005, 0.0, "dynamic over static lateral strain at p, platens still and frictionless (their contacts slide): " + quasi + "; " + ctrl),
+        confined_lateral_x_ratio=q(1.0, 0.005, 0.0, "dynamic over static lateral strain at the end of the ramp of p on all six faces (the platens untouched): " + quasi + "; " + ctrl),
         confined_lateral_y_ratio=q(1.0, 0.005, 0.0, "the same along y (the x-y symmetric block)"),
+        confined_axial_ratio=q(1.0, 0.005, 0.0,
+            "dynamic over static axial strain (the end layers' mean centres) under p on all six faces: " + quasi + "; " + ctrl),
         confined_loading_bonds_broken=q(0.0, 0.0, 0.0, "the axial loading to 1e-3 stays elastic"),
         confined_poisson_difference=q(0.0, 0.0, 0.005,
             "Poisson's ratio of the platens' loading, dynamic minus static: the lateral strains are ~1e-6 "

@@ -121,6 +121,13 @@ py::dict row_dict(const Simulation& s, const CurveRow& r) {
   d["friction_dissipated_j"] = r.l.friction;
   d["break_released_j"] = r.l.released;
   d["max_rotation_deg"] = o.max_rotation_deg;
+  if (s.cfg.loading.test != LabTest::compression) {  // the laboratory's columns (MODEL.md)
+    const double axial = s.cfg.model.strain_definition == StrainDefinition::wall_gap ? o.strain_wall_gap : o.strain_end_layers;
+    d["strain_lateral_x"] = o.strain_lateral_x;
+    d["strain_lateral_y"] = o.strain_lateral_y;
+    d["strain_volumetric"] = axial + o.strain_lateral_x + o.strain_lateral_y;
+    d["stress_lateral_pa"] = o.stress_lateral;
+  }
   return d;
 }
 

@@ -80,7 +80,7 @@ struct Headline {
 
 // The laboratory's tests (MODEL.md, "The laboratory's tests"): tension's curve is read with
 // the signs turned (its peak is the tensile strength); the confined test's from the end of
-// the ramp on, as the deviator sigma_axial - p.
+// the ramp on (its platens' stress is the deviator sigma_axial - p: p acts on the end layers).
 Headline headline(const std::vector<CurveRow>& rows, const Simulation& s, StrainDefinition sd,
                   StressArea sa, long first_break_step) {
   std::vector<double> strain, stress;
@@ -91,7 +91,7 @@ Headline headline(const std::vector<CurveRow>& rows, const Simulation& s, Strain
   for (const CurveRow& r : rows) {
     if (r.step < from) continue;
     strain.push_back(sign * (sd == StrainDefinition::wall_gap ? r.o.strain_wall_gap : r.o.strain_end_layers));
-    stress.push_back(sign * r.o.force_top / area - r.o.stress_lateral);
+    stress.push_back(sign * r.o.force_top / area);
   }
   Headline h;
   h.f = analyse_curve(strain, stress);
@@ -115,7 +115,7 @@ double poissons_ratio(const std::vector<CurveRow>& rows, const Simulation& s, co
   std::vector<double> axial, lateral;
   for (const CurveRow& r : rows) {
     if (r.step < s.cfg.loading.ramp_steps()) continue;
-    const double q = sign * r.o.force_top / area - r.o.stress_lateral;
+    const double q = sign * r.o.force_top / area;
     const double e = sign * axial_strain(r.o, s.cfg);
     if (e > h.f.strain_at_peak) break;
     if (q < 0.1 * h.f.peak_stress || q > 0.5 * h.f.peak_stress) continue;

@@ -287,17 +287,26 @@ std::array<double, 2> lateral_strains(const Simulation& s) {
 
 void load_membrane(Simulation& s) {
   const double p = confining_pressure(s.cfg, s.step), r0 = s.cfg.material.r0;
+  if (!platens_move(s)) {  // the ramp: the platens follow the end layers, touching, no force
+    double top = -1e300, bottom = 1e300;
+    for (int e : s.ref.top_layer) top = std::max(top, s.el.u[e].z());
+    for (int e : s.ref.bottom_layer) bottom = std::min(bottom, s.el.u[e].z());
+    s.walls[1].z = top + r0;
+    s.walls[0].z = bottom - r0;
+  }
   const double height = s.walls[1].z - s.walls[0].z;  // the envelope's height: the wall gap
   const double span[2] = {face_mean(s, 1, 0) - face_mean(s, 0, 0), face_mean(s, 3, 1) - face_mean(s, 2, 1)};
-  for (const auto& face : s.ref.lateral_faces)
-    for (int e : face) s.membrane[e] = Vec3::Zero();
-  for (int f = 0; f < 4; ++f) {  // an edge element on two faces takes both, in face order
-    const int a = f / 2;  // the face's normal axis; its area spans the other lateral axis and z
-    const double area = (span[1 - a] + 2.0 * r0) * height;
-    const double per_element = p * area / static_cast<double>(s.ref.lateral_faces[f].size());
+  const std::vector<int>* faces[6] = {&s.ref.lateral_faces[0], &s.ref.lateral_faces[1], &s.ref.lateral_faces[2],
+                                      &s.ref.lateral_faces[3], &s.ref.bottom_layer, &s.ref.top_layer};
+  for (const auto* face : faces)
+    for (int e : *face) s.membrane[e] = Vec3::Zero();
+  for (int f = 0; f < 6; ++f) {  // an edge element on two faces takes both, in face order
+    const int a = f / 2;  // the face's normal axis
+    const double area = a == 2 ? (span[0] + 2.0 * r0) * (span[1] + 2.0 * r0) : (span[1 - a] + 2.0 * r0) * height;
+    const double per_element = p * area / static_cast<double>(faces[f]->size());
     Vec3 inward = Vec3::Zero();
     inward[a] = f % 2 == 0 ? per_element : -per_element;
-    for (int e : s.ref.lateral_faces[f]) s.membrane[e] += inward;
+    for (int e : *faces[f]) s.membrane[e] += inward;
   }
 }
 

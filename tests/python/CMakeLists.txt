@@ -12,3 +12,11 @@ add_test(NAME convergence_family
                  ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/convergence)
 set_tests_properties(convergence_family PROPERTIES LABELS python TIMEOUT 300
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# The laboratory's tests from Python and the command line (label: python).
+add_test(NAME python_laboratory
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_laboratory.py
+                 $<TARGET_FILE:rockdem_cli> ${CMAKE_SOURCE_DIR}/cases/case_a.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/laboratory)
+set_tests_properties(python_laboratory PROPERTIES LABELS python TIMEOUT 300
+                     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:rockdem_python>;OMP_WAIT_POLICY=PASSIVE")

@@ -37,11 +37,13 @@ struct Springs {  // the static model's constants (from expected.json, not from 
 // shear ksw; case 13) with the walls displaced by w_bottom, w_top along z. Held: the end layers'
 // six degrees of freedom held by penalty springs (penalty x kn) at u_z = w_bottom, w_top,
 // everything else zero. Plus external forces on the elements (the membrane). With sliding
-// walls the x, y translations and the spin about z are free: the loads are balanced, so the
-// system is consistent and CG converges to a solution (the strains do not see the rigid modes).
+// walls the x, y translations and the spin about z are free, with no walls every rigid mode:
+// the loads are balanced, so the system is consistent and CG converges to a solution (the
+// strains do not see the rigid modes).
 struct Boundary {
   bool held = false;
   bool sliding = false;  // walls: no shear springs (the contacts slide: Coulomb's mu fn ~ 0)
+  bool no_walls = false;  // no end-layer springs at all (the sample floats in the membrane)
   double w_bottom = 0.0, w_top = 0.0;
   std::vector<Vec3> force;  // per element, or empty
 };
@@ -76,6 +78,7 @@ Solution solve(const rockdem::Simulation& sim, const Springs& k, const Boundary&
   }
   const double penalty = 1e6 * k.kn;
   auto end_layer = [&](int e, double o, double w) {
+    if (bc.no_walls) return;
     if (bc.held) {
       for (int d = 0; d < 6; ++d) trip.emplace_back(6 * e + d, 6 * e + d, penalty);
       f[6 * e + 2] += penalty * w;
@@ -126,18 +129,29 @@ std::array<double, 2> lateral(const rockdem::Simulation& sim, const Solution& s)
   return e;
 }
 
-// The membrane's forces at p on the faces at t = 0 (the library's load_membrane at the initial
-// geometry): p times the face's envelope area over its elements, inward
+// The membrane's forces at p on the six faces at t = 0 (the library's load_membrane at the
+// initial geometry): p times the face's envelope area over its elements, inward
 std::vector<Vec3> membrane(const rockdem::Simulation& sim, double p) {
   std::vector<Vec3> f(sim.el.size(), Vec3::Zero());
   const double r0 = sim.cfg.material.r0, height = sim.ref.gap0;
-  for (int face = 0; face < 4; ++face) {
+  const std::vector<int>* faces[6] = {&sim.ref.lateral_faces[0], &sim.ref.lateral_faces[1], &sim.ref.lateral_faces[2],
+                                      &sim.ref.lateral_faces[3], &sim.ref.bottom_layer, &sim.ref.top_layer};
+  for (int face = 0; face < 6; ++face) {
     const int a = face / 2;
-    const double area = (sim.ref.lateral0[1 - a] + 2.0 * r0) * height;
-    const double each = p * area / static_cast<double>(sim.ref.lateral_faces[face].size());
-    for (int e : sim.ref.lateral_faces[face]) f[e][a] += face % 2 == 0 ? each : -each;
+    const double area = a == 2 ? (sim.ref.lateral0[0] + 2.0 * r0) * (sim.ref.lateral0[1] + 2.0 * r0)
+                               : (sim.ref.lateral0[1 - a] + 2.0 * r0) * height;
+    const double each = p * area / static_cast<double>(faces[face]->size());
+    for (int e : *faces[face]) f[e][a] += face % 2 == 0 ? each : -each;
   }
   return f;
+}
+
+// The end-layer strain of a solution, as the library's (compression positive)
+double end_layers(const rockdem::Simulation& sim, const Solution& s) {
+  double top = 0.0, bottom = 0.0;
+  for (int e : sim.ref.top_layer) top += disp(s, e).z();
+  for (int e : sim.ref.bottom_layer) bottom += disp(s, e).z();
+  return -(top / sim.ref.top_layer.size() - bottom / sim.ref.bottom_layer.size()) / sim.ref.layers0;
 }
 
 // The mean stress (tension positive) over the elements within `radius` of the disc's centre in
@@ -190,7 +204,8 @@ int main(int argc, char** argv) {
   const std::array<int, 3> grid{static_cast<int>(check.param("grid_x")), static_cast<int>(check.param("grid_x")),
                                 static_cast<int>(check.param("grid_z"))};
 
-  // --- confined: p ramped on with the platens still, then held; then the platens move
+  // --- confined: p ramped on all six faces, the platens following the end layers untouched;
+  // then the platens close
   {
     rockdem::CaseConfig cfg = base;
     cfg.sample.grid = grid;
@@ -200,19 +215,16 @@ int main(int argc, char** argv) {
     cfg.loading.confining_pressure = p;
     cfg.loading.confining_ramp = check.param("ramp");
     cfg.loading.strain_rate = check.param("strain_rate");
-    rockdem::Simulation sim = rockdem::make_simulation(cfg);
-    const long ramp = cfg.loading.ramp_steps(), hold = std::lround(check.param("hold") / cfg.loading.dt);
-    // the platens stay still through the ramp; a hold at full p with them still: the strain
-    // rate is set to zero until then (a study's config; loading the platens is the second part)
     const double rate = cfg.loading.strain_rate;
-    const double v0 = sim.walls[0].vz, v1 = sim.walls[1].vz;
-    sim.walls[0].vz = sim.walls[1].vz = 0.0;
+    rockdem::Simulation sim = rockdem::make_simulation(cfg);
+    const long ramp = cfg.loading.ramp_steps();
     long broken = 0;
-    double lateral_p_dev = 0.0;  // largest |applied lateral stress - p| after the ramp, Pa
-    for (long n = 0; n < ramp + hold; ++n) {
+    double platen_force = 0.0;  // largest |force| of either platen during the ramp, N
+    for (long n = 0; n < ramp; ++n) {
       rockdem::advance(sim);
       broken += static_cast<long>(sim.breaks.size());
-      if (sim.step > ramp) lateral_p_dev = std::max(lateral_p_dev, std::fabs(rockdem::observe(sim).stress_lateral - p));
+      const rockdem::Observation o = rockdem::observe(sim);
+      platen_force = std::max({platen_force, std::fabs(o.force_top), std::fabs(o.force_bottom)});
     }
     // the membrane's total force on each face over p times the face's area now (from positions)
     double worst_face = 0.0;
@@ -225,38 +237,44 @@ int main(int argc, char** argv) {
         for (int e : probe.ref.lateral_faces[face]) m += probe.el.u[e][a];
         return m / static_cast<double>(probe.ref.lateral_faces[face].size());
       };
-      for (int face = 0; face < 4; ++face) {
-        const int a = face / 2, b = 1 - a;
-        const double area = (mean(2 * b + 1, b) - mean(2 * b, b) + 2.0 * r0) * height;
+      const double span[2] = {mean(1, 0) - mean(0, 0), mean(3, 1) - mean(2, 1)};
+      const std::vector<int>* faces[6] = {&probe.ref.lateral_faces[0], &probe.ref.lateral_faces[1],
+                                          &probe.ref.lateral_faces[2], &probe.ref.lateral_faces[3],
+                                          &probe.ref.bottom_layer, &probe.ref.top_layer};
+      for (int face = 0; face < 6; ++face) {
+        const int a = face / 2;
+        const double area = a == 2 ? (span[0] + 2.0 * r0) * (span[1] + 2.0 * r0) : (span[1 - a] + 2.0 * r0) * height;
         double sum = 0.0;
-        for (int e : probe.ref.lateral_faces[face]) sum += std::fabs(probe.membrane[e][a]);
+        for (int e : *faces[face]) sum += std::fabs(probe.membrane[e][a]);
         // an edge element carries both faces' forces, each along its own axis: counted once here
         worst_face = std::max(worst_face, std::fabs(sum / (p * area) - 1.0));
       }
     }
     const rockdem::Observation ob = rockdem::observe(sim);
-    const Solution st = solve(sim, k, Boundary{false, true, 0.0, 0.0, membrane(sim, p)});
-    const Solution st_off = solve(sim, k_off, Boundary{false, true, 0.0, 0.0, membrane(sim, p)});
+    Boundary floating{false, false, true, 0.0, 0.0, membrane(sim, p)};
+    const Solution st = solve(sim, k, floating), st_off = solve(sim, k_off, floating);
     const auto lat = lateral(sim, st), lat_off = lateral(sim, st_off);
+    const double ax = end_layers(sim, st), ax_off = end_layers(sim, st_off);
     const double c11 = 2.0 * k.kn / (std::sqrt(2.0) * k.r0);  // the bulk's C11 (README)
-    std::printf("confined: %zu elements, p = %.4g Pa; lateral strain dynamic %.6e %.6e, static %.6e %.6e, "
-                "bulk p / C11 %.6e; axial stress dynamic %.4g static %.4g Pa; residual %.2e\n",
-                sim.el.size(), p, ob.strain_lateral_x, ob.strain_lateral_y, lat[0], lat[1], p / c11,
-                ob.force_top / sim.ref.area_envelope, st.top_force / sim.ref.area_envelope, st.residual);
+    std::printf("confined: %zu elements, p = %.4g Pa; lateral strain dynamic %.6e %.6e, static %.6e %.6e; "
+                "axial (end layers) dynamic %.6e static %.6e; bulk p / C11 %.6e; residual %.2e\n",
+                sim.el.size(), p, ob.strain_lateral_x, ob.strain_lateral_y, lat[0], lat[1],
+                ob.strain_end_layers, ax, p / c11, st.residual);
     check.compare("confined_bonds_broken", static_cast<double>(broken));
-    check.compare("confined_lateral_stress_deviation", lateral_p_dev);
+    check.compare("confined_platen_force_during_ramp", platen_force);
     check.compare("confined_membrane_force_over_p_area", worst_face);
     check.compare("confined_static_residual", st.residual);
     check.compare("confined_lateral_x_ratio", ob.strain_lateral_x / lat[0]);
     check.compare("confined_lateral_y_ratio", ob.strain_lateral_y / lat[1]);
+    check.compare("confined_axial_ratio", ob.strain_end_layers / ax);
     check.control("confined_lateral_x_ratio", ob.strain_lateral_x / lat_off[0]);
     check.control("confined_lateral_y_ratio", ob.strain_lateral_y / lat_off[1]);
+    check.control("confined_axial_ratio", ob.strain_end_layers / ax_off);
 
     // then the platens: Poisson's ratio of the elastic part against the static one (the
     // response to a platen displacement alone, by linearity)
-    sim.walls[0].vz = v0;
-    sim.walls[1].vz = v1;
     std::vector<double> axial, lat_mean;
+    double lateral_p_dev = 0.0;  // largest |applied lateral stress - p| while the platens load, Pa
     const long load_steps = std::lround(check.param("axial_strain") / (rate * cfg.loading.dt));
     const std::array<double, 2> l0{ob.strain_lateral_x, ob.strain_lateral_y};
     const double a0 = ob.strain_wall_gap;
@@ -265,16 +283,18 @@ int main(int argc, char** argv) {
       broken += static_cast<long>(sim.breaks.size());
       if (n > load_steps / 5 && n % 50 == 0) {
         const rockdem::Observation o = rockdem::observe(sim);
+        lateral_p_dev = std::max(lateral_p_dev, std::fabs(o.stress_lateral - p));
         axial.push_back(o.strain_wall_gap - a0);
         lat_mean.push_back(0.5 * (o.strain_lateral_x - l0[0] + o.strain_lateral_y - l0[1]));
       }
     }
     const double nu_dyn = -verif::line_fit(axial, lat_mean).slope;
-    const Solution sw = solve(sim, k, Boundary{false, true, 0.5 * sim.ref.gap0, -0.5 * sim.ref.gap0, {}});
+    const Solution sw = solve(sim, k, Boundary{false, true, false, 0.5 * sim.ref.gap0, -0.5 * sim.ref.gap0, {}});
     const auto lw = lateral(sim, sw);
     const double nu_static = -0.5 * (lw[0] + lw[1]);  // per unit wall-gap strain
     std::printf("confined, platens: Poisson's ratio dynamic %.6f static %.6f\n", nu_dyn, nu_static);
     check.compare("confined_loading_bonds_broken", static_cast<double>(broken));
+    check.compare("confined_lateral_stress_deviation", lateral_p_dev);
     check.compare("confined_poisson_difference", nu_dyn - nu_static);
   }
 
@@ -299,8 +319,8 @@ int main(int argc, char** argv) {
     }
     const double slope = verif::line_fit(strain, stress).slope;
     // unit tensile strain of the wall gap: the platens apart by gap0 in all
-    const Solution st = solve(sim, k, Boundary{true, false, -0.5 * sim.ref.gap0, 0.5 * sim.ref.gap0, {}});
-    const Solution st_off = solve(sim, k_off, Boundary{true, false, -0.5 * sim.ref.gap0, 0.5 * sim.ref.gap0, {}});
+    const Solution st = solve(sim, k, Boundary{true, false, false, -0.5 * sim.ref.gap0, 0.5 * sim.ref.gap0, {}});
+    const Solution st_off = solve(sim, k_off, Boundary{true, false, false, -0.5 * sim.ref.gap0, 0.5 * sim.ref.gap0, {}});
     const double e_static = -st.top_force / sim.ref.area_envelope, e_off = -st_off.top_force / sim.ref.area_envelope;
     std::printf("tension: modulus dynamic %.6e static %.6e Pa (bulk C11 %.6e)\n", slope, e_static,
                 2.0 * k.kn / (std::sqrt(2.0) * k.r0));
@@ -331,8 +351,8 @@ int main(int argc, char** argv) {
       }
     }
     const double slope = verif::line_fit(disp_z, load).slope;  // N/m
-    const Solution st = solve(sim, k, Boundary{false, false, 0.5 * sim.ref.gap0, -0.5 * sim.ref.gap0, {}});
-    const Solution st_off = solve(sim, k_off, Boundary{false, false, 0.5 * sim.ref.gap0, -0.5 * sim.ref.gap0, {}});
+    const Solution st = solve(sim, k, Boundary{false, false, false, 0.5 * sim.ref.gap0, -0.5 * sim.ref.gap0, {}});
+    const Solution st_off = solve(sim, k_off, Boundary{false, false, false, 0.5 * sim.ref.gap0, -0.5 * sim.ref.gap0, {}});
     const double static_slope = st.top_force / sim.ref.gap0, off_slope = st_off.top_force / sim.ref.gap0;
     // the centre stress, static (forces of the linear springs) and dynamic (the bonds' forces),
     // each over the load that goes with it

@@ -119,8 +119,10 @@ Simulation make_simulation(const CaseConfig& cfg);
 inline bool platens_move(const Simulation& s) { return s.step >= s.cfg.loading.ramp_steps(); }
 // The confining pressure of a step, Pa: p rising linearly over the ramp, then p
 double confining_pressure(const CaseConfig& cfg, long step);
-// The membrane's forces of this step (Simulation::membrane): on each lateral face the pressure
-// times the face's area now over its elements, along the face's inward normal
+// The membrane's forces of this step (Simulation::membrane): on each of the six faces (the
+// lateral faces and the end layers: the cell's fluid acts on the platens too) the pressure times
+// the face's area now over its elements, along the face's inward normal. During the ramp the
+// platens are first put where they touch the end layers (no force): they follow the sample.
 void load_membrane(Simulation& s);
 // The lateral strains (compression positive) from the spans of the lateral faces' centres
 std::array<double, 2> lateral_strains(const Simulation& s);
