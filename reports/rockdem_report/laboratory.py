@@ -1,0 +1,314 @@
+"""The report's section "the model in the laboratory's tests", from the committed small data of
+cases/laboratory/run_laboratory.sh (reports/laboratory/<run>/: summary.json, curve.csv,
+breaks.csv; cases/laboratory/extract.py writes them).
+
+    section(data_dir, figdir, rel) -> markdown; figures written into figdir, linked as rel/name.png
+
+Run as a script it writes a preview:  /usr/bin/python3 -m rockdem_report.laboratory [DATA] [OUT]
+(from reports/; defaults reports/laboratory and /tmp/laboratory_preview).
+"""
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# Hoek & Brown (1997), Table 3: m_i of intact rock, about sigma_c / |sigma_t| (the intact
+# criterion's tensile strength is sigma_c (m_i - sqrt(m_i^2 + 4)) / 2 ~ -sigma_c / m_i)
+REAL_RATIO = (8.0, 20.0)
+REAL_RATIO_SOURCE = (
+    "E. Hoek and E. T. Brown, \"Practical estimates of rock mass strength\", Int. J. Rock Mech. "
+    "Min. Sci. 34 (1997) 1165-1186: the intact Hoek-Brown constant m_i, about sigma_c / |sigma_t|, "
+    "is 4-10 for claystones, shales and marbles, 12-25 for sandstones, basalts and gneisses and "
+    "about 30 for granites; most rocks lie between 8 and 20. D. O. Potyondy and P. A. Cundall, "
+    "\"A bonded-particle model for rock\", Int. J. Rock Mech. Min. Sci. 41 (2004) 1329-1364, "
+    "discuss why bonded-sphere models give far lower ratios")
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def load(data_dir):
+    """{run name: {"summary", "curve" (dict of numpy columns), "breaks" (N x 4: step, x, y, z)}}"""
+    runs = {}
+    if not os.path.isdir(data_dir):
+        return runs
+    for name in sorted(os.listdir(data_dir)):
+        d = os.path.join(data_dir, name)
+        if not os.path.isfile(os.path.join(d, "summary.json")):
+            continue
+        with open(os.path.join(d, "summary.json")) as f:
+            summary = json.load(f)
+        rows = _rows(os.path.join(d, "curve.csv"))
+        curve = {k: np.array([float(r[k]) for r in rows]) for k in rows[0]} if rows else {}
+        br = _rows(os.path.join(d, "breaks.csv"))
+        breaks = np.array([[float(r[k]) for k in ("step", "x", "y", "z")] for r in br]).reshape(-1, 4)
+        runs[name] = dict(summary=summary, curve=curve, breaks=breaks)
+    return runs
+
+
+def confined_pressure(name):
+    m = re.fullmatch(r"confined_p(\d+)", name)
+    return None if m is None else float(m.group(1))
+
+
+def mohr_coulomb(sigma3, sigma1):
+    """Least-squares sigma1 = sigma_c + k sigma3, and the Mohr-Coulomb friction angle (deg) and
+    cohesion it means: k = (1 + sin phi) / (1 - sin phi), c = sigma_c (1 - sin phi) / (2 cos phi)."""
+    k, sc = np.polyfit(np.asarray(sigma3, float), np.asarray(sigma1, float), 1)
+    s = (k - 1.0) / (k + 1.0)
+    phi = math.asin(s)
+    c = sc * (1.0 - s) / (2.0 * math.cos(phi))
+    return dict(k=float(k), sigma_c=float(sc), phi_deg=math.degrees(phi), cohesion=float(c))
+
+
+def _spread(values):
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], float)
+    if v.size == 0:
+        return None
+    return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0, int(v.size)
+
+
+def _fmt_spread(s, scale=1e3, unit="kPa", digits=1):
+    if s is None:
+        return "not run"
+    m, sd, n = s
+    return f"{m / scale:.{digits}f} +- {sd / scale:.{digits}f} {unit} ({n} seeds)"
+
+
+def _lab(run):
+    return run["summary"].get("laboratory", {})
+
+
+def _seeds(runs, stem, key):
+    return [_lab(r).get(key) for n, r in runs.items() if re.fullmatch(stem + r"_b_seed\d+", n)]
+
+
+def _break_fraction(run):
+    s = run["summary"]
+    return s["bonds_broken_final"] / s["bonds_initial"]
+
+
+def _figure_curves(runs, series, path):
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    cmap = plt.get_cmap("viridis")
+    for k, (p, name) in enumerate(series):
+        c = runs[name]["curve"]
+        col = cmap(k / max(1, len(series) - 1))
+        ramp = c["stress_top_envelope_pa"] != 0.0
+        first = int(np.argmax(ramp)) if ramp.any() else 0
+        e = c["strain_wall_gap"][first:]
+        ax[0].plot(e * 1e3, c["stress_top_envelope_pa"][first:] / 1e3, color=col, label=f"p = {p / 1e3:.0f} kPa")
+        if "strain_volumetric" in c:
+            ax[1].plot(e * 1e3, c["strain_volumetric"][first:] * 1e3, color=col)
+    ax[0].set_xlabel("axial strain (wall gap, from t = 0), 1e-3")
+    ax[0].set_ylabel("deviator sigma_1 - p, kPa")
+    ax[0].legend(fontsize=8)
+    ax[1].set_xlabel("axial strain, 1e-3")
+    ax[1].set_ylabel("volumetric strain (compression > 0), 1e-3")
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _figure_envelope(s3, s1, fit, path):
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    ax[0].plot(np.array(s3) / 1e3, np.array(s1) / 1e3, "o", label="peak, case A")
+    x = np.linspace(0, max(s3) * 1.05, 50)
+    ax[0].plot(x / 1e3, (fit["sigma_c"] + fit["k"] * x) / 1e3, "-",
+               label=f"sigma_1 = {fit['sigma_c'] / 1e3:.0f} kPa + {fit['k']:.2f} sigma_3")
+    ax[0].set_xlabel("confining pressure sigma_3 = p, kPa")
+    ax[0].set_ylabel("peak axial stress sigma_1, kPa")
+    ax[0].legend(fontsize=8)
+    t = np.linspace(0, math.pi, 200)
+    for a, b in zip(s3, s1):
+        centre, radius = 0.5 * (a + b), 0.5 * (b - a)
+        ax[1].plot((centre + radius * np.cos(t)) / 1e3, radius * np.sin(t) / 1e3, color="0.4", lw=1)
+    phi = math.radians(fit["phi_deg"])
+    sig = np.linspace(0, max(s1) * 1.05, 50)
+    ax[1].plot(sig / 1e3, (fit["cohesion"] + sig * math.tan(phi)) / 1e3, "r-",
+               label=f"tau = {fit['cohesion'] / 1e3:.1f} kPa + sigma tan {fit['phi_deg']:.1f} deg")
+    ax[1].set_xlabel("normal stress sigma, kPa")
+    ax[1].set_ylabel("shear stress tau, kPa")
+    ax[1].set_aspect("equal")
+    ax[1].set_ylim(0, None)
+    ax[1].legend(fontsize=8, loc="upper left")
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _figure_fractures(runs, names, path):
+    shown = [n for n in names if n in runs and len(runs[n]["breaks"])]
+    if not shown:
+        return False
+    fig, ax = plt.subplots(1, len(shown), figsize=(2.6 * len(shown) + 1, 5.2))
+    ax = np.atleast_1d(ax)
+    for a, n in zip(ax, shown):
+        b = runs[n]["breaks"]
+        order = np.argsort(b[:, 0], kind="stable")
+        b = b[order]
+        sc = a.scatter(b[:, 1], b[:, 3], c=np.linspace(0, 1, len(b)), s=2, cmap="plasma")
+        a.set_aspect("equal")
+        a.set_title(n.replace("_", " "), fontsize=9)
+        a.set_xlabel("x, m")
+    ax[0].set_ylabel("z, m (the loading axis)")
+    cb = fig.colorbar(sc, ax=list(ax), shrink=0.8)
+    cb.set_label("order of the breaks (0 first, 1 last)")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return True
+
+
+def section(data_dir, figdir, rel):
+    """The section's markdown; its figures written into figdir, linked as rel + '/name.png'."""
+    runs = load(data_dir)
+    out = ["## The model in the laboratory's tests", ""]
+    if not runs:
+        return "\n".join(out + [f"No laboratory runs in `{data_dir}` (cases/laboratory/run_laboratory.sh).", ""])
+    os.makedirs(figdir, exist_ok=True)
+    series = sorted((confined_pressure(n), n) for n in runs if confined_pressure(n) is not None)
+    out += [
+        "The paper's block (15 x 15 x 37 sites, 4163 elements) and Table 2's material in the rock "
+        "laboratory's standard tests (MODEL.md, \"The laboratory's tests\"): confined compression with "
+        "a membrane at p on the six faces (hydrostatic ramp over 0.2 s, then the platens at 1e-3 /s), "
+        "direct tension with the end layers held by the platens, and the Brazilian disc (D = 2 m, "
+        "t = 1 m, cut from the same lattice). Each test is verified first (verification/17: the "
+        "membrane holds p, the strains under p, the tension modulus and the disc's slope against the "
+        "static network to 0.5%, the disc's centre stress against Hondros to 5%). Case A's "
+        "homogeneous cohesion unless a row says case B (1% weak bonds, several seeds: mean +- standard "
+        "deviation). Runs: `bash cases/laboratory/run_laboratory.sh`; the numbers below come from its "
+        "committed small data (reports/laboratory/).", ""]
+
+    ucs = runs.get("confined_p0")
+    ucs_a = _lab(ucs).get("peak_axial_stress_pa") if ucs else None
+    bz = runs.get("brazilian")
+    bz_a = _lab(bz).get("brazilian_tensile_strength_pa") if bz else None
+    dt = runs.get("tension")
+    dt_a = _lab(dt).get("tensile_strength_pa") if dt else None
+    ucs_b = _spread(_seeds(runs, "confined_p0", "peak_axial_stress_pa"))
+    bz_b = _spread(_seeds(runs, "brazilian", "brazilian_tensile_strength_pa"))
+    dt_b = _spread(_seeds(runs, "tension", "tensile_strength_pa"))
+
+    def kpa(x):
+        return "not run" if x is None else f"{x / 1e3:.1f} kPa"
+
+    def ratio(a, b):
+        return "" if a is None or b is None else f"{a / b:.2f}"
+
+    def ratio_b(a, b):
+        if a is None or b is None:
+            return "not run"
+        return f"{a[0] / b[0]:.2f} (means)"
+    out += ["### Strengths and the ratio UCS / tensile strength", "",
+            "| | case A | case B |", "|---|---|---|",
+            f"| UCS (p = 0, peak axial stress) | {kpa(ucs_a)} | {_fmt_spread(ucs_b)} |",
+            f"| Brazilian tensile strength 2 P / (pi D t) | {kpa(bz_a)} | {_fmt_spread(bz_b)} |",
+            f"| direct tensile strength | {kpa(dt_a)} | {_fmt_spread(dt_b)} |",
+            f"| UCS / Brazilian | {ratio(ucs_a, bz_a)} | {ratio_b(ucs_b, bz_b)} |",
+            f"| UCS / direct tensile | {ratio(ucs_a, dt_a)} | {ratio_b(ucs_b, dt_b)} |",
+            f"| Brazilian / direct tensile | {ratio(bz_a, dt_a)} | {ratio_b(bz_b, dt_b)} |", ""]
+    rs = [ucs_a / x for x in (bz_a, dt_a) if ucs_a is not None and x]
+    if rs:
+        lo, hi = REAL_RATIO
+        verdict = ("inside" if all(lo <= r <= hi for r in rs) else
+                   "below" if all(r < lo for r in rs) else "partly outside")
+        out += [f"Real rocks give UCS / tensile strength between about {lo:.0f} and {hi:.0f} "
+                f"({REAL_RATIO_SOURCE}). The Matsuda-Iwase sample gives "
+                f"{' and '.join(f'{r:.1f}' for r in rs)} (Brazilian, direct): {verdict} that range.", ""]
+
+    if len(series) >= 2:
+        s3 = [p for p, n in series]
+        s1 = [_lab(runs[n])["peak_axial_stress_pa"] for p, n in series]
+        fit = mohr_coulomb(s3, s1)
+        _figure_curves(runs, series, os.path.join(figdir, "laboratory_confined_curves.png"))
+        _figure_envelope(s3, s1, fit, os.path.join(figdir, "laboratory_envelope.png"))
+        pred = [fit["sigma_c"] + fit["k"] * p for p in s3]
+        rms = math.sqrt(sum((a - b) ** 2 for a, b in zip(s1, pred)) / len(s1))
+        out += ["### The failure envelope", "",
+                "| p (kPa) | peak deviator (kPa) | peak sigma_1 (kPa) | axial strain at the peak | bonds broken at the end | Poisson's ratio |",
+                "|---|---|---|---|---|---|"]
+        for p, n in series:
+            lab, s = _lab(runs[n]), runs[n]["summary"]
+            out.append(f"| {p / 1e3:.0f} | {lab['peak_deviator_pa'] / 1e3:.1f} | {lab['peak_axial_stress_pa'] / 1e3:.1f} | "
+                       f"{s['strain_at_peak']:.5f} | {_break_fraction(runs[n]):.1%} | {lab.get('poissons_ratio', float('nan')):.4f} |")
+        out += ["", f"Least squares over the {len(s3)} pressures: sigma_1 = {fit['sigma_c'] / 1e3:.1f} kPa + "
+                f"{fit['k']:.3f} sigma_3 (rms residual {rms / 1e3:.1f} kPa), i.e. a Mohr-Coulomb friction angle "
+                f"**phi = {fit['phi_deg']:.1f} deg** and cohesion **c = {fit['cohesion'] / 1e3:.1f} kPa** "
+                f"(k = (1 + sin phi) / (1 - sin phi), c = sigma_c (1 - sin phi) / (2 cos phi)). "
+                "The bond's own friction coefficient is mu = 0.6 (31 deg).", "",
+                f"![deviator and volumetric strain against axial strain]({rel}/laboratory_confined_curves.png)", "",
+                f"![failure envelope and Mohr circles]({rel}/laboratory_envelope.png)", ""]
+        b50 = _spread(_seeds(runs, "confined_p50000", "peak_axial_stress_pa"))
+        if b50 is not None:
+            out += [f"Case B at p = 50 kPa: peak sigma_1 {_fmt_spread(b50)}.", ""]
+
+    nus = [(n, _lab(r).get("poissons_ratio")) for n, r in runs.items()
+           if _lab(r).get("poissons_ratio") is not None and not re.search(r"_b_seed", n)]
+    if nus:
+        vals = [v for _, v in nus]
+        nub = _spread(_seeds(runs, "confined_p0", "poissons_ratio"))
+        out += ["### Poisson's ratio", "",
+                f"From the elastic part of each run (minus the slope of the mean lateral strain against the axial "
+                f"strain over the modulus fit's rows): {min(vals):.4f} to {max(vals):.4f} over "
+                f"{', '.join(n for n, _ in nus)}"
+                + (f"; case B at p = 0: {nub[0]:.4f} +- {nub[1]:.4f} ({nub[2]} seeds)" if nub else "") + ". "
+                "Rocks give 0.1-0.35. The lattice's bulk has Poisson's ratio exactly 0 with the paper's kn = ks "
+                "(C12 = a^2 (kn - ks) / 2V = 0; MODEL.md, verification/17): what the sample shows comes from its "
+                "free surfaces and the platens alone. A bonded-sphere model reaches rock-like values only with "
+                "ks < kn (C12 > 0).", ""]
+    moduli = [(n, _lab(r).get("modulus_pa")) for n, r in runs.items() if n in ("confined_p0", "tension")]
+    if moduli:
+        out += ["Moduli (10-50% of the peak): " + ", ".join(f"{n} {m / 1e6:.2f} MPa" for n, m in moduli if m) +
+                " (the bulk lattice's E = C11 = 28.3 MPa; the block's surfaces soften it).", ""]
+
+    pics = ["confined_p0", series[-1][1] if series else "", "tension", "brazilian"]
+    if _figure_fractures(runs, pics, os.path.join(figdir, "laboratory_fractures.png")):
+        out += ["### Fractures", "",
+                "The broken bonds' midpoints projected on the x-z plane (the loading axis up), coloured by the "
+                "order in which they broke (at most 6000 of them, evenly taken): the unconfined block, the most "
+                "confined one, direct tension, and the Brazilian disc (its face; the platens press at the top "
+                "and bottom).", "",
+                f"![broken bonds]({rel}/laboratory_fractures.png)", ""]
+        if bz is not None and len(bz["breaks"]):
+            b = bz["breaks"]
+            s = bz["summary"]
+            cx = np.median(b[:, 1])
+            band = np.mean(np.abs(b[:, 1] - cx) < 0.2)
+            out += [f"Brazilian disc: {len(b)} break records shown; {band:.0%} lie within 0.2 m (a tenth of D) of the "
+                    f"loaded diameter; {_break_fraction(bz):.1%} of the bonds broken at the end "
+                    f"(strain {s['strain_at_peak']:.4f} at the peak load {_lab(bz)['peak_load_n'] / 1e3:.2f} kN).", ""]
+
+    out += ["### Runs", "", "| run | status | elements | steps | peak (kPa, headline) | strain at peak | bonds broken | CPU |",
+            "|---|---|---|---|---|---|---|---|"]
+    for n, r in runs.items():
+        s = r["summary"]
+        out.append(f"| {n} | {s['status']} | {s['elements']} | {s['steps']} | {s['peak_stress_pa'] / 1e3:.1f} | "
+                   f"{s['strain_at_peak']:.5f} | {_break_fraction(r):.1%} | {s.get('kernel', '')} |")
+    out.append("")
+    return "\n".join(out)
+
+
+if __name__ == "__main__":
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    data = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "laboratory")
+    dest = sys.argv[2] if len(sys.argv) > 2 else "/tmp/laboratory_preview"
+    os.makedirs(dest, exist_ok=True)
+    text = section(data, os.path.join(dest, "figures"), "figures")
+    with open(os.path.join(dest, "laboratory.md"), "w") as f:
+        f.write(text)
+    print(os.path.join(dest, "laboratory.md"))
