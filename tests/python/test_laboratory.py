@@ -95,6 +95,24 @@ class Laboratory(unittest.TestCase):
         self.assertAlmostEqual(lab["brazilian_tensile_strength_pa"],
                                2 * lab["peak_load_n"] / (math.pi * s["area_envelope_m2"]), delta=1e-9 * lab["peak_load_n"])
 
+    def test_restart_in_the_ramp_and_after_gives_the_same_bits(self):
+        for test, extra, stops in (("confined", dict(confining_pressure=P, confining_ramp=0.1), (500, 1500)),
+                                   ("tension", {}, (700,))):
+            toml = WORK / f"restart_{test}.toml"
+            d = small(test, **extra)
+            d["output"]["checkpoint_every"] = 100
+            toml.write_text(rockdem.Case.from_dict(d).to_toml())
+            whole = WORK / f"restart_{test}_whole"
+            self.assertEqual(run("run", toml, "--out", whole, "--force", "--quiet").returncode, 0)
+            for stop in stops:
+                part = WORK / f"restart_{test}_{stop}"
+                r = run("run", toml, "--out", part, "--force", "--quiet", "--stop-at-step", stop)
+                self.assertNotEqual(r.returncode, 0)
+                r = run("run", "--resume", part, "--quiet")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                for name in ("stress_strain.csv", "breaks.csv"):
+                    self.assertEqual((part / name).read_bytes(), (whole / name).read_bytes(), f"{test} {stop} {name}")
+
     def test_keys_refused_where_they_do_not_apply(self):
         d = small("tension")
         d["loading"]["confining_pressure"] = 1.0
