@@ -530,9 +530,11 @@ Observation observe(const Simulation& s) {
       if (s.platen_held[e] == 2) o.force_top += s.el.force[e].z();
       if (s.platen_held[e] == 1) o.force_bottom -= s.el.force[e].z();
     }
-  const std::array<double, 2> lateral = lateral_strains(s);
-  o.strain_lateral_x = lateral[0];
-  o.strain_lateral_y = lateral[1];
+  if (s.cfg.loading.test != LabTest::compression) {  // zero in the paper's compression (its rows' bits)
+    const std::array<double, 2> lateral = lateral_strains(s);
+    o.strain_lateral_x = lateral[0];
+    o.strain_lateral_y = lateral[1];
+  }
   o.stress_lateral = s.membrane.empty() ? 0.0 : confining_pressure(s.cfg, std::max(0L, s.step - 1));  // of the last step
   const StateSums sums = state_sums(s);
   o.intact_bonds = sums.intact_bonds;
