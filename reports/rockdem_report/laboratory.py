@@ -152,7 +152,20 @@ def _figure_envelope(s3, s1, fit, path):
     plt.close(fig)
 
 
+def _drop_step(run):
+    """The step of the first row at or past the run's drop strain (or its last step)."""
+    c, s = run["curve"], run["summary"]
+    drop = s.get("strain_at_drop")
+    e = np.abs(c["strain_wall_gap"])
+    if drop is None or drop < 0:
+        return c["step"][-1]
+    past = np.nonzero(e >= abs(drop))[0]
+    return c["step"][past[0]] if past.size else c["step"][-1]
+
+
 def _figure_fractures(runs, names, path):
+    """The broken bonds up to the drop, in the central slab of y (a block) or the whole disc,
+    projected on the x-z plane and coloured by their order."""
     shown = [n for n in names if n in runs and len(runs[n]["breaks"])]
     if not shown:
         return False
@@ -160,15 +173,18 @@ def _figure_fractures(runs, names, path):
     ax = np.atleast_1d(ax)
     for a, n in zip(ax, shown):
         b = runs[n]["breaks"]
-        order = np.argsort(b[:, 0], kind="stable")
-        b = b[order]
-        sc = a.scatter(b[:, 1], b[:, 3], c=np.linspace(0, 1, len(b)), s=2, cmap="plasma")
+        b = b[np.argsort(b[:, 0], kind="stable")]
+        b = b[b[:, 0] <= _drop_step(runs[n])]
+        if runs[n]["summary"].get("laboratory", {}).get("shape") != "disc":
+            yc = np.median(b[:, 2])
+            b = b[np.abs(b[:, 2] - yc) < 0.2]
+        sc = a.scatter(b[:, 1], b[:, 3], c=np.linspace(0, 1, len(b)), s=3, cmap="plasma")
         a.set_aspect("equal")
         a.set_title(n.replace("_", " "), fontsize=9)
         a.set_xlabel("x, m")
     ax[0].set_ylabel("z, m (the loading axis)")
     cb = fig.colorbar(sc, ax=list(ax), shrink=0.8)
-    cb.set_label("order of the breaks (0 first, 1 last)")
+    cb.set_label("order of the breaks up to the drop (0 first, 1 last)")
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return True
@@ -279,10 +295,11 @@ def section(data_dir, figdir, rel):
     pics = ["confined_p0", series[-1][1] if series else "", "tension", "brazilian"]
     if _figure_fractures(runs, pics, os.path.join(figdir, "laboratory_fractures.png")):
         out += ["### Fractures", "",
-                "The broken bonds' midpoints projected on the x-z plane (the loading axis up), coloured by the "
-                "order in which they broke (at most 6000 of them, evenly taken): the unconfined block, the most "
-                "confined one, direct tension, and the Brazilian disc (its face; the platens press at the top "
-                "and bottom).", "",
+                "The broken bonds' midpoints from the start to the drop (the first row below half the peak), "
+                "projected on the x-z plane (the loading axis up) from the block's central slab (|y - y_c| < 0.2 m) "
+                "or the whole disc, coloured by the order in which they broke (of at most 6000 kept per run, evenly "
+                "taken): the unconfined block, the most confined one, direct tension, and the Brazilian disc "
+                "(its face; the platens press at the top and bottom).", "",
                 f"![broken bonds]({rel}/laboratory_fractures.png)", ""]
         if bz is not None and len(bz["breaks"]):
             b = bz["breaks"]
