@@ -94,6 +94,12 @@ def _seeds(runs, stem, key):
     return [_lab(r).get(key) for n, r in runs.items() if re.fullmatch(stem + r"_b_seed\d+", n)]
 
 
+def _past_peak(run):
+    q = run["curve"]["stress_top_envelope_pa"]
+    k = int(np.argmax(q))
+    return k < 0.98 * (len(q) - 1) and q[-1] < 0.8 * q[k]
+
+
 def _break_fraction(run):
     s = run["summary"]
     return s["bonds_broken_final"] / s["bonds_initial"]
@@ -123,10 +129,13 @@ def _figure_curves(runs, series, path):
     plt.close(fig)
 
 
-def _figure_envelope(s3, s1, fit, path):
+def _figure_envelope(s3, s1, fit, path, bounds=()):
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     ax[0].plot(np.array(s3) / 1e3, np.array(s1) / 1e3, "o", label="peak, case A")
-    x = np.linspace(0, max(s3) * 1.05, 50)
+    if bounds:
+        ax[0].plot([p / 1e3 for p, _ in bounds], [b / 1e3 for _, b in bounds], "^", color="0.5",
+                   label="no peak yet: lower bound")
+    x = np.linspace(0, max(list(s3) + [p for p, _ in bounds]) * 1.05, 50)
     ax[0].plot(x / 1e3, (fit["sigma_c"] + fit["k"] * x) / 1e3, "-",
                label=f"sigma_1 = {fit['sigma_c'] / 1e3:.0f} kPa + {fit['k']:.2f} sigma_3")
     ax[0].set_xlabel("confining pressure sigma_3 = p, kPa")
@@ -247,12 +256,16 @@ def section(data_dir, figdir, rel):
                 f"({REAL_RATIO_SOURCE}). The Matsuda-Iwase sample gives "
                 f"{' and '.join(f'{r:.1f}' for r in rs)} (Brazilian, direct): {verdict} that range.", ""]
 
-    if len(series) >= 2:
-        s3 = [p for p, n in series]
-        s1 = [_lab(runs[n])["peak_axial_stress_pa"] for p, n in series]
+    # a run whose largest stress is in its last rows, or that ends within 20% of it, may not have
+    # reached its peak: its largest stress is a lower bound, left out of the fit
+    peaked = [(p, n) for p, n in series if _past_peak(runs[n])]
+    bounds = [(p, _lab(runs[n])["peak_axial_stress_pa"]) for p, n in series if (p, n) not in peaked]
+    if len(peaked) >= 2:
+        s3 = [p for p, n in peaked]
+        s1 = [_lab(runs[n])["peak_axial_stress_pa"] for p, n in peaked]
         fit = mohr_coulomb(s3, s1)
         _figure_curves(runs, series, os.path.join(figdir, "laboratory_confined_curves.png"))
-        _figure_envelope(s3, s1, fit, os.path.join(figdir, "laboratory_envelope.png"))
+        _figure_envelope(s3, s1, fit, os.path.join(figdir, "laboratory_envelope.png"), bounds)
         pred = [fit["sigma_c"] + fit["k"] * p for p in s3]
         rms = math.sqrt(sum((a - b) ** 2 for a, b in zip(s1, pred)) / len(s1))
         out += ["### The failure envelope", "",
@@ -260,9 +273,15 @@ def section(data_dir, figdir, rel):
                 "|---|---|---|---|---|---|"]
         for p, n in series:
             lab, s = _lab(runs[n]), runs[n]["summary"]
-            out.append(f"| {p / 1e3:.0f} | {lab['peak_deviator_pa'] / 1e3:.1f} | {lab['peak_axial_stress_pa'] / 1e3:.1f} | "
+            more = "" if (p, n) in peaked else " (no peak yet: >=)"
+            out.append(f"| {p / 1e3:.0f}{more} | {lab['peak_deviator_pa'] / 1e3:.1f} | {lab['peak_axial_stress_pa'] / 1e3:.1f} | "
                        f"{s['strain_at_peak']:.5f} | {_break_fraction(runs[n]):.1%} | {lab.get('poissons_ratio', float('nan')):.4f} |")
-        out += ["", f"Least squares over the {len(s3)} pressures: sigma_1 = {fit['sigma_c'] / 1e3:.1f} kPa + "
+        if bounds:
+            out += ["", f"At p = {', '.join(f'{p / 1e3:.0f}' for p, _ in bounds)} kPa the stress was still rising "
+                    "(or had fallen by less than 20% from it) when the run ended: the largest stress is a lower bound on the "
+                    "strength (triangles in the figure), left out of the fit. Confinement stiffens and strengthens "
+                    "this sample fast, so those runs need longer final strains than the series' time allowed."]
+        out += ["", f"Least squares over the {len(s3)} pressures that reached their peak: sigma_1 = {fit['sigma_c'] / 1e3:.1f} kPa + "
                 f"{fit['k']:.3f} sigma_3 (rms residual {rms / 1e3:.1f} kPa), i.e. a Mohr-Coulomb friction angle "
                 f"**phi = {fit['phi_deg']:.1f} deg** and cohesion **c = {fit['cohesion'] / 1e3:.1f} kPa** "
                 f"(k = (1 + sin phi) / (1 - sin phi), c = sigma_c (1 - sin phi) / (2 cos phi)). "
