@@ -94,10 +94,23 @@ def _seeds(runs, stem, key):
     return [_lab(r).get(key) for n, r in runs.items() if re.fullmatch(stem + r"_b_seed\d+", n)]
 
 
-def _past_peak(run):
-    q = run["curve"]["stress_top_envelope_pa"]
-    k = int(np.argmax(q))
-    return k < 0.98 * (len(q) - 1) and q[-1] < 0.8 * q[k]
+FAILURE_DROP = 0.1  # a failure: the stress falls by a tenth of its running maximum
+
+
+def first_failure(q):
+    """(index, stress) of the first peak above a fifth of the largest stress after which the
+    stress falls below (1 - FAILURE_DROP) of it, or None. Under confinement the broken sample is pressed together again by the
+    membrane and the platens and its stress can climb past this peak: the strength is the
+    first failure's."""
+    q = np.asarray(q, float)
+    floor = 0.2 * q.max()  # the ramp's zeros and the start's noise are no peaks
+    top = 0
+    for k in range(len(q)):
+        if q[k] > q[top]:
+            top = k
+        elif q[top] > floor and q[k] < (1.0 - FAILURE_DROP) * q[top]:
+            return top, float(q[top])
+    return None
 
 
 def _break_fraction(run):
@@ -115,13 +128,15 @@ def _figure_curves(runs, series, path):
         first = int(np.argmax(ramp)) if ramp.any() else 0
         e = c["strain_wall_gap"][first:]
         ax[0].plot(e * 1e3, c["stress_top_envelope_pa"][first:] / 1e3, color=col, label=f"p = {p / 1e3:.0f} kPa")
+        f = first_failure(c["stress_top_envelope_pa"])
+        upto = (f[0] + 1) if f else len(c["step"])  # the faces' strains mean little once it has broken
         if "strain_volumetric" in c:
-            ax[1].plot(e * 1e3, c["strain_volumetric"][first:] * 1e3, color=col)
+            ax[1].plot(c["strain_wall_gap"][:upto] * 1e3, c["strain_volumetric"][:upto] * 1e3, color=col)
     ax[0].set_xlabel("axial strain (wall gap, from t = 0), 1e-3")
     ax[0].set_ylabel("deviator sigma_1 - p, kPa")
     ax[0].legend(fontsize=8)
     ax[1].set_xlabel("axial strain, 1e-3")
-    ax[1].set_ylabel("volumetric strain (compression > 0), 1e-3")
+    ax[1].set_ylabel("volumetric strain (compression > 0) to the first failure, 1e-3")
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()
@@ -131,7 +146,7 @@ def _figure_curves(runs, series, path):
 
 def _figure_envelope(s3, s1, fit, path, bounds=()):
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    ax[0].plot(np.array(s3) / 1e3, np.array(s1) / 1e3, "o", label="peak, case A")
+    ax[0].plot(np.array(s3) / 1e3, np.array(s1) / 1e3, "o", label="first failure, case A")
     if bounds:
         ax[0].plot([p / 1e3 for p, _ in bounds], [b / 1e3 for _, b in bounds], "^", color="0.5",
                    label="no peak yet: lower bound")
@@ -256,32 +271,36 @@ def section(data_dir, figdir, rel):
                 f"({REAL_RATIO_SOURCE}). The Matsuda-Iwase sample gives "
                 f"{' and '.join(f'{r:.1f}' for r in rs)} (Brazilian, direct): {verdict} that range.", ""]
 
-    # a run whose largest stress is in its last rows, or that ends within 20% of it, may not have
-    # reached its peak: its largest stress is a lower bound, left out of the fit
-    peaked = [(p, n) for p, n in series if _past_peak(runs[n])]
-    bounds = [(p, _lab(runs[n])["peak_axial_stress_pa"]) for p, n in series if (p, n) not in peaked]
+    # the strength: the deviator at the first failure (first_failure) plus p; a run without one
+    # gives a lower bound (its largest stress), left out of the fit
+    failure = {n: first_failure(runs[n]["curve"]["stress_top_envelope_pa"]) for p, n in series}
+    peaked = [(p, n) for p, n in series if failure[n] is not None]
+    bounds = [(p, _lab(runs[n])["peak_axial_stress_pa"]) for p, n in series if failure[n] is None]
     if len(peaked) >= 2:
         s3 = [p for p, n in peaked]
-        s1 = [_lab(runs[n])["peak_axial_stress_pa"] for p, n in peaked]
+        s1 = [failure[n][1] + p for p, n in peaked]
         fit = mohr_coulomb(s3, s1)
         _figure_curves(runs, series, os.path.join(figdir, "laboratory_confined_curves.png"))
         _figure_envelope(s3, s1, fit, os.path.join(figdir, "laboratory_envelope.png"), bounds)
         pred = [fit["sigma_c"] + fit["k"] * p for p in s3]
         rms = math.sqrt(sum((a - b) ** 2 for a, b in zip(s1, pred)) / len(s1))
         out += ["### The failure envelope", "",
-                "| p (kPa) | peak deviator (kPa) | peak sigma_1 (kPa) | axial strain at the peak | bonds broken at the end | Poisson's ratio |",
-                "|---|---|---|---|---|---|"]
+                "The strength at p is the deviator at the first failure (the first peak after which the stress "
+                f"falls by {FAILURE_DROP:.0%}) plus p. Under confinement the broken sample, pressed together by "
+                "the membrane and the platens, carries load again and its stress climbs past that peak (the "
+                "figure): the run's largest stress (summary.json's peak) is given beside it.", "",
+                "| p (kPa) | first failure: deviator (kPa) | sigma_1 (kPa) | its axial strain | largest deviator of the run (kPa) | bonds broken at the end | Poisson's ratio |",
+                "|---|---|---|---|---|---|---|"]
         for p, n in series:
-            lab, s = _lab(runs[n]), runs[n]["summary"]
-            more = "" if (p, n) in peaked else " (no peak yet: >=)"
-            out.append(f"| {p / 1e3:.0f}{more} | {lab['peak_deviator_pa'] / 1e3:.1f} | {lab['peak_axial_stress_pa'] / 1e3:.1f} | "
-                       f"{s['strain_at_peak']:.5f} | {_break_fraction(runs[n]):.1%} | {lab.get('poissons_ratio', float('nan')):.4f} |")
+            lab, s, c = _lab(runs[n]), runs[n]["summary"], runs[n]["curve"]
+            f = failure[n]
+            first = (f"{f[1] / 1e3:.1f} | {(f[1] + p) / 1e3:.1f} | {c['strain_wall_gap'][f[0]]:.5f}" if f else "none | | ")
+            out.append(f"| {p / 1e3:.0f} | {first} | {lab['peak_deviator_pa'] / 1e3:.1f} | "
+                       f"{_break_fraction(runs[n]):.1%} | {lab.get('poissons_ratio', float('nan')):.4f} |")
         if bounds:
-            out += ["", f"At p = {', '.join(f'{p / 1e3:.0f}' for p, _ in bounds)} kPa the stress was still rising "
-                    "(or had fallen by less than 20% from it) when the run ended: the largest stress is a lower bound on the "
-                    "strength (triangles in the figure), left out of the fit. Confinement stiffens and strengthens "
-                    "this sample fast, so those runs need longer final strains than the series' time allowed."]
-        out += ["", f"Least squares over the {len(s3)} pressures that reached their peak: sigma_1 = {fit['sigma_c'] / 1e3:.1f} kPa + "
+            out += ["", f"At p = {', '.join(f'{p / 1e3:.0f}' for p, _ in bounds)} kPa no failure happened before the "
+                    "run ended: the largest stress is a lower bound on the strength (triangles), left out of the fit."]
+        out += ["", f"Least squares over the {len(s3)} pressures: sigma_1 = {fit['sigma_c'] / 1e3:.1f} kPa + "
                 f"{fit['k']:.3f} sigma_3 (rms residual {rms / 1e3:.1f} kPa), i.e. a Mohr-Coulomb friction angle "
                 f"**phi = {fit['phi_deg']:.1f} deg** and cohesion **c = {fit['cohesion'] / 1e3:.1f} kPa** "
                 f"(k = (1 + sin phi) / (1 - sin phi), c = sigma_c (1 - sin phi) / (2 cos phi)). "

@@ -43,14 +43,22 @@ def write_run(root, name, lab, peak, rows):
         f.write("step,x,y,z\n1,0.5,0.5,1.0\n2,0.6,0.5,1.2\n")
 
 
+class FirstFailure(unittest.TestCase):
+    def test_the_first_drop_not_the_largest_stress(self):
+        q = [0, 0, -1e-9, 50, 100, 80, 60, 120, 150]  # fails at 100, then climbs past it
+        self.assertEqual(laboratory.first_failure(q), (4, 100.0))
+        self.assertIsNone(laboratory.first_failure([0, 10, 20, 19.5, 30]))  # no drop of a tenth
+
+
 class Section(unittest.TestCase):
     def test_section_from_small_data(self):
         with tempfile.TemporaryDirectory() as tmp:
             data, figs = os.path.join(tmp, "data"), os.path.join(tmp, "figs")
             curve = [(0.0, 0.0), (0.002, 5e4), (0.004, 1e5), (0.005, 2e4)]
-            for p, q in [(0, 1e5), (10000, 1.4e5), (20000, 1.8e5)]:
+            for p, q in [(0, 1e5), (10000, 1.4e5), (20000, 1.8e5)]:  # the deviator's first failure at q
+                mine = [(e, x * q / 1e5) for e, x in curve]
                 write_run(data, f"confined_p{p}", dict(test="confined", peak_deviator_pa=q, peak_axial_stress_pa=q + p,
-                                                       poissons_ratio=0.01, modulus_pa=2e7), q, curve)
+                                                       poissons_ratio=0.01, modulus_pa=2e7), q, mine)
             write_run(data, "tension", dict(test="tension", tensile_strength_pa=2e4, modulus_pa=2.4e7,
                                             poissons_ratio=0.0), 2e4, curve)
             write_run(data, "brazilian", dict(test="compression", brazilian_tensile_strength_pa=1e4,
@@ -58,7 +66,7 @@ class Section(unittest.TestCase):
             text = laboratory.section(data, figs, "rel")
             self.assertIn("| UCS / Brazilian | 10.00 |", text)
             self.assertIn("| UCS / direct tensile | 5.00 |", text)
-            # sigma_1 = 1e5 + 5 sigma_3: k = 5, sin phi = 2/3
+            # sigma_1 = q + p = 1e5 + 5 sigma_3: k = 5, sin phi = 2/3
             self.assertIn(f"phi = {math.degrees(math.asin(2 / 3)):.1f} deg", text)
             for name in ("laboratory_envelope.png", "laboratory_confined_curves.png", "laboratory_fractures.png"):
                 self.assertTrue(os.path.getsize(os.path.join(figs, name)) > 1000, name)
