@@ -177,14 +177,20 @@ def _figure_envelope(s3, s1, fit, path, bounds=()):
 
 
 def _drop_step(run):
-    """The step of the first row at or past the run's drop strain (or its last step)."""
-    c, s = run["curve"], run["summary"]
-    drop = s.get("strain_at_drop")
-    e = np.abs(c["strain_wall_gap"])
-    if drop is None or drop < 0:
+    """The step of the first row after the first failure (first_failure) where the stress is
+    below half that peak (or its last step)."""
+    c = run["curve"]
+    q = c["stress_top_envelope_pa"]
+    f = first_failure(q)
+    if f is None:
         return c["step"][-1]
-    past = np.nonzero(e >= abs(drop))[0]
-    return c["step"][past[0]] if past.size else c["step"][-1]
+    past = np.nonzero(q[f[0]:] < 0.5 * f[1])[0]
+    if past.size:
+        return c["step"][f[0] + past[0]]
+    # confined: the drop ends at the lowest stress before the sample climbs back to the peak
+    back = np.nonzero(q[f[0] + 1:] >= f[1])[0]
+    end = f[0] + 1 + (back[0] if back.size else len(q) - f[0] - 1)
+    return c["step"][f[0] + int(np.argmin(q[f[0]:end]))]
 
 
 def _figure_fractures(runs, names, path):
@@ -330,13 +336,15 @@ def section(data_dir, figdir, rel):
         out += ["Moduli (10-50% of the peak): " + ", ".join(f"{n} {m / 1e6:.2f} MPa" for n, m in moduli if m) +
                 " (the bulk lattice's E = C11 = 28.3 MPa; the block's surfaces soften it).", ""]
 
-    pics = ["confined_p0", series[-1][1] if series else "", "tension", "brazilian"]
+    pics = ["confined_p0", series[-1][1] if series else "", "tension", "tension_b_seed1", "brazilian"]
     if _figure_fractures(runs, pics, os.path.join(figdir, "laboratory_fractures.png")):
         out += ["### Fractures", "",
-                "The broken bonds' midpoints from the start to the drop (the first row below half the peak), "
+                "The broken bonds' midpoints from the start to the end of the first failure's drop (the first row below half "
+                "its peak, or under confinement the lowest stress before the sample climbs back), "
                 "projected on the x-z plane (the loading axis up) from the block's central slab (|y - y_c| < 0.2 m) "
                 "or the whole disc, coloured by the order in which they broke (of at most 6000 kept per run, evenly "
-                "taken): the unconfined block, the most confined one, direct tension, and the Brazilian disc "
+                "taken): the unconfined block, the most confined one, direct tension (case A, whose uniform stress "
+                "breaks every layer at once, and case B seed 1, whose weak bonds localise it), and the Brazilian disc "
                 "(its face; the platens press at the top and bottom).", "",
                 f"![broken bonds]({rel}/laboratory_fractures.png)", ""]
         if bz is not None and len(bz["breaks"]):
