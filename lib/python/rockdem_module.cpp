@@ -186,6 +186,13 @@ py::dict row_dict(const Simulation& s, const CurveRow& r) {
   d["max_rotation_deg"] = o.max_rotation_deg;
   d["force_top_n"] = o.force_top;
   d["force_bottom_n"] = o.force_bottom;
+  if (s.cfg.loading.test != LabTest::compression) {  // the laboratory's columns (MODEL.md)
+    const double axial = s.cfg.model.strain_definition == StrainDefinition::wall_gap ? o.strain_wall_gap : o.strain_end_layers;
+    d["strain_lateral_x"] = o.strain_lateral_x;
+    d["strain_lateral_y"] = o.strain_lateral_y;
+    d["strain_volumetric"] = axial + o.strain_lateral_x + o.strain_lateral_y;
+    d["stress_lateral_pa"] = o.stress_lateral;
+  }
   return d;
 }
 
