@@ -28,6 +28,7 @@ from rockdem_report import analysis as an  # noqa: E402
 from rockdem_report import convergence as cv  # noqa: E402
 from rockdem_report import figures as fg  # noqa: E402
 from rockdem_report import fracture_figures as ff  # noqa: E402
+from rockdem_report import laboratory as lab  # noqa: E402
 from rockdem_report import mechanism as mc  # noqa: E402
 from rockdem_report import pattern as pt  # noqa: E402
 from rockdem_report import readings as rg  # noqa: E402
@@ -403,7 +404,8 @@ def md_to_html(md):
 
 SECTIONS = ["The verdict", "Headline numbers and the stress-strain curves", "The rotation readings side by side",
             "The fracture, stage by stage", "Rotation of the elements", "Why case B weakens only when bonded elements turn",
-            "Ambiguity sweep", "Convergence in element size", "Appendix A: verification", "Appendix B: provenance"]
+            "Ambiguity sweep", "Convergence in element size", "The model in the laboratory's tests",
+            "Appendix A: verification", "Appendix B: provenance"]
 
 
 def main(argv=None):
@@ -419,6 +421,8 @@ def main(argv=None):
                     help="small data of the readings' runs (default: the committed reports/readings/)")
     ap.add_argument("--update-readings", action="store_true",
                     help="first make the readings' small data from the runs under --runs/readings/")
+    ap.add_argument("--laboratory", type=Path, default=HERE / "laboratory",
+                    help="small data of the laboratory's tests (cases/laboratory/run_laboratory.sh)")
     ap.add_argument("--mechanism", type=Path, default=HERE / "mechanism",
                     help="small data of the mechanism study (reports/mechanism/make_mechanism.py)")
     ap.add_argument("--convergence", type=Path, default=HERE / "convergence",
@@ -511,9 +515,12 @@ def main(argv=None):
     md.append(cv.section(args.convergence, figdir, rel, paper, fmt, table, fg.fig_convergence, fg.fig_convergence_maps))
 
     md.append(f"\n## 9. {SECTIONS[8]}\n")
-    md.append(vf.section(args.verification, figdir, rel, fmt, table))
+    md.append(lab.section(args.laboratory, figdir, rel(figdir)))
 
     md.append(f"\n## 10. {SECTIONS[9]}\n")
+    md.append(vf.section(args.verification, figdir, rel, fmt, table))
+
+    md.append(f"\n## 11. {SECTIONS[10]}\n")
     md.append(provenance(runs))
     text = "\n".join(md) + "\n"
     (args.out / "comparison.md").write_text(text)

@@ -223,7 +223,7 @@ def _figure_fractures(runs, names, path):
 def section(data_dir, figdir, rel):
     """The section's markdown; its figures written into figdir, linked as rel + '/name.png'."""
     runs = load(data_dir)
-    out = ["## The model in the laboratory's tests", ""]
+    out = []
     if not runs:
         return "\n".join(out + [f"No laboratory runs in `{data_dir}` (cases/laboratory/run_laboratory.sh).", ""])
     os.makedirs(figdir, exist_ok=True)

@@ -120,4 +120,12 @@ def tradeoff_text(summary, fmt):
             f"about the paper's ratio (B/A {fmt(none['ratio'][0], 3)} +- {fmt(none['ratio'][1], 2)}, drop strains "
             f"{fmt(none['drop_ratio'][0], 3)} against the paper's 0.860) but the block stays nearly one piece "
             f"(A: {none['units_a']} units, the largest holding {fmt(none['largest_a'], 3)} of the elements). "
-            "No reading tried gives both.")
+            + bond_moment_text(summary.get("bond_moment"), fmt) + "No reading tried gives both.")
+
+
+def bond_moment_text(bm, fmt):
+    if not bm or bm["ratio"][0] is None:
+        return ""
+    return (f"Bond moments (`bond_moment`: elements free, an intact bond resisting their relative rotation) split "
+            f"the block too (A: {bm['units_a']} units, the largest {fmt(bm['largest_a'], 3)}) and leave B/A at "
+            f"{fmt(bm['ratio'][0], 3)} +- {fmt(bm['ratio'][1], 2)}, between the two. ")

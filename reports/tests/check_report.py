@@ -16,7 +16,8 @@ errors = []
 sections = ["## 1. The verdict", "## 2. Headline numbers", "## 3. The rotation readings side by side",
             "## 4. The fracture, stage by stage", "## 5. Rotation of the elements",
             "## 6. Why case B weakens only when bonded elements turn", "## 7. Ambiguity sweep",
-            "## 8. Convergence in element size", "## 9. Appendix A: verification", "## 10. Appendix B: provenance"]
+            "## 8. Convergence in element size", "## 9. The model in the laboratory's tests",
+            "## 10. Appendix A: verification", "## 11. Appendix B: provenance"]
 for section in sections:
     if section not in md:
         errors.append(f"missing section {section}")
@@ -48,6 +49,9 @@ if "| variant | case | 5% | 20% | 50% | end of drop | end |" not in sweep:
 if "| case_a | 20% of breaks |" not in md.split("### 4.1")[1]:
     errors.append("section 4.1 has no pattern table")
 conv = md.split("## 8. Convergence in element size")[1].split("## 9.")[0]
+lab = md.split("## 9. The model in the laboratory's tests")[1].split("## 10.")[0]
+if "UCS" not in lab or "laboratory_envelope.png" not in lab:
+    errors.append("laboratory section has no strengths or no envelope (reports/laboratory/)")
 if not conv.strip().startswith("**Short answer.**") or "| Young's modulus E (Pa) | a |" not in conv:
     errors.append("convergence section has no short answer or no table (reports/convergence/*.json)")
 if len(sys.argv) > 2:
