@@ -119,7 +119,7 @@ def tradeoff_text(summary, fmt):
             f"(B/A {fmt(held['ratio'][0], 3)} +- {fmt(held['ratio'][1], 2)}); free rotation (`none`) makes B weaker by "
             f"about the paper's ratio (B/A {fmt(none['ratio'][0], 3)} +- {fmt(none['ratio'][1], 2)}, drop strains "
             f"{fmt(none['drop_ratio'][0], 3)} against the paper's 0.860) but the block stays nearly one piece "
-            f"(A: {none['units_a']} units, the largest holding {fmt(none['largest_a'], 3)} of the elements). "
+            f"(A: {none['units_a']} unit{'s' if none['units_a'] != 1 else ''}, the largest holding {fmt(none['largest_a'], 3)} of the elements). "
             + bond_moment_text(summary.get("bond_moment"), fmt) + "No reading tried gives both.")
 
 

@@ -164,7 +164,7 @@ def build(A, B, FA, FB, readings, conv, paper, fmt):
                  "both reproduced, one partly"))
     # 8. units (Fig. 3)
     rows.append(("A: the block splits into units (Fig. 3: units of more than four elements)", "Fig. 3(a)",
-                 per(lambda x: (f"{x['units_a']} units, largest {fmt(x['largest_a'], 2)}" if x["a"] else "n/a")),
+                 per(lambda x: (f"{x['units_a']} unit{'s' if x['units_a'] != 1 else ''}, largest {fmt(x['largest_a'], 2)}" if x["a"] else "n/a")),
                  trend(conv, "case_a", cv.QUANTITIES[7][2], fmt),
                  "reproduced" if held and held["units_a"] and held["units_a"] >= 10 and held["largest_a"] < 0.5
                  else "partly" if held and held["units_a"] and held["units_a"] >= 3 else "not",

@@ -397,7 +397,7 @@ class Watchdog(unittest.TestCase):
         (old / "checkpoint.bin").write_bytes(bytes(data))
         r = run("bench", "--from", old, "--no-scale")
         self.assertEqual(r.returncode, 2)
-        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 5)", r.stderr)
+        self.assertIn("checkpoint of another rockdem version (format 2, this one reads 6)", r.stderr)
 
     def test_bench_compares_kernels(self):
         # every kernel this CPU runs, from a fracturing block's checkpoint (small_case stopped
