@@ -500,13 +500,21 @@ def main(argv=None):
     md.append(mc.section(args.mechanism, figdir, rel(figdir)))
 
     md.append(f"\n## 7. {SECTIONS[6]}\n")
+    extracted = {}  # each sweep run's small data, made once for both of the sweep's tables
+
+    def data_of(p):
+        key = str(Path(p).resolve())
+        if key not in extracted:
+            extracted[key] = rd.extract(p)
+        return extracted[key]
+
     def pattern_of(p):
-        d = rd.extract(p)
+        d = data_of(p)
         s = next((x for x in d["stages"] if x["stage"] == "20% of breaks"), None)
         return s["class"] if s else None
 
     def localisation_of(p):
-        d = rd.extract(p)
+        d = data_of(p)
         return [(s["stage"], s["strain"], s, s["class"]) for s in d["stages"]], d["max_rotation_drop_deg"]
     md.append(sw.section(args.runs, args.sweep, figdir, rel, paper, fmt, table, fg.fig_sweep_curves, pattern_of,
                          localisation_of))

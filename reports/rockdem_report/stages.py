@@ -141,6 +141,14 @@ class Fracture:
             return None
         return float((np.sign(rx[i[turned]]) != np.sign(rx[j[turned]])).mean()), int(turned.sum())
 
+    def corners(self):
+        """The corner sites: within EDGE_R0 r0 of an edge where an end face meets a side face."""
+        lo_, hi_ = self.pos.min(axis=0), self.pos.max(axis=0)
+        d_side = np.minimum(np.minimum(self.pos[:, 0] - lo_[0], hi_[0] - self.pos[:, 0]),
+                            np.minimum(self.pos[:, 1] - lo_[1], hi_[1] - self.pos[:, 1]))
+        d_end = np.minimum(self.pos[:, 2] - lo_[2], hi_[2] - self.pos[:, 2])
+        return (d_side <= EDGE_R0 * self.r0) & (d_end <= EDGE_R0 * self.r0)
+
     def corner_stress(self):
         """Mean normal force sum of the corner elements (within EDGE_R0 r0 of an edge where an
         end face meets a side face) over the whole block's mean, before the peak; and the
@@ -148,11 +156,7 @@ class Fracture:
         st = self.stage_snapshots()
         if "before the peak" not in st:
             return None
-        lo_, hi_ = self.pos.min(axis=0), self.pos.max(axis=0)
-        d_side = np.minimum(np.minimum(self.pos[:, 0] - lo_[0], hi_[0] - self.pos[:, 0]),
-                            np.minimum(self.pos[:, 1] - lo_[1], hi_[1] - self.pos[:, 1]))
-        d_end = np.minimum(self.pos[:, 2] - lo_[2], hi_[2] - self.pos[:, 2])
-        corner = (d_side <= EDGE_R0 * self.r0) & (d_end <= EDGE_R0 * self.r0)
+        corner = self.corners()
         f = self.run.elements(st["before the peak"][0])["normal_force_sum"]
         out = {"corner_over_mean": float(f[corner].mean() / f.mean()), "corners": int(corner.sum())}
         if "after the drop" in st:
@@ -180,11 +184,7 @@ class Fracture:
         order = np.argsort(b["step"], kind="stable")
         weak = b["cohesion_n"][order] < cohesion * (1 - 1e-12)
         n = min(first, len(order))
-        lo_, hi_ = self.pos.min(axis=0), self.pos.max(axis=0)
-        d_side = np.minimum(np.minimum(self.pos[:, 0] - lo_[0], hi_[0] - self.pos[:, 0]),
-                            np.minimum(self.pos[:, 1] - lo_[1], hi_[1] - self.pos[:, 1]))
-        d_end = np.minimum(self.pos[:, 2] - lo_[2], hi_[2] - self.pos[:, 2])
-        corner = (d_side <= EDGE_R0 * self.r0) & (d_end <= EDGE_R0 * self.r0)
+        corner = self.corners()
         strong = order[~weak]
         m = max(1, int(corner_first * len(strong)))
         i, j = b["i"][strong[:m]].astype(int), b["j"][strong[:m]].astype(int)
