@@ -95,16 +95,33 @@ def data_of(data_dir, label):
     return Path(data_dir) / label.split("/")[0] if label.count("/") == 2 else Path(data_dir)
 
 
-def state_of(folder, case_text, data_file):
+def same_run(data, case):
+    """Whether small data written from an earlier text of a case file (keys added since, with
+    their defaults) hold the run this case makes: the same element size, steps, time step,
+    weak-bond draw and readings. The small data do not hold the material's values: a family whose
+    rule changed them alone keeps its data in a folder of its own (data_of)."""
+    s, d = data["summary"], case.to_dict()
+    return (s["steps"] == case.total_steps and s["time_step_s"] == d["loading"]["time_step"]
+            and s["seed"] == d["sample"]["weak_seed"] and s["weak_fraction"] == d["sample"]["weak_fraction"]
+            and all(s["options"].get(k) == v for k, v in d["model"].items() if k in s["options"])
+            and abs(data["radius_m"] - d["sample"]["radius"]) <= 1e-12 * d["sample"]["radius"])
+
+
+def state_of(folder, case, data_file):
     """'done' (a finished run of this case: its folder, or its small data where the folder is
-    gone, e.g. on another machine), 'resume' (interrupted, checkpoint present), 'new', or
-    'other case' (the folder holds a case no longer planned)."""
+    gone, e.g. on another machine), 'done (earlier text)' (small data of the same run from an
+    earlier text of the case file, same_run), 'resume' (interrupted, checkpoint present), 'new',
+    or 'other case' (the folder holds a case no longer planned)."""
+    case_text = case.to_toml()
     digest = cv.case_digest(case_text)
     toml = folder / "case.toml"
     if not toml.exists():
-        if data_file.exists() and json.loads(data_file.read_text()).get("case_digest") == digest:
+        if not data_file.exists():
+            return "new"
+        data = json.loads(data_file.read_text())
+        if data.get("case_digest") == digest:
             return "done"
-        return "new"
+        return "done (earlier text)" if same_run(data, case) else "new"
     if cv.case_digest(toml.read_text()) != digest:
         return "other case"
     summary = folder / "summary.json"
@@ -165,7 +182,7 @@ def main():
     for label, k, base, seed, scaling in runs:
         case = scaled_case(rockdem, config, base, k, seed, scaling)
         folder = base_dir / label
-        jobs.append((label, k, case, folder, state_of(folder, case.to_toml(), cv.data_file(data_of(args.data, label), label))))
+        jobs.append((label, k, case, folder, state_of(folder, case, cv.data_file(data_of(args.data, label), label))))
 
     if args.plan:
         exe = str(args.build / "lib" / "rockdem")
@@ -180,7 +197,7 @@ def main():
             n, b = sizes[k]
             d = case.to_dict()
             h = b * case.total_steps * rates[k] * slow * 1e-9 / 3600
-            hours[label] = 0.0 if st == "done" else h
+            hours[label] = 0.0 if st.startswith("done") else h
             print(f"{label:32} {n:9d} {b:9d} {case.total_steps:7d} {d['loading']['time_step']:9.4g} "
                   f"{d['loading']['time_step'] / case.stable_time_step:8.3f} {rates[k]:12.1f} {h:6.2f}  {st}")
         print(f"ns/bond-step: `rockdem bench` on this machine, one thread, the t = 0 lattice; hours: at that rate"
@@ -193,7 +210,7 @@ def main():
         data_of(args.data, label).mkdir(parents=True, exist_ok=True)
     todo = []
     for label, k, case, folder, st in jobs:
-        if st == "done":
+        if st.startswith("done"):
             if (folder / "summary.json").exists():  # the small data again, from the folder
                 cv.write_data(folder, label, k, data_of(args.data, label))
             continue

@@ -9,7 +9,7 @@
 #   bash cases/run_paper_cases.sh          # the main job
 #   bash cases/run_paper_cases.sh --full   # also the rotation readings over ten weak-bond draws and
 #                                          # the ambiguity sweep, and the complete report into
-#                                          # reports/ (committed, with the readings' small data)
+#                                          # reports/ (committed, with the runs' small data)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 full=0
@@ -38,6 +38,6 @@ if [ "$full" = 1 ]; then
   /usr/bin/python3 cases/run_sweep.py --no-report
   out=reports
 fi
-update=(); [ "$full" = 1 ] && update=(--update-readings)
+update=(); [ "$full" = 1 ] && update=(--update-readings --update-sweep)
 /usr/bin/python3 reports/make_report.py --runs runs --out "$out" --verification build/verification "${update[@]}"
 echo "run_paper_cases.sh: report written to $out/comparison.md (and comparison.html)"

@@ -15,6 +15,7 @@ set_tests_properties(report_reduced_runs PROPERTIES LABELS unit TIMEOUT 120 FIXT
 add_test(NAME report_generate
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_report.py
                  --runs ${REPORT_TEST_DIR}/runs --out ${REPORT_TEST_DIR}/out --readings ${REPORT_TEST_DIR}/readings --update-readings
+                 --sweep-data ${REPORT_TEST_DIR}/sweep --update-sweep
                  --verification ${CMAKE_BINARY_DIR}/verification)
 set_tests_properties(report_generate PROPERTIES LABELS unit TIMEOUT 120
                      FIXTURES_REQUIRED report_runs FIXTURES_SETUP report_out)

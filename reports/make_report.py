@@ -5,9 +5,11 @@ Matsuda & Iwase (2002), under which reading, and how sure are we.
     /usr/bin/python3 reports/make_report.py --runs runs --out reports [--verification build/verification]
 
 --runs holds case_a/ and case_b/ (the paper cases, with their snapshots), and where they were
-run readings/ (cases/readings.toml) and sweep/ (cases/sweep.toml). The readings' small data is
-kept in reports/readings/ (made from runs/readings/ when present), the element-size family's in
-reports/convergence/. Every number comes from the run outputs, that small data, or
+run readings/ (cases/readings.toml) and sweep/ (cases/sweep.toml). The small data of the runs
+behind the other sections is committed: the readings' in reports/readings/ and the sweep's in
+reports/sweep/ (made from runs/readings/ and runs/sweep/ with --update-readings and
+--update-sweep), the element-size family's in reports/convergence/, the laboratory's in
+reports/laboratory/. Every number comes from the run outputs, that small data, or
 reports/paper_values.json (the paper's stated values, each with its citation).
 """
 import argparse
@@ -416,11 +418,15 @@ def main(argv=None):
                     help="folder of verification CSVs (default build/verification)")
     ap.add_argument("--paper", type=Path, default=HERE / "paper_values.json")
     ap.add_argument("--sweep", type=Path, default=HERE.parent / "cases" / "sweep.toml",
-                    help="sweep file whose runs (runs/sweep/) fill the ambiguity section")
+                    help="sweep file whose variants fill the ambiguity section")
     ap.add_argument("--readings", type=Path, default=HERE / "readings",
                     help="small data of the readings' runs (default: the committed reports/readings/)")
     ap.add_argument("--update-readings", action="store_true",
                     help="first make the readings' small data from the runs under --runs/readings/")
+    ap.add_argument("--sweep-data", type=Path, default=HERE / "sweep",
+                    help="small data of the sweep's runs (default: the committed reports/sweep/)")
+    ap.add_argument("--update-sweep", action="store_true",
+                    help="first make the sweep's small data from the runs under --runs/sweep/")
     ap.add_argument("--laboratory", type=Path, default=HERE / "laboratory",
                     help="small data of the laboratory's tests (cases/laboratory/run_laboratory.sh)")
     ap.add_argument("--mechanism", type=Path, default=HERE / "mechanism",
@@ -445,6 +451,8 @@ def main(argv=None):
     main_data = {n: rd.extract(r.folder) for n, r in runs.items()}
     if args.update_readings:
         rd.collect(args.runs / "readings", args.readings)
+    if args.update_sweep:
+        sw.collect(args.runs, args.sweep_data, args.sweep)
     summary = rg.summarise(rd.load(args.readings))
     if not summary:  # no readings runs: the paper cases alone stand for the default reading
         summary = rg.summarise({rg.DEFAULT: {"case_a": main_data["case_a"], "case_b": main_data["case_b"]}})
@@ -500,24 +508,15 @@ def main(argv=None):
     md.append(mc.section(args.mechanism, figdir, rel(figdir)))
 
     md.append(f"\n## 7. {SECTIONS[6]}\n")
-    extracted = {}  # each sweep run's small data, made once for both of the sweep's tables
-
-    def data_of(p):
-        key = str(Path(p).resolve())
-        if key not in extracted:
-            extracted[key] = rd.extract(p)
-        return extracted[key]
-
-    def pattern_of(p):
-        d = data_of(p)
-        s = next((x for x in d["stages"] if x["stage"] == "20% of breaks"), None)
+    def pattern_of(d):  # d: a sweep run's small data (sweep.extract)
+        s = next((x for x in d["run"]["stages"] if x["stage"] == "20% of breaks"), None)
         return s["class"] if s else None
 
-    def localisation_of(p):
-        d = data_of(p)
-        return [(s["stage"], s["strain"], s, s["class"]) for s in d["stages"]], d["max_rotation_drop_deg"]
-    md.append(sw.section(args.runs, args.sweep, figdir, rel, paper, fmt, table, fg.fig_sweep_curves, pattern_of,
-                         localisation_of))
+    def localisation_of(d):
+        r = d["run"]
+        return [(s["stage"], s["strain"], s, s["class"]) for s in r["stages"]], r["max_rotation_drop_deg"]
+    md.append(sw.section(args.sweep_data, args.sweep, figdir, rel, paper, fmt, table, fg.fig_sweep_curves,
+                         pattern_of, localisation_of))
 
     md.append(f"\n## 8. {SECTIONS[7]}\n")
     md.append(cv.section(args.convergence, figdir, rel, paper, fmt, table, fg.fig_convergence, fg.fig_convergence_maps))

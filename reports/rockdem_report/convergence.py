@@ -425,22 +425,11 @@ def _short_answer(fits, labels, paper_of, fmt):
     return " ".join(s) + "\n"
 
 
-def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_maps=None):
-    runs = load(data_dir)
-    if not runs:
-        return ("No convergence data (`reports/convergence/*.json`). Produce them with\n\n"
-                "    /usr/bin/python3 cases/run_convergence.py --plan   # the runs and how long each takes\n"
-                "    /usr/bin/python3 cases/run_convergence.py          # then this report\n")
-    pv = paper["values"]
-    paper_of = _paper_of(pv)
-    ks = sorted({k for c in runs.values() for k in c})
-    readings = sorted({", ".join(f"{k} = {v}" for k, v in d["summary"]["options"].items()
-                                 if k in ("rotation_slip", "rotation_constraint"))
-                       for c in runs.values() for v in c.values() for d in v})
-
-    # the assessment per quantity and case
+def assess_runs(runs, quantities):
+    """{(key, case): (values, assessment)} of every quantity and case of a family's runs
+    ({case: {k: [data]}}), with the ratio of the peaks B / A where both cases ran."""
     fits = {}
-    for key, label, get in QUANTITIES:
+    for key, label, get in quantities:
         b_vals = size_values(runs["case_b"], get) if "case_b" in runs else []
         for case in ("case_a", "case_b"):
             if case not in runs:
@@ -461,8 +450,143 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                 r = np.array(bv[k]) / a[round(h, 9)]
                 vals.append((h, float(r.mean()), float(r.std(ddof=1)) if len(r) > 1 else None, len(r)))
         fits[("ratio", "B/A")] = (vals, assess(vals))
-    labels = dict((k, l) for k, l, *_ in QUANTITIES)
+    return fits
+
+
+def _labels(quantities):
+    labels = dict((k, l) for k, l, *_ in quantities)
     labels["ratio"] = "peak B / peak A"
+    return labels
+
+
+def _table_rows(fits, quantities, ks, labels, paper_of, fmt):
+    """The rows of a family's table: per quantity and case its value at each size, the paper's,
+    the order, the limit and the trend."""
+    trows = []
+    order = [(key, case) for key, *_ in quantities for case in ("case_a", "case_b")] + [("ratio", "B/A")]
+    for key, case in (x for x in order if x in fits):
+        vals, a = fits[(key, case)]
+        by_h = {round(h, 9): (m, sd, n) for h, m, sd, n in vals}
+        cells = [labels[key], case.replace("case_", "")]
+        for k in ks:
+            v = by_h.get(round(1.0 / k, 9))
+            cells.append("" if v is None else fmt(v[0]) + (f" +- {fmt(v[1], 2)} ({v[2]})" if v[1] is not None else ""))
+        cells.append(_paper_cell(paper_of.get((key, case), paper_of.get(key)), fmt))
+        if a["kind"] == "order":
+            spread = f"{a['p']:.2f} +- {a['u_p']:.2g}" if max(a["sigma"]) > 0 else f"{a['p']:.2f} (no scatter)"
+            cells += [spread, f"{fmt(a['limit'])} ({fmt(a['q'][-1])} +- {a['gci']:.1%})"]
+        else:
+            cells += [f"({a['p']:.2g})" if math.isfinite(a["p"]) else "", ""]
+        cells.append(a["words"])
+        trows.append(cells)
+    return trows
+
+
+# The second rule (cases/convergence.toml [[rule]]): its runs' small data in <data>/<name>/
+SECOND_RULE = "fracture_energy"
+# under it the strength per area c / h^2 grows as h^(-1/2): the peak with that growth taken out
+SCALED_PEAK = ("peak_scaled", "peak stress x (h / r0)^(1/2) (Pa)",
+               lambda d: d["summary"]["peak_stress_pa"] * math.sqrt(d["h_over_r0"]))
+KIND_WORDS = {"order": "converges", "flat": "holds within the scatter", "settles": "settles, no order",
+              "approaches": "approaches a limit, no order", "grows": "grows without a limit",
+              "oscillates": "not monotone", "few": "fewer than three sizes"}
+
+
+def rule_runs(data_dir, base, name=SECOND_RULE):
+    """{case: {k: [data]}} of a second rule: its sizes' small data from <data_dir>/<name>/, and at
+    k = 1 the base family's runs (the unscaled case is the same run under both rules). None where
+    the rule has no data."""
+    own = load(Path(data_dir) / name)
+    if not own:
+        return None
+    return {case: {**({1: base[case][1]} if 1 in base.get(case, {}) else {}), **by_k} for case, by_k in own.items()}
+
+
+def _kind(a):
+    words = KIND_WORDS[a["kind"]]
+    if a["kind"] == "order":
+        words += f", order {a['p']:.2g}"
+    elif a["kind"] == "grows" and "slope" in a:
+        words += f" (~ h^{a['slope']:.2g})"
+    return words
+
+
+def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
+    """The sub-section of the second rule: its table and, quantity by quantity, which rule lets it
+    converge."""
+    fe = rule_runs(data_dir, runs)
+    head = "\n### Under the second rule: the fracture energy per area held\n"
+    if fe is None:
+        return head + ("\nNo runs of the rule yet (`reports/convergence/fracture_energy/`): `/usr/bin/python3 "
+                       "cases/run_convergence.py --plan` lists them.\n"), None
+    quantities = QUANTITIES + [SCALED_PEAK]
+    fe_fits = assess_runs(fe, quantities)
+    fe_labels = _labels(quantities)
+    ks = sorted({k for c in fe.values() for k in c})
+    missing = [f"{c.replace('case_', '').upper()} at {_size(k)}" for c in ("case_a", "case_b") for k in (1, 2, 3)
+               if k not in fe.get(c, {})]
+    out = [head]
+    out.append(
+        "The same block and readings with the cohesion scaled as c ~ h^(3/2) instead of h^2, every other value as "
+        "above (`[[rule]] fracture_energy` of `cases/convergence.toml`, lib/MODEL.md \"Element size\"). A bond "
+        "then stores c^2 / 2kn ~ h^2 when it breaks and a unit area of crack cuts ~ 1/h^2 of them: the fracture "
+        "energy per area is held, and the measures of fragmentation may converge. The price is the strength: a "
+        "bond fails at a stress c / h^2 ~ h^(-1/2), so the sample's peak is expected to grow as h^(-1/2) on "
+        "refinement (the size effect of lattice models); the row *peak stress x (h / r0)^(1/2)* takes that "
+        "growth out. Sizes " + ", ".join(_size(k) for k in ks) + "; r0 is the same run under both rules; case B "
+        "is weak-bond draw " + ", ".join(sorted({str(d["seed"]) for k in ks if k > 1 for d in fe.get("case_b", {}).get(k, [])}))
+        + " at the finer sizes" + (" (not yet run: " + ", ".join(missing) + ")" if missing else "")
+        + ". With three sizes the asymptotic range cannot be checked against a fourth: an order claimed here rests "
+          "on the other tests alone.\n")
+    out.append(table(["quantity", "case"] + [_size(k) for k in ks] + ["paper", "order p", "limit (GCI band)", "trend"],
+                     _table_rows(fe_fits, quantities, ks, fe_labels, paper_of, fmt)))
+    out.append("\n**Which rule lets which quantity converge.** Each rule's verdict on its own sizes (the strength "
+               "rule's from r0 to r0/4 for A and to r0/3 for B, the fracture-energy rule's from r0 to r0/3):\n")
+    rows = []
+    order = [(key, case) for key, *_ in quantities for case in ("case_a", "case_b")] + [("ratio", "B/A")]
+    for key, case in order:
+        if (key, case) not in fe_fits and (key, case) not in fits:
+            continue
+        rows.append([fe_labels[key], case.replace("case_", ""),
+                     _kind(fits[(key, case)][1]) if (key, case) in fits else "(not a quantity of the rule)",
+                     _kind(fe_fits[(key, case)][1]) if (key, case) in fe_fits else ""])
+    out.append(table(["quantity", "case", "strength held (c ~ h^2)", "fracture energy held (c ~ h^1.5)"], rows))
+    both = [(k, c) for (k, c), (_, a) in fe_fits.items() if (k, c) in fits and
+            a["kind"] in ("order", "flat") and fits[(k, c)][1]["kind"] not in ("order", "flat")]
+    lost = [(k, c) for (k, c), (_, a) in fits.items() if (k, c) in fe_fits and
+            a["kind"] in ("order", "flat") and fe_fits[(k, c)][1]["kind"] not in ("order", "flat")]
+    name = lambda k, c: f"{re.sub(r' [(][^)]*[)]$', '', fe_labels[k])} ({c.replace('case_', '').upper()})"  # noqa: E731
+    out.append("\nConverge or hold within the scatter under the fracture-energy rule but not under the strength rule: "
+               + (", ".join(name(*x) for x in both) or "none") + ". The reverse: "
+               + (", ".join(name(*x) for x in lost) or "none") + ".\n")
+    return "\n".join(out), fe
+
+
+def _run_row(d):
+    """A run's row in the table of runs."""
+    s = d["summary"]
+    end = next((x for x in d["stages"] if x["stage"] == "end of drop"), None)
+    return [d["label"], s["elements"], s["bonds_initial"], f"{s['time_step_s']:.4g}",
+            f"{s['time_step_s'] / s['stable_time_step_bound_s']:.3f}", s["steps"],
+            _fmt(d["drop_end_strain"], lambda x: f"{x:.5f}"), end["surface"] if end else "n/a", s["status"],
+            f"{s['wall_seconds']:.0f}", s["threads"], s["kernel"], s["version"]]
+
+
+def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_maps=None):
+    runs = load(data_dir)
+    if not runs:
+        return ("No convergence data (`reports/convergence/*.json`). Produce them with\n\n"
+                "    /usr/bin/python3 cases/run_convergence.py --plan   # the runs and how long each takes\n"
+                "    /usr/bin/python3 cases/run_convergence.py          # then this report\n")
+    pv = paper["values"]
+    paper_of = _paper_of(pv)
+    ks = sorted({k for c in runs.values() for k in c})
+    readings = sorted({", ".join(f"{k} = {v}" for k, v in d["summary"]["options"].items()
+                                 if k in ("rotation_slip", "rotation_constraint"))
+                       for c in runs.values() for v in c.values() for d in v})
+
+    fits = assess_runs(runs, QUANTITIES)
+    labels = _labels(QUANTITIES)
 
     out = [_short_answer(fits, labels, paper_of, fmt)]
     out.append(
@@ -499,23 +623,7 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                "standard deviation, number of draws).\n")
 
     head = ["quantity", "case"] + [_size(k) for k in ks] + ["paper", "order p", "limit (GCI band)", "trend"]
-    trows = []
-    order = [(key, case) for key, *_ in QUANTITIES for case in ("case_a", "case_b")] + [("ratio", "B/A")]
-    for key, case in (x for x in order if x in fits):
-        vals, a = fits[(key, case)]
-        by_h = {round(h, 9): (m, sd, n) for h, m, sd, n in vals}
-        cells = [labels[key], case.replace("case_", "")]
-        for k in ks:
-            v = by_h.get(round(1.0 / k, 9))
-            cells.append("" if v is None else fmt(v[0]) + (f" +- {fmt(v[1], 2)} ({v[2]})" if v[1] is not None else ""))
-        cells.append(_paper_cell(paper_of.get((key, case), paper_of.get(key)), fmt))
-        if a["kind"] == "order":
-            spread = f"{a['p']:.2f} +- {a['u_p']:.2g}" if max(a["sigma"]) > 0 else f"{a['p']:.2f} (no scatter)"
-            cells += [spread, f"{fmt(a['limit'])} ({fmt(a['q'][-1])} +- {a['gci']:.1%})"]
-        else:
-            cells += [f"({a['p']:.2g})" if math.isfinite(a["p"]) else "", ""]
-        cells.append(a["words"])
-        trows.append(cells)
+    trows = _table_rows(fits, QUANTITIES, ks, labels, paper_of, fmt)
     out.append(table(head, trows))
     out.append("\n*strain at drop*: the first strain after the peak with the stress below half the peak; *end of the "
                f"drop*: the first below {an.DROP_END_FRACTION:.0%} of it; strains are the wall gap's, stresses over the "
@@ -537,17 +645,11 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                        "claimed power law over the three sizes it passes through; at h = 0 the GCI band of the "
                        f"limit where one is claimed):\n\n![]({rel(f)})\n")
 
-    rows = []
-    for case in sorted(runs):
-        for k in sorted(runs[case]):
-            for d in runs[case][k]:
-                s = d["summary"]
-                end = next((x for x in d["stages"] if x["stage"] == "end of drop"), None)
-                rows.append([d["label"], s["elements"], s["bonds_initial"], f"{s['time_step_s']:.4g}",
-                             f"{s['time_step_s'] / s['stable_time_step_bound_s']:.3f}", s["steps"],
-                             _fmt(d["drop_end_strain"], lambda x: f"{x:.5f}"),
-                             end["surface"] if end else "n/a", s["status"],
-                             f"{s['wall_seconds']:.0f}", s["threads"], s["kernel"], s["version"]])
+    second, fe = _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table)
+    out.append(second)
+    fe_own = [d for case, by_k in sorted((fe or {}).items()) for k, v in sorted(by_k.items()) if k > 1 for d in v]
+    rows = [_run_row(d) for case in sorted(runs) for k in sorted(runs[case]) for d in runs[case][k]]
+    rows += [_run_row(d) for d in fe_own]
     out.append("\n### The runs\n")
     out.append(table(["run", "elements", "bonds", "dt (s)", "dt / bound", "steps", "end of drop",
                       "band surface at the end of the drop", "status", "wall (s)", "threads", "kernel",

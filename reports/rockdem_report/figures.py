@@ -213,14 +213,8 @@ def fig_sweep_curves(groups, ref, path):
     cols = min(3, n)
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.6 * rows), squeeze=False)
-    from .runio import Run
-    cache = {}
-
-    def curve(p):
-        if p not in cache:
-            c = Run(p).curve
-            cache[p] = (c["strain_wall_gap"], c["stress_top_envelope_pa"] / 1e3)
-        return cache[p]
+    def curve(d):  # a run's small data (sweep.extract)
+        return np.asarray(d["curve"]["strain"]), np.asarray(d["curve"]["stress_pa"]) / 1e3
 
     for ax, (amb, rs) in zip(axes.flat, sorted(groups.items())):
         for case, ls in (("case_a", "-"), ("case_b", "--")):

@@ -1,6 +1,9 @@
 """The ambiguity sweep (cases/sweep.toml, run by cases/run_sweep.py): one row per variant
 with the headline numbers and their change from the defaults, the stress-strain curves per
-ambiguity, and a verdict derived from the numbers."""
+ambiguity, and a verdict derived from the numbers.
+
+Each finished run leaves its small data in reports/sweep/<variant>/<case>.json (committed;
+collect), from which the section is made, so it can be made again without the runs."""
 import json
 import re
 import tomllib
@@ -9,9 +12,11 @@ from pathlib import Path
 import numpy as np
 
 from . import localisation as lo
+from . import rundata as rd
 from .runio import Run
 
 QUANTITIES = ("E", "peak", "drop")  # modulus, peak stress, strain at drop
+CURVE_POINTS = 600  # the figure's curve: every n-th row, plus the peak's and the last
 
 
 def headline_of(summary, definition=None):
@@ -67,25 +72,61 @@ def energy_created_at(curve):
     return float(curve["strain_wall_gap"][np.argmax(bad)]) if bad.any() else None
 
 
-def load(runs_dir, sweep_file):
+def extract(folder):
+    """The small data of one sweep run: its summary, the first strain at which its ledger shows
+    energy created (energy_created_at), its curve decimated for the figure, and the readings'
+    small data of the run (rundata.extract: the stages of its fracture and their patterns)."""
+    r = Run(folder)
+    c = r.curve
+    e, st = c["strain_wall_gap"], c["stress_top_envelope_pa"]
+    keep = sorted(set(range(0, len(e), max(1, len(e) // CURVE_POINTS))) | {len(e) - 1, int(np.argmax(st))})
+    return {"summary": r.summary, "energy_created_at": energy_created_at(c),
+            "curve": {"strain": [float(e[k]) for k in keep], "stress_pa": [float(st[k]) for k in keep]},
+            "run": rd.extract(folder)}
+
+
+def collect(runs_dir, data_dir, sweep_file):
+    """The small data of every finished run under <runs_dir>/sweep/<variant>/<case>/ of the sweep
+    file's variants into <data_dir>/<variant>/<case>.json, each written whole, made again where
+    the run's summary is newer."""
     sweep = tomllib.loads(Path(sweep_file).read_text())
-    base = Path(runs_dir) / "sweep"
+    for v in sweep["variant"]:
+        for case in ("case_a", "case_b"):
+            folder = Path(runs_dir) / "sweep" / v["name"] / case
+            summary = folder / "summary.json"
+            if v.get("recorded") or not summary.exists() or \
+                    json.loads(summary.read_text()).get("status") not in ("completed", "failed"):
+                continue
+            out = Path(data_dir) / v["name"] / f"{case}.json"
+            if out.exists() and out.stat().st_mtime >= summary.stat().st_mtime:
+                continue
+            out.parent.mkdir(parents=True, exist_ok=True)
+            tmp = out.with_suffix(".json.part")
+            tmp.write_text(json.dumps(extract(folder), indent=1, sort_keys=True) + "\n")
+            tmp.replace(out)
+
+
+def load(data_dir, sweep_file):
+    """The sweep file and one row per variant from the runs' small data: headline numbers, status,
+    and per case its small data (runs)."""
+    sweep = tomllib.loads(Path(sweep_file).read_text())
     rows = []
     for v in sweep["variant"]:
         src = "defaults" if v.get("recorded") else v["name"]
         row = {"variant": v, "a": None, "b": None, "ratio": None, "runs": {}, "status": {}}
         for case, key in (("case_a", "a"), ("case_b", "b")):
-            f = base / src / case / "summary.json"
+            f = Path(data_dir) / src / f"{case}.json"
             if f.exists():
-                s = json.loads(f.read_text())
+                d = json.loads(f.read_text())
+                s = d["summary"]
                 row["status"][case] = status_of(s)
                 if s.get("status") == "completed":
-                    e = energy_created_at(Run(base / src / case).curve)
+                    e = d["energy_created_at"]
                     if e is not None:
                         row["status"][case] = f"creates energy at e = {e:.2g} (ran on)"
                         continue
                     row[key] = headline_of(s, v.get("definition"))
-                    row["runs"][case] = base / src / case
+                    row["runs"][case] = d
         if row["a"] and row["b"] and row["a"]["peak"]:
             row["ratio"] = row["b"]["peak"] / row["a"]["peak"]
         elif row["b"] and not row["a"] and "only" in v:
@@ -105,14 +146,16 @@ def localisation_cells(stages):
     return cells
 
 
-def section(runs_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pattern_of, localisation_of=None):
-    sweep, rows = load(runs_dir, sweep_file)
+def section(data_dir, sweep_file, figdir, rel, paper, fmt, table, fig_curves, pattern_of, localisation_of=None):
+    sweep, rows = load(data_dir, sweep_file)
     done = [r for r in rows if r["a"] or r["b"] or r["status"]]
     if not done:
-        return ("No sweep runs found (`runs/sweep/`). Produce them with\n\n"
-                "    /usr/bin/python3 cases/run_sweep.py   # every variant of cases/sweep.toml, then this report\n")
+        return ("No sweep runs found (`reports/sweep/`). Produce them with\n\n"
+                "    /usr/bin/python3 cases/run_sweep.py   # every variant of cases/sweep.toml\n"
+                "    /usr/bin/python3 reports/make_report.py --runs runs --update-sweep ...\n")
     ref = next((r for r in rows if r["variant"]["name"] == "defaults"), None)
-    out = [f"{len(done)} of {len(rows)} variants of `cases/sweep.toml` have runs (under `runs/sweep/`). "
+    out = [f"{len(done)} of {len(rows)} variants of `cases/sweep.toml` have runs (their small data in "
+           "`reports/sweep/`). "
            "Each changes one choice from the defaults (`--set` overrides); the strain definition and stress area "
            "are read from the default runs, which record every definition. Change: relative to the defaults.\n"]
     trows = []

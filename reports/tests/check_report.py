@@ -61,6 +61,15 @@ if len(sys.argv) > 2:
     from rockdem_report import localisation as lo
     from rockdem_report import weak_bonds as wb
     from rockdem_report.runio import Run
+    # the sweep's small data (beside the runs' folder: reports/CMakeLists.txt), from which the
+    # section was made, hold the runs' summaries as the runner wrote them
+    import json
+    sweep_data = Path(sys.argv[2]).parent / "sweep"
+    for case in ("case_a", "case_b"):
+        d = json.loads((sweep_data / "wall_stiffness_x2" / f"{case}.json").read_text())
+        ran = json.loads((Path(sys.argv[2]) / "sweep" / "wall_stiffness_x2" / case / "summary.json").read_text())
+        if d["summary"] != ran:
+            errors.append(f"sweep small data of wall_stiffness_x2/{case} differ from its summary.json")
     for case in ("case_a", "case_b"):
         run = Run(Path(sys.argv[2]) / case)
         pos, bonds = lo.fcc_block(run.case["sample"]["grid"], run.radius())

@@ -135,6 +135,16 @@ class Family(unittest.TestCase):
             other.write_text(FAMILY.replace("final_strain = 0.004", "final_strain = 0.0035"))
             plan = driver(other, self.runs, self.data, "--plan", "--only", "h2/case_a")
             self.assertIn("  new", plan.stdout)
+            # small data written from an earlier text of the case file (keys added since, at their
+            # defaults) stand for the same run: done, not run again
+            d = json.loads(data)
+            d["case_digest"] = "0" * 64
+            (self.data / "h2_case_a.json").write_text(json.dumps(d))
+            plan = driver(self.config, self.runs, self.data, "--plan", "--only", "h2/case_a")
+            self.assertIn("done (earlier text)", plan.stdout)
+            plan = driver(other, self.runs, self.data, "--plan", "--only", "h2/case_a")
+            self.assertIn("  new", plan.stdout)
+            (self.data / "h2_case_a.json").write_bytes(data)
         finally:
             shutil.move(gone, self.folder["h2/case_a"])
         # the family file changed: a folder of the old case is refused, and nothing changes
@@ -174,6 +184,20 @@ class Family(unittest.TestCase):
         self.assertEqual(len(rows), 1)
         self.assertNotIn("fewer than three sizes", rows[0])
         self.assertIn("h3/case_b_seed2002", text)
+        self.assertIn("No runs of the rule yet", text)
+        # a second rule's sizes from its own folder, r0 from the base family's run (the same run):
+        # here the base runs copied in, so each of its rows repeats the base row at every size
+        rule = WORK / "rule_data"
+        shutil.copytree(self.data, rule, dirs_exist_ok=True)
+        (rule / cv.SECOND_RULE).mkdir(exist_ok=True)
+        for label in ("h2_case_a", "h3_case_a", "h2_case_b_seed2002", "h3_case_b_seed2002"):
+            shutil.copy(rule / f"{label}.json", rule / cv.SECOND_RULE / f"{label}.json")
+        text = cv.section(rule, WORK, str, paper, lambda x, d=4: f"{x:.{d}g}", table)
+        tail = text[text.index("### Under the second rule"):]
+        self.assertIn("Which rule lets which quantity converge", tail)
+        base_row = next(l for l in text.splitlines() if l.startswith("Young's modulus E (Pa) | a"))
+        rule_row = next(l for l in tail.splitlines() if l.startswith("Young's modulus E (Pa) | a"))
+        self.assertEqual(base_row.split(" | ")[:5], rule_row.split(" | ")[:5])
 
 
 if __name__ == "__main__":
