@@ -72,6 +72,27 @@ def mohr_coulomb(sigma3, sigma1):
     return dict(k=float(k), sigma_c=float(sc), phi_deg=math.degrees(phi), cohesion=float(c))
 
 
+def hoek_brown(sigma3, sigma1, sigma_c):
+    """The intact Hoek-Brown envelope sigma1 = sigma3 + sigma_c (m sigma3 / sigma_c + 1)^(1/2)
+    through the unconfined strength sigma_c, m by least squares (its one parameter: the residual
+    is smooth and has one minimum on m > 0, found by golden section on log m over 0.01-1000),
+    and the tensile strength it implies, sigma_t = sigma_c (m - (m^2 + 4)^(1/2)) / 2 (about
+    -sigma_c / m; Hoek & Brown 1997)."""
+    s3, s1 = np.asarray(sigma3, float), np.asarray(sigma1, float)
+
+    def residual(log_m):
+        inner = np.maximum(np.exp(log_m) * s3 / sigma_c + 1.0, 0.0)
+        return float(np.sum((s3 + sigma_c * np.sqrt(inner) - s1) ** 2))
+    lo, hi = math.log(0.01), math.log(1000.0)
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(200):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        lo, hi = (lo, b) if residual(a) < residual(b) else (a, hi)
+    m = math.exp(0.5 * (lo + hi))
+    rms = math.sqrt(residual(math.log(m)) / len(s3))
+    return dict(m=m, sigma_t=sigma_c * (m - math.sqrt(m * m + 4.0)) / 2.0, rms=rms)
+
+
 def _spread(values):
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], float)
     if v.size == 0:
@@ -94,23 +115,33 @@ def _seeds(runs, stem, key):
     return [_lab(r).get(key) for n, r in runs.items() if re.fullmatch(stem + r"_b_seed\d+", n)]
 
 
-FAILURE_DROP = 0.1  # a failure: the stress falls by a tenth of its running maximum
+FAILURE_DROP = 0.1    # a failure: the stress falls by a tenth of its running maximum,
+FAILURE_BURST = 0.1   # or a tenth of the bonds break (under high confinement the stress falls less)
 
 
-def first_failure(q):
+def first_failure(q, intact=None):
     """(index, stress) of the first peak above a fifth of the largest stress after which the
-    stress falls below (1 - FAILURE_DROP) of it, or None. Under confinement the broken sample is pressed together again by the
-    membrane and the platens and its stress can climb past this peak: the strength is the
-    first failure's."""
+    stress falls below (1 - FAILURE_DROP) of it or, with the intact bond counts given, a tenth of
+    the t = 0 bonds have broken, or None. Under confinement the broken sample is pressed together
+    again by the membrane and the platens and its stress can climb past this peak, and under
+    high confinement the burst of breaks that ends it lowers the stress by less than a tenth:
+    the strength is the first failure's."""
     q = np.asarray(q, float)
     floor = 0.2 * q.max()  # the ramp's zeros and the start's noise are no peaks
+    burst = None if intact is None else (1.0 - FAILURE_BURST) * float(intact[0])
     top = 0
     for k in range(len(q)):
         if q[k] > q[top]:
             top = k
-        elif q[top] > floor and q[k] < (1.0 - FAILURE_DROP) * q[top]:
+        if q[top] > floor and (q[k] < (1.0 - FAILURE_DROP) * q[top] or (burst is not None and intact[k] < burst)):
             return top, float(q[top])
     return None
+
+
+def failure_of(run):
+    """first_failure of a laboratory run's small data (its curve's deviator and intact bonds)."""
+    c = run["curve"]
+    return first_failure(c["stress_top_envelope_pa"], c.get("intact_bonds"))
 
 
 def _break_fraction(run):
@@ -128,7 +159,7 @@ def _figure_curves(runs, series, path):
         first = int(np.argmax(ramp)) if ramp.any() else 0
         e = c["strain_wall_gap"][first:]
         ax[0].plot(e * 1e3, c["stress_top_envelope_pa"][first:] / 1e3, color=col, label=f"p = {p / 1e3:.0f} kPa")
-        f = first_failure(c["stress_top_envelope_pa"])
+        f = failure_of(runs[name])
         upto = (f[0] + 1) if f else len(c["step"])  # the faces' strains mean little once it has broken
         if "strain_volumetric" in c:
             ax[1].plot(c["strain_wall_gap"][:upto] * 1e3, c["strain_volumetric"][:upto] * 1e3, color=col)
@@ -144,7 +175,7 @@ def _figure_curves(runs, series, path):
     plt.close(fig)
 
 
-def _figure_envelope(s3, s1, fit, path, bounds=()):
+def _figure_envelope(s3, s1, fit, path, bounds=(), hb=None):
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     ax[0].plot(np.array(s3) / 1e3, np.array(s1) / 1e3, "o", label="first failure, case A")
     if bounds:
@@ -153,6 +184,9 @@ def _figure_envelope(s3, s1, fit, path, bounds=()):
     x = np.linspace(0, max(list(s3) + [p for p, _ in bounds]) * 1.05, 50)
     ax[0].plot(x / 1e3, (fit["sigma_c"] + fit["k"] * x) / 1e3, "-",
                label=f"sigma_1 = {fit['sigma_c'] / 1e3:.0f} kPa + {fit['k']:.2f} sigma_3")
+    if hb is not None:
+        ax[0].plot(x / 1e3, (x + hb["sigma_c"] * np.sqrt(hb["m"] * x / hb["sigma_c"] + 1.0)) / 1e3, "--",
+                   label=f"Hoek-Brown through the UCS, m = {hb['m']:.1f}")
     ax[0].set_xlabel("confining pressure sigma_3 = p, kPa")
     ax[0].set_ylabel("peak axial stress sigma_1, kPa")
     ax[0].legend(fontsize=8)
@@ -181,7 +215,7 @@ def _drop_step(run):
     below half that peak (or its last step)."""
     c = run["curve"]
     q = c["stress_top_envelope_pa"]
-    f = first_failure(q)
+    f = failure_of(run)
     if f is None:
         return c["step"][-1]
     past = np.nonzero(q[f[0]:] < 0.5 * f[1])[0]
@@ -218,6 +252,42 @@ def _figure_fractures(runs, names, path):
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return True
+
+
+LOW_P = 25e3  # Pa: the low and the high part of the series, each fitted with its own line
+
+
+def _curvature(s3, s1, ucs, brazilian, direct):
+    """Whether the envelope is straight: Mohr-Coulomb over the low and the high pressures apart,
+    and the Hoek-Brown envelope through the UCS with the tensile strength it implies, against
+    the tests'."""
+    out = []
+    low = [(a, b) for a, b in zip(s3, s1) if a <= LOW_P]
+    high = [(a, b) for a, b in zip(s3, s1) if a >= LOW_P]
+    if len(low) >= 2 and len(high) >= 2 and len(high) < len(s3):
+        fl, fh = mohr_coulomb(*zip(*low)), mohr_coulomb(*zip(*high))
+        out += [f"The envelope is not straight: over p <= {LOW_P / 1e3:.0f} kPa alone phi = {fl['phi_deg']:.1f} deg "
+                f"and c = {fl['cohesion'] / 1e3:.1f} kPa, over p >= {LOW_P / 1e3:.0f} kPa phi = {fh['phi_deg']:.1f} "
+                f"deg and c = {fh['cohesion'] / 1e3:.1f} kPa: the friction angle falls and the cohesion rises with "
+                "the pressure, as the envelopes of rocks curve." if abs(fl["phi_deg"] - fh["phi_deg"]) > 1.0 else
+                f"The envelope is straight to within 1 deg: phi = {fl['phi_deg']:.1f} deg over p <= "
+                f"{LOW_P / 1e3:.0f} kPa, {fh['phi_deg']:.1f} deg over p >= {LOW_P / 1e3:.0f} kPa.", ""]
+    if ucs and len(s3) >= 3:
+        hb = hoek_brown(s3, s1, ucs)
+        mc = mohr_coulomb(s3, s1)
+        mc_rms = math.sqrt(sum((y - mc["sigma_c"] - mc["k"] * x) ** 2 for x, y in zip(s3, s1)) / len(s3))
+        lo, hi = REAL_RATIO
+        where = "inside" if lo <= hb["m"] <= hi else ("below" if hb["m"] < lo else "above")
+        tests = [f"{name} {x / 1e3:.1f} kPa" for name, x in (("Brazilian", brazilian), ("direct", direct)) if x]
+        out += [f"The intact Hoek-Brown envelope sigma_1 = sigma_3 + sigma_c (m sigma_3 / sigma_c + 1)^(1/2) through "
+                f"the UCS fits with **m = {hb['m']:.1f}** (rms residual {hb['rms'] / 1e3:.1f} kPa, the straight "
+                f"line's {mc_rms / 1e3:.1f} kPa" + (": the sample's envelope curves less than Hoek-Brown's"
+                                                    if hb["rms"] > 1.5 * mc_rms else "") + "). "
+                f"For rocks m is close to UCS / tensile strength; here it is {where} the range most rocks give "
+                f"({lo:.0f}-{hi:.0f}), and the tensile strength it implies, {-hb['sigma_t'] / 1e3:.1f} kPa, "
+                + ("compares with the tests' " + " and ".join(tests) if tests else "has no test to compare with")
+                + ".", ""]
+    return out
 
 
 def section(data_dir, figdir, rel):
@@ -279,7 +349,7 @@ def section(data_dir, figdir, rel):
 
     # the strength: the deviator at the first failure (first_failure) plus p; a run without one
     # gives a lower bound (its largest stress), left out of the fit
-    failure = {n: first_failure(runs[n]["curve"]["stress_top_envelope_pa"]) for p, n in series}
+    failure = {n: failure_of(runs[n]) for p, n in series}
     peaked = [(p, n) for p, n in series if failure[n] is not None]
     bounds = [(p, _lab(runs[n])["peak_axial_stress_pa"]) for p, n in series if failure[n] is None]
     if len(peaked) >= 2:
@@ -287,12 +357,14 @@ def section(data_dir, figdir, rel):
         s1 = [failure[n][1] + p for p, n in peaked]
         fit = mohr_coulomb(s3, s1)
         _figure_curves(runs, series, os.path.join(figdir, "laboratory_confined_curves.png"))
-        _figure_envelope(s3, s1, fit, os.path.join(figdir, "laboratory_envelope.png"), bounds)
+        hb = dict(hoek_brown(s3, s1, ucs_a), sigma_c=ucs_a) if ucs_a and len(s3) >= 3 else None
+        _figure_envelope(s3, s1, fit, os.path.join(figdir, "laboratory_envelope.png"), bounds, hb)
         pred = [fit["sigma_c"] + fit["k"] * p for p in s3]
         rms = math.sqrt(sum((a - b) ** 2 for a, b in zip(s1, pred)) / len(s1))
         out += ["### The failure envelope", "",
                 "The strength at p is the deviator at the first failure (the first peak after which the stress "
-                f"falls by {FAILURE_DROP:.0%}) plus p. Under confinement the broken sample, pressed together by "
+                f"falls by {FAILURE_DROP:.0%} or {FAILURE_BURST:.0%} of the bonds break, whichever comes first: under "
+                "high confinement the burst of breaks lowers the stress by less) plus p. Under confinement the broken sample, pressed together by "
                 "the membrane and the platens, carries load again and its stress climbs past that peak (the "
                 "figure): the run's largest stress (summary.json's peak) is given beside it.", "",
                 "| p (kPa) | first failure: deviator (kPa) | sigma_1 (kPa) | its axial strain | largest deviator of the run (kPa) | bonds broken at the end | Poisson's ratio |",
@@ -310,7 +382,9 @@ def section(data_dir, figdir, rel):
                 f"{fit['k']:.3f} sigma_3 (rms residual {rms / 1e3:.1f} kPa), i.e. a Mohr-Coulomb friction angle "
                 f"**phi = {fit['phi_deg']:.1f} deg** and cohesion **c = {fit['cohesion'] / 1e3:.1f} kPa** "
                 f"(k = (1 + sin phi) / (1 - sin phi), c = sigma_c (1 - sin phi) / (2 cos phi)). "
-                "The bond's own friction coefficient is mu = 0.6 (31 deg).", "",
+                "The bond's own friction coefficient is mu = 0.6 (31 deg).", ""]
+        out += _curvature(s3, s1, ucs_a, bz_a, dt_a)
+        out += [
                 f"![deviator and volumetric strain against axial strain]({rel}/laboratory_confined_curves.png)", "",
                 f"![failure envelope and Mohr circles]({rel}/laboratory_envelope.png)", ""]
         b50 = _spread(_seeds(runs, "confined_p50000", "peak_axial_stress_pa"))

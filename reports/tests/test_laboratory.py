@@ -48,6 +48,11 @@ class FirstFailure(unittest.TestCase):
         q = [0, 0, -1e-9, 50, 100, 80, 60, 120, 150]  # fails at 100, then climbs past it
         self.assertEqual(laboratory.first_failure(q), (4, 100.0))
         self.assertIsNone(laboratory.first_failure([0, 10, 20, 19.5, 30]))  # no drop of a tenth
+        # under high confinement: a burst of breaks (a tenth of the bonds) with a fall of 3% only
+        q, intact = [0, 50, 100, 97, 110, 130], [100, 100, 99, 85, 80, 80]
+        self.assertIsNone(laboratory.first_failure(q))
+        self.assertEqual(laboratory.first_failure(q, intact), (2, 100.0))
+        self.assertIsNone(laboratory.first_failure(q, [100, 100, 99, 95, 92, 91]))  # fewer break: none
 
 
 class Section(unittest.TestCase):
