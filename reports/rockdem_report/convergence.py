@@ -540,25 +540,38 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
           "on the other tests alone.\n")
     out.append(table(["quantity", "case"] + [_size(k) for k in ks] + ["paper", "order p", "limit (GCI band)", "trend"],
                      _table_rows(fe_fits, quantities, ks, fe_labels, paper_of, fmt)))
-    out.append("\n**Which rule lets which quantity converge.** Each rule's verdict on its own sizes (the strength "
-               "rule's from r0 to r0/4 for A and to r0/3 for B, the fracture-energy rule's from r0 to r0/3):\n")
+    out.append("\n**Which rule lets which quantity converge.** The change from r0 to r0/2 under each rule (the "
+               "value at r0/2 over the value at r0: the same first step of refinement), then each rule's verdict "
+               "on all its sizes (the strength rule's to r0/4 for A and to r0/3 for B, the fracture-energy rule's "
+               "to " + _size(max(ks)) + "):\n")
     rows = []
     order = [(key, case) for key, *_ in quantities for case in ("case_a", "case_b")] + [("ratio", "B/A")]
+
+    def first_step(f):
+        by_h = {round(h, 9): m for h, m, *_ in f[0]} if f else {}
+        q1, q2 = by_h.get(1.0), by_h.get(0.5)
+        return f"x {q2 / q1:.3g}" if q1 and q2 is not None else ""
     for key, case in order:
         if (key, case) not in fe_fits and (key, case) not in fits:
             continue
-        rows.append([fe_labels[key], case.replace("case_", ""),
-                     _kind(fits[(key, case)][1]) if (key, case) in fits else "(not a quantity of the rule)",
-                     _kind(fe_fits[(key, case)][1]) if (key, case) in fe_fits else ""])
-    out.append(table(["quantity", "case", "strength held (c ~ h^2)", "fracture energy held (c ~ h^1.5)"], rows))
-    both = [(k, c) for (k, c), (_, a) in fe_fits.items() if (k, c) in fits and
-            a["kind"] in ("order", "flat") and fits[(k, c)][1]["kind"] not in ("order", "flat")]
-    lost = [(k, c) for (k, c), (_, a) in fits.items() if (k, c) in fe_fits and
-            a["kind"] in ("order", "flat") and fe_fits[(k, c)][1]["kind"] not in ("order", "flat")]
+        base, rule = fits.get((key, case)), fe_fits.get((key, case))
+        rows.append([fe_labels[key], case.replace("case_", ""), first_step(base), first_step(rule),
+                     _kind(base[1]) if base else "(not a quantity of the rule)", _kind(rule[1]) if rule else ""])
+    out.append(table(["quantity", "case", "r0 to r0/2, strength held (c ~ h^2)",
+                      "r0 to r0/2, fracture energy held (c ~ h^1.5)", "strength held: all sizes",
+                      "fracture energy held: all sizes"], rows))
+    judged = [x for x in fe_fits if x in fits and "few" not in (fe_fits[x][1]["kind"], fits[x][1]["kind"])]
+    held = ("order", "flat")
+    both = [x for x in judged if fe_fits[x][1]["kind"] in held and fits[x][1]["kind"] not in held]
+    lost = [x for x in judged if fits[x][1]["kind"] in held and fe_fits[x][1]["kind"] not in held]
     name = lambda k, c: f"{re.sub(r' [(][^)]*[)]$', '', fe_labels[k])} ({c.replace('case_', '').upper()})"  # noqa: E731
-    out.append("\nConverge or hold within the scatter under the fracture-energy rule but not under the strength rule: "
-               + (", ".join(name(*x) for x in both) or "none") + ". The reverse: "
-               + (", ".join(name(*x) for x in lost) or "none") + ".\n")
+    if judged:
+        out.append("\nConverge or hold within the scatter under the fracture-energy rule but not under the strength "
+                   "rule: " + (", ".join(name(*x) for x in both) or "none") + ". The reverse: "
+                   + (", ".join(name(*x) for x in lost) or "none") + ".\n")
+    else:
+        out.append("\nWith two sizes of the fracture-energy rule no trend can be judged: only the first step of "
+                   "refinement compares the rules.\n")
     return "\n".join(out), fe
 
 

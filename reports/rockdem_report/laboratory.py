@@ -149,25 +149,34 @@ def _break_fraction(run):
     return s["bonds_broken_final"] / s["bonds_initial"]
 
 
+def _ramp_end(run):
+    """The curve's row at the end of the hydrostatic ramp (summary.json's confining_ramp_s): the
+    axial loading's strains count from it (the wall-gap strain counts from t = 0)."""
+    ramp = _lab(run).get("confining_ramp_s") or 0.0
+    steps = np.asarray(run["curve"]["step"])
+    return int(np.searchsorted(steps, ramp / run["summary"]["time_step_s"] - 0.5))
+
+
 def _figure_curves(runs, series, path):
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     cmap = plt.get_cmap("viridis")
     for k, (p, name) in enumerate(series):
         c = runs[name]["curve"]
         col = cmap(k / max(1, len(series) - 1))
-        ramp = c["stress_top_envelope_pa"] != 0.0
-        first = int(np.argmax(ramp)) if ramp.any() else 0
-        e = c["strain_wall_gap"][first:]
+        first = _ramp_end(runs[name])
+        e = c["strain_wall_gap"][first:] - c["strain_wall_gap"][first]
         ax[0].plot(e * 1e3, c["stress_top_envelope_pa"][first:] / 1e3, color=col, label=f"p = {p / 1e3:.0f} kPa")
         f = failure_of(runs[name])
         upto = (f[0] + 1) if f else len(c["step"])  # the faces' strains mean little once it has broken
         if "strain_volumetric" in c:
-            ax[1].plot(c["strain_wall_gap"][:upto] * 1e3, c["strain_volumetric"][:upto] * 1e3, color=col)
-    ax[0].set_xlabel("axial strain (wall gap, from t = 0), 1e-3")
+            v = c["strain_volumetric"][first:upto] - c["strain_volumetric"][first]
+            ax[1].plot(e[:upto - first] * 1e3, v * 1e3, color=col)
+    ax[0].set_xlabel("axial strain from the end of the ramp, 1e-3")
     ax[0].set_ylabel("deviator sigma_1 - p, kPa")
     ax[0].legend(fontsize=8)
-    ax[1].set_xlabel("axial strain, 1e-3")
-    ax[1].set_ylabel("volumetric strain (compression > 0) to the first failure, 1e-3")
+    ax[1].set_xlabel("axial strain from the end of the ramp, 1e-3")
+    ax[1].set_ylabel("volumetric strain (compression > 0), 1e-3")
+    ax[1].set_title("to the first failure", fontsize=9)
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()
@@ -279,14 +288,23 @@ def _curvature(s3, s1, ucs, brazilian, direct):
         lo, hi = REAL_RATIO
         where = "inside" if lo <= hb["m"] <= hi else ("below" if hb["m"] < lo else "above")
         tests = [f"{name} {x / 1e3:.1f} kPa" for name, x in (("Brazilian", brazilian), ("direct", direct)) if x]
-        out += [f"The intact Hoek-Brown envelope sigma_1 = sigma_3 + sigma_c (m sigma_3 / sigma_c + 1)^(1/2) through "
-                f"the UCS fits with **m = {hb['m']:.1f}** (rms residual {hb['rms'] / 1e3:.1f} kPa, the straight "
-                f"line's {mc_rms / 1e3:.1f} kPa" + (": the sample's envelope curves less than Hoek-Brown's"
-                                                    if hb["rms"] > 1.5 * mc_rms else "") + "). "
-                f"For rocks m is close to UCS / tensile strength; here it is {where} the range most rocks give "
-                f"({lo:.0f}-{hi:.0f}), and the tensile strength it implies, {-hb['sigma_t'] / 1e3:.1f} kPa, "
-                + ("compares with the tests' " + " and ".join(tests) if tests else "has no test to compare with")
-                + ".", ""]
+        head = ("The intact Hoek-Brown envelope sigma_1 = sigma_3 + sigma_c (m sigma_3 / sigma_c + 1)^(1/2) "
+                f"through the UCS, m by least squares: m = {hb['m']:.1f}, rms residual {hb['rms'] / 1e3:.1f} kPa "
+                f"against the straight line's {mc_rms / 1e3:.1f} kPa. ")
+        low = [(a, b) for a, b in zip(s3, s1) if a <= LOW_P]
+        moved = ""
+        if 3 <= len(low) < len(s3):
+            m_low = hoek_brown(*zip(*low), ucs)["m"]
+            moved = f" (over p <= {LOW_P / 1e3:.0f} kPa alone m = {m_low:.1f})"
+        if hb["rms"] > 3.0 * mc_rms:  # a fit this much worse than the line's says the shape is not Hoek-Brown's
+            out += [head + "The sample's envelope is nearly straight where Hoek-Brown's curves: its m, which for "
+                    "rocks is close to UCS / tensile strength, measures nothing of this sample" + moved +
+                    ", and the ratio stands on the tensile tests above.", ""]
+        else:
+            out += [head + f"For rocks m is close to UCS / tensile strength; here it is {where} the range most rocks "
+                    f"give ({lo:.0f}-{hi:.0f}), and the tensile strength it implies, {-hb['sigma_t'] / 1e3:.1f} kPa, "
+                    + ("compares with the tests' " + " and ".join(tests) if tests else "has no test to compare with")
+                    + ".", ""]
     return out
 
 
@@ -367,12 +385,13 @@ def section(data_dir, figdir, rel):
                 "high confinement the burst of breaks lowers the stress by less) plus p. Under confinement the broken sample, pressed together by "
                 "the membrane and the platens, carries load again and its stress climbs past that peak (the "
                 "figure): the run's largest stress (summary.json's peak) is given beside it.", "",
-                "| p (kPa) | first failure: deviator (kPa) | sigma_1 (kPa) | its axial strain | largest deviator of the run (kPa) | bonds broken at the end | Poisson's ratio |",
+                "| p (kPa) | first failure: deviator (kPa) | sigma_1 (kPa) | its axial strain from the end of the ramp | largest deviator of the run (kPa) | bonds broken at the end | Poisson's ratio |",
                 "|---|---|---|---|---|---|---|"]
         for p, n in series:
             lab, s, c = _lab(runs[n]), runs[n]["summary"], runs[n]["curve"]
             f = failure[n]
-            first = (f"{f[1] / 1e3:.1f} | {(f[1] + p) / 1e3:.1f} | {c['strain_wall_gap'][f[0]]:.5f}" if f else "none | | ")
+            e0 = c["strain_wall_gap"][_ramp_end(runs[n])]
+            first = (f"{f[1] / 1e3:.1f} | {(f[1] + p) / 1e3:.1f} | {c['strain_wall_gap'][f[0]] - e0:.5f}" if f else "none | | ")
             out.append(f"| {p / 1e3:.0f} | {first} | {lab['peak_deviator_pa'] / 1e3:.1f} | "
                        f"{_break_fraction(runs[n]):.1%} | {lab.get('poissons_ratio', float('nan')):.4f} |")
         if bounds:

@@ -28,10 +28,27 @@ class MohrCoulomb(unittest.TestCase):
         self.assertAlmostEqual(fit["cohesion"], 5.0, places=9)
 
 
+class HoekBrown(unittest.TestCase):
+    def test_recovers_m_of_its_own_envelope(self):
+        # points on the envelope of m = 10 through sigma_c = 100: the fit returns m to the golden
+        # section's tolerance (200 steps of 0.618 on log m: far below 1e-9) and zero residual;
+        # its sigma_t is the envelope's root at sigma_1 = 0, (m - sqrt(m^2 + 4)) / 2 sigma_c
+        s3 = [0.0, 10.0, 30.0, 60.0, 100.0]
+        s1 = [x + 100.0 * (10.0 * x / 100.0 + 1.0) ** 0.5 for x in s3]
+        hb = laboratory.hoek_brown(s3, s1, 100.0)
+        self.assertAlmostEqual(hb["m"], 10.0, places=6)
+        self.assertLess(hb["rms"], 1e-6)
+        t = hb["sigma_t"]
+        self.assertAlmostEqual(t + 100.0 * (10.0 * t / 100.0 + 1.0) ** 0.5, 0.0, places=6)
+        # a straight envelope (Mohr-Coulomb) is no Hoek-Brown one: its best m leaves a residual
+        line = [100.0 + 3.5 * x for x in s3]
+        self.assertGreater(laboratory.hoek_brown(s3, line, 100.0)["rms"], 1.0)
+
+
 def write_run(root, name, lab, peak, rows):
     d = os.path.join(root, name)
     os.makedirs(d)
-    summary = dict(status="completed", elements=100, steps=1000, peak_stress_pa=peak, strain_at_peak=0.005,
+    summary = dict(status="completed", elements=100, steps=1000, time_step_s=1e-4, peak_stress_pa=peak, strain_at_peak=0.005,
                    bonds_broken_final=10, bonds_initial=100, kernel="x86-64", laboratory=lab)
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump(summary, f)
