@@ -174,6 +174,10 @@ def _figure_curves(runs, series, path):
     ax[0].set_xlabel("axial strain from the end of the ramp, 1e-3")
     ax[0].set_ylabel("deviator sigma_1 - p, kPa")
     ax[0].legend(fontsize=8)
+    top = ax[1].get_xlim()[1]
+    ax[1].plot([0, top], [0, top], "k:", lw=1, label="nu = 0: volumetric = axial")
+    ax[1].plot([0, top], [0, 0.5 * top], "k--", lw=0.8, label="nu = 0.25, a rock's")
+    ax[1].legend(fontsize=8)
     ax[1].set_xlabel("axial strain from the end of the ramp, 1e-3")
     ax[1].set_ylabel("volumetric strain (compression > 0), 1e-3")
     ax[1].set_title("to the first failure", fontsize=9)
