@@ -511,6 +511,45 @@ def _kind(a):
     return words
 
 
+def _first_step(fit):
+    """The value at r0/2 over the value at r0 of a (values, assessment) pair, or None."""
+    by_h = {round(h, 9): m for h, m, *_ in fit[0]} if fit else {}
+    q1, q2 = by_h.get(1.0), by_h.get(0.5)
+    return q2 / q1 if q1 and q2 is not None else None
+
+
+def _step_words(fit):
+    x = _first_step(fit)
+    return "" if x is None else f"x {x:.3g}"
+
+
+def _rule_answer(fits, fe_fits):
+    """The sub-section's first paragraph: what the first step of refinement does to the units and
+    the strength under each rule."""
+    def pair(key, case):
+        a, b = _first_step(fits.get((key, case))), _first_step(fe_fits.get((key, case)))
+        return None if a is None or b is None else (a, b)
+    parts = []
+    for key, words in (("units", "the units at the end of the drop multiply by"), ("peak", "the peak stress changes by a factor")):
+        cells = [(c.replace("case_", "").upper(), pair(key, c)) for c in ("case_a", "case_b")]
+        cells = [(c, x) for c, x in cells if x]
+        if cells:
+            parts.append(words + " " + "; ".join(f"{x[0]:.3g} and {x[1]:.3g} ({c})" for c, x in cells))
+    scaled = [(c.replace("case_", "").upper(), _first_step(fe_fits.get(("peak_scaled", c)))) for c in ("case_a", "case_b")]
+    scaled = [(c, x) for c, x in scaled if x is not None]
+    if not parts:
+        return ""
+    text = ("**Answer.** From r0 to r0/2, under the strength rule and under the fracture-energy rule, " +
+            ", and ".join(parts) + ".")
+    if scaled:
+        follows = ("the sample's strength grows as the bond's, within 5%" if all(abs(x - 1) <= 0.05 for _, x in scaled)
+                   else "the sample's strength does not grow as the bond's" if all(abs(x - 1) > 0.05 for _, x in scaled)
+                   else "in one case within 5% of the bond's growth, in the other not")
+        text += (" With the fracture-energy rule's h^(-1/2) taken out, the peak changes by " +
+                 "; ".join(f"{x:.3g} ({c})" for c, x in scaled) + f": {follows}.")
+    return text + "\n"
+
+
 def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
     """The sub-section of the second rule: its table and, quantity by quantity, which rule lets it
     converge."""
@@ -525,7 +564,7 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
     ks = sorted({k for c in fe.values() for k in c})
     missing = [f"{c.replace('case_', '').upper()} at {_size(k)}" for c in ("case_a", "case_b") for k in (1, 2, 3)
                if k not in fe.get(c, {})]
-    out = [head]
+    out = [head, _rule_answer(fits, fe_fits)]
     out.append(
         "The same block and readings with the cohesion scaled as c ~ h^(3/2) instead of h^2, every other value as "
         "above (`[[rule]] fracture_energy` of `cases/convergence.toml`, lib/MODEL.md \"Element size\"). A bond "
@@ -536,8 +575,8 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
         "growth out. Sizes " + ", ".join(_size(k) for k in ks) + "; r0 is the same run under both rules; case B "
         "is weak-bond draw " + ", ".join(sorted({str(d["seed"]) for k in ks if k > 1 for d in fe.get("case_b", {}).get(k, [])}))
         + " at the finer sizes" + (" (not yet run: " + ", ".join(missing) + ")" if missing else "")
-        + ". With three sizes the asymptotic range cannot be checked against a fourth: an order claimed here rests "
-          "on the other tests alone.\n")
+        + "." + (" With three sizes the asymptotic range cannot be checked against a fourth: an order claimed here "
+                 "rests on the other tests alone." if len(ks) == 3 else "") + "\n")
     out.append(table(["quantity", "case"] + [_size(k) for k in ks] + ["paper", "order p", "limit (GCI band)", "trend"],
                      _table_rows(fe_fits, quantities, ks, fe_labels, paper_of, fmt)))
     out.append("\n**Which rule lets which quantity converge.** The change from r0 to r0/2 under each rule (the "
@@ -547,15 +586,11 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
     rows = []
     order = [(key, case) for key, *_ in quantities for case in ("case_a", "case_b")] + [("ratio", "B/A")]
 
-    def first_step(f):
-        by_h = {round(h, 9): m for h, m, *_ in f[0]} if f else {}
-        q1, q2 = by_h.get(1.0), by_h.get(0.5)
-        return f"x {q2 / q1:.3g}" if q1 and q2 is not None else ""
     for key, case in order:
         if (key, case) not in fe_fits and (key, case) not in fits:
             continue
         base, rule = fits.get((key, case)), fe_fits.get((key, case))
-        rows.append([fe_labels[key], case.replace("case_", ""), first_step(base), first_step(rule),
+        rows.append([fe_labels[key], case.replace("case_", ""), _step_words(base), _step_words(rule),
                      _kind(base[1]) if base else "(not a quantity of the rule)", _kind(rule[1]) if rule else ""])
     out.append(table(["quantity", "case", "r0 to r0/2, strength held (c ~ h^2)",
                       "r0 to r0/2, fracture energy held (c ~ h^1.5)", "strength held: all sizes",
