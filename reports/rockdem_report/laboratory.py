@@ -410,9 +410,13 @@ def section(data_dir, figdir, rel):
         out += [
                 f"![deviator and volumetric strain against axial strain]({rel}/laboratory_confined_curves.png)", "",
                 f"![failure envelope and Mohr circles]({rel}/laboratory_envelope.png)", ""]
-        b50 = _spread(_seeds(runs, "confined_p50000", "peak_axial_stress_pa"))
+        b_runs = [r for n, r in runs.items() if re.fullmatch(r"confined_p50000_b_seed\d+", n)]
+        b50 = _spread([failure_of(r)[1] + 50e3 for r in b_runs if failure_of(r)])
+        a50 = next((failure[n][1] + p for p, n in peaked if p == 50e3), None)
         if b50 is not None:
-            out += [f"Case B at p = 50 kPa: peak sigma_1 {_fmt_spread(b50)}.", ""]
+            out += [f"Case B at p = 50 kPa: sigma_1 at the first failure {_fmt_spread(b50)}"
+                    + (f", {b50[0] / a50:.3f} of case A's {a50 / 1e3:.1f} kPa" if a50 else "")
+                    + (f" (at p = 0: {ucs_b[0] / ucs_a:.3f})" if ucs_b and ucs_a else "") + ".", ""]
 
     nus = [(n, _lab(r).get("poissons_ratio")) for n, r in runs.items()
            if _lab(r).get("poissons_ratio") is not None and not re.search(r"_b_seed", n)]
