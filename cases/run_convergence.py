@@ -48,9 +48,10 @@ def load_module(build):
     return rockdem
 
 
-def scaled_case(rockdem, config, base_file, k, seed, scaling):
+def scaled_case(rockdem, config, base_file, k, seed, scaling, final):
     """The base case at h = r0 / k under a refinement rule's `scaling` (cases/convergence.toml
-    [scaling], or a [[rule]]'s changes to it; lib/MODEL.md, "Element size")."""
+    [scaling], or a [[rule]]'s changes to it; lib/MODEL.md, "Element size"), run to the strain
+    `final`."""
     case = rockdem.Case.from_toml(str(base_file))
     for override in config.get("set", []):  # the family's reading, before the scaling
         key, value = override.split("=", 1)
@@ -61,18 +62,20 @@ def scaled_case(rockdem, config, base_file, k, seed, scaling):
         section, name = key.split(".")
         v = d[section][name] * k ** power
         case.set(key, int(round(v)) if isinstance(d[section][name], int) else float(v))
-    final = float(config["final_strain"])
-    case.set("output.snapshot_strains", [e for e in d["output"]["snapshot_strains"] if e < final] + [final])
+    snaps = d["output"]["snapshot_strains"]  # none beyond the final strain at any moment
+    case.set("output.snapshot_strains", [e for e in snaps if e < min(final, d["loading"]["final_strain"])])
     case.set("loading.final_strain", final)
+    case.set("output.snapshot_strains", [e for e in snaps if e < final] + [final])
     if seed is not None:
         case.set("sample.weak_seed", seed)
     return case
 
 
 def planned_runs(config):
-    """[(label, k, base case file, seed, scaling)] in the order of cases/convergence.toml: the
-    sizes under [scaling] (labels h<k>/<run>), then each [[rule]]'s sizes under [scaling] with
-    the rule's changes (labels <rule>/h<k>/<run>)."""
+    """[(label, k, base case file, seed, scaling, final strain)] in the order of
+    cases/convergence.toml: the sizes under [scaling] (labels h<k>/<run>), then each [[rule]]'s
+    sizes under [scaling] with the rule's changes (labels <rule>/h<k>/<run>); a size's
+    final_strain, where it gives one, replaces the family's."""
     out = []
     families = [("", config["size"], config["scaling"])]
     for rule in config.get("rule", []):
@@ -85,7 +88,8 @@ def planned_runs(config):
                 weak = tomllib.loads(base.read_text())["sample"].get("weak_fraction", 0.0) > 0
                 for seed in (size.get("seeds_b", []) if weak else [None]):
                     name = Path(case).stem + (f"_seed{seed}" if seed is not None else "")
-                    out.append((f"{prefix}h{k}/{name}", k, base, seed, scaling))
+                    out.append((f"{prefix}h{k}/{name}", k, base, seed, scaling,
+                                float(size.get("final_strain", config["final_strain"]))))
     return out
 
 
@@ -179,8 +183,8 @@ def main():
                  f"{sorted(set(args.only) - {r[0] for r in runs})}; planned: {' '.join(known)}")
     base_dir = args.runs / family
     jobs = []
-    for label, k, base, seed, scaling in runs:
-        case = scaled_case(rockdem, config, base, k, seed, scaling)
+    for label, k, base, seed, scaling, final in runs:
+        case = scaled_case(rockdem, config, base, k, seed, scaling, final)
         folder = base_dir / label
         jobs.append((label, k, case, folder, state_of(folder, case, cv.data_file(data_of(args.data, label), label))))
 
