@@ -572,7 +572,9 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
         "energy per area is held, and the measures of fragmentation may converge. The price is the strength: a "
         "bond fails at a stress c / h^2 ~ h^(-1/2), so the sample's peak is expected to grow as h^(-1/2) on "
         "refinement (the size effect of lattice models); the row *peak stress x (h / r0)^(1/2)* takes that "
-        "growth out. Sizes " + ", ".join(_size(k) for k in ks) + "; r0 is the same run under both rules; case B "
+        "growth out. Sizes " + ", ".join(_size(k) for k in ks) + ", run to e = " + ", ".join(
+            f"{max(d['final_strain'] for c in fe.values() for d in c.get(k, [])):g}" for k in ks)
+        + " (the later peaks need more); r0 is the same run under both rules; case B "
         "is weak-bond draw " + ", ".join(sorted({str(d["seed"]) for k in ks if k > 1 for d in fe.get("case_b", {}).get(k, [])}))
         + " at the finer sizes" + (" (not yet run: " + ", ".join(missing) + ")" if missing else "")
         + "." + (" With three sizes the asymptotic range cannot be checked against a fourth: an order claimed here "
