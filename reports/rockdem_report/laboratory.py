@@ -425,8 +425,9 @@ def section(data_dir, figdir, rel):
         nub = _spread(_seeds(runs, "confined_p0", "poissons_ratio"))
         out += ["### Poisson's ratio", "",
                 f"From the elastic part of each run (minus the slope of the mean lateral strain against the axial "
-                f"strain over the modulus fit's rows): {min(vals):.4f} to {max(vals):.4f} over "
-                f"{', '.join(n for n, _ in nus)}"
+                f"strain over the modulus fit's rows): {min(vals):.4f} to {max(vals):.4f}: "
+                + "; ".join(f"{'p = %.0f kPa' % (confined_pressure(n) / 1e3) if confined_pressure(n) is not None else n.replace('_', ' ')} {v:.4f}" for n, v in
+                            sorted(nus, key=lambda x: (confined_pressure(x[0]) is None, confined_pressure(x[0]) or 0)))
                 + (f"; case B at p = 0: {nub[0]:.4f} +- {nub[1]:.4f} ({nub[2]} seeds)" if nub else "") + ". "
                 "Rocks give 0.1-0.35. The lattice's bulk has Poisson's ratio exactly 0 with the paper's kn = ks "
                 "(C12 = a^2 (kn - ks) / 2V = 0; MODEL.md, verification/18): what the sample shows comes from its "
