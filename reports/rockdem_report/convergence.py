@@ -547,6 +547,13 @@ def _rule_answer(fits, fe_fits):
                    else "in one case within 5% of the bond's growth, in the other not")
         text += (" With the fracture-energy rule's h^(-1/2) taken out, the peak changes by " +
                  "; ".join(f"{x:.3g} ({c})" for c, x in scaled) + f": {follows}.")
+    units = [(c, x) for c in ("case_a", "case_b") for x in [pair("units", c)] if x]
+    if units:
+        same = all(abs(b / a - 1) <= 0.25 for _, (a, b) in units)
+        text += (" Holding the fracture energy " + ("does not stop the fragmentation's growth: the units multiply "
+                 "about as much under both rules (within 25%), so their number follows the elements' more than the "
+                 "energy a crack costs." if same else "changes how fast the units multiply (by more than 25%): the "
+                 "crack's energy sets part of the fragmentation."))
     return text + "\n"
 
 
@@ -640,7 +647,7 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
 
     out = [_short_answer(fits, labels, paper_of, fmt)]
     out.append(
-        "*Why fragmentation cannot converge here.* The family (`cases/convergence.toml`, lib/MODEL.md \"Element "
+        "*Why fragmentation need not converge here.* The family (`cases/convergence.toml`, lib/MODEL.md \"Element "
         "size\") refines the element radius h = r0 / k and holds the bond strength per area: the cohesion scales as "
         "c ~ h^2 and the stiffnesses as kn, ks ~ h. That holds the modulus (kn / h), the stress at which a bond "
         "fails (c / h^2), and with them the sample's elastic response and strength; it also holds the energy per "
@@ -651,7 +658,8 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
         "the same, therefore opens more crack area the finer the sample: finer samples are more brittle by "
         "construction, and the number of units, the band's widths and shares and the largest single rotation are "
         "not expected to converge under this rule. No rule with the element as the only length holds both: "
-        "holding G would need c ~ h^1.5, which lets the strength per area grow as h^-0.5.\n")
+        "holding G would need c ~ h^1.5, which lets the strength per area grow as h^-0.5. The second rule below "
+        "holds G and so tests this explanation.\n")
     out.append(
         "*How the sizes are judged.* For each quantity the change from one size to the next counts when it exceeds "
         f"{RESOLVED:g} times its scatter (case B: the standard error of the mean of its weak-bond draws, a size of "
