@@ -402,8 +402,9 @@ def _short_answer(fits, labels, paper_of, fmt):
     frag = of(FRAGMENTATION, ("few", "flat", "settles", "approaches", "order", "grows", "oscillates"))
     grows = [x for x in frag if x[2]["kind"] == "grows" and abs(x[2].get("slope", 0.0)) >= 1]  # steeply
     flat = [x for x in frag if x[2]["kind"] == "flat"]
-    s.append("The measures of fragmentation are not expected to converge under the family's rule, which holds the "
-             "bond strength per area and so makes the fracture energy per area scale as h (below)"
+    s.append("The measures of fragmentation need not converge under the family's rule, which holds the "
+             "bond strength per area and so makes the fracture energy per area scale as h (below; the second rule "
+             "holds it instead)"
              + ((": " + listed(grows, lambda a: f"~ h^{a['slope']:.2g}" if "slope" in a else "") + " grow on "
                  "refinement without a limit") if grows else "")
              + (f"; of the other {len(frag) - len(grows)} (measure, case) pairs, {len(flat)} stay within the scatter "
