@@ -40,13 +40,14 @@ if(Python3_Development.Module_FOUND)
 endif()
 option(ROCKDEM_PYTHON "Build the Python module rockdem (lib/python)" ${pybind11_FOUND})
 
-# MPI (Debian: libopenmpi-dev openmpi-bin), where found: the halo exchange between processes
-# (lib/src/halo_exchange.cpp), its tests (label mpi) and the halo benchmark. Its C interface
-# only: MPI_CXX_SKIP_MPICXX puts the definitions that leave out the C++ bindings, whose headers
-# warn, on MPI::MPI_CXX.
+# MPI (Debian: libopenmpi-dev openmpi-bin), where found: runs over processes, the library
+# rockdem_mpi (the distributed run that `rockdem run` and `rockdem bench` use under mpirun, with
+# its halo exchange), its tests (label mpi) and the halo benchmark. Its C interface only:
+# MPI_CXX_SKIP_MPICXX puts the definitions that leave out the C++ bindings, whose headers warn,
+# on MPI::MPI_CXX.
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI COMPONENTS CXX QUIET)
-option(ROCKDEM_MPI "Build the halo exchange between processes (MPI) and its tests" ${MPI_CXX_FOUND})
+option(ROCKDEM_MPI "Build runs over processes (MPI: rockdem run and bench under mpirun), their tests and the halo benchmark" ${MPI_CXX_FOUND})
 
 include(CTest)  # BUILD_TESTING, on by default
 if(BUILD_TESTING)

@@ -14,6 +14,7 @@ add_executable(unit_tests
   unit/test_rotation_constraint.cpp
   unit/test_curve_and_stability.cpp
   unit/test_local_state.cpp
+  unit/test_state_fields.cpp
   unit/test_tiles.cpp)
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)
 # the lane test runs the portable lanes (two pairs per operation) against one pair at a time;

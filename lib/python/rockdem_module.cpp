@@ -364,11 +364,7 @@ long advance_steps(py::object self, long n, py::object until, long every) {
       }
     }
     done += chunk;
-    if (ps.s.non_finite.found) {
-      const NonFinite& f = ps.s.non_finite;
-      raise(g_run_failed, "non-finite " + f.quantity + " of element " + std::to_string(f.element) +
-                              " at step " + std::to_string(f.step));
-    }
+    if (ps.s.non_finite.found) raise(g_run_failed, describe(ps.s.non_finite));
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     if (!until.is_none() && done % every == 0) {
       const int stop = PyObject_IsTrue(until(self).ptr());

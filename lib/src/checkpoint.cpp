@@ -163,18 +163,14 @@ void read_checkpoint(const std::string& path, Simulation& s, DriverState& d) {
     r.str(rec.elements_file);
     r.str(rec.cracks_file);
   }
-  r.need(s.el.u.size() == n && s.el.v.size() == n && s.el.phi.size() == n &&
-         s.el.wall_work.size() == n && s.el.released.size() == n &&
-         s.pairs.j.size() == s.pairs.i.size() && d.break_step.size() == s.pairs.bonds_initial);
-  if (s.cfg.model.rotation_constraint == RotationConstraint::bond_moment)
-    r.need(s.pairs.bend.size() == s.pairs.size() && s.pairs.twist.size() == s.pairs.size());
-  zero_moments_not_stored(s);
+  r.need(s.el.size() == n && d.break_step.size() == s.pairs.bonds_initial);
+  blank_fields_not_read(s, false);
+  r.need(fields_sized(s));
   std::vector<char> seen(s.pairs.size(), 0);  // each slot a pair of the list, none twice
   for (int p : s.schedule.eval_pair) {
     r.need(p >= 0 && p < static_cast<int>(s.pairs.size()) && !seen[p]);
     seen[p] = 1;
   }
-  s.pairs.force.assign(s.pairs.size(), PairForce{});
   reorder_pairs_to_evaluate(s);
   rebuild_pair_lists(s);
 }

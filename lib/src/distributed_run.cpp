@@ -29,26 +29,26 @@ using Triple = std::array<double, 3>;
 Triple put(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 get(const Triple& t) { return {t[0], t[1], t[2]}; }
 
-// An own element's whole state, as it moves to another process or to the whole on process 0
+// An own element's whole state, as it moves to another process or to the whole on process 0:
+// every field of its element and its wall contacts (state.hpp), as bytes
+constexpr std::size_t kElementBytes = packed_bytes(kElementFields, kEveryField);
+constexpr std::size_t kWallContactBytes = packed_bytes(kWallContactFields, kEveryField);
 struct ElementRecord {
   int id;  // global number
-  Triple u, u_prev, v, phi, phi_prev, omega, force, moment, u_at_search;
-  double wall_work, viscous, friction, released;
-  Triple wall_fs[2], wall_f[2];
-  double wall_fn[2];
+  Triple u_at_search;
+  std::array<char, kElementBytes> element;
+  std::array<char, kWallContactBytes> wall[2];
 };
 
 // A pair's state, known by its elements' global numbers (a contact has no number of its own
-// outside the whole: process 0 numbers the contacts when it puts the whole together)
+// outside the whole: process 0 numbers the contacts when it puts the whole together): every
+// field but its elements, as bytes
+constexpr std::size_t kPairBytes = packed_bytes(kPairFields, kButEnds);
 struct PairRecord {
   int bond;  // the t = 0 bond's index, or -1: a contact
   int i, j;  // global numbers of its elements, i the lower
-  PairState state;
   char evaluated;  // among the pairs evaluated until the next search
-  double cohesion, fn;
-  Triple fs;  // (not its force record: the step writes it before any step reads it, as after a restore)
-  Triple bend;  // the bond moment (zero but under model.rotation_constraint = "bond_moment")
-  double twist;
+  std::array<char, kPairBytes> fields;
 };
 // the global pair order: the bonds by index, then the contacts by (i, j)
 bool in_pair_order(const PairRecord& a, const PairRecord& b) {
@@ -56,11 +56,12 @@ bool in_pair_order(const PairRecord& a, const PairRecord& b) {
 }
 bool same_pair(const PairRecord& a, const PairRecord& b) { return a.bond == b.bond && a.i == b.i && a.j == b.j; }
 
-// What a process holds of another's element in its halo: what the step reads of it, and its
-// place among the owner's elements
+// What a process holds of another's element in its halo: what the step reads of it (the halo
+// fields, state.hpp), and its place among the owner's elements
+constexpr std::size_t kHaloBytes = packed_bytes(kElementFields, kHaloFields);
 struct HaloRecord {
   int id, at;
-  Triple u, u_prev, phi, phi_prev;
+  std::array<char, kHaloBytes> fields;
 };
 
 // A break event in global numbering, with its bond's midpoint at the start of the step
@@ -68,13 +69,6 @@ struct BreakWire {
   BreakEvent event;
   Triple mid;
 };
-
-// A term of the sums made in element order on process 0: key = 4 id + kind
-struct OrderedTerm {
-  long key;
-  double value;
-};
-enum TermKind { top_z = 0, bottom_z = 1, force_top = 2, force_bottom = 3 };
 
 // An MPI type of sizeof(T) bytes, for records sent as they lie in memory
 template <class T>
@@ -177,11 +171,9 @@ template <class IO, class Part>
 void part_fields(IO& io, Part& part) {
   auto& s = part.sim;
   state_fields(io, s);  // the checkpoint's, then what a part holds beyond them
+  result_fields(io, s);
   io.pod(s.halo_begin);
-  io.vec(s.el.force);
-  io.vec(s.el.moment);
   io.pod(s.pairs.bonds_initial);
-  io.vec(s.pairs.force);
   io.vec(part.element);
   io.vec(part.pair);
   io.vec(part.halo_from);
@@ -218,13 +210,79 @@ void share_reference(Reference& ref, MPI_Comm comm) {
   }
 }
 
+// The sums of observe() and the tests of a step over the processes of `comm`: the exact sums'
+// carried digits and the counts added as integers, the terms in element order summed on
+// process 0 and sent to all
+class ProcessReducer final : public Reducer {
+ public:
+  explicit ProcessReducer(MPI_Comm comm) : comm_(comm) {}
+  void add_up(StateSums& state, LedgerSums& ledger) const override {
+    ExactSum* sums[] = {&state.kinetic_translation, &state.kinetic_rotation, &state.elastic_stored,
+                        &ledger.wall_work, &ledger.viscous, &ledger.friction, &ledger.released};
+    // the carried digits, the specials counted by kind, and the counts: integer sums, exact
+    std::vector<std::int64_t> v;
+    for (const ExactSum* x : sums) {
+      const ExactSum::Digits d = x->carried();
+      v.insert(v.end(), d.begin(), d.end());
+      for (std::uint32_t bit : {ExactSum::nan, ExactSum::plus_inf, ExactSum::minus_inf})
+        v.push_back((x->specials() & bit) != 0);
+    }
+    v.push_back(state.intact_bonds);
+    v.push_back(state.contacts);
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_INT64_T, MPI_SUM, comm_);
+    const std::int64_t* at = v.data();
+    for (ExactSum* x : sums) {
+      ExactSum::Digits d;
+      std::copy(at, at + ExactSum::kDigits, d.begin());
+      at += ExactSum::kDigits;
+      std::uint32_t specials = 0;
+      for (std::uint32_t bit : {ExactSum::nan, ExactSum::plus_inf, ExactSum::minus_inf}) specials |= *at++ > 0 ? bit : 0;
+      *x = ExactSum::from_carried(d, specials);
+    }
+    state.intact_bonds = at[0];
+    state.contacts = at[1];
+    double max_phi2 = 0.0;
+    MPI_Allreduce(&state.max_phi2, &max_phi2, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    state.max_phi2 = max_phi2;
+  }
+  OrderedSums in_order(std::vector<OrderedTerm> terms) const override {
+    int rank = 0;
+    MPI_Comm_rank(comm_, &rank);
+    std::vector<OrderedTerm> all = gathered(terms, comm_);
+    std::sort(all.begin(), all.end(), [](const OrderedTerm& a, const OrderedTerm& b) { return a.key < b.key; });
+    OrderedSums o = rank == 0 ? sum_in_order(all) : OrderedSums{};
+    double v[4] = {o.top_z, o.bottom_z, o.force_top, o.force_bottom};
+    MPI_Bcast(v, 4, MPI_DOUBLE, 0, comm_);
+    return {v[0], v[1], v[2], v[3]};
+  }
+  long least(long value) const override {
+    long first = value;
+    MPI_Allreduce(&value, &first, 1, MPI_LONG, MPI_MIN, comm_);
+    return first;
+  }
+
+ private:
+  MPI_Comm comm_;
+};
+
+// The case's decomposition over the processes of `comm`; a laboratory's test refused on more
+// than one (the membrane and the held layers are the whole's)
+Decomposition process_decomposition(const CaseConfig& cfg, MPI_Comm comm) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  if (size > 1 && cfg.loading.test != LabTest::compression)
+    throw RunRefused(std::string("loading.test = \"") + to_string(cfg.loading.test) +
+                     "\" runs on one process (every process refuses it before the folder is touched)");
+  return case_decomposition(cfg, size);
+}
+
 class DistributedStepper final : public Stepper {
  public:
-  // `whole`: the state, on process 0 (elsewhere unused), dropped once the parts are made;
-  // `ref`: its geometry, on every process; `bonds`: the t = 0 bonds, on every process
-  DistributedStepper(const CaseConfig& cfg, Simulation whole, Reference ref, long bonds, const Decomposition& d,
-                     MPI_Comm comm)
-      : cfg_(cfg), whole_(std::move(whole)), ref_(std::move(ref)), bonds_(bonds), d_(d), comm_(comm) {
+  // `whole`: the state, on process 0 (elsewhere unused), dropped once the parts are made, its
+  // geometry sent to every process; `bonds`: the t = 0 bonds, on every process
+  DistributedStepper(const CaseConfig& cfg, Simulation whole, long bonds, const Decomposition& d, MPI_Comm comm)
+      : cfg_(cfg), whole_(std::move(whole)), ref_(whole_.ref), bonds_(bonds), d_(d), comm_(comm), reduce_(comm) {
+    share_reference(ref_, comm_);
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
     std::sort(ref_.top_layer.begin(), ref_.top_layer.end());
@@ -266,7 +324,7 @@ class DistributedStepper final : public Stepper {
     StepOutcome out;
     out.request = static_cast<int>(all[2]);
     if (all[3] > 0.0) MPI_Allreduce(&own_breaks, &out.breaks, 1, MPI_LONG, MPI_SUM, comm_);
-    if (all[1] > 0.0) out.non_finite = first_non_finite();
+    if (all[1] > 0.0) out.non_finite = first_non_finite(s, &part_.element, reduce_);
     else if (std::sqrt(all[0]) > 0.5 * s.schedule.skin) search();
     lap(&ProcessTiming::search);
     return out;
@@ -290,55 +348,12 @@ class DistributedStepper final : public Stepper {
   std::uint64_t search_bytes() const { return moved_; }
 
   CurveRow row() override {
-    const Simulation& s = part_.sim;
-    StateSums state = state_sums(s);
-    LedgerSums ledger = ledger_sums(s);
-    ExactSum* sums[] = {&state.kinetic_translation, &state.kinetic_rotation, &state.elastic_stored,
-                        &ledger.wall_work, &ledger.viscous, &ledger.friction, &ledger.released};
-    // the carried digits, the specials counted by kind, and the counts: integer sums, exact
-    std::vector<std::int64_t> v;
-    for (const ExactSum* x : sums) {
-      const ExactSum::Digits d = x->carried();
-      v.insert(v.end(), d.begin(), d.end());
-      for (std::uint32_t bit : {ExactSum::nan, ExactSum::plus_inf, ExactSum::minus_inf})
-        v.push_back((x->specials() & bit) != 0);
-    }
-    v.push_back(state.intact_bonds);
-    v.push_back(state.contacts);
-    MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_INT64_T, MPI_SUM, comm_);
-    const std::int64_t* at = v.data();
-    for (ExactSum* x : sums) {
-      ExactSum::Digits d;
-      std::copy(at, at + ExactSum::kDigits, d.begin());
-      at += ExactSum::kDigits;
-      std::uint32_t specials = 0;
-      for (std::uint32_t bit : {ExactSum::nan, ExactSum::plus_inf, ExactSum::minus_inf}) specials |= *at++ > 0 ? bit : 0;
-      *x = ExactSum::from_carried(d, specials);
-    }
-    double max_phi2 = 0.0;
-    MPI_Allreduce(&state.max_phi2, &max_phi2, 1, MPI_DOUBLE, MPI_MAX, comm_);
-    CurveRow r{};
-    r.step = s.step;
-    r.l = rockdem::ledger(ledger);
-    r.o.intact_bonds = at[0];
-    r.o.contacts = at[1];
-    r.o.kinetic_translation = state.kinetic_translation.value();
-    r.o.kinetic_rotation = state.kinetic_rotation.value();
-    r.o.elastic_stored = state.elastic_stored.value();
-    r.o.max_rotation_deg = std::sqrt(max_phi2) * 180.0 / M_PI;
-    // the forces and strains, made on process 0 and sent to all
-    std::array<double, 4> ordered = ordered_sums();
-    MPI_Bcast(ordered.data(), 4, MPI_DOUBLE, 0, comm_);
-    r.o.strain_wall_gap = ordered[0];
-    r.o.strain_end_layers = ordered[1];
-    r.o.force_top = ordered[2];
-    r.o.force_bottom = ordered[3];
-    return r;
+    const Observed now = observe(part_.sim, observed_, reduce_);
+    return {part_.sim.step, now.o, now.l};
   }
 
   std::vector<BreakRecord> breaks(Strains& at) override {
-    const std::array<double, 4> ordered = ordered_sums();
-    at = {ordered[0], ordered[1]};
+    at = strains(part_.sim, observed_, reduce_);
     std::vector<BreakWire> all = gathered(breaks_, comm_);
     std::sort(all.begin(), all.end(), [](const BreakWire& a, const BreakWire& b) { return a.event.pair < b.event.pair; });
     std::vector<BreakRecord> out;
@@ -380,7 +395,7 @@ class DistributedStepper final : public Stepper {
       part_ = LocalState{};
       part_.sim.cfg = cfg_;  // (state_fields reads the bond moments under their reading)
       part_fields(u, part_);
-      zero_moments_not_stored(part_.sim);
+      blank_fields_not_read(part_.sim, true);
     }
     long n = static_cast<long>(owners.size());
     MPI_Bcast(&n, 1, MPI_LONG, 0, comm_);
@@ -393,10 +408,7 @@ class DistributedStepper final : public Stepper {
 
   // The own elements' places in the end layers and the halo's messages, for a new part
   void settle_part() {
-    const auto in = [](const std::vector<int>& layer, int id) { return std::binary_search(layer.begin(), layer.end(), id); };
-    layer_.assign(part_.sim.halo_begin, -1);
-    for (std::size_t k = 0; k < layer_.size(); ++k)
-      layer_[k] = in(ref_.top_layer, part_.element[k]) ? top_z : in(ref_.bottom_layer, part_.element[k]) ? bottom_z : -1;
+    observed_ = observed_elements(part_.sim, ref_, &part_.element);
     x_ = plan_halo_exchange(part_, comm_);
   }
 
@@ -452,7 +464,7 @@ class DistributedStepper final : public Stepper {
     const auto place_of = [&](int e) { return static_cast<int>(std::lower_bound(mine_ids.begin(), mine_ids.end(), e) - mine_ids.begin()); };
     std::vector<std::vector<HaloRecord>> out_h(size_);
     for (std::size_t m = 0; m < mine_e.size(); ++m)
-      for (int q : d_.needed_by(get(mine_e[m].u))) out_h[q].push_back(halo_record(mine_e[m], static_cast<int>(m)));
+      for (int q : d_.needed_by(position(mine_e[m]))) out_h[q].push_back(halo_record(mine_e[m], static_cast<int>(m)));
     std::vector<HaloRecord> halo = exchanged(out_h, comm_, moved_);  // the elements near the brick
     const auto by_id = [](const HaloRecord& a, const HaloRecord& b) { return a.id < b.id; };
     std::sort(halo.begin(), halo.end(), by_id);
@@ -461,7 +473,7 @@ class DistributedStepper final : public Stepper {
     std::vector<std::vector<int>> ask(size_);
     const auto held = [&](int e) {
       if (std::binary_search(mine_ids.begin(), mine_ids.end(), e)) return true;
-      const auto at = std::lower_bound(halo.begin(), halo.end(), HaloRecord{e, 0, {}, {}, {}, {}}, by_id);
+      const auto at = std::lower_bound(halo.begin(), halo.end(), HaloRecord{e, 0, {}}, by_id);
       return at != halo.end() && at->id == e;
     };
     for (const PairRecord& r : own.pairs)
@@ -498,13 +510,10 @@ class DistributedStepper final : public Stepper {
     const std::size_t n_own = mine_e.size(), n = n_own + halo.size();
     t.el.resize(n);
     for (auto& wc : t.wall_contacts) wc.resize(n);
+    t.schedule.u_at_search.resize(n);
     for (std::size_t m = 0; m < n_own; ++m) put_element(t, m, mine_e[m]);
     for (std::size_t h = 0; h < halo.size(); ++h) {
-      const std::size_t k = n_own + h;
-      t.el.u[k] = get(halo[h].u);
-      t.el.u_prev[k] = get(halo[h].u_prev);
-      t.el.phi[k] = get(halo[h].phi);
-      t.el.phi_prev[k] = get(halo[h].phi_prev);
+      unpack(kElementFields, kHaloFields, t.el, n_own + h, halo[h].fields.data());
       L.halo_from.emplace_back(owner_of_[halo[h].id], halo[h].at);
     }
     L.element = own.ids;
@@ -515,36 +524,23 @@ class DistributedStepper final : public Stepper {
     t.schedule.skin = s.schedule.skin;
     t.schedule.searches = s.schedule.searches + 1;
     const auto local = [&](int e) { return held_index(L.element, n_own, e); };
-    const auto contacts_from = std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; });
-    std::vector<std::pair<int, int>> bond_ends, found;
-    for (auto r = mine_p.begin(); r != contacts_from; ++r) bond_ends.emplace_back(r->i, r->j);
-    std::sort(bond_ends.begin(), bond_ends.end());
+    const std::size_t nb = static_cast<std::size_t>(
+        std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; }) - mine_p.begin());
+    std::vector<std::pair<int, int>> bonds, old, candidates;  // in global numbers
+    for (std::size_t k = 0; k < mine_p.size(); ++k) (k < nb ? bonds : old).emplace_back(mine_p[k].i, mine_p[k].j);
+    std::sort(bonds.begin(), bonds.end());
     for (const auto& [a, b] : pairs_within_cells(t.el.u, 2.0 * cfg_.material.r0 + s.schedule.skin))
-      if (static_cast<std::size_t>(a) < n_own || static_cast<std::size_t>(b) < n_own) {
-        const auto c = std::minmax(L.element[a], L.element[b]);
-        if (!std::binary_search(bond_ends.begin(), bond_ends.end(), std::pair{c.first, c.second})) found.emplace_back(c);
-      }
-    std::sort(found.begin(), found.end());
-    const std::size_t nb = static_cast<std::size_t>(contacts_from - mine_p.begin());
-    t.pairs.resize(nb + found.size());
+      if (static_cast<std::size_t>(a) < n_own || static_cast<std::size_t>(b) < n_own)
+        candidates.push_back(std::minmax(L.element[a], L.element[b]));
+    std::sort(candidates.begin(), candidates.end());
+    // the bonds, then the old contacts (their elements, which may be held no more, unnumbered)
+    t.pairs.resize(mine_p.size());
     t.pairs.bonds_initial = nb;
-    for (std::size_t k = 0; k < nb; ++k) {
-      put_pair(t.pairs, k, mine_p[k], local);
-      L.pair.push_back(mine_p[k].bond);
-    }
-    auto old = contacts_from;  // the old contacts, in (i, j) order: one walk
-    for (std::size_t c = 0; c < found.size(); ++c) {
-      const std::size_t k = nb + c;
-      t.pairs.i[k] = local(found[c].first);
-      t.pairs.j[k] = local(found[c].second);
-      t.pairs.state[k] = PairState::contact;
-      t.pairs.cohesion[k] = 0.0;
-      while (old != mine_p.end() && std::make_pair(old->i, old->j) < found[c]) ++old;
-      const bool kept = old != mine_p.end() && old->i == found[c].first && old->j == found[c].second;
-      t.pairs.fn[k] = kept ? old->fn : 0.0;
-      t.pairs.fs[k] = kept ? get(old->fs) : Vec3::Zero();
-      L.pair.push_back(-1);
-    }
+    for (std::size_t k = 0; k < mine_p.size(); ++k)
+      put_pair(t.pairs, k, mine_p[k], [&](int e) { return k < nb ? local(e) : -1; });
+    put_searched_contacts(t.pairs, merge_contacts(candidates, bonds, old), local);
+    for (std::size_t k = 0; k < nb; ++k) L.pair.push_back(mine_p[k].bond);
+    L.pair.resize(t.pairs.size(), -1);
     t.schedule.u_at_search = t.el.u;
     schedule_pairs(t);
     return L;
@@ -552,39 +548,24 @@ class DistributedStepper final : public Stepper {
 
   ElementRecord element_record(std::size_t k) const {
     const Simulation& s = part_.sim;
-    const Elements& E = s.el;
-    ElementRecord r{part_.element[k], put(E.u[k]), put(E.u_prev[k]), put(E.v[k]), put(E.phi[k]),
-                    put(E.phi_prev[k]), put(E.omega[k]), put(E.force[k]), put(E.moment[k]),
-                    put(s.schedule.u_at_search[k]), E.wall_work[k], E.viscous[k], E.friction[k],
-                    E.released[k], {}, {}, {}};
-    for (int w = 0; w < 2; ++w) {
-      r.wall_fs[w] = put(s.wall_contacts[w].fs[k]);
-      r.wall_f[w] = put(s.wall_contacts[w].f[k]);
-      r.wall_fn[w] = s.wall_contacts[w].fn[k];
-    }
+    ElementRecord r{part_.element[k], put(s.schedule.u_at_search[k]), {}, {}};
+    pack(kElementFields, kEveryField, s.el, k, r.element.data());
+    for (int w = 0; w < 2; ++w) pack(kWallContactFields, kEveryField, s.wall_contacts[w], k, r.wall[w].data());
     return r;
   }
   static void put_element(Simulation& s, std::size_t k, const ElementRecord& r) {
-    Elements& E = s.el;
-    E.u[k] = get(r.u);
-    E.u_prev[k] = get(r.u_prev);
-    E.v[k] = get(r.v);
-    E.phi[k] = get(r.phi);
-    E.phi_prev[k] = get(r.phi_prev);
-    E.omega[k] = get(r.omega);
-    E.force[k] = get(r.force);
-    E.moment[k] = get(r.moment);
-    E.wall_work[k] = r.wall_work;
-    E.viscous[k] = r.viscous;
-    E.friction[k] = r.friction;
-    E.released[k] = r.released;
-    for (int w = 0; w < 2; ++w) {
-      s.wall_contacts[w].fs[k] = get(r.wall_fs[w]);
-      s.wall_contacts[w].f[k] = get(r.wall_f[w]);
-      s.wall_contacts[w].fn[k] = r.wall_fn[w];
-    }
+    s.schedule.u_at_search[k] = get(r.u_at_search);
+    unpack(kElementFields, kEveryField, s.el, k, r.element.data());
+    for (int w = 0; w < 2; ++w) unpack(kWallContactFields, kEveryField, s.wall_contacts[w], k, r.wall[w].data());
   }
-  static HaloRecord halo_record(const ElementRecord& r, int at) { return {r.id, at, r.u, r.u_prev, r.phi, r.phi_prev}; }
+  static Vec3 position(const ElementRecord& r) {
+    return packed_value(kElementFields, kEveryField, r.element.data(), &Elements::u);
+  }
+  static HaloRecord halo_record(const ElementRecord& r, int at) {
+    HaloRecord h{r.id, at, {}};
+    pack_subset(kElementFields, kEveryField, kHaloFields, r.element.data(), h.fields.data());
+    return h;
+  }
 
   // per held pair: whether it is evaluated until the next search
   std::vector<char> evaluated_pairs() const {
@@ -595,19 +576,15 @@ class DistributedStepper final : public Stepper {
   PairRecord pair_record(std::size_t k, const std::vector<char>& evaluated) const {
     const Pairs& P = part_.sim.pairs;
     const int p = part_.pair[k];
-    return {p >= 0 && p < bonds_ ? p : -1, part_.element[P.i[k]], part_.element[P.j[k]], P.state[k],
-            evaluated[k], P.cohesion[k], P.fn[k], put(P.fs[k]), put(P.bend[k]), P.twist[k]};
+    PairRecord r{p >= 0 && p < bonds_ ? p : -1, part_.element[P.i[k]], part_.element[P.j[k]], evaluated[k], {}};
+    pack(kPairFields, kButEnds, P, k, r.fields.data());
+    return r;
   }
   template <class Local>
   static void put_pair(Pairs& P, std::size_t k, const PairRecord& r, Local&& local) {
     P.i[k] = local(r.i);
     P.j[k] = local(r.j);
-    P.state[k] = r.state;
-    P.cohesion[k] = r.cohesion;
-    P.fn[k] = r.fn;
-    P.fs[k] = get(r.fs);
-    P.bend[k] = get(r.bend);
-    P.twist[k] = r.twist;
+    unpack(kPairFields, kButEnds, P, k, r.fields.data());
   }
 
   // The whole on process 0, put together from every own element and every pair (from the owner
@@ -634,10 +611,7 @@ class DistributedStepper final : public Stepper {
     w.el.resize(n);
     for (auto& wc : w.wall_contacts) wc.resize(n);
     w.schedule.u_at_search.resize(n);
-    for (const ElementRecord& r : all_e) {
-      put_element(w, r.id, r);
-      w.schedule.u_at_search[r.id] = get(r.u_at_search);
-    }
+    for (const ElementRecord& r : all_e) put_element(w, r.id, r);
     w.pairs.resize(all_p.size());
     w.pairs.bonds_initial = static_cast<std::size_t>(bonds_);
     for (std::size_t k = 0; k < all_p.size(); ++k) {
@@ -650,44 +624,6 @@ class DistributedStepper final : public Stepper {
     w.schedule.searches = s.schedule.searches;
   }
 
-  // the element of least global number with a non-finite value, and which value
-  NonFinite first_non_finite() {
-    static const char* const quantities[] = {"force", "moment", "position"};
-    const Simulation& s = part_.sim;
-    long key = LONG_MAX;  // 3 id + the quantity's place in `quantities`
-    if (s.non_finite.found)
-      for (long q = 0; q < 3; ++q)
-        if (s.non_finite.quantity == quantities[q]) key = 3L * part_.element[s.non_finite.element] + q;
-    long first = key;
-    MPI_Allreduce(&key, &first, 1, MPI_LONG, MPI_MIN, comm_);
-    return {true, s.step, static_cast<int>(first / 3), quantities[first % 3]};
-  }
-
-  // The strains and the walls' forces, on process 0 (elsewhere unspecified): the sums of
-  // observe() and strains() in element order, from the terms of every process's own elements.
-  // Terms that are exactly zero (a wall apart) are left out: they change no sum.
-  std::array<double, 4> ordered_sums() {
-    const Simulation& s = part_.sim;
-    std::vector<OrderedTerm> mine;
-    for (std::size_t k = 0; k < s.halo_begin; ++k) {
-      const long id = part_.element[k];
-      if (layer_[k] >= 0) mine.push_back({4 * id + layer_[k], s.el.u[k].z()});
-      if (s.wall_contacts[1].f[k].z() != 0.0) mine.push_back({4 * id + force_top, s.wall_contacts[1].f[k].z()});
-      if (s.wall_contacts[0].f[k].z() != 0.0) mine.push_back({4 * id + force_bottom, s.wall_contacts[0].f[k].z()});
-    }
-    std::vector<OrderedTerm> all = gathered(mine, comm_);
-    std::sort(all.begin(), all.end(), [](const OrderedTerm& a, const OrderedTerm& b) { return a.key < b.key; });
-    double zt = 0.0, zb = 0.0, top = 0.0, bottom = 0.0;
-    for (const OrderedTerm& t : all) switch (t.key % 4) {
-        case top_z: zt += t.value; break;
-        case bottom_z: zb += t.value; break;
-        case force_top: top -= t.value; break;
-        default: bottom += t.value;
-      }
-    const Strains e = strains(ref_, s.walls, zt, zb);
-    return {e.wall_gap, e.end_layers, top, bottom};
-  }
-
   CaseConfig cfg_;
   Simulation whole_;  // on process 0: the whole put together for a snapshot or a checkpoint, until the next step
   Reference ref_;     // end layers sorted
@@ -695,7 +631,8 @@ class DistributedStepper final : public Stepper {
   Decomposition d_;
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
-  std::vector<int> layer_;  // per own element: top_z, bottom_z, or -1
+  ProcessReducer reduce_;
+  ObservedElements observed_;  // the own elements' global numbers and end layers
   LocalState part_;
   std::vector<int> owner_of_;  // each element's process, from the last search
   HaloExchange x_;
@@ -723,13 +660,9 @@ class DistributedStepper final : public Stepper {
 // and the reference geometry sent to the others. A checkpoint process 0 cannot use stops every
 // process alike.
 RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI_Comm comm) {
-  int size = 1, rank = 0;
-  MPI_Comm_size(comm, &size);
+  int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  if (size > 1 && cfg.loading.test != LabTest::compression)  // the membrane and held layers are the whole's
-    throw RunRefused(std::string("loading.test = \"") + to_string(cfg.loading.test) +
-                     "\" runs on one process (every process refuses it before the folder is touched)");
-  const Decomposition d = case_decomposition(cfg, size);
+  const Decomposition d = process_decomposition(cfg, comm);  // refused before the state is made
   Simulation s;
   DriverState dr;
   long counts[6] = {0, 0, 0, 0, 0, 0};  // bonds, broken, first_break, next_snap, next_broken_snap, next_drop_snap
@@ -767,30 +700,22 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
     dr.next_broken_snap = static_cast<std::uint64_t>(counts[4]);
     dr.next_drop_snap = static_cast<std::uint64_t>(counts[5]);
   }
-  Reference ref = s.ref;
-  share_reference(ref, comm);
-  DistributedStepper stepper(cfg, std::move(s), std::move(ref), counts[0], d, comm);
+  DistributedStepper stepper(cfg, std::move(s), counts[0], d, comm);
   return drive_run(cfg, opt, stepper, dr);
 }
 
 std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
                                           long& pairs_evaluated) {
   omp_set_num_threads(std::max(1, threads));
-  int size = 1, rank = 0;
-  MPI_Comm_size(comm, &size);
+  int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  if (size > 1 && cfg.loading.test != LabTest::compression)  // the membrane and held layers are the whole's
-    throw RunRefused(std::string("loading.test = \"") + to_string(cfg.loading.test) +
-                     "\" runs on one process (every process refuses it before the folder is touched)");
-  const Decomposition d = case_decomposition(cfg, size);
+  const Decomposition d = process_decomposition(cfg, comm);  // refused before the state is made
   Simulation s;
   if (rank == 0) s = make_simulation(cfg);
   long counts[2] = {static_cast<long>(s.schedule.eval_pair.size()), static_cast<long>(s.pairs.bonds_initial)};
   MPI_Bcast(counts, 2, MPI_LONG, 0, comm);
   pairs_evaluated = counts[0];
-  Reference ref = s.ref;
-  share_reference(ref, comm);
-  DistributedStepper stepper(cfg, std::move(s), std::move(ref), counts[1], d, comm);
+  DistributedStepper stepper(cfg, std::move(s), counts[1], d, comm);
   ProcessTiming t;
   const Simulation& part = stepper.part().sim;
   t.elements = static_cast<long>(part.halo_begin);

@@ -45,11 +45,7 @@ void SimulationHandle::advance(long steps) {
   omp_set_num_threads(threads_);
   for (long k = 0; k < steps; ++k) {
     rockdem::advance(*s_);
-    if (s_->non_finite.found) {
-      const NonFinite& f = s_->non_finite;
-      throw std::runtime_error("non-finite " + f.quantity + " of element " + std::to_string(f.element) +
-                               " at step " + std::to_string(f.step));
-    }
+    if (s_->non_finite.found) throw std::runtime_error(describe(s_->non_finite));
   }
 }
 

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 
+#include "rockdem/io/state_fields.hpp"
+
 namespace rockdem {
 
 namespace {
 
-constexpr int kDoubles = 12;  // u, u_prev, phi, phi_prev
+constexpr std::size_t kHaloBytes = packed_bytes(kElementFields, kHaloFields);  // per element
 
 }  // namespace
 
@@ -38,8 +40,8 @@ HaloExchange plan_halo_exchange(const LocalState& part, MPI_Comm comm) {
     x.peers.push_back(q);
     x.send.emplace_back(flat_asked.begin() + asked_at[q], flat_asked.begin() + asked_at[q + 1]);
     x.fill.push_back(fill[q]);
-    x.out.emplace_back(kDoubles * x.send.back().size());
-    x.in.emplace_back(kDoubles * x.fill.back().size());
+    x.out.emplace_back(kHaloBytes * x.send.back().size());
+    x.in.emplace_back(kHaloBytes * x.fill.back().size());
   }
   return x;
 }
@@ -49,26 +51,21 @@ void exchange_halo(LocalState& part, HaloExchange& x) {
   const std::size_t n = x.peers.size();
   std::vector<MPI_Request> req(2 * n);
   for (std::size_t k = 0; k < n; ++k) {
-    MPI_Irecv(x.in[k].data(), static_cast<int>(x.in[k].size()), MPI_DOUBLE, x.peers[k], 0, x.comm, &req[2 * k]);
-    double* b = x.out[k].data();
-    for (int e : x.send[k])
-      for (const Vec3* v : {&E.u[e], &E.u_prev[e], &E.phi[e], &E.phi_prev[e]}) {
-        b[0] = v->x();
-        b[1] = v->y();
-        b[2] = v->z();
-        b += 3;
-      }
-    MPI_Isend(x.out[k].data(), static_cast<int>(x.out[k].size()), MPI_DOUBLE, x.peers[k], 0, x.comm,
-              &req[2 * k + 1]);
+    MPI_Irecv(x.in[k].data(), static_cast<int>(x.in[k].size()), MPI_BYTE, x.peers[k], 0, x.comm, &req[2 * k]);
+    char* b = x.out[k].data();
+    for (int e : x.send[k]) {
+      pack(kElementFields, kHaloFields, E, e, b);
+      b += kHaloBytes;
+    }
+    MPI_Isend(x.out[k].data(), static_cast<int>(x.out[k].size()), MPI_BYTE, x.peers[k], 0, x.comm, &req[2 * k + 1]);
   }
   MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
   for (std::size_t k = 0; k < n; ++k) {
-    const double* b = x.in[k].data();
-    for (int e : x.fill[k])
-      for (Vec3* v : {&E.u[e], &E.u_prev[e], &E.phi[e], &E.phi_prev[e]}) {
-        *v = Vec3(b[0], b[1], b[2]);
-        b += 3;
-      }
+    const char* b = x.in[k].data();
+    for (int e : x.fill[k]) {
+      unpack(kElementFields, kHaloFields, E, e, b);
+      b += kHaloBytes;
+    }
   }
 }
 

@@ -8,33 +8,19 @@ namespace rockdem {
 namespace {
 
 void copy_elements(Elements& to, std::size_t k, const Elements& from, std::size_t e) {
-  for (auto [t, f] : {std::pair{&to.u, &from.u}, {&to.u_prev, &from.u_prev}, {&to.v, &from.v},
-                      {&to.phi, &from.phi}, {&to.phi_prev, &from.phi_prev}, {&to.omega, &from.omega},
-                      {&to.force, &from.force}, {&to.moment, &from.moment}})
-    (*t)[k] = (*f)[e];
-  for (auto [t, f] : {std::pair{&to.wall_work, &from.wall_work}, {&to.viscous, &from.viscous},
-                      {&to.friction, &from.friction}, {&to.released, &from.released}})
-    (*t)[k] = (*f)[e];
+  element_fields([&](auto f) { (to.*f.member)[k] = (from.*f.member)[e]; });
 }
 
 void copy_wall_contacts(std::array<WallContacts, 2>& to, std::size_t k,
                         const std::array<WallContacts, 2>& from, std::size_t e) {
-  for (int w = 0; w < 2; ++w) {
-    to[w].fs[k] = from[w].fs[e];
-    to[w].fn[k] = from[w].fn[e];
-    to[w].f[k] = from[w].f[e];
-  }
+  for (int w = 0; w < 2; ++w) wall_contact_fields([&](auto f) { (to[w].*f.member)[k] = (from[w].*f.member)[e]; });
 }
 
+// every field but its elements, which the caller numbers
 void copy_pair(Pairs& to, std::size_t k, const Pairs& from, std::size_t p) {
-  to.state[k] = from.state[p];
-  to.cohesion[k] = from.cohesion[p];
-  to.fn[k] = from.fn[p];
-  to.fs[k] = from.fs[p];
-  to.bend[k] = from.bend[p];
-  to.twist[k] = from.twist[p];
-  to.bond_moment[k] = from.bond_moment[p];
-  to.force[k] = from.force[p];
+  pair_fields([&](auto f) {
+    if (f.role != FieldRole::ends) (to.*f.member)[k] = (from.*f.member)[p];
+  });
 }
 
 }  // namespace
@@ -134,10 +120,9 @@ void refresh_halos(std::vector<LocalState>& parts) {
       const auto [q, at] = L.halo_from[m];
       const Elements& O = parts[q].sim.el;
       const std::size_t k = L.sim.halo_begin + m;
-      E.u[k] = O.u[at];
-      E.u_prev[k] = O.u_prev[at];
-      E.phi[k] = O.phi[at];
-      E.phi_prev[k] = O.phi_prev[at];
+      element_fields([&](auto f) {
+        if (f.role == FieldRole::halo) (E.*f.member)[k] = (O.*f.member)[at];
+      });
     }
   }
 }

@@ -67,7 +67,10 @@ class SerialStepper final : public Stepper {
     rockdem::advance(s_);
     return {s_.non_finite, static_cast<long>(s_.breaks.size()), request};
   }
-  CurveRow row() override { return {s_.step, observe(s_), ledger(s_)}; }
+  CurveRow row() override {
+    const Observed now = observe(s_, observed_elements(s_, s_.ref, nullptr), one_process());
+    return {s_.step, now.o, now.l};
+  }
   std::vector<BreakRecord> breaks(Strains& at) override {
     at = strains(s_);
     std::vector<BreakRecord> out;
@@ -204,8 +207,7 @@ RunResult drive_run(const CaseConfig& cfg, const RunOptions& opt, Stepper& st, D
       const long at = st.step();
       if (step.non_finite.found) {
         std::ostringstream m;
-        m << "non-finite " << step.non_finite.quantity << " of element " << step.non_finite.element
-          << " at step " << step.non_finite.step << " (t = "
+        m << describe(step.non_finite) << " (t = "
           << format_double(static_cast<double>(at) * cfg.loading.dt) << " s)";
         result = {RunStatus::failed_non_finite, m.str()};
         break;

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 
 #include "rockdem/kernel/contact_search.hpp"
@@ -12,27 +13,16 @@
 
 namespace rockdem {
 
+// Every field of the element zero: a new element at rest at the origin
 void Elements::resize(std::size_t n) {
-  for (auto* a : {&u, &u_prev, &v, &phi, &phi_prev, &omega, &force, &moment})
-    a->assign(n, Vec3::Zero());
-  for (auto* a : {&wall_work, &viscous, &friction, &released}) a->assign(n, 0.0);
+  element_fields([&](auto f) { (this->*f.member).assign(n, blank_value(f)); });
 }
+// The pairs kept keep their fields; new pairs are blank, unbonded contacts
 void Pairs::resize(std::size_t n) {
-  i.resize(n);
-  j.resize(n);
-  state.resize(n, PairState::contact);
-  cohesion.resize(n, 0.0);
-  fn.resize(n, 0.0);
-  fs.resize(n, Vec3::Zero());
-  bend.resize(n, Vec3::Zero());
-  twist.resize(n, 0.0);
-  bond_moment.resize(n, Vec3::Zero());
-  force.resize(n);
+  pair_fields([&](auto f) { (this->*f.member).resize(n, blank_value(f)); });
 }
 void WallContacts::resize(std::size_t n) {
-  fs.assign(n, Vec3::Zero());
-  fn.assign(n, 0.0);
-  f.assign(n, Vec3::Zero());
+  wall_contact_fields([&](auto field) { (this->*field.member).assign(n, blank_value(field)); });
 }
 
 void rebuild_pair_lists(Simulation& s) {
@@ -187,48 +177,18 @@ void reorder_pairs_to_evaluate(Simulation& s) {
   order_pairs_to_evaluate(s, kind);
 }
 
+// The contacts after the bonds: the candidates merged with the old contacts (merge_contacts);
+// the bond list keeps the order it was given in, which need not be sorted (make_simulation
+// takes any order; the fcc block's is), so the merge walks a sorted copy.
 void search_contacts(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t nb = P.bonds_initial;
-  const auto cand = pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.schedule.skin);
-  std::size_t keep = 0, old = nb;  // merge the sorted candidates with the old sorted contacts
-  std::vector<std::size_t> from;   // old index for each new contact, or SIZE_MAX
-  std::vector<std::pair<int, int>> fresh;
-  // skip candidates that are bonds; the bond list keeps the order it was given in, which
-  // need not be sorted (make_simulation takes any order; the fcc block's is), so walk a sorted copy
-  std::vector<std::pair<int, int>> bonds(nb);
+  std::vector<std::pair<int, int>> bonds(nb), old;
   for (std::size_t q = 0; q < nb; ++q) bonds[q] = {P.i[q], P.j[q]};
   if (!std::is_sorted(bonds.begin(), bonds.end())) std::sort(bonds.begin(), bonds.end());
-  auto bond = bonds.begin();  // both lists sorted: one walk
-  for (const auto& c : cand) {
-    while (bond != bonds.end() && *bond < c) ++bond;
-    if (bond != bonds.end() && *bond == c) continue;
-    while (old < P.size() && std::make_pair(P.i[old], P.j[old]) < c) ++old;
-    fresh.push_back(c);
-    from.push_back(old < P.size() && P.i[old] == c.first && P.j[old] == c.second ? old
-                                                                                 : SIZE_MAX);
-    ++keep;
-  }
-  const std::size_t n = nb + keep;
-  P.i.resize(nb);
-  P.j.resize(nb);
-  std::vector<double> fn(keep, 0.0);
-  std::vector<Vec3> fs(keep, Vec3::Zero());
-  for (std::size_t k = 0; k < keep; ++k)
-    if (from[k] != SIZE_MAX) {
-      fn[k] = P.fn[from[k]];
-      fs[k] = P.fs[from[k]];
-    }
-  P.resize(nb);
-  P.resize(n);
-  for (std::size_t k = 0; k < keep; ++k) {
-    P.i[nb + k] = fresh[k].first;
-    P.j[nb + k] = fresh[k].second;
-    P.state[nb + k] = PairState::contact;
-    P.cohesion[nb + k] = 0.0;
-    P.fn[nb + k] = fn[k];
-    P.fs[nb + k] = fs[k];
-  }
+  for (std::size_t q = nb; q < P.size(); ++q) old.emplace_back(P.i[q], P.j[q]);
+  put_searched_contacts(P, merge_contacts(pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.schedule.skin), bonds, old),
+                        [](int e) { return e; });
   s.schedule.u_at_search = s.el.u;
   ++s.schedule.searches;
   schedule_pairs(s);
@@ -409,18 +369,7 @@ double advance_without_search(Simulation& s, StepPhases* phases) {
             [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
   for (const BreakEvent& b : s.breaks)  // booked where element i is integrated
     if (static_cast<std::size_t>(b.i) < s.integrated()) s.el.released[b.i] += b.released;
-  if (end.non_finite && !s.non_finite.found) {
-    for (std::size_t e = 0; e < s.integrated(); ++e) {
-      const char* what = !s.el.force[e].allFinite()    ? "force"
-                         : !s.el.moment[e].allFinite() ? "moment"
-                         : !s.el.u[e].allFinite()      ? "position"
-                                                       : nullptr;
-      if (what) {
-        s.non_finite = {true, s.step, static_cast<int>(e), what};
-        break;
-      }
-    }
-  }
+  if (end.non_finite && !s.non_finite.found) s.non_finite = first_non_finite(s, nullptr, one_process());
   return end.moved2;
 }
 
@@ -436,12 +385,7 @@ void advance(Simulation& s, StepPhases* phases) {
 }
 
 
-Strains strains(const Simulation& s) {
-  double zt = 0.0, zb = 0.0;
-  for (int e : s.ref.top_layer) zt += s.el.u[e].z();
-  for (int e : s.ref.bottom_layer) zb += s.el.u[e].z();
-  return strains(s.ref, s.walls, zt, zb);
-}
+Strains strains(const Simulation& s) { return strains(s, observed_elements(s, s.ref, nullptr), one_process()); }
 
 Strains strains(const Reference& ref, const std::array<Wall, 2>& walls, double zt, double zb) {
   const double gap = walls[1].z - walls[0].z;
@@ -517,37 +461,137 @@ StateSums state_sums(const Simulation& s) {
   return all;
 }
 
-// The forces and strains in element order; terms that are exactly zero (a wall contact apart)
-// change no sum (a sum that starts at +0 is never -0).
-Observation observe(const Simulation& s) {
-  Observation o{};
-  const Strains strain = strains(s);
+const char* to_string(NonFinite::Quantity q) {
+  switch (q) {
+    case NonFinite::Quantity::force: return "force";
+    case NonFinite::Quantity::moment: return "moment";
+    case NonFinite::Quantity::position: return "position";
+  }
+  return "?";
+}
+
+std::string describe(const NonFinite& f) {
+  return std::string("non-finite ") + to_string(f.quantity) + " of element " + std::to_string(f.element) +
+         " at step " + std::to_string(f.step);
+}
+
+// Each process's first element as a key, 3 x global number + the quantity: the least key
+// over the processes is the element of least number and its first quantity.
+NonFinite first_non_finite(const Simulation& s, const std::vector<int>* global, const Reducer& reduce) {
+  using Q = NonFinite::Quantity;
+  long key = LONG_MAX;
+  for (std::size_t e = 0; e < s.integrated() && key == LONG_MAX; ++e) {
+    const long id = global ? (*global)[e] : static_cast<long>(e);
+    if (!s.el.force[e].allFinite()) key = 3 * id + static_cast<long>(Q::force);
+    else if (!s.el.moment[e].allFinite()) key = 3 * id + static_cast<long>(Q::moment);
+    else if (!s.el.u[e].allFinite()) key = 3 * id + static_cast<long>(Q::position);
+  }
+  const long first = reduce.least(key);
+  if (first == LONG_MAX) return {};
+  return {true, s.step, static_cast<int>(first / 3), static_cast<Q>(first % 3)};
+}
+
+namespace {
+
+class OneProcess final : public Reducer {
+ public:
+  void add_up(StateSums&, LedgerSums&) const override {}
+  OrderedSums in_order(std::vector<OrderedTerm> terms) const override {
+    std::sort(terms.begin(), terms.end(), [](const OrderedTerm& a, const OrderedTerm& b) { return a.key < b.key; });
+    return sum_in_order(terms);
+  }
+  long least(long value) const override { return value; }
+};
+
+// The terms of the sums in element order that the integrated elements of `s` hold. Terms that
+// are exactly zero (a wall contact apart) are left out: a sum that starts at +0 is never -0,
+// so they change no sum. In tension the platens' forces hold the end layers against their
+// pairs' (negative in tension): the terms are the layers' forces negated.
+std::vector<OrderedTerm> ordered_terms(const Simulation& s, const ObservedElements& el) {
+  std::vector<OrderedTerm> terms;
+  const auto add = [&](long id, OrderedTerm::Kind kind, double value) {
+    if (value != 0.0 || kind < OrderedTerm::force_top) terms.push_back({4 * id + kind, value});
+  };
+  for (std::size_t e = 0; e < s.integrated(); ++e) {
+    const long id = el.global ? (*el.global)[e] : static_cast<long>(e);
+    if (el.layers[e] & 1) add(id, OrderedTerm::top_z, s.el.u[e].z());
+    if (el.layers[e] & 2) add(id, OrderedTerm::bottom_z, s.el.u[e].z());
+    if (s.platen_held.empty()) {
+      add(id, OrderedTerm::force_top, s.wall_contacts[1].f[e].z());
+      add(id, OrderedTerm::force_bottom, s.wall_contacts[0].f[e].z());
+    } else {
+      if (s.platen_held[e] == 2) add(id, OrderedTerm::force_top, -s.el.force[e].z());
+      if (s.platen_held[e] == 1) add(id, OrderedTerm::force_bottom, -s.el.force[e].z());
+    }
+  }
+  return terms;
+}
+
+}  // namespace
+
+const Reducer& one_process() {
+  static const OneProcess identity;
+  return identity;
+}
+
+OrderedSums sum_in_order(const std::vector<OrderedTerm>& sorted) {
+  OrderedSums o;
+  for (const OrderedTerm& t : sorted) switch (t.key % 4) {
+      case OrderedTerm::top_z: o.top_z += t.value; break;
+      case OrderedTerm::bottom_z: o.bottom_z += t.value; break;
+      case OrderedTerm::force_top: o.force_top -= t.value; break;
+      default: o.force_bottom += t.value;
+    }
+  return o;
+}
+
+ObservedElements observed_elements(const Simulation& s, const Reference& ref, const std::vector<int>* global) {
+  ObservedElements el{&ref, global, std::vector<char>(s.integrated(), 0)};
+  std::vector<int> top = ref.top_layer, bottom = ref.bottom_layer;
+  std::sort(top.begin(), top.end());
+  std::sort(bottom.begin(), bottom.end());
+  const auto in = [](const std::vector<int>& layer, int id) { return std::binary_search(layer.begin(), layer.end(), id); };
+  for (std::size_t e = 0; e < el.layers.size(); ++e) {
+    const int id = global ? (*global)[e] : static_cast<int>(e);
+    el.layers[e] = static_cast<char>((in(top, id) ? 1 : 0) | (in(bottom, id) ? 2 : 0));
+  }
+  return el;
+}
+
+Strains strains(const Simulation& s, const ObservedElements& el, const Reducer& reduce) {
+  const OrderedSums sums = reduce.in_order(ordered_terms(s, el));
+  return strains(*el.ref, s.walls, sums.top_z, sums.bottom_z);
+}
+
+// The forces and strains in element order, the energies and counts exactly, over the processes
+Observed observe(const Simulation& s, const ObservedElements& el, const Reducer& reduce) {
+  StateSums sums = state_sums(s);
+  LedgerSums ledger_sum = ledger_sums(s);
+  reduce.add_up(sums, ledger_sum);
+  const OrderedSums ordered = reduce.in_order(ordered_terms(s, el));
+  Observed out{};
+  Observation& o = out.o;
+  const Strains strain = strains(*el.ref, s.walls, ordered.top_z, ordered.bottom_z);
   o.strain_wall_gap = strain.wall_gap;
   o.strain_end_layers = strain.end_layers;
-  if (s.platen_held.empty())
-    for (std::size_t e = 0; e < s.integrated(); ++e) {
-      o.force_top -= s.wall_contacts[1].f[e].z();
-      o.force_bottom += s.wall_contacts[0].f[e].z();
-    }
-  else  // the platens' forces hold the end layers against their pairs' (negative in tension)
-    for (std::size_t e = 0; e < s.integrated(); ++e) {
-      if (s.platen_held[e] == 2) o.force_top += s.el.force[e].z();
-      if (s.platen_held[e] == 1) o.force_bottom -= s.el.force[e].z();
-    }
+  o.force_top = ordered.force_top;
+  o.force_bottom = ordered.force_bottom;
   if (s.cfg.loading.test != LabTest::compression) {  // zero in the paper's compression (its rows' bits)
     const std::array<double, 2> lateral = lateral_strains(s);
     o.strain_lateral_x = lateral[0];
     o.strain_lateral_y = lateral[1];
   }
   o.stress_lateral = s.membrane.empty() ? 0.0 : confining_pressure(s.cfg, std::max(0L, s.step - 1));  // of the last step
-  const StateSums sums = state_sums(s);
   o.intact_bonds = sums.intact_bonds;
   o.contacts = sums.contacts;
   o.kinetic_translation = sums.kinetic_translation.value();
   o.kinetic_rotation = sums.kinetic_rotation.value();
   o.elastic_stored = sums.elastic_stored.value();
   o.max_rotation_deg = std::sqrt(sums.max_phi2) * 180.0 / M_PI;
-  return o;
+  out.l = ledger(ledger_sum);
+  return out;
 }
+
+Observation observe(const Simulation& s) { return observe(s, observed_elements(s, s.ref, nullptr), one_process()).o; }
 
 }  // namespace rockdem

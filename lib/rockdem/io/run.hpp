@@ -47,9 +47,6 @@ enum class RunStatus { completed, failed_non_finite, failed_energy, interrupted 
 // pumps energy, or a time step past the damped stability limit) and stops as failed.
 bool creates_energy(const CurveRow& row);
 
-// SIGINT and SIGTERM, while run_case runs, end the run cleanly at the end of the step:
-// checkpoint, complete CSVs, summary marked "interrupted".
-
 struct RunResult {
   RunStatus status = RunStatus::completed;
   std::string message;  // what went wrong, naming step, element and quantity
@@ -65,7 +62,9 @@ struct RunRefused : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The folder must exist and be empty or new (or hold the checkpoint when resuming). Throws
+// The folder must exist and be empty or new (or hold the checkpoint when resuming). SIGINT and
+// SIGTERM, while it runs, end the run cleanly at the end of the step: checkpoint, complete
+// CSVs, summary marked "interrupted" (RunStatus::interrupted). Throws
 // CheckpointError or RunRefused (nothing changed), or std::runtime_error on an I/O error
 // during the run, naming the file (the CSVs' temporaries and the last checkpoint are kept,
 // and the message says how to resume).

@@ -2,6 +2,7 @@
 // fracture. The cell list is what runs; the brute-force search is kept for tests.
 // Both return pairs (i, j), i < j, |u_j - u_i| < cutoff, sorted.
 #pragma once
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -12,5 +13,40 @@ namespace rockdem {
 std::vector<std::pair<int, int>> pairs_within_cells(const Array<Vec3>& u, double cutoff);
 std::vector<std::pair<int, int>> pairs_within_brute_force(const Array<Vec3>& u,
                                                           double cutoff);
+
+// A contact a search leaves, (i, j), and the place among the contacts before the search of the
+// same pair, whose history it keeps, or kNoHistory
+struct SearchedContact {
+  static constexpr std::size_t kNoHistory = SIZE_MAX;
+  int i, j;
+  std::size_t kept;
+};
+// The contacts after a search, in (i, j) order: the candidates but the bonds, each keeping the
+// history of the same pair among the old contacts (candidates, bonds and old contacts each sorted)
+std::vector<SearchedContact> merge_contacts(const std::vector<std::pair<int, int>>& candidates,
+                                            const std::vector<std::pair<int, int>>& bonds,
+                                            const std::vector<std::pair<int, int>>& old);
+// The pairs after a search: P's bonds (its first bonds_initial pairs) kept, then the contacts
+// `merged`, each unbonded, with the history (fn, fs) of the old contact it keeps (P's pair
+// bonds_initial + kept) and its elements numbered by `local`
+template <class Local>
+void put_searched_contacts(Pairs& P, const std::vector<SearchedContact>& merged, Local&& local) {
+  const std::size_t nb = P.bonds_initial;
+  std::vector<double> fn(merged.size(), 0.0);
+  std::vector<Vec3> fs(merged.size(), Vec3::Zero());
+  for (std::size_t k = 0; k < merged.size(); ++k)
+    if (merged[k].kept != SearchedContact::kNoHistory) {
+      fn[k] = P.fn[nb + merged[k].kept];
+      fs[k] = P.fs[nb + merged[k].kept];
+    }
+  P.resize(nb);
+  P.resize(nb + merged.size());  // blank: unbonded contacts
+  for (std::size_t k = 0; k < merged.size(); ++k) {
+    P.i[nb + k] = local(merged[k].i);
+    P.j[nb + k] = local(merged[k].j);
+    P.fn[nb + k] = fn[k];
+    P.fs[nb + k] = fs[k];
+  }
+}
 
 }  // namespace rockdem

@@ -3,8 +3,8 @@
 //
 // Planned once per contact search: each process tells every owner of its halo which of the
 // owner's elements it holds, in its halo's order; after each step every owner sends each of its
-// neighbours u, u_prev, phi and phi_prev of those elements (12 doubles each), one message per
-// neighbour, and each process writes what it receives into its halo. Values are copied, never
+// neighbours the halo fields of those elements (state.hpp: u, u_prev, phi and phi_prev), one
+// message per neighbour, and each process writes what it receives into its halo. Values are copied, never
 // summed: the halo is bitwise the owners' elements.
 #pragma once
 #include <mpi.h>
@@ -20,7 +20,7 @@ struct HaloExchange {
   std::vector<int> peers;               // processes exchanged with, ascending
   std::vector<std::vector<int>> send;   // per peer: the own elements (held index) it holds, in its order
   std::vector<std::vector<int>> fill;   // per peer: the halo elements (held index) it sends, in order
-  std::vector<std::vector<double>> out, in;  // per peer: the messages' buffers
+  std::vector<std::vector<char>> out, in;  // per peer: the messages' buffers
 };
 
 // The plan of `part` (collective over `comm`: every process of the decomposition calls it).

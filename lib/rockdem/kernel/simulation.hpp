@@ -67,13 +67,18 @@ struct Reference {  // initial geometry the observables refer to
   std::array<double, 2> lateral0{0.0, 0.0};
 };
 
-// Where a non-finite value first appeared.
+// Where a non-finite value first appeared: the element of least number, and the first of its
+// quantities, in the order of Quantity, that is not finite.
 struct NonFinite {
+  enum class Quantity { force, moment, position };
   bool found = false;
   long step = 0;
   int element = -1;
-  std::string quantity;
+  Quantity quantity = Quantity::force;
 };
+const char* to_string(NonFinite::Quantity q);
+// "non-finite force of element 12 at step 300"
+std::string describe(const NonFinite& f);
 
 struct Simulation {
   CaseConfig cfg;
@@ -181,6 +186,11 @@ LedgerSums ledger_sums(const Simulation& sim);
 Ledger ledger(const LedgerSums& sums);
 inline Ledger ledger(const Simulation& sim) { return ledger(ledger_sums(sim)); }
 
+// The two strains of an observation (compression positive)
+struct Strains {
+  double wall_gap, end_layers;
+};
+
 // Observables of the current state: forces and strains summed in element order, energies exactly
 // (StateSums).
 struct Observation {
@@ -203,15 +213,63 @@ struct StateSums {
   void add(const StateSums& other);
 };
 StateSums state_sums(const Simulation& sim);
+
+// A term of the sums observe() makes in element order (the end layers' z, the walls' forces):
+// key = 4 x the element's global number + its kind
+struct OrderedTerm {
+  enum Kind { top_z = 0, bottom_z = 1, force_top = 2, force_bottom = 3 };
+  long key;
+  double value;
+};
+// The four sums of the terms, each in key order (`sorted` by key); the forces are the
+// compressive forces the walls exert, force_top minus its terms (MODEL.md, "Stress")
+struct OrderedSums {
+  double top_z = 0.0, bottom_z = 0.0, force_top = 0.0, force_bottom = 0.0;
+};
+OrderedSums sum_in_order(const std::vector<OrderedTerm>& sorted);
+
+// How observe() and a step's tests combine what each process holds of the state (as CoMD's
+// addRealParallel): the identity on one process (one_process()), collectives over the processes
+// of a distributed run (distributed_run.cpp). Every process calls each member alike.
+class Reducer {
+ public:
+  virtual ~Reducer() = default;
+  // every process's exact sums and counts added (the largest rotation: the largest), on every process
+  virtual void add_up(StateSums& state, LedgerSums& ledger) const = 0;
+  // every process's terms summed in key order, on every process
+  virtual OrderedSums in_order(std::vector<OrderedTerm> terms) const = 0;
+  // the least of every process's `value`
+  virtual long least(long value) const = 0;
+};
+const Reducer& one_process();
+
+// The integrated elements of a state or a part as observe() counts them: the whole's reference
+// geometry, each held element's global number (nullptr: the state is the whole, numbered as
+// itself) and, per integrated element, its end layers (bits: 1 top, 2 bottom)
+struct ObservedElements {
+  const Reference* ref = nullptr;
+  const std::vector<int>* global = nullptr;
+  std::vector<char> layers;
+};
+ObservedElements observed_elements(const Simulation& part, const Reference& ref, const std::vector<int>* global);
+// observe() and ledger() of a part of the state (of the whole on one process), its sums made
+// over the processes through `reduce`: the same bits on any number of processes
+struct Observed {
+  Observation o;
+  Ledger l;
+};
+Observed observe(const Simulation& part, const ObservedElements& elements, const Reducer& reduce);
+// strains() of a part, summed as observe() sums them
+Strains strains(const Simulation& part, const ObservedElements& elements, const Reducer& reduce);
+// The integrated element of least global number with a non-finite value over the processes
+// (NonFinite; not found where every value is finite)
+NonFinite first_non_finite(const Simulation& part, const std::vector<int>* global, const Reducer& reduce);
 // The area that divides a wall force into a stress under either definition, m^2.
 inline double stress_area(const Reference& ref, StressArea a) {
   return a == StressArea::envelope ? ref.area_envelope : ref.area_centres;
 }
 inline double stress_area(const Simulation& sim, StressArea a) { return stress_area(sim.ref, a); }
 // Only the two strains of observe() (for the break events of a step)
-struct Strains {
-  double wall_gap, end_layers;
-};
 Strains strains(const Simulation& sim);
 // ... from the sums of the end layers' z, each in the layer's (ascending) order
 Strains strains(const Reference& ref, const std::array<Wall, 2>& walls, double top_z, double bottom_z);

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace rockdem {
@@ -95,5 +96,83 @@ struct WallContacts {          // per element, one slot per wall
   std::vector<Vec3> f;         // total force on the element from the wall this step, N
   void resize(std::size_t n);
 };
+
+// Each field of Elements, Pairs and WallContacts listed once, for whatever resizes, copies,
+// sends or checkpoints them whole (state_fields.hpp): a new field is one line in its struct and
+// one in its list (tests/unit/test_state_fields.cpp checks that every field is in its list).
+// A field's role says what those copies do with it:
+enum class FieldRole : std::uint8_t {
+  history,      // carried from step to step: checkpointed, copied, sent
+  halo,         // history that the step also reads of a halo element (local_state.hpp)
+  bond_moment,  // history under model.rotation_constraint = "bond_moment", zero under any other
+                // reading: checkpointed under it only
+  result,       // the step's: written by every step before it reads it; copied and sent, not checkpointed
+  ends,         // a pair's elements: numbered anew where the pair moves
+};
+template <class Member>
+struct Field {
+  Member member;  // the array: a pointer to member of its struct
+  FieldRole role;
+};
+template <class Member>
+Field(Member, FieldRole) -> Field<Member>;
+// The array type of a Field's member, and its values' type
+template <class Member>
+struct FieldArray;
+template <class A, class S>
+struct FieldArray<A S::*> {
+  using type = A;
+  using value_type = typename A::value_type;
+};
+
+// f(field) for each field of an element, in the checkpoint's order
+template <class F>
+constexpr void element_fields(F&& f) {
+  f(Field{&Elements::u, FieldRole::halo});
+  f(Field{&Elements::u_prev, FieldRole::halo});
+  f(Field{&Elements::v, FieldRole::history});
+  f(Field{&Elements::phi, FieldRole::halo});
+  f(Field{&Elements::phi_prev, FieldRole::halo});
+  f(Field{&Elements::omega, FieldRole::history});
+  f(Field{&Elements::force, FieldRole::result});
+  f(Field{&Elements::moment, FieldRole::result});
+  f(Field{&Elements::wall_work, FieldRole::history});
+  f(Field{&Elements::viscous, FieldRole::history});
+  f(Field{&Elements::friction, FieldRole::history});
+  f(Field{&Elements::released, FieldRole::history});
+}
+// ... of a pair
+template <class F>
+constexpr void pair_fields(F&& f) {
+  f(Field{&Pairs::i, FieldRole::ends});
+  f(Field{&Pairs::j, FieldRole::ends});
+  f(Field{&Pairs::state, FieldRole::history});
+  f(Field{&Pairs::cohesion, FieldRole::history});
+  f(Field{&Pairs::fn, FieldRole::history});
+  f(Field{&Pairs::fs, FieldRole::history});
+  f(Field{&Pairs::bend, FieldRole::bond_moment});
+  f(Field{&Pairs::twist, FieldRole::bond_moment});
+  f(Field{&Pairs::bond_moment, FieldRole::result});
+  f(Field{&Pairs::force, FieldRole::result});
+}
+// ... of an element's contact with one wall
+template <class F>
+constexpr void wall_contact_fields(F&& f) {
+  f(Field{&WallContacts::fs, FieldRole::history});
+  f(Field{&WallContacts::fn, FieldRole::history});
+  f(Field{&WallContacts::f, FieldRole::history});
+}
+
+// The value a field of a new element or pair starts at: zero; a new pair is an unbonded contact
+template <class T>
+T blank() {
+  if constexpr (std::is_same_v<T, Vec3>) return Vec3::Zero();
+  else if constexpr (std::is_same_v<T, PairState>) return PairState::contact;
+  else return T{};
+}
+template <class Member>
+auto blank_value(const Field<Member>&) {
+  return blank<typename FieldArray<Member>::value_type>();
+}
 
 }  // namespace rockdem
