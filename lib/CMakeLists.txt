@@ -17,6 +17,7 @@ add_library(rockdem
   src/facade.cpp
   src/local_state.cpp
   src/digest.cpp
+  src/driver.cpp
   src/output.cpp
   src/resources.cpp
   src/run.cpp
@@ -25,7 +26,7 @@ add_library(rockdem
   src/sample.cpp
   src/simulation.cpp
   src/stability.cpp
-  src/step_kernels.cpp
+  src/kernel_registry.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(rockdem::rockdem ALIAS rockdem)
 add_dependencies(rockdem rockdem_version)
@@ -97,7 +98,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
      "// the step kernels of this build, widest first (lib/CMakeLists.txt)\n${ROCKDEM_KERNEL_LIST}")
 file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
      ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc ONLY_IF_DIFFERENT)
-set_source_files_properties(src/step_kernels.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/kernels)
+set_source_files_properties(src/kernel_registry.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/kernels)
 
 if(ROCKDEM_PYTHON)
   # linked into the module, a shared object

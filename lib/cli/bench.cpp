@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "rockdem/io/checkpoint.hpp"
+#include "rockdem/io/driver.hpp"
 #ifdef ROCKDEM_WITH_MPI
 #include <mpi.h>
 

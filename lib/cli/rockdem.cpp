@@ -21,6 +21,7 @@
 #include "decompose.hpp"
 #include "rockdem/kernel/decomposition.hpp"
 #include "rockdem/io/case_file.hpp"
+#include "rockdem/io/checkpoint.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/io/resources.hpp"
 #include "rockdem/io/run.hpp"
@@ -142,9 +143,7 @@ namespace {
 
 // The end of a run in a few lines, whatever became of it: the headline numbers of summary.json.
 void print_result(const rockdem::CaseConfig& cfg, const rockdem::RunResult& r, const std::string& dir) {
-  const char* status = r.status == rockdem::RunStatus::completed     ? "completed"
-                       : r.status == rockdem::RunStatus::interrupted ? "interrupted"
-                                                                     : "failed";
+  const char* status = rockdem::to_string(r.status);
   auto strain = [](double e) { return e >= 0.0 && std::isfinite(e) ? std::to_string(e).substr(0, 7) : "none"; };
   std::fprintf(stderr, "rockdem: %s %s: %ld of %ld steps in %.1f s\n", cfg.name.c_str(), status, r.steps,
                cfg.total_steps(), r.wall_seconds);
@@ -171,6 +170,256 @@ struct MpiSession {
 };
 #endif
 
+// Each subcommand's arguments as parsed, its options added to the command line, and the
+// subcommand run from them (an exit code).
+struct RunArgs {
+  std::string case_path, out_dir, resume_dir;
+  long stop_at_step = -1;
+  std::vector<std::string> overrides;
+  int threads = 1;
+  bool quiet = false, force = false, allow_unstable = false;
+};
+CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
+  auto* run = app.add_subcommand("run", "run a case and write its run folder");
+  auto* case_opt = run->add_option("case", a.case_path, "case file (TOML)");
+  auto* resume_opt = run->add_option("--resume", a.resume_dir, "continue the interrupted run in this folder");
+  case_opt->excludes(resume_opt);
+  // CLI11 clamps an integer beyond 64 bits to its limit: the ranges refuse the limit
+  run->add_option("--stop-at-step", a.stop_at_step,
+                  "stop as if interrupted after this step (to test restarts)")
+      ->check(CLI::Range(1L, 10000000000000L));
+  run->add_option("--out", a.out_dir, "run folder (default: runs/<case name>)");
+  run->add_option("--threads", a.threads, "OpenMP threads (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  const char* set_help =
+      "override a case value, key=value (repeatable), the value in TOML syntax or, for a word "
+      "key, a bare word: --set model.rotation_slip=unbonded_only --set walls.friction=0";
+  run->add_option("--set", a.overrides, set_help)->excludes(resume_opt);
+  run->add_flag("--quiet", a.quiet, "nothing on stderr but errors (no progress, no result lines)");
+  run->add_flag("--force", a.force,
+                "replace an existing run folder (only one that rockdem wrote and that holds nothing but a "
+                "run's files)");
+  run->add_flag("--allow-unstable", a.allow_unstable,
+                "run a time step above the stability bound, and do not stop a run that creates energy "
+                "(the energy watchdog)");
+  return run;
+}
+
+struct CheckArgs {
+  std::string case_path;
+  std::vector<std::string> overrides;
+  bool allow_unstable = false, keys = false;
+};
+CLI::App* add_check_command(CLI::App& app, CheckArgs& a) {
+  auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
+  auto* check_case_opt = check->add_option("case", a.case_path, "case file (TOML)");
+  check->add_flag("--keys", a.keys, "print every key instead: its range, its default and its meaning")
+      ->excludes(check_case_opt);
+  check->add_option("--set", a.overrides, "override a case value, as for run (validated, nothing run)");
+  check->add_flag("--allow-unstable", a.allow_unstable, "accept a time step above the stability bound");
+  return check;
+}
+
+struct BenchArgs {
+  long steps = 2000, scale_steps = 200;
+  int scale_threads = 2, rounds = 1, process_threads = 1;
+  std::string case_path = "cases/case_a.toml", from;
+  bool no_scale = false, full = false, kernels = false;
+};
+CLI::App* add_bench_command(CLI::App& app, BenchArgs& a) {
+  auto* bench = app.add_subcommand("bench", "time the step loop: a case with 1 and 2 threads, and 4k..1M elements");
+  auto* bench_case_opt = bench->add_option("case", a.case_path, "case file (default cases/case_a.toml)");
+  bench->add_option("--from", a.from,
+                    "time the case of this run folder from its checkpoint.bin (e.g. after "
+                    "fracture, written by run --stop-at-step)")
+      ->excludes(bench_case_opt);
+  bench->add_option("--steps", a.steps, "steps timed on the case")->check(CLI::Range(1L, 1000000000L));
+  bench->add_option("--scale-steps", a.scale_steps, "steps timed per scale size")->check(CLI::Range(1L, 1000000000L));
+  bench->add_option("--scale-threads", a.scale_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
+  bench->add_option("--rounds", a.rounds, "timed windows per figure, the fastest reported")->check(CLI::Range(1, 1000));
+  bench->add_option("--threads", a.process_threads, "threads of each process, under mpirun (default 1)")
+      ->check(CLI::Range(1, 1024));
+  bench->add_flag("--no-scale", a.no_scale, "only the case, no scale series");
+  bench->add_flag("--full-run", a.full, "also time the case's whole step loop (every step, no output)");
+  bench->add_flag("--kernels", a.kernels,
+                  "instead, time every step kernel of the build this CPU runs, alternated, against each other "
+                  "(and check that they give the same bits)")
+      ->excludes("--full-run");
+  return bench;
+}
+
+struct DecomposeArgs {
+  std::string case_path;
+  std::vector<std::string> overrides;
+  int processes = 1;
+  std::vector<int> grid;
+  bool json = false;
+};
+CLI::App* add_decompose_command(CLI::App& app, DecomposeArgs& a) {
+  auto* decompose = app.add_subcommand(
+      "decompose", "print how a grid of processes divides a case's sample: elements, halos, pairs per process");
+  decompose->add_option("case", a.case_path, "case file (TOML)")->required();
+  decompose->add_option("--set", a.overrides, "override a case value, as for run");
+  decompose->add_option("--processes", a.processes, "number of processes")->required()->check(CLI::Range(1, 1 << 20));
+  decompose->add_option("--grid", a.grid, "processes along x, y and z (default: the grid of least cut area)")
+      ->expected(3)
+      ->delimiter('x');
+  decompose->add_flag("--json", a.json, "print JSON");
+  return decompose;
+}
+
+int decompose_command(const DecomposeArgs& a) {
+  try {
+    const rockdem::CaseConfig c = rockdem::read_case_file(a.case_path, a.overrides);
+    std::array<int, 3> dims{0, 0, 0};
+    if (!a.grid.empty()) dims = {a.grid[0], a.grid[1], a.grid[2]};
+    return decompose_main(c, a.processes, dims, a.json);
+  } catch (const rockdem::CaseError& e) {
+    return bad_input(e.what());
+  } catch (const rockdem::DecompositionError& e) {
+    return bad_input(a.case_path + ": " + e.what());
+  }
+}
+
+// On one process, or over the processes mpirun started (`over_processes`, where built with MPI)
+int bench_command(const BenchArgs& a, bool over_processes) {
+#ifdef ROCKDEM_WITH_MPI
+  if (over_processes) {
+    try {
+      return bench_processes_main(rockdem::read_case_file(a.case_path), a.steps, a.process_threads);
+    } catch (const rockdem::CaseError& e) {
+      return bad_input(e.what());
+    } catch (const rockdem::DecompositionError& e) {
+      return bad_input(a.case_path + ": " + e.what());
+    }
+  }
+#else
+  (void)over_processes;
+#endif
+  try {
+    const std::string checkpoint = a.from.empty() ? "" : a.from + "/checkpoint.bin";
+    if (!a.from.empty() && !fs::exists(checkpoint)) return bad_input(a.from + ": no checkpoint.bin to time from");
+    return bench_main(rockdem::read_case_file(a.from.empty() ? a.case_path : a.from + "/case.toml"), checkpoint,
+                      a.steps, a.full, a.kernels, a.no_scale ? 0 : a.scale_steps, a.scale_threads, a.rounds);
+  } catch (const rockdem::CaseError& e) {
+    return bad_input(e.what());
+  } catch (const rockdem::CheckpointError& e) {
+    return bad_input(e.what());
+  }
+}
+
+// The case read, within this machine's memory, and its time step against the stability bound
+// (`bound`): 0, or the exit code of the refusal
+int read_checked_case(const std::string& path, const std::vector<std::string>& overrides, bool allow_unstable,
+                      rockdem::CaseConfig& cfg, double& bound) {
+  try {
+    cfg = rockdem::read_case_file(path, overrides);
+  } catch (const rockdem::CaseError& e) {
+    return bad_input(e.what());
+  }
+  if (const std::string m = rockdem::memory_refusal(cfg); !m.empty())
+    return bad_input(rockdem::where_key(path, overrides, "sample.grid") + ": " + m);
+  bound = rockdem::stable_time_step(cfg);
+  if (!std::isfinite(bound) || !(bound > 0.0)) {
+    std::cerr << "rockdem: internal error: the stability bound of " << path << " is " << bound << " s\n";
+    return 1;
+  }
+  return check_time_step(cfg, rockdem::where_key(path, overrides, "loading.time_step"), bound, allow_unstable);
+}
+
+int check_command(const CheckArgs& a) {
+  if (a.keys) {
+    print_keys();
+    return std::fflush(stdout) == 0 ? 0 : 1;
+  }
+  if (a.case_path.empty()) return bad_input("check: give a case file, or --keys");
+  rockdem::CaseConfig cfg;
+  double bound = 0.0;
+  if (const int rc = read_checked_case(a.case_path, a.overrides, a.allow_unstable, cfg, bound)) return rc;
+  std::cout << a.case_path << ": valid; " << cfg.total_steps() << " steps; stable time step bound " << bound << " s"
+            << std::endl;
+  if (!std::cout) std::cerr << "rockdem: error: cannot write to standard output\n";
+  return std::cout ? 0 : 1;
+}
+
+// The exit code of a run's end: 0 completed, 4 interrupted, 3 failed
+int run_exit_code(const rockdem::CaseConfig& cfg, const rockdem::RunResult& r, const RunArgs& a) {
+  if (!a.quiet && g_speaks) print_result(cfg, r, a.out_dir);
+  if (r.status == rockdem::RunStatus::interrupted) {
+    if (g_speaks) std::cerr << "rockdem: " << r.message << "\n";
+    return 4;
+  }
+  if (r.status != rockdem::RunStatus::completed) {
+    if (g_speaks) std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << a.out_dir << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+// Every check before the folder is touched: a refused command changes nothing. `launched`:
+// the processes mpirun started, a run over them where `over_processes`.
+int run_command(RunArgs a, int launched, bool over_processes) {
+  if (a.case_path.empty() && a.resume_dir.empty()) return bad_input("run: give a case file, or --resume DIR");
+  if (!a.resume_dir.empty()) {
+    if (!a.out_dir.empty() && a.out_dir != a.resume_dir) return bad_input("--out and --resume name different folders");
+    a.out_dir = a.resume_dir;
+    a.case_path = a.resume_dir + "/case.toml";
+    if (fs::exists(a.resume_dir + "/centres.csv"))
+      return bad_input(a.resume_dir + ": a run of a sample of given centres (centres.csv), which case.toml alone "
+                       "does not make; its state is read in Python: rockdem.Simulation.from_checkpoint(DIR)");
+    if (!fs::exists(a.resume_dir + "/checkpoint.bin")) return bad_input(a.resume_dir + ": no checkpoint.bin to resume from");
+  }
+  rockdem::CaseConfig cfg;
+  double bound = 0.0;
+  if (const int rc = read_checked_case(a.case_path, a.overrides, a.allow_unstable, cfg, bound)) return rc;
+  if (a.out_dir.empty()) a.out_dir = "runs/" + cfg.name;  // a plain file name (validated)
+  if (a.threads > omp_get_num_procs() && g_speaks)
+    std::cerr << "rockdem: warning: --threads " << a.threads << " is more than the " << omp_get_num_procs()
+              << " hardware threads: the results are the same, the run slower\n";
+#ifdef ROCKDEM_WITH_MPI
+  if (over_processes) try {  // a block the processes cannot share: refused by each
+      rockdem::case_decomposition(cfg, launched);
+    } catch (const rockdem::DecompositionError& e) {
+      return bad_input(a.case_path + ": " + e.what() + " (rockdem decompose shows the grids)");
+    }
+#endif
+  std::optional<rockdem::FolderLock> lock;  // held until the command ends, by the process that writes
+  std::string why;
+  if (g_speaks) why = rockdem::take_run_folder(a.out_dir, a.force, !a.resume_dir.empty(), lock);
+#ifdef ROCKDEM_WITH_MPI
+  if (over_processes) {  // the other processes learn whether process 0 took the folder
+    int refused = !why.empty();
+    MPI_Bcast(&refused, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (refused) return bad_input(why);
+  }
+#endif
+  if (!why.empty()) return bad_input(why);
+
+  try {
+    rockdem::RunOptions opt;
+    opt.out_dir = a.out_dir;
+    opt.threads = a.threads;
+    opt.progress = a.quiet                    ? rockdem::Progress::silent
+                   : isatty(STDERR_FILENO) ? rockdem::Progress::terminal
+                                           : rockdem::Progress::log;
+    opt.resume = !a.resume_dir.empty();
+    opt.stop_at_step = a.stop_at_step;
+    opt.energy_watchdog = !a.allow_unstable;
+    opt.stable_time_step_bound = bound;
+    opt.processes = launched;
+#ifdef ROCKDEM_WITH_MPI
+    if (over_processes) return run_exit_code(cfg, rockdem::run_case_distributed(cfg, opt, MPI_COMM_WORLD), a);
+#else
+    (void)over_processes;
+#endif
+    return run_exit_code(cfg, rockdem::run_case(cfg, opt), a);
+  } catch (const rockdem::CheckpointError& e) {
+    return bad_input(e.what());
+  } catch (const rockdem::RunRefused& e) {
+    return bad_input(e.what());
+  }
+}
+
 // The command line as parsed and run; main() turns what escapes it into messages.
 int run_main(int argc, char** argv) {
   CLI::App app{"rockdem: the extended DEM of Matsuda & Iwase (2002) for rock fracture"};
@@ -182,81 +431,14 @@ int run_main(int argc, char** argv) {
       "  rockdem check cases/case_a.toml --set loading.time_step=2e-4\n  rockdem check --keys\n"
       "Exit codes: 0 done, 1 I/O or internal error, 2 bad input, 3 the run failed (non-finite value or "
       "energy created), 4 interrupted (continue with run --resume DIR).");
-
-  std::string case_path, out_dir, resume_dir;
-  long stop_at_step = -1;
-  std::vector<std::string> overrides;
-  int threads = 1;
-  bool quiet = false, force = false, allow_unstable = false;
-  auto* run = app.add_subcommand("run", "run a case and write its run folder");
-  auto* case_opt = run->add_option("case", case_path, "case file (TOML)");
-  auto* resume_opt = run->add_option("--resume", resume_dir, "continue the interrupted run in this folder");
-  case_opt->excludes(resume_opt);
-  // CLI11 clamps an integer beyond 64 bits to its limit: the ranges refuse the limit
-  run->add_option("--stop-at-step", stop_at_step,
-                  "stop as if interrupted after this step (to test restarts)")
-      ->check(CLI::Range(1L, 10000000000000L));
-  run->add_option("--out", out_dir, "run folder (default: runs/<case name>)");
-  run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)")
-      ->check(CLI::Range(1, 1024));
-  const char* set_help =
-      "override a case value, key=value (repeatable), the value in TOML syntax or, for a word "
-      "key, a bare word: --set model.rotation_slip=unbonded_only --set walls.friction=0";
-  run->add_option("--set", overrides, set_help)->excludes(resume_opt);
-  run->add_flag("--quiet", quiet, "nothing on stderr but errors (no progress, no result lines)");
-  run->add_flag("--force", force,
-                "replace an existing run folder (only one that rockdem wrote and that holds nothing but a "
-                "run's files)");
-  run->add_flag("--allow-unstable", allow_unstable,
-                "run a time step above the stability bound, and do not stop a run that creates energy "
-                "(the energy watchdog)");
-
-  bool print_key_table = false;
-  auto* check = app.add_subcommand("check", "validate a case file and print its stability bound");
-  auto* check_case_opt = check->add_option("case", case_path, "case file (TOML)");
-  check->add_flag("--keys", print_key_table, "print every key instead: its range, its default and its meaning")
-      ->excludes(check_case_opt);
-  check->add_option("--set", overrides, "override a case value, as for run (validated, nothing run)");
-  check->add_flag("--allow-unstable", allow_unstable, "accept a time step above the stability bound");
-
-  long bench_steps = 2000, bench_scale_steps = 200;
-  int bench_threads = 2, bench_rounds = 1;
-  std::string bench_case = "cases/case_a.toml", bench_from;
-  auto* bench = app.add_subcommand("bench", "time the step loop: a case with 1 and 2 threads, and 4k..1M elements");
-  auto* bench_case_opt = bench->add_option("case", bench_case, "case file (default cases/case_a.toml)");
-  bench->add_option("--from", bench_from,
-                    "time the case of this run folder from its checkpoint.bin (e.g. after "
-                    "fracture, written by run --stop-at-step)")
-      ->excludes(bench_case_opt);
-  bench->add_option("--steps", bench_steps, "steps timed on the case")->check(CLI::Range(1L, 1000000000L));
-  bench->add_option("--scale-steps", bench_scale_steps, "steps timed per scale size")->check(CLI::Range(1L, 1000000000L));
-  bench->add_option("--scale-threads", bench_threads, "threads of the scale series")->check(CLI::Range(1, 1024));
-  bench->add_option("--rounds", bench_rounds, "timed windows per figure, the fastest reported")->check(CLI::Range(1, 1000));
-  int bench_process_threads = 1;
-  bench->add_option("--threads", bench_process_threads, "threads of each process, under mpirun (default 1)")
-      ->check(CLI::Range(1, 1024));
-  bool bench_no_scale = false, bench_full = false;
-  bench->add_flag("--no-scale", bench_no_scale, "only the case, no scale series");
-  bench->add_flag("--full-run", bench_full, "also time the case's whole step loop (every step, no output)");
-  bool bench_kernels = false;
-  bench->add_flag("--kernels", bench_kernels,
-                  "instead, time every step kernel of the build this CPU runs, alternated, against each other "
-                  "(and check that they give the same bits)")
-      ->excludes("--full-run");
-
-  int processes = 1;
-  std::vector<int> grid;
-  bool json = false;
-  auto* decompose = app.add_subcommand(
-      "decompose", "print how a grid of processes divides a case's sample: elements, halos, pairs per process");
-  decompose->add_option("case", case_path, "case file (TOML)")->required();
-  decompose->add_option("--set", overrides, "override a case value, as for run");
-  decompose->add_option("--processes", processes, "number of processes")->required()->check(CLI::Range(1, 1 << 20));
-  decompose->add_option("--grid", grid, "processes along x, y and z (default: the grid of least cut area)")
-      ->expected(3)
-      ->delimiter('x');
-  decompose->add_flag("--json", json, "print JSON");
-
+  RunArgs run_args;
+  CheckArgs check_args;
+  BenchArgs bench_args;
+  DecomposeArgs decompose_args;
+  const CLI::App* run = add_run_command(app, run_args);
+  const CLI::App* check = add_check_command(app, check_args);
+  const CLI::App* bench = add_bench_command(app, bench_args);
+  const CLI::App* decompose = add_decompose_command(app, decompose_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -275,149 +457,25 @@ int run_main(int argc, char** argv) {
   const int launched = launched_processes();
 #ifdef ROCKDEM_WITH_MPI
   const bool over_processes = launched > 1;
-  if (over_processes && *bench && !bench_from.empty())
+  if (over_processes && *bench && !bench_args.from.empty())
     return bad_input("started as one of " + std::to_string(launched) +
                      " processes (mpirun): --from times one process; start it without mpirun");
-  if (over_processes && *bench && bench_kernels)
+  if (over_processes && *bench && bench_args.kernels)
     return bad_input("started as one of " + std::to_string(launched) +
                      " processes (mpirun): --kernels times one process; start it without mpirun");
   std::optional<MpiSession> mpi;  // held to the end of the command: destroyed last
   if (over_processes && (*run || *bench)) mpi.emplace(argc, argv);
-  if (over_processes && *bench) {
-    try {
-      return bench_processes_main(rockdem::read_case_file(bench_case), bench_steps, bench_process_threads);
-    } catch (const rockdem::CaseError& e) {
-      return bad_input(e.what());
-    } catch (const rockdem::DecompositionError& e) {
-      return bad_input(bench_case + ": " + e.what());
-    }
-  }
 #else
+  const bool over_processes = false;
   if (launched > 1 && (*run || *bench))
     return bad_input("started as one of " + std::to_string(launched) +
                      " processes (mpirun): this build has no MPI (ROCKDEM_MPI off) and runs a case in one "
                      "process; start it without mpirun");
 #endif
-  if (*decompose) {
-    try {
-      const rockdem::CaseConfig c = rockdem::read_case_file(case_path, overrides);
-      std::array<int, 3> dims{0, 0, 0};
-      if (!grid.empty()) dims = {grid[0], grid[1], grid[2]};
-      return decompose_main(c, processes, dims, json);
-    } catch (const rockdem::CaseError& e) {
-      return bad_input(e.what());
-    } catch (const rockdem::DecompositionError& e) {
-      return bad_input(case_path + ": " + e.what());
-    }
-  }
-  if (*bench) {
-    try {
-      const std::string checkpoint = bench_from.empty() ? "" : bench_from + "/checkpoint.bin";
-      if (!bench_from.empty() && !fs::exists(checkpoint))
-        return bad_input(bench_from + ": no checkpoint.bin to time from");
-      return bench_main(rockdem::read_case_file(bench_from.empty() ? bench_case
-                                                                   : bench_from + "/case.toml"),
-                        checkpoint, bench_steps, bench_full, bench_kernels, bench_no_scale ? 0 : bench_scale_steps,
-                        bench_threads, bench_rounds);
-    } catch (const rockdem::CaseError& e) {
-      return bad_input(e.what());
-    } catch (const rockdem::CheckpointError& e) {
-      return bad_input(e.what());
-    }
-  }
-  if (*check && print_key_table) {
-    print_keys();
-    return std::fflush(stdout) == 0 ? 0 : 1;
-  }
-  if (*check && case_path.empty()) return bad_input("check: give a case file, or --keys");
-  if (*run && case_path.empty() && resume_dir.empty())
-    return bad_input("run: give a case file, or --resume DIR");
-  if (!resume_dir.empty()) {
-    if (!out_dir.empty() && out_dir != resume_dir) return bad_input("--out and --resume name different folders");
-    out_dir = resume_dir;
-    case_path = resume_dir + "/case.toml";
-    if (fs::exists(resume_dir + "/centres.csv"))
-      return bad_input(resume_dir + ": a run of a sample of given centres (centres.csv), which case.toml alone "
-                       "does not make; its state is read in Python: rockdem.Simulation.from_checkpoint(DIR)");
-    if (!fs::exists(resume_dir + "/checkpoint.bin"))
-      return bad_input(resume_dir + ": no checkpoint.bin to resume from");
-  }
-  rockdem::CaseConfig cfg;
-  try {
-    cfg = rockdem::read_case_file(case_path, overrides);
-  } catch (const rockdem::CaseError& e) {
-    return bad_input(e.what());
-  }
-  if (const std::string m = rockdem::memory_refusal(cfg); !m.empty())
-    return bad_input(rockdem::where_key(case_path, overrides, "sample.grid") + ": " + m);
-  const double bound = rockdem::stable_time_step(cfg);
-  if (!std::isfinite(bound) || !(bound > 0.0)) {
-    std::cerr << "rockdem: internal error: the stability bound of " << case_path << " is "
-              << bound << " s\n";
-    return 1;
-  }
-  if (const int rc = check_time_step(cfg, rockdem::where_key(case_path, overrides, "loading.time_step"),
-                                     bound, allow_unstable))
-    return rc;
-  if (*check) {
-    std::cout << case_path << ": valid; " << cfg.total_steps() << " steps; stable time step bound "
-              << bound << " s" << std::endl;
-    if (!std::cout) std::cerr << "rockdem: error: cannot write to standard output\n";
-    return std::cout ? 0 : 1;
-  }
-
-  // Every check before the folder is touched: a refused command changes nothing.
-  if (out_dir.empty()) out_dir = "runs/" + cfg.name;  // a plain file name (validated)
-  if (threads > omp_get_num_procs() && g_speaks)
-    std::cerr << "rockdem: warning: --threads " << threads << " is more than the "
-              << omp_get_num_procs() << " hardware threads: the results are the same, the run slower\n";
-#ifdef ROCKDEM_WITH_MPI
-  if (over_processes) try {  // a block the processes cannot share: refused by each
-      rockdem::case_decomposition(cfg, launched);
-    } catch (const rockdem::DecompositionError& e) {
-      return bad_input(case_path + ": " + e.what() + " (rockdem decompose shows the grids)");
-    }
-#endif
-  std::optional<rockdem::FolderLock> lock;  // held until the command ends, by the process that writes
-  std::string why;
-  if (g_speaks) why = rockdem::take_run_folder(out_dir, force, !resume_dir.empty(), lock);
-#ifdef ROCKDEM_WITH_MPI
-  if (over_processes) {  // the other processes learn whether process 0 took the folder
-    int refused = !why.empty();
-    MPI_Bcast(&refused, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (refused) return bad_input(why);
-  }
-#endif
-  if (!why.empty()) return bad_input(why);
-
-  try {
-    const rockdem::Progress progress = quiet                    ? rockdem::Progress::silent
-                                       : isatty(STDERR_FILENO) ? rockdem::Progress::terminal
-                                                               : rockdem::Progress::log;
-    rockdem::RunOptions opt{out_dir, threads, progress, !resume_dir.empty(),
-                            stop_at_step, !allow_unstable, bound, launched};
-#ifdef ROCKDEM_WITH_MPI
-    const rockdem::RunResult r = over_processes ? rockdem::run_case_distributed(cfg, opt, MPI_COMM_WORLD)
-                                                : rockdem::run_case(cfg, opt);
-#else
-    const rockdem::RunResult r = rockdem::run_case(cfg, opt);
-#endif
-    if (!quiet && g_speaks) print_result(cfg, r, out_dir);
-    if (r.status == rockdem::RunStatus::interrupted) {
-      if (g_speaks) std::cerr << "rockdem: " << r.message << "\n";
-      return 4;
-    }
-    if (r.status != rockdem::RunStatus::completed) {
-      if (g_speaks)
-        std::cerr << "rockdem: run failed: " << r.message << "; last state written to " << out_dir << "\n";
-      return 3;
-    }
-  } catch (const rockdem::CheckpointError& e) {
-    return bad_input(e.what());
-  } catch (const rockdem::RunRefused& e) {
-    return bad_input(e.what());
-  }
-  return 0;
+  if (*decompose) return decompose_command(decompose_args);
+  if (*bench) return bench_command(bench_args, over_processes);
+  if (*check) return check_command(check_args);
+  return run_command(run_args, launched, over_processes);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/io/digest.hpp"
+#include "rockdem/io/driver.hpp"
 #include "rockdem/io/state_fields.hpp"
 
 #include <algorithm>

@@ -16,7 +16,7 @@
 
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/io/state_fields.hpp"
-#include "rockdem/io/stepper.hpp"
+#include "rockdem/io/driver.hpp"
 #include "rockdem/kernel/contact_search.hpp"
 #include "rockdem/kernel/halo_exchange.hpp"
 #include "rockdem/kernel/local_state.hpp"
@@ -310,7 +310,7 @@ class DistributedStepper final : public Stepper {
     double all[4];
     MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_MAX, comm_);  // maxima: the same in any order
     lap(&ProcessTiming::wait);
-    exchange_halo(part_, x_);
+    exchange_halo(part_, halo_exchange_);
     lap(&ProcessTiming::exchange);
     breaks_.clear();
     for (const BreakEvent& b : s.breaks)
@@ -325,7 +325,7 @@ class DistributedStepper final : public Stepper {
     out.request = static_cast<int>(all[2]);
     if (all[3] > 0.0) MPI_Allreduce(&own_breaks, &out.breaks, 1, MPI_LONG, MPI_SUM, comm_);
     if (all[1] > 0.0) out.non_finite = first_non_finite(s, &part_.element, reduce_);
-    else if (std::sqrt(all[0]) > 0.5 * s.schedule.skin) search();
+    else if (search_due(s, all[0])) search();
     lap(&ProcessTiming::search);
     return out;
   }
@@ -409,7 +409,7 @@ class DistributedStepper final : public Stepper {
   // The own elements' places in the end layers and the halo's messages, for a new part
   void settle_part() {
     observed_ = observed_elements(part_.sim, ref_, &part_.element);
-    x_ = plan_halo_exchange(part_, comm_);
+    halo_exchange_ = plan_halo_exchange(part_, comm_);
   }
 
   // What a process owns after the migration: its elements' records and the pairs they are in,
@@ -635,7 +635,7 @@ class DistributedStepper final : public Stepper {
   ObservedElements observed_;  // the own elements' global numbers and end layers
   LocalState part_;
   std::vector<int> owner_of_;  // each element's process, from the last search
-  HaloExchange x_;
+  HaloExchange halo_exchange_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own
   std::uint64_t moved_ = 0;       // bytes moved by the parts of a search, counted from its start
   ProcessTiming* timing_ = nullptr;

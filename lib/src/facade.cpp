@@ -97,7 +97,7 @@ RunSummary run_into_folder(const CaseConfig& c, const std::string& out_dir, int 
   opt.threads = threads;
   const RunResult r = run_case(c, opt);
   RunSummary s;
-  s.status = r.status == RunStatus::completed ? "completed" : r.status == RunStatus::interrupted ? "interrupted" : "failed";
+  s.status = to_string(r.status);
   s.message = r.message;
   s.steps = r.steps;
   s.bonds_initial = r.bonds_initial;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <type_traits>
 
 #include "rockdem/analysis/clusters.hpp"
 #include "rockdem/io/version.hpp"
@@ -58,14 +59,14 @@ std::string format_double(double x) {
 }
 
 std::string provenance_line(const CaseConfig& c) {
-  return std::string("rockdem ") + version() + "; case=" + c.name +
-         "; weak_seed=" + std::to_string(c.sample.weak_seed) +
-         "; rotation_slip=" + to_string(c.model.rotation_slip) +
-         "; rotation_constraint=" + to_string(c.model.rotation_constraint) +
-         "; strain_definition=" + to_string(c.model.strain_definition) +
-         "; stress_area=" + to_string(c.model.stress_area) +
-         "; wall_stiffness_factor=" + format_double(c.walls.stiffness_factor) +
-         "; wall_friction=" + format_double(c.walls.mu) + "; integrator=leapfrog" +
+  std::string line = std::string("rockdem ") + version() + "; case=" + c.name +
+                     "; weak_seed=" + std::to_string(c.sample.weak_seed);
+  const auto text = [](auto v) {
+    if constexpr (std::is_same_v<decltype(v), double>) return format_double(v);
+    else return std::string(v);
+  };
+  model_options(c, [&](const char* key, auto value) { line += std::string("; ") + key + "=" + text(value); });
+  return line +
          (c.loading.test == LabTest::compression
               ? std::string()
               : std::string("; test=") + to_string(c.loading.test) +

@@ -1,4 +1,5 @@
 #include "rockdem/io/run_writer.hpp"
+#include "rockdem/io/checkpoint.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -238,9 +239,10 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
   using Json = nlohmann::ordered_json;  // keys in the order written; NaN and inf as null
   // a strain the curve does not have (no drop, no break yet) is null
   const auto strain_or_null = [](double e) { return e >= 0.0 ? Json(e) : Json(nullptr); };
-  const char* status = r.status == RunStatus::completed     ? "completed"
-                       : r.status == RunStatus::interrupted ? "interrupted"
-                                                            : "failed";
+  const char* status = to_string(r.status);
+  Json options = Json::object();
+  model_options(cfg_, [&](const char* key, auto value) { options[key] = value; });
+  options["moment_of_inertia"] = "2/5 m0 r0^2";
   Json by_definition = Json::object();
   for (StrainDefinition sd : {StrainDefinition::wall_gap, StrainDefinition::end_layers})
     for (StressArea sa : {StressArea::envelope, StressArea::centres}) {
@@ -279,15 +281,7 @@ void RunWriter::summary(const Simulation& s, const DriverState& d, RunResult& r,
       {"area_envelope_m2", s.ref.area_envelope},
       {"area_centres_m2", s.ref.area_centres},
       {"gap0_m", s.ref.gap0},
-      {"options",
-       {{"rotation_slip", to_string(cfg_.model.rotation_slip)},
-        {"rotation_constraint", to_string(cfg_.model.rotation_constraint)},
-        {"strain_definition", to_string(cfg_.model.strain_definition)},
-        {"stress_area", to_string(cfg_.model.stress_area)},
-        {"wall_stiffness_factor", cfg_.walls.stiffness_factor},
-        {"wall_friction", cfg_.walls.mu},
-        {"integrator", "leapfrog"},
-        {"moment_of_inertia", "2/5 m0 r0^2"}}},
+      {"options", options},
       {"by_definition", by_definition}};
   Json out = j;
   if (cfg_.loading.test != LabTest::compression || cfg_.sample.shape == SampleShape::disc) {

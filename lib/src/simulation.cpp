@@ -360,30 +360,41 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
 }
 
 
-// The step kernel's step (step_kernel.cpp), then what follows it on one thread: the break
-// events in pair order, a non-finite value located.
+namespace {
+
+// The step's break events in pair order, each one's released energy booked on its element i
+// where i is integrated
+void book_breaks(Simulation& s) {
+  std::sort(s.breaks.begin(), s.breaks.end(),
+            [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
+  for (const BreakEvent& b : s.breaks)
+    if (static_cast<std::size_t>(b.i) < s.integrated()) s.el.released[b.i] += b.released;
+}
+
+}  // namespace
+
+// The step kernel's step (step_kernel.cpp), then its tail on one thread: the break events
+// booked, a non-finite value located.
 double advance_without_search(Simulation& s, StepPhases* phases) {
   if (!s.membrane.empty()) load_membrane(s);
   const StepEnd end = kernel_of(s).step(s, phases);
-  std::sort(s.breaks.begin(), s.breaks.end(),
-            [](const BreakEvent& a, const BreakEvent& b) { return a.pair < b.pair; });
-  for (const BreakEvent& b : s.breaks)  // booked where element i is integrated
-    if (static_cast<std::size_t>(b.i) < s.integrated()) s.el.released[b.i] += b.released;
+  book_breaks(s);
   if (end.non_finite && !s.non_finite.found) s.non_finite = first_non_finite(s, nullptr, one_process());
   return end.moved2;
 }
 
-// ... then the contact search by the displacement criterion (not on a state that holds NaN/inf)
+// ... then the contact search when due (not on a state that holds NaN/inf)
 void advance(Simulation& s, StepPhases* phases) {
   const double called = phases ? omp_get_wtime() : 0.0;
   const double moved2 = advance_without_search(s, phases);
-  if (!s.non_finite.found && std::sqrt(moved2) > 0.5 * s.schedule.skin) search_contacts(s);
+  if (!s.non_finite.found && search_due(s, moved2)) search_contacts(s);
   if (phases) {
     phases->step += omp_get_wtime() - called;
     ++phases->steps;
   }
 }
 
+bool search_due(const Simulation& s, double moved2) { return std::sqrt(moved2) > 0.5 * s.schedule.skin; }
 
 Strains strains(const Simulation& s) { return strains(s, observed_elements(s, s.ref, nullptr), one_process()); }
 

@@ -320,19 +320,19 @@ struct Step {
 // Each thread's time in each part of the step, when asked for (StepPhases), kept by the
 // thread and added to the step's record at the end (the threads' entries share cache lines).
 struct ThreadLaps {
-  const Step& c;
+  const Step& shared;
   int thread;
   double start;
   std::array<double, StepPhases::parts> laps{};
   void operator()(StepPhases::Part part) {
-    if (!c.phases) return;
+    if (!shared.phases) return;
     const double now = omp_get_wtime();
     laps[part] += now - start;
     start = now;
   }
   void add() const {
-    if (c.phases)
-      for (int k = 0; k < StepPhases::parts; ++k) c.phases->thread[thread][k] += laps[k];
+    if (shared.phases)
+      for (int k = 0; k < StepPhases::parts; ++k) shared.phases->thread[thread][k] += laps[k];
   }
 };
 
@@ -340,24 +340,24 @@ struct ThreadLaps {
 
 // 0. the fingerprints of u_prev and u (sums mod 2^64: the same in any order), the rotation
 // increments dphi, and d' of the pairs where the last step's d cannot be reused
-void prepare_increments(Step& c) {
-  Simulation& s = c.s;
+void prepare_increments(Step& shared) {
+  Simulation& s = shared.s;
   const Elements& E = s.el;
   std::uint64_t print_prev = 0, print_now = 0;
 #pragma omp for schedule(static) nowait
-  for (long k = 0; k < 3 * c.ne; ++k) {
+  for (long k = 0; k < 3 * shared.ne; ++k) {
     print_prev += word_print(reinterpret_cast<const double*>(E.u_prev.data()), k);
     print_now += word_print(reinterpret_cast<const double*>(E.u.data()), k);
   }
 #pragma omp atomic
-  c.print_prev += print_prev;
+  shared.print_prev += print_prev;
 #pragma omp atomic
-  c.print_now += print_now;
+  shared.print_now += print_now;
 #pragma omp for schedule(static)
-  for (long e = 0; e < c.ne; ++e) s.schedule.dphi[e] = E.phi[e] - E.phi_prev[e];
+  for (long e = 0; e < shared.ne; ++e) s.schedule.dphi[e] = E.phi[e] - E.phi_prev[e];
   // (after the loop's barrier every thread sees both prints)
-  if (!c.have_last_d || c.print_prev != s.schedule.last_d_key) {
-    const long full = c.np - c.np % kLanes;
+  if (!shared.have_last_d || shared.print_prev != s.schedule.last_d_key) {
+    const long full = shared.np - shared.np % kLanes;
 #pragma omp for schedule(static)
     for (long q = 0; q < full; q += kLanes)
       store_components(&s.schedule.last_d[3 * q],
@@ -369,47 +369,47 @@ void prepare_increments(Step& c) {
 // The tiles whose pairs are all done, in order from `ready`: the bond counts of the elements
 // of the bonds that broke in them, and whether their rotations are held (those elements are
 // integrated in that tile or a later one); then their elements may move.
-void advance_ready(Step& c, int threads) {
-  omp_set_lock(&c.ready_lock);
-  Simulation& s = c.s;
-  long t = c.ready.tiles.load();
-  for (; t < c.tiles && c.pairs_left[t].load() == 0; ++t)
-    if (c.holds)
+void advance_ready(Step& shared, int threads) {
+  omp_set_lock(&shared.ready_lock);
+  Simulation& s = shared.s;
+  long t = shared.ready.tiles.load();
+  for (; t < shared.tiles && shared.pairs_left[t].load() == 0; ++t)
+    if (shared.holds)
       for (int th = 0; th < threads; ++th)
-        for (const BreakEvent& b : c.breaks[t * threads + th])
+        for (const BreakEvent& b : shared.breaks[t * threads + th])
           for (int e : {b.i, b.j}) {
             --s.bonds_intact_of[e];
             ++s.bonds_broken_of[e];
             s.rotation_held[e] =
                 rotation_held(s.cfg.model.rotation_constraint, s.bonds_intact_of[e], s.bonds_broken_of[e]);
           }
-  publish_ready(c.ready, t);
-  omp_unset_lock(&c.ready_lock);
+  publish_ready(shared.ready, t);
+  omp_unset_lock(&shared.ready_lock);
 }
 
 // Until tile t is ready: a spin of some tens of microseconds (another thread is finishing its
 // last pair block), then asleep until advance_ready() wakes it (that thread has been stopped by
 // the system), as OpenMP's barriers wait
-void wait_ready(Step& c, long t) {
+void wait_ready(Step& shared, long t) {
   for (int spin = 0; spin < (1 << 14); ++spin) {
-    if (c.ready.tiles.load() > t) return;
+    if (shared.ready.tiles.load() > t) return;
 #if defined(__x86_64__)
     __builtin_ia32_pause();
 #elif defined(__aarch64__)
     __asm__ volatile("yield");
 #endif
   }
-  wait_for_tile(c.ready, t);
+  wait_for_tile(shared.ready, t);
 }
 
 // 1. tile t's pairs, kLanes at a time through pair_law<LaneV> (pair_law.hpp, lanes.hpp): the
 // blocks this thread takes, each counted done; the thread that finishes the tile's last one
 // makes the tiles that are now done ready
-void evaluate_pairs(Step& c, long t, int thread, int threads) {
-  Simulation& s = c.s;
-  std::vector<BreakEvent>& mine = c.breaks[t * threads + thread];
-  c.pair_shares[t].for_each(thread, threads, [&](long blk) {
-    const long end = std::min(c.np, (blk + 1) * kBlock);
+void evaluate_pairs(Step& shared, long t, int thread, int threads) {
+  Simulation& s = shared.s;
+  std::vector<BreakEvent>& mine = shared.breaks[t * threads + thread];
+  shared.pair_shares[t].for_each(thread, threads, [&](long blk) {
+    const long end = std::min(shared.np, (blk + 1) * kBlock);
     long q = blk * kBlock;
     // the block's full chunks kPassChunks at a time in two passes, kinematics and then the
     // rest of the law: each pass's body is short enough for the CPU to overlap the long
@@ -421,24 +421,24 @@ void evaluate_pairs(Step& c, long t, int thread, int threads) {
       for (long ch = 0; ch < n; ++ch) k[ch] = chunk_kinematics(s, q + (c0 + ch) * kLanes);
       for (long ch = 0; ch < n; ++ch) {
         const long at = q + (c0 + ch) * kLanes;
-        c.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], c.pc, c.dt, mine);
+        shared.chunk[s.schedule.eval_consecutive[at / kLanes] != 0](s, at, k[ch], shared.pc, shared.dt, mine);
       }
     }
     q += full * kLanes;
-    if (q < end) c.tail(s, q, static_cast<int>(end - q), c.pc, c.dt, mine);
-    if (c.pairs_left[t].fetch_sub(1) == 1) advance_ready(c, threads);
+    if (q < end) shared.tail(s, q, static_cast<int>(end - q), shared.pc, shared.dt, mine);
+    if (shared.pairs_left[t].fetch_sub(1) == 1) advance_ready(shared, threads);
   });
 }
 
 // 2-4. tile t's element blocks: walls, gather, integrate; the energy terms of the element's
 // walls and of the pairs it is i of booked on it
-void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck& check) {
-  Simulation& s = c.s;
+void integrate_elements(Step& shared, long t, int thread, int threads, LeapfrogCheck& check) {
+  Simulation& s = shared.s;
   Elements& E = s.el;
   const Pairs& P = s.pairs;
-  c.element_shares[t].for_each(thread, threads, [&](long at) {
+  shared.element_shares[t].for_each(thread, threads, [&](long at) {
     const long blk = s.schedule.tile_block[at];
-    const long end = std::min(c.integrated, (blk + 1) * kElementBlock);
+    const long end = std::min(shared.integrated, (blk + 1) * kElementBlock);
     // the loop's arrays and constants in locals: a store in a wall law could alias the
     // Simulation's members, which would be reloaded for every element
     const int* runs = s.schedule.gather_run_start.data();
@@ -451,7 +451,7 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
     double *viscous = E.viscous.data(), *friction = E.friction.data();
     const double* fn_wall[2] = {s.wall_contacts[0].fn.data(), s.wall_contacts[1].fn.data()};
     const Wall walls[2] = {s.walls[0], s.walls[1]};
-    const double r0 = c.wc.r0;
+    const double r0 = shared.wc.r0;
     // the factor on a pair's record in the gather where the element is j of the pair: the force
     // negated, the moment as it is (the same on both, eq. 19), the energy terms to zero (they
     // are booked on i); element i adds the record as it is. A local, not a global: a global's
@@ -461,11 +461,11 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
       // the walls' force and moment, then the pairs': force and moment side by side (Record,
       // lanes.hpp), from +0
       Record sum{};
-      for (int w = 0; w < (c.platens_hold ? 0 : 2); ++w) {
+      for (int w = 0; w < (shared.platens_hold ? 0 : 2); ++w) {
         const double gap = walls[w].outward * (walls[w].z - u[e].z());
         // apart now and at the last step: the contact's stored state is zero and stays so
         if (gap >= r0 && fn_wall[w][e] == 0.0) continue;
-        sum += wall_contact(s, e, w, gap, w == 0 ? c.dz0 : c.dz1, c.wc, c.dt);
+        sum += wall_contact(s, e, w, gap, w == 0 ? shared.dz0 : shared.dz1, shared.wc, shared.dt);
       }
       // each pair's record added whole, in ascending pair order, run by run of one side
       // (a loop per side: no test per pair); on the j side its force negated: -1 * f is
@@ -479,9 +479,9 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
           for (int k = first; k < end_run; ++k) sum += load_record(&pair_force[entry[k]]);
       }
       force[e] = Vec3(sum[0], sum[1], sum[2]);
-      if (c.membrane) force[e] += s.membrane[e];
+      if (shared.membrane) force[e] += s.membrane[e];
       moment[e] = Vec3(sum[4], sum[5], sum[6]);
-      if (c.moments)  // the bond moments, in the same order: +on_i on the i side, minus on j
+      if (shared.moments)  // the bond moments, in the same order: +on_i on the i side, minus on j
         for (int r = runs[e]; r < runs[e + 1]; ++r)
           for (int k = run_first[r]; k < run_first[r + 1]; ++k)
             moment[e] += run_side[r] ? Vec3(-P.bond_moment[entry[k]]) : P.bond_moment[entry[k]];
@@ -491,28 +491,28 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
     // eq. (1), kLanes elements at a time (leapfrog.hpp), the block's last few one by one
     long e = blk * kElementBlock;
     for (; e + kLanes <= end; e += kLanes)
-      leapfrog<LaneV>(E, s.schedule.u_at_search, e, c.dt_over_m0, c.dt_over_I0, c.dt, check);
+      leapfrog<LaneV>(E, s.schedule.u_at_search, e, shared.dt_over_m0, shared.dt_over_I0, shared.dt, check);
     for (; e < end; ++e)
-      leapfrog<Vec3>(E, s.schedule.u_at_search, e, c.dt_over_m0, c.dt_over_I0, c.dt, check);
+      leapfrog<Vec3>(E, s.schedule.u_at_search, e, shared.dt_over_m0, shared.dt_over_I0, shared.dt, check);
     // held rotations: omega = 0 and phi(t + dt) = phi(t) (rotation_constraint.hpp)
-    if (c.holds)
+    if (shared.holds)
       for (e = blk * kElementBlock; e < end; ++e)
         if (s.rotation_held[e]) {
           E.omega[e] = Vec3::Zero();
           E.phi[e] = E.phi_prev[e];
         }
     // the membrane's work over the step, booked as the walls' (its force at t times du)
-    if (c.membrane)
+    if (shared.membrane)
       for (e = blk * kElementBlock; e < end; ++e) E.wall_work[e] += s.membrane[e].dot(E.u[e] - E.u_prev[e]);
     // an end layer held by its platen moves with it, without turning; the platen's force is
     // the one that keeps it so, -F of its pairs (the layer does not accelerate), and its work
-    if (c.platens_hold)
+    if (shared.platens_hold)
       for (e = blk * kElementBlock; e < end; ++e)
         if (s.platen_held[e]) {
           const int w = s.platen_held[e] - 1;
-          const double dz = w == 0 ? c.dz0 : c.dz1;
+          const double dz = w == 0 ? shared.dz0 : shared.dz1;
           E.u[e] = E.u_prev[e] + Vec3(0.0, 0.0, dz);
-          E.v[e] = Vec3(0.0, 0.0, dz / c.dt);
+          E.v[e] = Vec3(0.0, 0.0, dz / shared.dt);
           E.omega[e] = Vec3::Zero();
           E.phi[e] = E.phi_prev[e];
           E.wall_work[e] -= E.force[e].z() * dz;
@@ -522,22 +522,22 @@ void integrate_elements(Step& c, long t, int thread, int threads, LeapfrogCheck&
 
 // The thread's break events into the step's list (sorted by pair after the region) and what
 // its leapfrog checks found
-void merge_results(Step& c, int thread, int threads, const LeapfrogCheck& check) {
+void merge_results(Step& shared, int thread, int threads, const LeapfrogCheck& check) {
 #pragma omp critical
   {
-    for (long t = 0; t < c.tiles; ++t) append_breaks(c.s.breaks, c.breaks[t * threads + thread]);
-    c.bad = c.bad || check.non_finite;
-    c.moved2 = std::max(c.moved2, check.moved2);
+    for (long t = 0; t < shared.tiles; ++t) append_breaks(shared.s.breaks, shared.breaks[t * threads + thread]);
+    shared.bad = shared.bad || check.non_finite;
+    shared.moved2 = std::max(shared.moved2, check.moved2);
   }
 }
 
 // 5, after the region: the walls moved (advance() puts the break events in pair order, books
 // their released energy, locates a non-finite value and searches contacts)
-void finish_step(Step& c) {
-  Simulation& s = c.s;
-  s.schedule.last_d_key = c.print_now;  // leapfrog made u_prev the u of this step
-  s.walls[0].z += c.dz0;
-  s.walls[1].z += c.dz1;
+void finish_step(Step& shared) {
+  Simulation& s = shared.s;
+  s.schedule.last_d_key = shared.print_now;  // leapfrog made u_prev the u of this step
+  s.walls[0].z += shared.dz0;
+  s.walls[1].z += shared.dz1;
   ++s.step;
 }
 
@@ -550,37 +550,37 @@ void finish_step(Step& c) {
 // after it (which touch none of its elements), so a thread that the system stops for a while
 // holds up the others only once it holds the last pairs of the tile they integrate next.
 StepEnd step(Simulation& s, StepPhases* phases) {
-  Step c(s, phases);
+  Step shared(s, phases);
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
-    ThreadLaps lap{c, thread, c.called};
+    ThreadLaps lap{shared, thread, shared.called};
     lap(StepPhases::enter);
-    for (long t = 0; t < c.tiles; ++t) {
-      c.pair_shares[t].init(thread, threads);
-      c.element_shares[t].init(thread, threads);
+    for (long t = 0; t < shared.tiles; ++t) {
+      shared.pair_shares[t].init(thread, threads);
+      shared.element_shares[t].init(thread, threads);
     }
-    prepare_increments(c);  // (its loops' barriers also order the shares' init before use)
+    prepare_increments(shared);  // (its loops' barriers also order the shares' init before use)
     lap(StepPhases::first_loops);
     LeapfrogCheck check;
     long pairs_at = 0, elements_at = 0;  // the next tile this thread takes pairs, elements from
-    while (elements_at < c.tiles) {
-      if (c.ready.tiles.load() > elements_at) {
-        integrate_elements(c, elements_at++, thread, threads, check);
+    while (elements_at < shared.tiles) {
+      if (shared.ready.tiles.load() > elements_at) {
+        integrate_elements(shared, elements_at++, thread, threads, check);
         lap(StepPhases::elements);
-      } else if (pairs_at < c.tiles) {
-        evaluate_pairs(c, pairs_at++, thread, threads);
+      } else if (pairs_at < shared.tiles) {
+        evaluate_pairs(shared, pairs_at++, thread, threads);
         lap(StepPhases::pairs);
       } else {
-        wait_ready(c, elements_at);
+        wait_ready(shared, elements_at);
         lap(StepPhases::wait_pairs);
       }
     }
-    merge_results(c, thread, threads, check);
+    merge_results(shared, thread, threads, check);
     lap.add();
   }
-  finish_step(c);
-  return {c.bad, c.moved2};
+  finish_step(shared);
+  return {shared.bad, shared.moved2};
 }
 
 // the elastic energies of pairs first .. end whose element i is below `integrated`, kLanes at

@@ -10,30 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/io/output.hpp"
 #include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {
 
-struct CurveRow {  // one row of stress_strain.csv, as the summary needs it
-  long step;
-  Observation o;
-  Ledger l;
-};
-
-// What the run driver keeps beyond the simulation.
-struct DriverState {
-  std::vector<CurveRow> rows;
-  std::vector<long> break_step;   // per initial bond, -1 while intact
-  long first_break = -1, broken = 0;
-  std::vector<SnapshotRecord> snaps;
-  std::uint64_t next_snap = 0;        // next of the snapshot strains
-  std::uint64_t next_broken_snap = 0; // next of the broken-bond fractions
-  std::uint64_t next_drop_snap = 0;   // next of the fractions of the peak stress
-  double peak_stress = 0;             // the largest top-wall stress so far (configured area)
-  std::uint64_t curve_bytes = 0, breaks_bytes = 0;  // lengths of the two CSVs at the checkpoint
-  std::uint64_t curve_digest = 0, breaks_digest = 0;  // and digests of those first bytes
-};
+struct DriverState;  // driver.hpp
 
 // A checkpoint that cannot be used: missing, of another format or case, corrupt (bad input).
 struct CheckpointError : std::runtime_error {

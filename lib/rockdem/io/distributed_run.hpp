@@ -16,7 +16,7 @@
 #pragma once
 #include <mpi.h>
 
-#include "rockdem/io/run.hpp"
+#include "rockdem/io/driver.hpp"
 
 namespace rockdem {
 

@@ -34,6 +34,19 @@ class AtomicFile {
 
 std::string format_double(double x);  // shortest text that reads back to the same double
 
+// The model options every output records (provenance lines, summary.json's options), in one
+// order: f(key, value), the value a word (const char*) or a number (double)
+template <class F>
+void model_options(const CaseConfig& c, F&& f) {
+  f("rotation_slip", to_string(c.model.rotation_slip));
+  f("rotation_constraint", to_string(c.model.rotation_constraint));
+  f("strain_definition", to_string(c.model.strain_definition));
+  f("stress_area", to_string(c.model.stress_area));
+  f("wall_stiffness_factor", c.walls.stiffness_factor);
+  f("wall_friction", c.walls.mu);
+  f("integrator", "leapfrog");
+}
+
 // One line "key=value; ..." naming the version, case, seed and every model option.
 std::string provenance_line(const CaseConfig& cfg);
 

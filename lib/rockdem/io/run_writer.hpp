@@ -1,17 +1,15 @@
 // run_writer.hpp: the files of a run folder, as a run writes them: case.toml, the rows of
 // stress_strain.csv, the events of breaks.csv, the snapshots and their .pvd series, the
-// checkpoint with the CSVs' lengths and digests, and summary.json. The run driver (run.cpp)
+// checkpoint with the CSVs' lengths and digests, and summary.json. The run driver (driver.cpp)
 // decides when; this unit knows how, and keeps a half-written CSV resumable on an I/O error.
 #pragma once
 #include <memory>
 #include <string>
 
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/io/checkpoint.hpp"
 #include "rockdem/io/digest.hpp"
+#include "rockdem/io/driver.hpp"
 #include "rockdem/io/output.hpp"
-#include "rockdem/io/run.hpp"
-#include "rockdem/io/stepper.hpp"
+#include "rockdem/kernel/case_config.hpp"
 #include "rockdem/kernel/simulation.hpp"
 
 namespace rockdem {

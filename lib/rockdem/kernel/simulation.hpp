@@ -161,6 +161,9 @@ void advance(Simulation& sim, StepPhases* phases = nullptr);
 // an integrated element since the last search (a part of a run over processes: the search is
 // due when the largest over all processes exceeds (skin / 2)^2)
 double advance_without_search(Simulation& sim, StepPhases* phases = nullptr);
+// Whether the contact search is due after a step whose largest squared displacement since the
+// last search (over every process) is `moved2`: beyond half the skin (step 6)
+bool search_due(const Simulation& sim, double moved2);
 // The lists advance() works from, given the pairs and eval_pair (after a restore)
 void rebuild_pair_lists(Simulation& sim);
 // From now on `sim` is stepped by `kernel` (rockdem bench times each kernel of the build): its
