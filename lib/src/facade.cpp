@@ -45,11 +45,7 @@ void SimulationHandle::advance(long steps) {
   omp_set_num_threads(threads_);
   for (long k = 0; k < steps; ++k) {
     rockdem::advance(*s_);
-    if (s_->non_finite.found) {
-      const NonFinite& f = s_->non_finite;
-      throw std::runtime_error("non-finite " + f.quantity + " of element " + std::to_string(f.element) +
-                               " at step " + std::to_string(f.step));
-    }
+    if (s_->non_finite.found) throw std::runtime_error(describe(s_->non_finite));
   }
 }
 
@@ -101,7 +97,7 @@ RunSummary run_into_folder(const CaseConfig& c, const std::string& out_dir, int 
   opt.threads = threads;
   const RunResult r = run_case(c, opt);
   RunSummary s;
-  s.status = r.status == RunStatus::completed ? "completed" : r.status == RunStatus::interrupted ? "interrupted" : "failed";
+  s.status = to_string(r.status);
   s.message = r.message;
   s.steps = r.steps;
   s.bonds_initial = r.bonds_initial;
