@@ -460,7 +460,10 @@ def section(data_dir, figdir, rel):
 
     out += ["### Runs", "", "| run | status | elements | steps | peak (kPa, headline) | strain at peak | bonds broken | CPU |",
             "|---|---|---|---|---|---|---|---|"]
-    for n, r in runs.items():
+    def order(name):  # by test, then pressure, then draw
+        m = re.fullmatch(r"([a-z]+)(?:_p(\d+))?(?:_b_seed(\d+))?", name)
+        return (m.group(1), int(m.group(2) or 0), int(m.group(3) or 0)) if m else (name, 0, 0)
+    for n, r in sorted(runs.items(), key=lambda x: order(x[0])):
         s = r["summary"]
         out.append(f"| {n} | {s['status']} | {s['elements']} | {s['steps']} | {s['peak_stress_pa'] / 1e3:.1f} | "
                    f"{s['strain_at_peak']:.5f} | {_break_fraction(r):.1%} | {s.get('kernel', '')} |")
