@@ -1,32 +1,39 @@
 add_custom_target(rockdem_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
-          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp.in
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/io/version.cpp.in
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   COMMENT "rockdem version from git describe")
 
 include(GNUInstallDirs)
+# The library by group, each group's headers in rockdem/<group>/ and its sources in
+# src/<group>/: laws/ (header-only, one law per header), model/ (the state, the sample, the
+# simulation around the step, the contact search, the stability bound, exact sums), kernel/
+# (the step loop, compiled per CPU target below), parallel/ (the decomposition into processes
+# and a process's part of the state; parallel/mpi/ is the library rockdem_mpi below), io/ (case
+# files, checkpoints, run folders and their writers), driver/ (the run from a case to its
+# folder), analysis/ (curve features, clusters); facade.cpp implements rockdem/rockdem.hpp.
 add_library(rockdem
-  src/case_file.cpp
-  src/checkpoint.cpp
-  src/clusters.cpp
-  src/contact_search.cpp
-  src/curve_analysis.cpp
-  src/decomposition.cpp
-  src/exact_sum.cpp
   src/facade.cpp
-  src/local_state.cpp
-  src/digest.cpp
-  src/driver.cpp
-  src/output.cpp
-  src/resources.cpp
-  src/run.cpp
-  src/run_folder.cpp
-  src/run_writer.cpp
-  src/sample.cpp
-  src/simulation.cpp
-  src/stability.cpp
-  src/kernel_registry.cpp
+  src/model/contact_search.cpp
+  src/model/exact_sum.cpp
+  src/model/sample.cpp
+  src/model/simulation.cpp
+  src/model/stability.cpp
+  src/kernel/kernel_registry.cpp
+  src/parallel/decomposition.cpp
+  src/parallel/local_state.cpp
+  src/io/case_file.cpp
+  src/io/checkpoint.cpp
+  src/io/digest.cpp
+  src/io/output.cpp
+  src/io/resources.cpp
+  src/io/run_folder.cpp
+  src/io/run_writer.cpp
+  src/driver/driver.cpp
+  src/driver/run.cpp
+  src/analysis/clusters.cpp
+  src/analysis/curve_analysis.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(rockdem::rockdem ALIAS rockdem)
 add_dependencies(rockdem rockdem_version)
@@ -44,7 +51,7 @@ file(RELATIVE_PATH ROCKDEM_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_
 # (tests/unit/test_pair_lanes.cpp), so the pair law on lanes is bitwise the one-pair law.
 target_compile_options(rockdem PUBLIC -ffp-contract=off
                                PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)
-# The step kernel (src/step_kernel.cpp), compiled once per CPU target into the library; the
+# The step kernel (src/kernel/step_kernel.cpp), compiled once per CPU target into the library; the
 # widest the CPU runs is chosen at run time (step_kernel.hpp). Each is built with its target's
 # -march and its own namespace (lanes.hpp). -Wno-psabi: GCC notes that wide vectors pass
 # differently between CPUs; the lanes never cross a kernel's boundary. -mmove-max/-mstore-max:
@@ -70,7 +77,7 @@ foreach(kernel IN LISTS ROCKDEM_KERNELS)
   list(GET parts 2 runs_here)
   separate_arguments(flags UNIX_COMMAND "${flags}")
   string(MAKE_C_IDENTIFIER "${target}" ns)
-  add_library(rockdem_kernel_${ns} OBJECT src/step_kernel.cpp)
+  add_library(rockdem_kernel_${ns} OBJECT src/kernel/step_kernel.cpp)
   target_link_libraries(rockdem_kernel_${ns} PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
   target_include_directories(rockdem_kernel_${ns} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(rockdem_kernel_${ns} PRIVATE -ffp-contract=off -fno-math-errno -Wno-psabi ${flags}
@@ -98,7 +105,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
      "// the step kernels of this build, widest first (lib/CMakeLists.txt)\n${ROCKDEM_KERNEL_LIST}")
 file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc.new
      ${CMAKE_CURRENT_BINARY_DIR}/kernels/rockdem_step_kernels.inc ONLY_IF_DIFFERENT)
-set_source_files_properties(src/kernel_registry.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/kernels)
+set_source_files_properties(src/kernel/kernel_registry.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/kernels)
 
 if(ROCKDEM_PYTHON)
   # linked into the module, a shared object
@@ -106,10 +113,10 @@ if(ROCKDEM_PYTHON)
   add_subdirectory(python)
 endif()
 
-# Runs over processes in separate memories, with MPI: the halo exchange (halo_exchange.hpp) and
-# the distributed run (distributed_run.hpp), which `rockdem run` uses when mpirun starts it.
+# Runs over processes in separate memories, with MPI (parallel/mpi/): the halo exchange and the
+# distributed run, which `rockdem run` uses when mpirun starts it.
 if(ROCKDEM_MPI)
-  add_library(rockdem_mpi STATIC src/halo_exchange.cpp src/distributed_run.cpp)
+  add_library(rockdem_mpi STATIC src/parallel/mpi/halo_exchange.cpp src/parallel/mpi/distributed_run.cpp)
   target_link_libraries(rockdem_mpi PUBLIC rockdem MPI::MPI_CXX)
 endif()
 

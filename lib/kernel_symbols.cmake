@@ -20,7 +20,7 @@ foreach(line IN LISTS lines)
 endforeach()
 if(shared)
   message(FATAL_ERROR "the ${KERNEL} step kernel defines symbols that other files may share:\n${shared}"
-                      "Keep such code out of lib/src/step_kernel.cpp (or inline it).")
+                      "Keep such code out of lib/src/kernel/step_kernel.cpp (or inline it).")
 endif()
 execute_process(COMMAND ${NM} --defined-only ${OBJECTS} OUTPUT_VARIABLE all_symbols RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0 OR all_symbols MATCHES "_GLOBAL__sub_I")

@@ -41,13 +41,13 @@
 #include <vector>
 
 #include "rockdem/io/checkpoint.hpp"
-#include "rockdem/io/driver.hpp"
+#include "rockdem/driver/driver.hpp"
 #ifdef ROCKDEM_WITH_MPI
 #include <mpi.h>
 
-#include "rockdem/io/distributed_run.hpp"
+#include "rockdem/parallel/mpi/distributed_run.hpp"
 #endif
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 
 namespace {

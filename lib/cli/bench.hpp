@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 
 // Prints the timings of `cfg` for 1 and 2 threads, from its initial state or from
 // `checkpoint` if not empty (with full_run, also the rest of the run's step loop, measured)

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "rockdem/kernel/decomposition.hpp"
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/parallel/decomposition.hpp"
+#include "rockdem/model/sample.hpp"
 
 namespace {
 

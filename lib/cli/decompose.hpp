@@ -2,7 +2,7 @@
 #pragma once
 #include <array>
 
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 
 // Prints how `processes` bricks (grid {0,0,0}: chosen, decomposition.hpp) divide the sample of
 // `cfg` at t = 0: per process its brick, the elements it owns and holds as halo, the pairs it

@@ -19,19 +19,19 @@
 
 #include "bench.hpp"
 #include "decompose.hpp"
-#include "rockdem/kernel/decomposition.hpp"
+#include "rockdem/parallel/decomposition.hpp"
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/io/resources.hpp"
-#include "rockdem/io/run.hpp"
+#include "rockdem/driver/run.hpp"
 #ifdef ROCKDEM_WITH_MPI
 #include <mpi.h>
 
-#include "rockdem/io/distributed_run.hpp"
+#include "rockdem/parallel/mpi/distributed_run.hpp"
 #endif
 #include "rockdem/io/run_folder.hpp"
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/stability.hpp"
 #include "rockdem/io/version.hpp"
 
 namespace fs = std::filesystem;

@@ -108,7 +108,7 @@ class SimulationHandle {
   /// @return the simulation as it was saved
   /// @throws std::runtime_error for a file damaged, cut short or of another case
   static SimulationHandle load(const std::string& path, const CaseConfig& c, int threads = 1);
-  /// @brief The internal state, for research on the method itself (rockdem/kernel/simulation.hpp).
+  /// @brief The internal state, for research on the method itself (rockdem/model/simulation.hpp).
   /// @return the simulation behind the handle
   const Simulation& internals() const;
 

@@ -6,10 +6,10 @@
 
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/io/resources.hpp"
-#include "rockdem/io/run.hpp"
+#include "rockdem/driver/run.hpp"
 #include "rockdem/io/run_folder.hpp"
-#include "rockdem/kernel/simulation.hpp"
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/simulation.hpp"
+#include "rockdem/model/stability.hpp"
 
 namespace rockdem {
 

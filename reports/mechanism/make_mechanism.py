@@ -10,7 +10,7 @@ LABEL is <case>_<reading> (b_none, b_held, b_bm, a_held, ...). The runs are full
 with snapshots before the peak (output.snapshot_strains; reports/mechanism/README.md gives the
 command lines). Every number is computed from the folder's breaks.csv, stress_strain.csv,
 summary.json and snapshots (elements_*.vtu, pairs_*.csv), with the t = 0 block and its weak-bond
-draw rebuilt as the library builds them (lib/src/sample.cpp: the fcc block; gsl_rng_mt19937 and
+draw rebuilt as the library builds them (lib/src/model/sample.cpp: the fcc block; gsl_rng_mt19937 and
 a partial Fisher-Yates for the weak bonds, checked here against every break's cohesion).
 """
 import argparse

@@ -1,7 +1,7 @@
 """Localisation of the fracture, stage by stage (report section 3 and the sweep table).
 
 From `breaks.csv` (step, i, j of every break) and the t = 0 block (its fcc sites and bonds,
-rebuilt here from the case's grid and radius as lib/src/sample.cpp builds them), at a stage of
+rebuilt here from the case's grid and radius as lib/src/model/sample.cpp builds them), at a stage of
 the fracture (the breaks up to a step):
 
 * units: connected sets of elements over the bonds still intact; the number of units of more
@@ -25,7 +25,7 @@ SURFACES = ("plane", "cone", "two cones")
 
 def fcc_block(grid, r0):
     """Sites with even index sum on a grid of spacing r0 sqrt(2), in the order of
-    lib/src/sample.cpp (x fastest, then y, then z), and the nearest-neighbour bonds (i < j,
+    lib/src/model/sample.cpp (x fastest, then y, then z), and the nearest-neighbour bonds (i < j,
     sorted). Returns (positions (n, 3), bonds (m, 2))."""
     nx, ny, nz = (int(g) for g in grid)
     h = r0 * math.sqrt(2.0)

@@ -49,7 +49,7 @@ def paper_misfit(row, paper):
 
 def status_of(summary):
     """'completed', or why the run stopped: the energy watchdog or a non-finite state, with
-    its strain (lib/src/run.cpp writes 'energy balance violated at step N (strain X)')."""
+    its strain (lib/src/driver/run.cpp writes 'energy balance violated at step N (strain X)')."""
     st, msg = summary.get("status"), summary.get("message", "")
     if st == "completed":
         return "completed"
@@ -63,7 +63,7 @@ def status_of(summary):
 def energy_created_at(curve):
     """The first strain at which the ledger of stress_strain.csv shows the sample holding and
     having dissipated more than twice the wall work (the runner's energy watchdog,
-    lib/src/run.cpp creates_energy), or None. Finds runs made with --allow-unstable or before
+    lib/src/driver/run.cpp creates_energy), or None. Finds runs made with --allow-unstable or before
     the watchdog existed that the watchdog would have stopped."""
     held = sum(curve[k] for k in ("kinetic_translation_j", "kinetic_rotation_j", "elastic_stored_j",
                                   "viscous_dissipated_j", "friction_dissipated_j", "break_released_j"))

@@ -1,4 +1,4 @@
-"""The weak bonds of a case B sample, drawn as lib/src/sample.cpp draws them (bond_cohesions):
+"""The weak bonds of a case B sample, drawn as lib/src/model/sample.cpp draws them (bond_cohesions):
 GSL's mt19937 seeded with sample.weak_seed, a partial Fisher-Yates over the bonds in their
 t = 0 order (localisation.fcc_block's order, i < j sorted, as the sample makes them), each
 picked bond's cohesion c U[0, 1). numpy's MT19937 with its legacy seeding is the same

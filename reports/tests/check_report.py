@@ -3,7 +3,7 @@
 section, its figures exist and are PNGs, every image it links exists, and the HTML exists. With
 the runs folder as a second argument, checks the report's instruments against the runner:
 the units it counts from breaks.csv are those the runner wrote into each snapshot
-(lib/src/clusters.cpp, unit_id); its re-fit of the modulus and its strain at drop from
+(lib/src/analysis/clusters.cpp, unit_id); its re-fit of the modulus and its strain at drop from
 stress_strain.csv are the runner's summary.json (to 1e-9 relative: the same least squares in
 another language); the weak bonds it draws are those whose cohesion breaks.csv records."""
 import re

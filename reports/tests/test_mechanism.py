@@ -1,4 +1,4 @@
-"""The mechanism study's pieces: the weak-bond draw rebuilt as lib/src/sample.cpp draws it
+"""The mechanism study's pieces: the weak-bond draw rebuilt as lib/src/model/sample.cpp draws it
 (rockdem_report/weak_bonds.py, used by reports/mechanism/make_mechanism.py and the report's
 Fig. 2), and the report section from the committed data (rockdem_report/mechanism.py)."""
 import json

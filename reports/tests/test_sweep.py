@@ -48,7 +48,7 @@ class Sweep(unittest.TestCase):
         self.assertEqual(sw.headline_of(s, "end_layers/envelope"), {"E": 3.0, "peak": 4.0, "drop": 0.005})
 
     def test_status_names_why_and_where_a_run_stopped(self):
-        # the message as lib/src/run.cpp writes it for the energy watchdog
+        # the message as lib/src/driver/run.cpp writes it for the energy watchdog
         s = {"status": "failed", "steps": 270, "message": "energy balance violated at step 270 "
              "(strain 2.6999999990537597e-05): kinetic + elastic + dissipated = 1 J"}
         self.assertEqual(sw.status_of(s), "creates energy at e = 2.7e-05")

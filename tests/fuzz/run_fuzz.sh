@@ -16,7 +16,7 @@ limit=(-max_total_time="$secs")
 [ -n "${4:-}" ] && limit=(-runs="$4")
 mkdir -p "$out/corpus"
 clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I "$root/lib" "$here/fuzz_case_file.cpp" "$root/lib/src/case_file.cpp" -o "$out/fuzz_case_file"
+  -I "$root/lib" "$here/fuzz_case_file.cpp" "$root/lib/src/io/case_file.cpp" -o "$out/fuzz_case_file"
 cp "$root"/cases/case_*.toml "$root"/cases/sweep.toml "$out/corpus/"
 # replay: each regression input must pass cleanly
 "$out/fuzz_case_file" -runs=0 "$here/regressions"

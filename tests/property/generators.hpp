@@ -18,12 +18,12 @@
 #include <utility>
 #include <vector>
 
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 #include "rockdem/io/case_file.hpp"
-#include "rockdem/kernel/sample.hpp"
-#include "rockdem/kernel/simulation.hpp"
-#include "rockdem/kernel/stability.hpp"
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/sample.hpp"
+#include "rockdem/model/simulation.hpp"
+#include "rockdem/model/stability.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem::prop {
 

@@ -5,8 +5,8 @@
 #include <set>
 
 #include "generators.hpp"
-#include "rockdem/kernel/contact_search.hpp"
-#include "rockdem/kernel/decomposition.hpp"
+#include "rockdem/model/contact_search.hpp"
+#include "rockdem/parallel/decomposition.hpp"
 
 using namespace rockdem;
 using namespace rockdem::prop;

@@ -10,7 +10,7 @@
 #include <limits>
 #include <random>
 
-#include "rockdem/kernel/exact_sum.hpp"
+#include "rockdem/model/exact_sum.hpp"
 
 using rockdem::ExactSum;
 

@@ -11,8 +11,8 @@
 
 #include "generators.hpp"
 #include "rockdem/io/case_file.hpp"
-#include "rockdem/kernel/contact_search.hpp"
-#include "rockdem/io/run.hpp"
+#include "rockdem/model/contact_search.hpp"
+#include "rockdem/driver/run.hpp"
 
 using namespace rockdem;
 using namespace rockdem::prop;

@@ -7,9 +7,9 @@
 #include <random>
 
 #include "rockdem/analysis/curve_analysis.hpp"
-#include "rockdem/kernel/sample.hpp"
-#include "rockdem/kernel/simulation.hpp"
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/sample.hpp"
+#include "rockdem/model/simulation.hpp"
+#include "rockdem/model/stability.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::WithinRel;

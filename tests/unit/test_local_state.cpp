@@ -10,7 +10,7 @@
 #include <set>
 
 #include "rockdem/io/case_file.hpp"
-#include "rockdem/kernel/local_state.hpp"
+#include "rockdem/parallel/local_state.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 
 using namespace rockdem;

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "rockdem/laws/rotation_constraint.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 using namespace rockdem;
 

@@ -8,9 +8,9 @@
 #include <random>
 
 #include "rockdem/analysis/clusters.hpp"
-#include "rockdem/kernel/contact_search.hpp"
-#include "rockdem/kernel/sample.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/contact_search.hpp"
+#include "rockdem/model/sample.hpp"
+#include "rockdem/model/simulation.hpp"
 
 using namespace rockdem;
 

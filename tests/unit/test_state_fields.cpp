@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "rockdem/io/state_fields.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 using namespace rockdem;
 

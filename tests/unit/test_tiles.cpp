@@ -10,7 +10,7 @@
 #include <algorithm>
 
 #include "rockdem/io/case_file.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 using namespace rockdem;
 

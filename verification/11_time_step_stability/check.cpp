@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/kernel/sample.hpp"
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/sample.hpp"
+#include "rockdem/model/stability.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

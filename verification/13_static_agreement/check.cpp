@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/stability.hpp"
 #include "verify.hpp"
 
 using rockdem::RotationConstraint;

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 #include "verify.hpp"
 
 using rockdem::Vec3;

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace verif {
 

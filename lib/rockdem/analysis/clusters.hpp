@@ -3,7 +3,7 @@
 #pragma once
 #include <vector>
 
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

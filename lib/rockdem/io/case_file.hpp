@@ -11,7 +11,7 @@
 #include <variant>
 #include <vector>
 
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 
 namespace rockdem {
 

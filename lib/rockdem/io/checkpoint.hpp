@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 
 namespace rockdem {
 

@@ -7,10 +7,10 @@
 #include <string>
 
 #include "rockdem/io/digest.hpp"
-#include "rockdem/io/driver.hpp"
+#include "rockdem/driver/driver.hpp"
 #include "rockdem/io/output.hpp"
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <type_traits>
 
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

@@ -22,7 +22,7 @@
 #include <immintrin.h>
 #endif
 
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/state.hpp"
 
 // The step kernel is compiled once per CPU target (step_kernel.cpp, CMake), each time with
 // its own kLanes. So that no two of them, or they and the rest of the library, share a

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rockdem/kernel/exact_sum.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/exact_sum.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

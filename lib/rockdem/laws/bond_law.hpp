@@ -9,7 +9,7 @@
 // Sign convention: fn > 0 in compression (as the paper); fs is the shear force on i from j.
 // One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {

@@ -8,7 +8,7 @@
 // The rotational part of the shear slip (how eqs. 6, 9 and 11 are read) is rotational_slip().
 // Written for one pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {

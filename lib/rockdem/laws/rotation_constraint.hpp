@@ -7,7 +7,7 @@
 // The rule needs only the element's counts of intact and broken t = 0 bonds, which follow
 // from the pair states.
 #pragma once
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 
 namespace rockdem {
 

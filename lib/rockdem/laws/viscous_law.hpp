@@ -11,7 +11,7 @@
 // Acts only while the pair interacts (intact bond, or overlapping contact).
 // One pair (V = Vec3) or kLanes pairs (V = LaneV), lanes.hpp.
 #pragma once
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 #include "rockdem/kernel/lanes.hpp"
 
 namespace rockdem {

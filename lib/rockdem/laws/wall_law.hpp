@@ -9,9 +9,9 @@
 //   viscous  = eqs. (15), (16) with kw, ksw; moment r0 e x (total shear), eq. (19)
 // No overlap: no force and the shear history is cleared. The wall never pulls.
 #pragma once
-#include "rockdem/kernel/case_config.hpp"
+#include "rockdem/model/case_config.hpp"
 #include "rockdem/laws/friction_law.hpp"
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 inline namespace ROCKDEM_KERNEL_NS {  // lanes.hpp

@@ -15,8 +15,8 @@
 #pragma once
 #include <vector>
 
-#include "rockdem/kernel/decomposition.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/parallel/decomposition.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

@@ -14,7 +14,7 @@
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/analysis/curve_analysis.hpp"
 #include "rockdem/io/digest.hpp"
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/stability.hpp"
 #include "rockdem/io/version.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/contact_search.hpp"
+#include "rockdem/model/contact_search.hpp"
 
 #include <omp.h>
 

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 
 #include <gsl/gsl_rng.h>
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rockdem/kernel/contact_search.hpp"
+#include "rockdem/model/contact_search.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/local_state.hpp"
+#include "rockdem/parallel/local_state.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "rockdem/io/driver.hpp"
+#include "rockdem/driver/driver.hpp"
 
 #include <omp.h>
 

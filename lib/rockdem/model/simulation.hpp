@@ -32,10 +32,10 @@
 #include <utility>
 #include <vector>
 
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/exact_sum.hpp"
-#include "rockdem/kernel/pair_schedule.hpp"
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/exact_sum.hpp"
+#include "rockdem/model/pair_schedule.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/pair_schedule.hpp"
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/pair_schedule.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

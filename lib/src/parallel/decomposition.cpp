@@ -1,11 +1,11 @@
-#include "rockdem/kernel/decomposition.hpp"
+#include "rockdem/parallel/decomposition.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 #include <omp.h>
 
@@ -6,10 +6,10 @@
 #include <climits>
 #include <cmath>
 
-#include "rockdem/kernel/contact_search.hpp"
+#include "rockdem/model/contact_search.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/laws/rotation_constraint.hpp"
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 
 namespace rockdem {
 

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

@@ -16,7 +16,7 @@
 #pragma once
 #include <mpi.h>
 
-#include "rockdem/io/driver.hpp"
+#include "rockdem/driver/driver.hpp"
 
 namespace rockdem {
 

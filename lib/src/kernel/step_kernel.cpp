@@ -16,7 +16,7 @@
 #include <cstring>
 
 #include "rockdem/kernel/lanes.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 #include "rockdem/laws/bond_moment_law.hpp"
 #include "rockdem/laws/leapfrog.hpp"

@@ -1,11 +1,11 @@
-#include "rockdem/io/run.hpp"
+#include "rockdem/driver/run.hpp"
 
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
 #include "rockdem/io/checkpoint.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

@@ -11,7 +11,7 @@
 
 #include <vector>
 
-#include "rockdem/kernel/local_state.hpp"
+#include "rockdem/parallel/local_state.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/stability.hpp"
+#include "rockdem/model/stability.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "rockdem/kernel/sample.hpp"
+#include "rockdem/model/sample.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/exact_sum.hpp"
+#include "rockdem/model/exact_sum.hpp"
 
 #include <cmath>
 #include <limits>

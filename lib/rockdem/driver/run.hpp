@@ -4,9 +4,9 @@
 #pragma once
 #include <vector>
 
-#include "rockdem/io/driver.hpp"
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/driver/driver.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 

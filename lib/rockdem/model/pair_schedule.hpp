@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "rockdem/kernel/state.hpp"
+#include "rockdem/model/state.hpp"
 
 namespace rockdem {
 

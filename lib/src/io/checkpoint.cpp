@@ -2,7 +2,7 @@
 
 #include "rockdem/io/case_file.hpp"
 #include "rockdem/io/digest.hpp"
-#include "rockdem/io/driver.hpp"
+#include "rockdem/driver/driver.hpp"
 #include "rockdem/io/state_fields.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "rockdem/kernel/halo_exchange.hpp"
+#include "rockdem/parallel/mpi/halo_exchange.hpp"
 
 #include <algorithm>
 

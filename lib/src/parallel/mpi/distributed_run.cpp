@@ -1,4 +1,4 @@
-#include "rockdem/io/distributed_run.hpp"
+#include "rockdem/parallel/mpi/distributed_run.hpp"
 
 #include <omp.h>
 #include <sys/resource.h>
@@ -16,10 +16,10 @@
 
 #include "rockdem/io/checkpoint.hpp"
 #include "rockdem/io/state_fields.hpp"
-#include "rockdem/io/driver.hpp"
-#include "rockdem/kernel/contact_search.hpp"
-#include "rockdem/kernel/halo_exchange.hpp"
-#include "rockdem/kernel/local_state.hpp"
+#include "rockdem/driver/driver.hpp"
+#include "rockdem/model/contact_search.hpp"
+#include "rockdem/parallel/mpi/halo_exchange.hpp"
+#include "rockdem/parallel/local_state.hpp"
 
 namespace rockdem {
 

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "rockdem/io/output.hpp"
-#include "rockdem/kernel/case_config.hpp"
-#include "rockdem/kernel/simulation.hpp"
+#include "rockdem/model/case_config.hpp"
+#include "rockdem/model/simulation.hpp"
 
 namespace rockdem {
 
