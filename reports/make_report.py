@@ -452,7 +452,7 @@ def main(argv=None):
     if args.update_readings:
         rd.collect(args.runs / "readings", args.readings)
     if args.update_sweep:
-        sw.collect(args.runs, args.sweep_data, args.sweep)
+        sw.collect(args.runs, args.sweep_data)
     summary = rg.summarise(rd.load(args.readings))
     if not summary:  # no readings runs: the paper cases alone stand for the default reading
         summary = rg.summarise({rg.DEFAULT: {"case_a": main_data["case_a"], "case_b": main_data["case_b"]}})

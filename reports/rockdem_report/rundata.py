@@ -70,16 +70,17 @@ def extract(folder):
     return out
 
 
-def write(folder, path):
+def write(folder, path, of=extract):
+    """of(folder), the run's small data, written whole into path (a temporary file renamed)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".json.part")
-    tmp.write_text(json.dumps(extract(folder), indent=1, sort_keys=True) + "\n")
+    tmp.write_text(json.dumps(of(folder), indent=1, sort_keys=True) + "\n")
     tmp.replace(path)
 
 
-def collect(runs_into, data_into):
-    """Small data for every finished run under runs_into/<variant>/<run>/ into
+def collect(runs_into, data_into, of=extract):
+    """Small data of(folder) for every finished run under runs_into/<variant>/<run>/ into
     data_into/<variant>/<run>.json (made again when the run's summary is newer)."""
     runs_into, data_into = Path(runs_into), Path(data_into)
     if not runs_into.is_dir():
@@ -90,7 +91,7 @@ def collect(runs_into, data_into):
             continue
         out = data_into / folder.parent.name / (folder.name + ".json")
         if not out.exists() or out.stat().st_mtime < summary.stat().st_mtime:
-            write(folder, out)
+            write(folder, out, of)
 
 
 def load(data_into):

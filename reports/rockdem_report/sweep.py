@@ -85,25 +85,10 @@ def extract(folder):
             "run": rd.extract(folder)}
 
 
-def collect(runs_dir, data_dir, sweep_file):
-    """The small data of every finished run under <runs_dir>/sweep/<variant>/<case>/ of the sweep
-    file's variants into <data_dir>/<variant>/<case>.json, each written whole, made again where
-    the run's summary is newer."""
-    sweep = tomllib.loads(Path(sweep_file).read_text())
-    for v in sweep["variant"]:
-        for case in ("case_a", "case_b"):
-            folder = Path(runs_dir) / "sweep" / v["name"] / case
-            summary = folder / "summary.json"
-            if v.get("recorded") or not summary.exists() or \
-                    json.loads(summary.read_text()).get("status") not in ("completed", "failed"):
-                continue
-            out = Path(data_dir) / v["name"] / f"{case}.json"
-            if out.exists() and out.stat().st_mtime >= summary.stat().st_mtime:
-                continue
-            out.parent.mkdir(parents=True, exist_ok=True)
-            tmp = out.with_suffix(".json.part")
-            tmp.write_text(json.dumps(extract(folder), indent=1, sort_keys=True) + "\n")
-            tmp.replace(out)
+def collect(runs_dir, data_dir):
+    """The small data (extract) of every finished run under <runs_dir>/sweep/<variant>/<case>/
+    into <data_dir>/<variant>/<case>.json, made again where the run's summary is newer."""
+    rd.collect(Path(runs_dir) / "sweep", data_dir, of=extract)
 
 
 def load(data_dir, sweep_file):
