@@ -62,10 +62,9 @@ def scaled_case(rockdem, config, base_file, k, seed, scaling, final):
         section, name = key.split(".")
         v = d[section][name] * k ** power
         case.set(key, int(round(v)) if isinstance(d[section][name], int) else float(v))
-    snaps = d["output"]["snapshot_strains"]  # none beyond the final strain at any moment
-    case.set("output.snapshot_strains", [e for e in snaps if e < min(final, d["loading"]["final_strain"])])
+    case.set("output.snapshot_strains", [])  # none beyond the final strain at any moment
     case.set("loading.final_strain", final)
-    case.set("output.snapshot_strains", [e for e in snaps if e < final] + [final])
+    case.set("output.snapshot_strains", [e for e in d["output"]["snapshot_strains"] if e < final] + [final])
     if seed is not None:
         case.set("sample.weak_seed", seed)
     return case
