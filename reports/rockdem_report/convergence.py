@@ -360,10 +360,15 @@ def _paper_cell(pp, fmt):
     return ("order " + text) if "order" in words else text
 
 
+def _bare(label):
+    """A quantity's label without its unit in parentheses."""
+    return re.sub(r" \([^)]*\)$", "", label)
+
+
 def _short_answer(fits, labels, paper_of, fmt):
     """The section's first paragraph, from the assessments."""
     def name(key):
-        return re.sub(r" \([^)]*\)$", "", labels[key])
+        return _bare(labels[key])
 
     def who(case):
         return case.replace("case_", "").upper() if case.startswith("case") else ""
@@ -558,7 +563,7 @@ def _rule_answer(fits, fe_fits):
     return text + "\n"
 
 
-def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
+def _second_rule(data_dir, runs, fits, paper_of, fmt, table):
     """The sub-section of the second rule: its table and, quantity by quantity, which rule lets it
     converge."""
     fe = rule_runs(data_dir, runs)
@@ -570,8 +575,8 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
     fe_fits = assess_runs(fe, quantities)
     fe_labels = _labels(quantities)
     ks = sorted({k for c in fe.values() for k in c})
-    missing = [f"{c.replace('case_', '').upper()} at {_size(k)}" for c in ("case_a", "case_b") for k in (1, 2, 3)
-               if k not in fe.get(c, {})]
+    missing = [f"{c.replace('case_', '').upper()} at {_size(k)}" for c in ("case_a", "case_b") for k in ks
+               if k not in fe.get(c, {})]  # a size one case has run and the other not
     out = [head, _rule_answer(fits, fe_fits)]
     out.append(
         "The same block and readings with the cohesion scaled as c ~ h^(3/2) instead of h^2, every other value as "
@@ -609,7 +614,7 @@ def _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table):
     held = ("order", "flat")
     both = [x for x in judged if fe_fits[x][1]["kind"] in held and fits[x][1]["kind"] not in held]
     lost = [x for x in judged if fits[x][1]["kind"] in held and fe_fits[x][1]["kind"] not in held]
-    name = lambda k, c: f"{re.sub(r' [(][^)]*[)]$', '', fe_labels[k])} ({c.replace('case_', '').upper()})"  # noqa: E731
+    name = lambda k, c: f"{_bare(fe_labels[k])} ({c.replace('case_', '').upper()})"  # noqa: E731
     if judged:
         out.append("\nConverge or hold within the scatter under the fracture-energy rule but not under the strength "
                    "rule: " + (", ".join(name(*x) for x in both) or "none") + ". The reverse: "
@@ -704,7 +709,7 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
                        "claimed power law over the three sizes it passes through; at h = 0 the GCI band of the "
                        f"limit where one is claimed):\n\n![]({rel(f)})\n")
 
-    second, fe = _second_rule(data_dir, runs, fits, labels, paper_of, fmt, table)
+    second, fe = _second_rule(data_dir, runs, fits, paper_of, fmt, table)
     out.append(second)
     fe_own = [d for case, by_k in sorted((fe or {}).items()) for k, v in sorted(by_k.items()) if k > 1 for d in v]
     rows = [_run_row(d) for case in sorted(runs) for k in sorted(runs[case]) for d in runs[case][k]]
