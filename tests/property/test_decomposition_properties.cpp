@@ -77,7 +77,9 @@ TEST_CASE("a decomposition holds every pair of an owned element and refuses grid
       return (g[0] - 1) * (span.y() + halo) * (span.z() + halo) + (g[1] - 1) * (span.x() + halo) * (span.z() + halo) +
              (g[2] - 1) * (span.x() + halo) * (span.y() + halo);
     };
-    for (const auto& g : fitting) RC_ASSERT(area(d.dims) <= area(g));
+    // to rounding: grids of equal area (a block as long as it is wide) may differ in the last
+    // bits, as the decomposition multiplies the three factors in another order
+    for (const auto& g : fitting) RC_ASSERT(area(d.dims) <= area(g) * (1.0 + 1e-12));
     // a given grid is taken as it is, or refused when it is not one brick per process
     RC_ASSERT(decompose(processes, lo, hi, halo, fitting.back()).dims == fitting.back());
     RC_ASSERT_THROWS_AS(decompose(processes + 1, lo, hi, halo, d.dims), DecompositionError);
