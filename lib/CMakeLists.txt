@@ -51,7 +51,8 @@ file(RELATIVE_PATH ROCKDEM_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_
 # (tests/unit/test_pair_lanes.cpp), so the pair law on lanes is bitwise the one-pair law.
 target_compile_options(rockdem PUBLIC -ffp-contract=off
                                PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3>)
-# The step kernel (src/kernel/step_kernel.cpp), compiled once per CPU target into the library; the
+# The step kernel (src/kernel/step_kernel.cpp, with the rates of its arithmetic for the bench in
+# src/kernel/lane_rates.cpp), compiled once per CPU target into the library; the
 # widest the CPU runs is chosen at run time (step_kernel.hpp). Each is built with its target's
 # -march and its own namespace (lanes.hpp). -Wno-psabi: GCC notes that wide vectors pass
 # differently between CPUs; the lanes never cross a kernel's boundary. -mmove-max/-mstore-max:
@@ -77,7 +78,7 @@ foreach(kernel IN LISTS ROCKDEM_KERNELS)
   list(GET parts 2 runs_here)
   separate_arguments(flags UNIX_COMMAND "${flags}")
   string(MAKE_C_IDENTIFIER "${target}" ns)
-  add_library(rockdem_kernel_${ns} OBJECT src/kernel/step_kernel.cpp)
+  add_library(rockdem_kernel_${ns} OBJECT src/kernel/step_kernel.cpp src/kernel/lane_rates.cpp)
   target_link_libraries(rockdem_kernel_${ns} PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
   target_include_directories(rockdem_kernel_${ns} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(rockdem_kernel_${ns} PRIVATE -ffp-contract=off -fno-math-errno -Wno-psabi ${flags}

@@ -15,11 +15,12 @@ add_executable(unit_tests
   unit/test_curve_and_stability.cpp
   unit/test_local_state.cpp
   unit/test_state_fields.cpp
-  unit/test_tiles.cpp)
+  unit/test_tiles.cpp
+  unit/test_counted_lanes.cpp)
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)
 # the lane test runs the portable lanes (two pairs per operation) against one pair at a time;
 # every step kernel against every other is tests/cli/test_kernels.py
-set_source_files_properties(unit/test_pair_lanes.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
+set_source_files_properties(unit/test_pair_lanes.cpp unit/test_counted_lanes.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")
 target_compile_definitions(unit_tests PRIVATE ROCKDEM_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 catch_discover_tests(unit_tests PROPERTIES LABELS unit)
 

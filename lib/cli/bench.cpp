@@ -13,6 +13,9 @@
 //      extrapolated or (--full-run) measured;
 //      where a step's time goes, per thread (one more window of `steps` steps, timed by parts:
 //      StepPhases, simulation.hpp): the pair loop, the element loop, the waits and the rest;
+//      from the case's start, the roofline: the operations and bytes a bond-step needs before
+//      fracture, the rates one core reaches (lane_rates.cpp), the floors they set and the share
+//      of them the 1-thread figure reaches;
 //      then one thread pinned to each of the first two CPUs the process may use: their rates
 //      added are the most two threads can reach on them (a check of the 2-thread figure on a
 //      machine whose CPUs differ in speed, as virtual ones do);
@@ -48,7 +51,11 @@
 #include "rockdem/parallel/mpi/distributed_run.hpp"
 #endif
 #include "rockdem/model/simulation.hpp"
+#include "rockdem/io/state_fields.hpp"
+#include "rockdem/kernel/counted_lanes.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
+#include "rockdem/laws/leapfrog.hpp"
+#include "rockdem/laws/pair_law.hpp"
 
 namespace {
 // The CPU's model name and its SIMD flags, as lscpu shows them (every timing names its CPU).
@@ -212,6 +219,117 @@ std::vector<std::pair<int, double>> pinned_rates(const rockdem::Simulation& star
 
 }  // namespace
 
+// Operations per kind, as counted since `before`
+rockdem::OperationCount counted_since(const rockdem::OperationCount& before) {
+  const rockdem::OperationCount& now = rockdem::operation_count();
+  return {now.add - before.add, now.mul - before.mul, now.div - before.div, now.sqrt - before.sqrt,
+          now.compare - before.compare};
+}
+
+// What the step must do per bond-step before fracture (every pair an intact bond): its
+// operations by kind and the bytes it moves.
+struct BondStepNeeds {
+  double add, mul, div, sqrt;  // operations on doubles
+  double state_bytes;          // the state: each array of the elements and pairs read and written once
+  double schedule_bytes;       // what today's layout moves besides (index lists, records read again, ...)
+};
+
+// The operations: the laws run on counted scalars (counted_lanes.hpp), for one bond of the
+// state and for one element; the rest as step_kernel.cpp writes it: d = u_j - u_i (3 adds) per
+// pair, dphi = phi - phi_prev (3 adds) per element, and the element loop's sums: a pair's
+// record of 8 values added on both elements, multiplied by the signs of side j on j's (16 adds,
+// 8 multiplies). The bytes: each field of state.hpp's lists read and written where it is
+// history, written where it is a step's result, read where it names a pair's elements; today's
+// layout also reads the slots' element and pair indices, reads and writes d of the last step,
+// writes and reads dphi, reads the gather lists (an entry per side of each pair) and each
+// pair's record a second time (by its other element), and reads the positions at the search.
+BondStepNeeds bond_step_needs(const rockdem::Simulation& s) {
+  using namespace rockdem;
+  const Elements& E = s.el;
+  const int i = s.pairs.i[0], j = s.pairs.j[0];
+  OperationCount before = operation_count();
+  const PairKinematics<CountedV> k =
+      pair_kinematics(counted(E.u[j] - E.u[i]), counted(E.u_prev[j] - E.u_prev[i]));
+  pair_law<CountedV>(k, {counted(E.phi[i] - E.phi_prev[i]), counted(E.phi[j] - E.phi_prev[j])},
+                     {true, s.pairs.cohesion[0], s.pairs.fn[0], counted(s.pairs.fs[0])},
+                     s.cfg.material, s.cfg.model.rotation_slip, s.cfg.loading.dt);
+  const OperationCount pair = counted_since(before);
+  Elements one;
+  one.resize(1);
+  const Array<Vec3> at_search(1, Vec3::Zero());
+  LeapfrogCheck check;
+  before = operation_count();
+  leapfrog<CountedV>(one, at_search, 0, 1.0, 1.0, s.cfg.loading.dt, check);
+  const OperationCount element = counted_since(before);
+  const double per = static_cast<double>(E.size()) / static_cast<double>(s.pairs.size());  // elements per pair
+  BondStepNeeds n{};
+  n.add = pair.add + 3 + 16 + per * (element.add + 3);
+  n.mul = pair.mul + 8 + per * element.mul;
+  n.div = pair.div + per * element.div;
+  n.sqrt = pair.sqrt + per * element.sqrt;
+  const auto moved = [&](FieldRole role, bool stored, std::size_t bytes) {
+    if (!stored) return 0.0;
+    return static_cast<double>(bytes) * (role == FieldRole::result || role == FieldRole::ends ? 1 : 2);
+  };
+  double element_bytes = 0.0, pair_bytes = 0.0;
+  element_fields([&](auto f) {
+    element_bytes += moved(f.role, true, sizeof(typename FieldArray<decltype(f.member)>::value_type));
+  });
+  wall_contact_fields([&](auto f) {
+    element_bytes += 2 * moved(f.role, true, sizeof(typename FieldArray<decltype(f.member)>::value_type));
+  });
+  pair_fields([&](auto f) {
+    pair_bytes += moved(f.role, checkpointed(f.role, s.cfg) || f.role == FieldRole::result,
+                        sizeof(typename FieldArray<decltype(f.member)>::value_type));
+  });
+  n.state_bytes = pair_bytes + per * element_bytes;
+  n.schedule_bytes = 3 * sizeof(int) + 2 * sizeof(Vec3) + 2 * sizeof(int) + sizeof(PairForce) +
+                     per * (3 * sizeof(Vec3) + 3 * sizeof(int));
+  return n;
+}
+
+// The roofline line: what the step needs per bond-step (bond_step_needs) against the rates one
+// core of this machine reaches with the kernel's arithmetic and memory (lane_rates.cpp), and the
+// share of them the measured 1-thread figure `ns` reaches. The compute floor is the busiest
+// unit's time (adds and multiplies run on their own pipes, divisions and square roots share the
+// divider); the memory floor is the state's bytes at the triad's bandwidth over a working set of
+// the state's size (in the caches for small cases) and over 768 MB (the memory).
+void print_roofline(const rockdem::Simulation& s, double ns) {
+  const rockdem::StepKernel& kernel = rockdem::kernel_of(s);
+  const BondStepNeeds n = bond_step_needs(s);
+  const rockdem::LaneRates r = kernel.lane_rates(0.05);
+  const double working_set = (n.state_bytes + n.schedule_bytes) * static_cast<double>(s.pairs.size());
+  const auto triad = [&](double bytes) {
+    const long doubles = std::max(1024L, static_cast<long>(bytes / 24.0));
+    std::vector<double> a(doubles, 0.0), b(doubles, 1.0), c(doubles, 2.0);
+    return kernel.triad_rate(a.data(), b.data(), c.data(), doubles, 0.1);
+  };
+  const double bw_set = triad(working_set), bw_memory = triad(768e6);
+  const double t_add = n.add / r.add, t_mul = n.mul / r.mul, t_div = n.div / r.div + n.sqrt / r.sqrt;
+  const double compute = 1e9 * std::max({t_add, t_mul, t_div});
+  const double memory = 1e9 * n.state_bytes / bw_set, memory_today = 1e9 * (n.state_bytes + n.schedule_bytes) / bw_set;
+  const double flops = n.add + n.mul + n.div + n.sqrt;
+  std::printf("roofline, 1 thread, kernel %s\n", kernel.target);
+  std::printf("  needs per bond-step: %.0f adds, %.0f multiplies, %.1f divisions, %.1f square roots (%.0f "
+              "flops, counted on the laws); %.0f bytes of state moved, %.0f with today's index lists and "
+              "records read twice; working set %.1f MB\n",
+              n.add, n.mul, n.div, n.sqrt, flops, n.state_bytes, n.state_bytes + n.schedule_bytes, working_set / 1e6);
+  std::printf("  this core reaches: %.1f G adds/s, %.1f G multiplies/s, %.1f G FMA/s (%.1f GFLOP/s peak), "
+              "%.2f G divisions/s, %.2f G square roots/s; triad %.1f GB/s over the working set, %.1f GB/s "
+              "over 768 MB\n",
+              r.add / 1e9, r.mul / 1e9, r.fma / 1e9, 2 * r.fma / 1e9, r.div / 1e9, r.sqrt / 1e9, bw_set / 1e9,
+              bw_memory / 1e9);
+  std::printf("  floors: compute %.2f ns (adds %.2f, multiplies %.2f, divider %.2f), memory %.2f ns (%.2f "
+              "with today's lists)\n",
+              compute, 1e9 * t_add, 1e9 * t_mul, 1e9 * t_div, memory, memory_today);
+  std::printf("  measured %.2f ns: %.1f x the compute floor, %.1f x today's memory floor; %.1f GFLOP/s = %.0f%% "
+              "of the FMA peak, %.1f GB/s = %.0f%% of the triad's\n",
+              ns, ns / compute, ns / memory_today, flops / ns,
+              r.fma > 0 ? 100.0 * (flops / ns) / (2 * r.fma / 1e9) : 0.0,
+              (n.state_bytes + n.schedule_bytes) / ns, 100.0 * memory_today / ns);
+  std::fflush(stdout);
+}
+
 int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, long steps,
                bool full_run, bool compare, long scale_steps, int scale_threads, int rounds) {
   // the case's initial state, or the checkpoint's
@@ -238,13 +356,13 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
   if (compare) return compare_kernels(start, steps, rounds) ? 0 : 1;
   std::printf("%-8s %10s %10s %12s %12s %14s %18s\n", "threads", "elements", "pairs", "wall_s",
               "ns/bond-step", "ns/bond-step*c", "elem-steps/s");
-  double ns_two = 0.0;  // the 2-thread figure
+  double ns_one = 0.0, ns_two = 0.0;  // the 1- and 2-thread figures
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     rockdem::Simulation s = start();
     const Timing t = time_steps(s, steps, rounds);
     const double ns = 1e9 * t.wall_s / (static_cast<double>(steps) * t.pairs);
-    if (threads == 2) ns_two = ns;
+    (threads == 1 ? ns_one : ns_two) = ns;
     std::printf("%-8d %10zu %10zu %12.3f %12.2f %14.2f %18.3e\n", threads, t.elements, t.pairs,
                 t.wall_s, ns, ns * threads, static_cast<double>(steps) * t.elements / t.wall_s);
     print_phases(s, steps);
@@ -261,6 +379,7 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
     }
     std::fflush(stdout);
   }
+  if (checkpoint.empty()) print_roofline(first, ns_one);
   const auto pinned = pinned_rates(first, steps, rounds);
   if (pinned.size() == 2) {
     const double limit = 1.0 / (1.0 / pinned[0].second + 1.0 / pinned[1].second);

@@ -24,6 +24,13 @@ struct StepEnd {
   double moved2;
 };
 
+// What one core reaches with a kernel's lane arithmetic (lane_rates.cpp): operations on
+// doubles per second (lanes x instructions), by kind; fma is 0 where the target has none.
+struct LaneRates {
+  double add, mul, fma, div, sqrt;
+  double sink;  // a value the timed chains left (it keeps them from being optimised away)
+};
+
 struct StepKernel {
   const char* target;  // "x86-64-v4", "x86-64-v3", "x86-64", "native"
   int lanes;           // pairs per SIMD operation
@@ -34,6 +41,10 @@ struct StepKernel {
   // `integrated` (observe()), with its bond moment's where `moments`
   void (*add_pair_energies)(const Pairs&, const PairConstants&, bool moments, std::size_t integrated,
                             std::size_t first, std::size_t end, ExactSum& sum);
+  // the rates of its lane arithmetic on one core, each timed for at least `seconds` (bench)
+  LaneRates (*lane_rates)(double seconds);
+  // bytes per second of a = b + s c over n doubles, timed for at least `seconds` (bench)
+  double (*triad_rate)(double* a, const double* b, const double* c, long n, double seconds);
 };
 
 struct KernelError : std::runtime_error {

@@ -603,9 +603,13 @@ void add_pair_energies(const Pairs& P, const PairConstants& pc, bool moments, st
 bool runs_here() { return ROCKDEM_KERNEL_RUNS_HERE; }
 
 }  // namespace
+
+LaneRates lane_rates(double seconds);  // lane_rates.cpp
+double triad_rate(double* a, const double* b, const double* c, long n, double seconds);
 }  // inline namespace ROCKDEM_KERNEL_NS
 
 extern const StepKernel ROCKDEM_KERNEL_SYMBOL;
-const StepKernel ROCKDEM_KERNEL_SYMBOL{ROCKDEM_KERNEL_TARGET, kLanes, runs_here, step, add_pair_energies};
+const StepKernel ROCKDEM_KERNEL_SYMBOL{ROCKDEM_KERNEL_TARGET, kLanes, runs_here, step, add_pair_energies,
+                                       lane_rates, triad_rate};
 
 }  // namespace rockdem
