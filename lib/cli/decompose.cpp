@@ -6,14 +6,15 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "rockdem/io/state_fields.hpp"
 #include "rockdem/parallel/decomposition.hpp"
 #include "rockdem/model/sample.hpp"
 
 namespace {
 
-// What a process receives of each halo element per step: u and phi at t (its u and phi at
-// t - dt are those received the step before).
-constexpr long kHaloBytesPerElement = 6 * sizeof(double);
+// What a process receives of each halo element per step (halo_exchange.hpp): u and phi at t
+// (its u and phi at t - dt are those received the step before).
+constexpr long kHaloBytesPerElement = rockdem::packed_bytes(rockdem::kElementFields, rockdem::kStepHaloFields);
 
 struct ProcessLoad {
   long owned = 0, halo = 0, pairs = 0, crossing = 0;

@@ -140,7 +140,9 @@ constexpr auto kElementFields = [](auto&& f) { element_fields(f); };
 constexpr auto kPairFields = [](auto&& f) { pair_fields(f); };
 constexpr auto kWallContactFields = [](auto&& f) { wall_contact_fields(f); };
 constexpr auto kEveryField = [](FieldRole) { return true; };
-constexpr auto kHaloFields = [](FieldRole role) { return role == FieldRole::halo; };
+// what a new halo element needs of its owner's, and what the owner sends it after each step
+constexpr auto kHaloFields = [](FieldRole role) { return role == FieldRole::halo || role == FieldRole::halo_prev; };
+constexpr auto kStepHaloFields = [](FieldRole role) { return role == FieldRole::halo; };
 constexpr auto kButEnds = [](FieldRole role) { return role != FieldRole::ends; };
 
 }  // namespace rockdem

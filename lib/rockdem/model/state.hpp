@@ -103,7 +103,10 @@ struct WallContacts {          // per element, one slot per wall
 // A field's role says what those copies do with it:
 enum class FieldRole : std::uint8_t {
   history,      // carried from step to step: checkpointed, copied, sent
-  halo,         // history that the step also reads of a halo element (local_state.hpp)
+  halo,         // history that the step changes and also reads of a halo element
+                // (local_state.hpp): sent to the halo after every step
+  halo_prev,    // its value at t - dt, which the step also reads of a halo element: the halo
+                // keeps the one it received the step before, so it is sent only with a new halo
   bond_moment,  // history under model.rotation_constraint = "bond_moment", zero under any other
                 // reading: checkpointed under it only
   result,       // the step's: written by every step before it reads it; copied and sent, not checkpointed
@@ -129,10 +132,10 @@ struct FieldArray<A S::*> {
 template <class F>
 constexpr void element_fields(F&& f) {
   f(Field{&Elements::u, FieldRole::halo});
-  f(Field{&Elements::u_prev, FieldRole::halo});
+  f(Field{&Elements::u_prev, FieldRole::halo_prev});
   f(Field{&Elements::v, FieldRole::history});
   f(Field{&Elements::phi, FieldRole::halo});
-  f(Field{&Elements::phi_prev, FieldRole::halo});
+  f(Field{&Elements::phi_prev, FieldRole::halo_prev});
   f(Field{&Elements::omega, FieldRole::history});
   f(Field{&Elements::force, FieldRole::result});
   f(Field{&Elements::moment, FieldRole::result});

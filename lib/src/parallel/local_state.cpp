@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "rockdem/io/state_fields.hpp"
+
 namespace rockdem {
 
 namespace {
@@ -121,7 +123,7 @@ void refresh_halos(std::vector<LocalState>& parts) {
       const Elements& O = parts[q].sim.el;
       const std::size_t k = L.sim.halo_begin + m;
       element_fields([&](auto f) {
-        if (f.role == FieldRole::halo) (E.*f.member)[k] = (O.*f.member)[at];
+        if (kHaloFields(f.role)) (E.*f.member)[k] = (O.*f.member)[at];
       });
     }
   }

@@ -3,9 +3,10 @@
 //
 // Planned once per contact search: each process tells every owner of its halo which of the
 // owner's elements it holds, in its halo's order; after each step every owner sends each of its
-// neighbours the halo fields of those elements (state.hpp: u, u_prev, phi and phi_prev), one
-// message per neighbour, and each process writes what it receives into its halo. Values are copied, never
-// summed: the halo is bitwise the owners' elements.
+// neighbours the fields of those elements that the step changed (state.hpp's role `halo`: u and
+// phi, 48 bytes), one message per neighbour, and each process writes what it receives into its
+// halo, its u and phi of the step before becoming u_prev and phi_prev, as the owner's leapfrog
+// made them. Values are copied, never summed: the halo is bitwise the owners' elements.
 #pragma once
 #include <mpi.h>
 

@@ -8,7 +8,14 @@ namespace rockdem {
 
 namespace {
 
-constexpr std::size_t kHaloBytes = packed_bytes(kElementFields, kHaloFields);  // per element
+constexpr std::size_t kHaloBytes = packed_bytes(kElementFields, kStepHaloFields);  // per element
+
+// The step's leapfrog makes u_prev and phi_prev the u and phi it started from (leapfrog.hpp):
+// for a halo element, those it received at the last exchange (or with the halo at a search)
+void keep_as_previous(Elements& E, int e) {
+  E.u_prev[e] = E.u[e];
+  E.phi_prev[e] = E.phi[e];
+}
 
 }  // namespace
 
@@ -54,7 +61,7 @@ void exchange_halo(LocalState& part, HaloExchange& x) {
     MPI_Irecv(x.in[k].data(), static_cast<int>(x.in[k].size()), MPI_BYTE, x.peers[k], 0, x.comm, &req[2 * k]);
     char* b = x.out[k].data();
     for (int e : x.send[k]) {
-      pack(kElementFields, kHaloFields, E, e, b);
+      pack(kElementFields, kStepHaloFields, E, e, b);
       b += kHaloBytes;
     }
     MPI_Isend(x.out[k].data(), static_cast<int>(x.out[k].size()), MPI_BYTE, x.peers[k], 0, x.comm, &req[2 * k + 1]);
@@ -63,7 +70,8 @@ void exchange_halo(LocalState& part, HaloExchange& x) {
   for (std::size_t k = 0; k < n; ++k) {
     const char* b = x.in[k].data();
     for (int e : x.fill[k]) {
-      unpack(kElementFields, kHaloFields, E, e, b);
+      keep_as_previous(E, e);
+      unpack(kElementFields, kStepHaloFields, E, e, b);
       b += kHaloBytes;
     }
   }
