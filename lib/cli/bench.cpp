@@ -293,7 +293,8 @@ BondStepNeeds bond_step_needs(const rockdem::Simulation& s) {
 // share of them the measured 1-thread figure `ns` reaches. The compute floor is the busiest
 // unit's time (adds and multiplies run on their own pipes, divisions and square roots share the
 // divider); the memory floor is the state's bytes at the triad's bandwidth over a working set of
-// the state's size (in the caches for small cases) and over 768 MB (the memory).
+// the state's size (in the caches for small cases) and over 768 MB (the memory), where two
+// threads' bandwidth is given too (cores share the memory).
 void print_roofline(const rockdem::Simulation& s, double ns) {
   const rockdem::StepKernel& kernel = rockdem::kernel_of(s);
   const BondStepNeeds n = bond_step_needs(s);
@@ -305,6 +306,17 @@ void print_roofline(const rockdem::Simulation& s, double ns) {
     return kernel.triad_rate(a.data(), b.data(), c.data(), doubles, 0.1);
   };
   const double bw_set = triad(working_set), bw_memory = triad(768e6);
+  // the memory's bandwidth shared by two threads, each its own half (their rates added)
+  double bw_two = 0.0;
+  {
+    const long half = static_cast<long>(768e6 / 48.0);
+    std::vector<double> a(2 * half, 0.0), b(2 * half, 1.0), c(2 * half, 2.0);
+#pragma omp parallel num_threads(2) reduction(+ : bw_two)
+    {
+      const long at = omp_get_thread_num() * half;
+      bw_two += kernel.triad_rate(a.data() + at, b.data() + at, c.data() + at, half, 0.1);
+    }
+  }
   const double t_add = n.add / r.add, t_mul = n.mul / r.mul, t_div = n.div / r.div + n.sqrt / r.sqrt;
   const double compute = 1e9 * std::max({t_add, t_mul, t_div});
   const double memory = 1e9 * n.state_bytes / bw_set, memory_today = 1e9 * (n.state_bytes + n.schedule_bytes) / bw_set;
@@ -316,9 +328,9 @@ void print_roofline(const rockdem::Simulation& s, double ns) {
               n.add, n.mul, n.div, n.sqrt, flops, n.state_bytes, n.state_bytes + n.schedule_bytes, working_set / 1e6);
   std::printf("  this core reaches: %.1f G adds/s, %.1f G multiplies/s, %.1f G FMA/s (%.1f GFLOP/s peak), "
               "%.2f G divisions/s, %.2f G square roots/s; triad %.1f GB/s over the working set, %.1f GB/s "
-              "over 768 MB\n",
+              "over 768 MB (two threads: %.1f GB/s)\n",
               r.add / 1e9, r.mul / 1e9, r.fma / 1e9, 2 * r.fma / 1e9, r.div / 1e9, r.sqrt / 1e9, bw_set / 1e9,
-              bw_memory / 1e9);
+              bw_memory / 1e9, bw_two / 1e9);
   std::printf("  floors: compute %.2f ns (adds %.2f, multiplies %.2f, divider %.2f), memory %.2f ns (%.2f "
               "with today's lists)\n",
               compute, 1e9 * t_add, 1e9 * t_mul, 1e9 * t_div, memory, memory_today);
