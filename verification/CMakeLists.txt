@@ -3,7 +3,7 @@
 # Every check writes ${CMAKE_BINARY_DIR}/verification/<case>.csv.
 add_library(verification_common STATIC common/verify.cpp)
 target_include_directories(verification_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(verification_common PUBLIC rockdem GSL::gsl PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(verification_common PUBLIC rockdem GSL::gsl nlohmann_json::nlohmann_json)
 
 add_executable(verification_selftest common/selftest.cpp)
 target_link_libraries(verification_selftest PRIVATE verification_common catch_main)

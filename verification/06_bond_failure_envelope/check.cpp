@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   const int preload = static_cast<int>(check.param("preload_steps"));
   const double ds = check.param("ds_per_step"), dn = check.param("dn_per_step");
-  const auto& targets = check.params().at("fn_targets").a;
+  const nlohmann::json& targets = check.params().at("fn_targets");
   const double inc = cfg.material.ks * ds;
 
   rockdem::CaseConfig wrong = cfg;  // negative control: cohesion 1% low
@@ -84,13 +84,13 @@ int main(int argc, char** argv) {
     char key[32];
     std::snprintf(key, sizeof key, "envelope_%02zu_", k);
     const std::string base(key);
-    const Break b = envelope_point(cfg, targets[k].num(), preload, ds);
+    const Break b = envelope_point(cfg, targets[k].get<double>(), preload, ds);
     const double nan = std::nan("");
     check.compare(base + "fs", b.broke ? b.fs : nan);
     check.compare(base + "fn", b.broke ? b.fn : nan);
     check.compare(base + "overshoot",
                   b.broke ? (b.fs - (cfg.material.c + cfg.material.mu * b.fn)) / inc : nan);
-    const Break w = envelope_point(wrong, targets[k].num(), preload, ds);
+    const Break w = envelope_point(wrong, targets[k].get<double>(), preload, ds);
     check.control(base + "fs", w.broke ? w.fs : nan);
   }
   const Break t = tension(cfg, dn);

@@ -178,9 +178,7 @@ int main(int argc, char** argv) {
   verif::Check check("10_energy_ledger", argv[1], argv[2]);
   rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   cfg.loading.strain_rate = check.param("strain_rate");
-  const auto& g = check.params().at("grid").a;
-  const std::array<int, 3> grid{static_cast<int>(g[0].num()), static_cast<int>(g[1].num()),
-                                static_cast<int>(g[2].num())};
+  const std::array<int, 3> grid = check.grid("grid");
   const double T = check.param("T"), t_probe = check.param("t_probe");
   const auto t0 = std::chrono::steady_clock::now();
   std::array<Energies, 3> r;

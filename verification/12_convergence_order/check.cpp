@@ -58,7 +58,7 @@ struct Orders {
 Orders measure(const verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double dt0 = check.param("dt0"), T = check.param("T"), v_rel = check.param("v_rel");
   const int halvings = static_cast<int>(check.param("halvings"));
-  const double kn = check.case_keys().at("material.kn").num(), m0 = check.case_keys().at("sample.mass").num();
+  const double kn = check.case_keys().at("material.kn").get<double>(), m0 = check.case_keys().at("sample.mass").get<double>();
   const double w = std::sqrt(2.0 * kn / m0);  // README
   std::vector<double> dts, e_pair, e_damped, e_cluster;
   rockdem::CaseConfig damped = cfg;

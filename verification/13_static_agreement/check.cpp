@@ -371,11 +371,6 @@ Outcome study(const char* name, const std::array<int, 3>& grid, const rockdem::C
   return r;
 }
 
-std::array<int, 3> grid_of(const verif::Json& j) {
-  return {static_cast<int>(j.a.at(0).num()), static_cast<int>(j.a.at(1).num()),
-          static_cast<int>(j.a.at(2).num())};
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -384,7 +379,7 @@ int main(int argc, char** argv) {
   rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
   cfg.loading.strain_rate = check.param("strain_rate");
   // the static model's constants, straight from expected.json
-  auto key = [&](const char* name) { return check.case_keys().at(name).num(); };
+  auto key = [&](const char* name) { return check.case_keys().at(name).get<double>(); };
   const double wall_factor = key("walls.stiffness_factor");
   const Springs k{key("sample.radius"), key("material.kn"), key("material.ks"),
                   wall_factor * key("material.kn"), wall_factor * key("material.ks"),
@@ -396,9 +391,9 @@ int main(int argc, char** argv) {
   const double lo = check.param("fit_lo"), hi = check.param("fit_hi");
   const auto t0 = std::chrono::steady_clock::now();
 
-  const Outcome full = study("full", grid_of(check.params().at("grid_full")), cfg, k, every, lo,
+  const Outcome full = study("full", check.grid("grid_full"), cfg, k, every, lo,
                              hi, check.param("max_strain_full"));
-  const Outcome small = study("small", grid_of(check.params().at("grid_small")), cfg, k, every,
+  const Outcome small = study("small", check.grid("grid_small"), cfg, k, every,
                               lo, hi, check.param("max_strain_small"));
   for (const auto& [tag, r] : {std::pair<std::string, const Outcome&>{"full", full}, {"small", small}}) {
     check.compare("static_slope_" + tag, r.st.slope);

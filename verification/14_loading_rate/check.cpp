@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
   if (argc != 3) return 2;
   verif::Check check("14_loading_rate", argv[1], argv[2]);
   const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
-  const auto& g = check.params().at("grid").a;
-  const std::array<int, 3> grid{int(g[0].num()), int(g[1].num()), int(g[2].num())};
+  const std::array<int, 3> grid = check.grid("grid");
   const double rate = check.param("strain_rate"), drop = check.param("drop_fraction");
   const double max_strain = check.param("max_strain");
 

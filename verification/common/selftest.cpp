@@ -1,5 +1,5 @@
-// Tests of the verification driver itself: the JSON reader, the two-sided comparison, and
-// that Check reports a failing comparison and a control that did not fail.
+// Tests of the verification driver itself: reading expected.json, the two-sided comparison,
+// and that Check reports a failing comparison and a control that did not fail.
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
@@ -8,25 +8,30 @@
 
 using namespace verif;
 
-TEST_CASE("json reader: nested objects, arrays, numbers, strings", "[verify]") {
-  const Json j = parse_json(R"({"a": 1.5e-3, "b": [1, -2, 3e2], "c": {"d": "x\"y"}, "e": true, "f": null})");
-  CHECK(j.at("a").num() == 1.5e-3);
-  REQUIRE(j.at("b").a.size() == 3);
-  CHECK(j.at("b").a[1].num() == -2.0);
-  CHECK(j.at("b").a[2].num() == 300.0);
-  CHECK(j.at("c").at("d").str() == "x\"y");
-  CHECK(j.at("e").b);
-  CHECK(j.at("f").type == Json::Type::null);
-  CHECK_THROWS(j.at("missing"));
-  CHECK_THROWS(j.at("c").num());
-  CHECK_THROWS(parse_json("{\"a\": 1,}"));
-  CHECK_THROWS(parse_json("{\"a\": 1} x"));
-  CHECK_THROWS(parse_json("[1, 2"));
+namespace {
+void write(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
 }
+}  // namespace
 
-TEST_CASE("json reader: every escape of the JSON grammar", "[verify]") {
-  const Json j = parse_json(R"({"s": "a\"b\\c\/d\ne\tf\u00e9\ud83d\ude00"})");
-  CHECK(j.at("s").str() == "a\"b\\c/d\ne\tf\xc3\xa9\xf0\x9f\x98\x80");  // UTF-8 out
+TEST_CASE("Check reads expected.json: parameters, grids, and errors that name the key or file", "[verify]") {
+  const std::string json = "selftest_reader.json", csv = "selftest_reader.csv";
+  write(json, R"({"parameters": {"kn": 2e6, "grid": [3, 4, 5], "short": [1, 2]},
+                  "case_keys": {"material.kn": 3e6},
+                  "quantities": {"q": {"expected": 1.0, "rel_tol": 1e-3, "abs_tol": 0.0}}})");
+  const Check c("selftest", json, csv);
+  CHECK(c.param("kn") == 2e6);
+  CHECK(c.grid("grid") == std::array<int, 3>{3, 4, 5});
+  CHECK(c.tol("q").rel_tol == 1e-3);
+  CHECK(config_from(c.case_keys()).material.kn == 3e6);
+  CHECK_THROWS_WITH(c.param("missing"), Catch::Contains("missing"));
+  CHECK_THROWS_WITH(c.grid("short"), Catch::Contains("short"));
+  CHECK_THROWS_WITH(c.tol("absent"), Catch::Contains("absent"));
+  write(json, R"({"parameters": {"kn": 1,}})");
+  CHECK_THROWS_WITH(Check("selftest", json, csv), Catch::Contains(json));
+  CHECK_THROWS_WITH(Check("selftest", "no_such_expected.json", csv), Catch::Contains("no_such_expected.json"));
+  std::remove(json.c_str());
 }
 
 TEST_CASE("within is two-sided and uses max(abs_tol, rel_tol |expected|)", "[verify]") {

@@ -5,70 +5,26 @@
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace verif {
 
-double Json::num() const {
-  if (type != Type::number) throw std::runtime_error("json: expected a number");
-  return x;
-}
-const std::string& Json::str() const {
-  if (type != Type::string) throw std::runtime_error("json: expected a string");
-  return s;
-}
-const Json& Json::at(const std::string& key) const {
-  if (type != Type::object) throw std::runtime_error("json: not an object, looking for '" + key + "'");
-  const auto it = o.find(key);
-  if (it == o.end()) throw std::runtime_error("json: missing key '" + key + "'");
-  return it->second;
-}
-
 namespace {
-// The typed view of a document nlohmann::json parsed (escapes, unicode and all).
-Json view(const nlohmann::json& j) {
-  Json v;
-  switch (j.type()) {
-    case nlohmann::json::value_t::boolean: v.type = Json::Type::boolean; v.b = j.get<bool>(); break;
-    case nlohmann::json::value_t::number_integer:
-    case nlohmann::json::value_t::number_unsigned:
-    case nlohmann::json::value_t::number_float: v.type = Json::Type::number; v.x = j.get<double>(); break;
-    case nlohmann::json::value_t::string: v.type = Json::Type::string; v.s = j.get<std::string>(); break;
-    case nlohmann::json::value_t::array:
-      v.type = Json::Type::array;
-      for (const auto& x : j) v.a.push_back(view(x));
-      break;
-    case nlohmann::json::value_t::object:
-      v.type = Json::Type::object;
-      for (const auto& [k, x] : j.items()) v.o[k] = view(x);
-      break;
-    default: break;  // null
-  }
-  return v;
-}
-}  // namespace
-
-Json parse_json(const std::string& text) {
-  try {
-    return view(nlohmann::json::parse(text));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(std::string("json: ") + e.what());
-  }
-}
-
-Json read_json(const std::string& path) {
+// expected.json; a parse error names the file and the offset.
+nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error("cannot read " + path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_json(ss.str());
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
 }
+}  // namespace
 
 bool within(double measured, const Tol& t) {
   if (!std::isfinite(measured)) return false;
@@ -79,8 +35,14 @@ Check::Check(std::string case_name, const std::string& expected_path, std::strin
     : case_(std::move(case_name)), csv_(std::move(csv_path)), doc_(read_json(expected_path)) {}
 
 Tol Check::tol(const std::string& quantity) const {
-  const Json& q = doc_.at("quantities").at(quantity);
-  return {q.at("expected").num(), q.at("rel_tol").num(), q.at("abs_tol").num()};
+  const nlohmann::json& q = doc_.at("quantities").at(quantity);
+  return {q.at("expected").get<double>(), q.at("rel_tol").get<double>(), q.at("abs_tol").get<double>()};
+}
+
+std::array<int, 3> Check::grid(const std::string& key) const {
+  const nlohmann::json& g = params().at(key);
+  if (!g.is_array() || g.size() != 3) throw std::runtime_error("parameter '" + key + "': expected [nx, ny, nz]");
+  return {g[0].get<int>(), g[1].get<int>(), g[2].get<int>()};
 }
 
 bool Check::compare(const std::string& quantity, double measured) {
@@ -126,10 +88,10 @@ int Check::finish() {
   return all ? 0 : 1;
 }
 
-rockdem::CaseConfig config_from(const Json& case_keys) {
+rockdem::CaseConfig config_from(const nlohmann::json& case_keys) {
   rockdem::CaseConfig cfg;
   cfg.loading.strain_rate = 0.0;
-  for (const auto& [key, value] : case_keys.o) rockdem::set_number(cfg, key, value.num());
+  for (const auto& [key, value] : case_keys.items()) rockdem::set_number(cfg, key, value.get<double>());
   return cfg;
 }
 

@@ -1,6 +1,6 @@
 // verify.hpp: the small driver shared by the verification cases.
 //
-//   * expected.json read by nlohmann::json into a small typed view whose errors name the key;
+//   * expected.json read by nlohmann::json (a missing key's error names it);
 //   * the one comparison every case uses, two-sided:
 //       pass  <=>  |measured - expected| <= max(abs_tol, rel_tol * |expected|)
 //     (rel_tol a fraction of the expected value, abs_tol in the quantity's own unit);
@@ -11,31 +11,17 @@
 //     control was rejected, as it must be.
 // Tested by verification/common/selftest.cpp (ctest verification.selftest).
 #pragma once
-#include <map>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "rockdem/model/case_config.hpp"
 #include "rockdem/model/simulation.hpp"
 
 namespace verif {
-
-struct Json {
-  enum class Type { null, boolean, number, string, array, object } type = Type::null;
-  bool b = false;
-  double x = 0.0;
-  std::string s;
-  std::vector<Json> a;
-  std::map<std::string, Json> o;
-
-  double num() const;                           // throws unless a number
-  const std::string& str() const;               // throws unless a string
-  const Json& at(const std::string& key) const; // throws, naming the key, if missing
-  bool has(const std::string& key) const { return type == Type::object && o.count(key) > 0; }
-};
-Json parse_json(const std::string& text);  // throws std::runtime_error with the offset
-Json read_json(const std::string& path);
 
 struct Tol {
   double expected, rel_tol, abs_tol;
@@ -52,9 +38,11 @@ struct Row {
 class Check {
  public:
   Check(std::string case_name, const std::string& expected_path, std::string csv_path);
-  const Json& params() const { return doc_.at("parameters"); }
-  const Json& case_keys() const { return doc_.at("case_keys"); }
-  double param(const std::string& key) const { return params().at(key).num(); }
+  const nlohmann::json& params() const { return doc_.at("parameters"); }
+  const nlohmann::json& case_keys() const { return doc_.at("case_keys"); }
+  double param(const std::string& key) const { return params().at(key).get<double>(); }
+  // A parameter that is a list of three whole numbers, e.g. a grid [nx, ny, nz].
+  std::array<int, 3> grid(const std::string& key) const;
   Tol tol(const std::string& quantity) const;  // from expected.json "quantities"
   // Compare with expected.json's entry for `quantity` (or an explicit Tol); records a row.
   bool compare(const std::string& quantity, double measured);
@@ -66,7 +54,7 @@ class Check {
   int finish();  // writes the CSV, prints a table; 0 if every row passed and >= 1 control ran
  private:
   std::string case_, csv_;
-  Json doc_;
+  nlohmann::json doc_;
   std::vector<Row> rows_;
   int controls_ = 0;
 };
@@ -74,7 +62,7 @@ class Check {
 // The case's material and numerics from expected.json "case_keys": values of case-file keys
 // (rockdem check --keys), set through the key table; keys left out keep the library's
 // defaults. Strain rate zero: walls do not move.
-rockdem::CaseConfig config_from(const Json& case_keys);
+rockdem::CaseConfig config_from(const nlohmann::json& case_keys);
 // Start element e moving: v at t - dt/2 and u(t - dt) = u - dt v (the leapfrog state).
 void set_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& v);
 void set_angular_velocity(rockdem::Simulation& sim, int e, const rockdem::Vec3& w);
