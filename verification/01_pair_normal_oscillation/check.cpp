@@ -43,12 +43,8 @@ Measured run(const rockdem::CaseConfig& cfg, double v_rel, int steps) {
   m.energy_drift = (shadow.back() - shadow.front()) / shadow.front();
   return m;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("01_pair_normal_oscillation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double v_rel = check.param("v_rel");
   const int steps = static_cast<int>(check.param("steps"));
 
@@ -65,5 +61,7 @@ int main(int argc, char** argv) {
   check.control("period", w.period);
   check.control("amplitude", w.amplitude);
   check.control("energy_fluctuation", w.energy_fluctuation);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "01_pair_normal_oscillation", checks); }

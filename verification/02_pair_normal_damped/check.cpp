@@ -49,12 +49,8 @@ int sign_changes(const std::vector<double>& x) {
   for (std::size_t n = 1; n < x.size(); ++n) c += (x[n] > 0.0) != (x[n - 1] > 0.0);
   return c;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("02_pair_normal_damped", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double dt = cfg.loading.dt, v_rel = check.param("v_rel");
   const double under[] = {0.05, 0.2, 0.5};
   const int periods[] = {4, 2, 1};
@@ -78,5 +74,7 @@ int main(int argc, char** argv) {
     // damping, rate w; the expected value is not that, so this row documents the distinction
     check.control("decay_rate_h1.00", std::sqrt(2.0 * cfg.material.kn / cfg.material.m0));
   }
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "02_pair_normal_damped", checks); }

@@ -124,12 +124,7 @@ double max_force(const rockdem::CaseConfig& cfg, const Init& in, int steps) {
 
 const char* name(RotationSlip r) { return rockdem::to_string(r); }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("03_pair_shear_rotation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const int steps = static_cast<int>(check.param("steps"));
   const double v = check.param("v"), g = check.param("gear");
   // the generic start of the README: element 1 moving in y, a gear (rolling) spin on top
@@ -179,5 +174,7 @@ int main(int argc, char** argv) {
   const Measured w = run(wrong, generic, steps);
   compare_all("contact_point_", w, true);
   check.control("contact_point_spin_rate", w.spin_rate);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "03_pair_shear_rotation", checks); }

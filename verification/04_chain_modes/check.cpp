@@ -82,12 +82,7 @@ Freqs measure(const rockdem::CaseConfig& cfg, double v, int samples) {
            {"shear_z_1", z[0]}, {"shear_z_2", z[1]}}};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("04_chain_modes", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double v = check.param("v"), dt = cfg.loading.dt;
   const int samples = static_cast<int>(check.param("samples"));
   const double bin = 1.0 / (samples * dt);
@@ -112,5 +107,7 @@ int main(int argc, char** argv) {
   wrong.material.ks *= 1.01;
   wrong.material.kr *= 1.01;  // keeps kr = 2 r0 ks, so the rotational slip is 1% stiffer too
   for (const auto& [name, f] : measure(wrong, v, samples).f) check.control("freq_" + name, f);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "04_chain_modes", checks); }

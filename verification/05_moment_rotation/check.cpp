@@ -78,12 +78,7 @@ double cluster_identity(const rockdem::CaseConfig& cfg, int steps, double v, uns
   return (angular_momentum(sim) - L0 - impulse).norm() / L0.norm();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("05_moment_rotation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double overlap = check.param("overlap"), omega0 = check.param("omega0");
   const int n1 = static_cast<int>(check.param("n1")), n2 = static_cast<int>(check.param("n2"));
 
@@ -115,5 +110,7 @@ int main(int argc, char** argv) {
   wrong.walls.mu *= 1.01;
   check.control("angular_acceleration", spin_between_walls(wrong, overlap, omega0, n1, n2).alpha);
   check.control("cluster_identity_residual", cluster_identity(cfg, steps, v, seed, true));
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "05_moment_rotation", checks); }

@@ -67,12 +67,7 @@ Break tension(const rockdem::CaseConfig& cfg, double dn) {
   return b;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("06_bond_failure_envelope", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const int preload = static_cast<int>(check.param("preload_steps"));
   const double ds = check.param("ds_per_step"), dn = check.param("dn_per_step");
   const nlohmann::json& targets = check.params().at("fn_targets");
@@ -97,5 +92,7 @@ int main(int argc, char** argv) {
   check.compare("tension_fn", t.broke ? t.fn : std::nan(""));
   const Break tw = tension(wrong, dn);
   check.control("tension_fn", tw.broke ? tw.fn : std::nan(""));
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "06_bond_failure_envelope", checks); }

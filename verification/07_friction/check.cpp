@@ -96,12 +96,7 @@ Result run(const std::string& where, const rockdem::CaseConfig& law,
   return drive(step, steps, limit, k, r0);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("07_friction", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double fn = check.param("fn"), ds = check.param("ds_per_step"),
                travel = check.param("travel_over_elastic");
   rockdem::CaseConfig wrong = cfg;  // negative control: mu (elements and wall) 1% high
@@ -119,5 +114,7 @@ int main(int argc, char** argv) {
     check.control(where + "_slide_fs_over_mu_fn", w.slide_fs_over_mu_fn);
     check.control(where + "_friction_energy", w.friction_energy);
   }
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "07_friction", checks); }

@@ -2,6 +2,7 @@
 // restitution and contact duration against the linear spring-dashpot oscillator.
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 
 #include "verify.hpp"
@@ -52,31 +53,27 @@ Impact wall_impact(rockdem::CaseConfig cfg, double h, double v, double gap, int 
 }
 
 std::string tag(double h) { return std::to_string(h).substr(0, 4); }
-}  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("08_impact_restitution", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double v = check.param("v"), gap = check.param("gap");
   const int max_steps = static_cast<int>(check.param("max_steps"));
-  for (double h : {0.05, 0.2, 0.5}) {
-    const Impact r = pair_impact(cfg, h, v, gap, max_steps);
-    check.compare("pair_restitution_h" + tag(h), r.restitution);
-    check.compare("pair_duration_h" + tag(h), r.duration);
-    check.control("pair_restitution_h" + tag(h), pair_impact(cfg, 1.01 * h, v, gap, max_steps).restitution);
-    rockdem::CaseConfig stiff = cfg;
-    stiff.material.kn *= 1.01;
-    check.control("pair_duration_h" + tag(h), pair_impact(stiff, h, v, gap, max_steps).duration);
-  }
-  for (double h : {0.05, 0.2, 0.5, 0.7}) {
-    const Impact r = wall_impact(cfg, h, v, gap, max_steps);
-    check.compare("wall_restitution_h" + tag(h), r.restitution);
-    check.compare("wall_duration_h" + tag(h), r.duration);
-    check.control("wall_restitution_h" + tag(h), wall_impact(cfg, 1.01 * h, v, gap, max_steps).restitution);
-    rockdem::CaseConfig stiff = cfg;
-    stiff.material.kn *= 1.01;
-    check.control("wall_duration_h" + tag(h), wall_impact(stiff, h, v, gap, max_steps).duration);
-  }
-  return check.finish();
+  rockdem::CaseConfig stiff = cfg;
+  stiff.material.kn *= 1.01;
+  using Run = Impact (*)(rockdem::CaseConfig, double, double, double, int);
+  auto impacts = [&](const std::string& where, Run impact, std::initializer_list<double> damping) {
+    for (double h : damping) {
+      const std::string at = "_h" + tag(h);
+      const Impact r = impact(cfg, h, v, gap, max_steps);
+      check.compare(where + "_restitution" + at, r.restitution);
+      check.compare(where + "_duration" + at, r.duration);
+      // negative controls: hn 1% too large for the restitution, kn 1% too stiff for the duration
+      check.control(where + "_restitution" + at, impact(cfg, 1.01 * h, v, gap, max_steps).restitution);
+      check.control(where + "_duration" + at, impact(stiff, h, v, gap, max_steps).duration);
+    }
+  };
+  impacts("pair", pair_impact, {0.05, 0.2, 0.5});
+  impacts("wall", wall_impact, {0.05, 0.2, 0.5, 0.7});
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "08_impact_restitution", checks); }

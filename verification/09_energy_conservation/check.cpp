@@ -55,12 +55,7 @@ Measured run(const rockdem::CaseConfig& cfg, int grid, long steps, int windows, 
   return m;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("09_energy_conservation", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const int grid = static_cast<int>(check.param("grid"));
   const long steps = static_cast<long>(check.param("steps"));
   const int windows = static_cast<int>(check.param("windows"));
@@ -76,5 +71,7 @@ int main(int argc, char** argv) {
   wrong.material.hn = wrong.material.hs = wrong.material.hr = check.param("control_h");
   // (over a tenth of the run, to save time: the decay is e-fold within it)
   check.control("energy_drift", run(wrong, grid, steps / 10, windows, v, seed).drift);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "09_energy_conservation", checks); }

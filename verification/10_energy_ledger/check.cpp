@@ -171,12 +171,8 @@ Energies run(rockdem::CaseConfig cfg, const std::array<int, 3>& grid, double T, 
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("10_energy_ledger", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& base) {
+  rockdem::CaseConfig cfg = base;
   cfg.loading.strain_rate = check.param("strain_rate");
   const std::array<int, 3> grid = check.grid("grid");
   const double T = check.param("T"), t_probe = check.param("t_probe");
@@ -227,5 +223,7 @@ int main(int argc, char** argv) {
   check.control("closure_through_break_dt4", (f.exact() + 0.01 * f.friction) / f.wall_work);
   check.control("closure_through_break_dt4", (f.exact() - f.friction) / f.wall_work);
   check.control("closure_pre_break_dt4", (f.exact_at_probe + 0.01 * f.viscous_at_probe) / f.W_at_probe);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "10_energy_ledger", checks); }

@@ -133,12 +133,8 @@ Arrangement line(int n, double r0) {
   for (int k = 0; k + 1 < n; ++k) a.bonds.push_back({k, k + 1});
   return a;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("11_time_step_stability", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const rockdem::Material& m = cfg.material;
   const double I0 = 0.4 * m.m0 * m.r0 * m.r0;  // solid sphere, as MODEL.md states
   const int steps = static_cast<int>(check.param("steps"));
@@ -222,5 +218,7 @@ int main(int argc, char** argv) {
   check.compare("block_dt_eigen", block_eig);
   check.compare("paper_bound_over_block_limit", paper_bound / block_eig);
   check.compare("paper_dt_over_damped_bound", paper_dt / with_walls.dt);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "11_time_step_stability", checks); }

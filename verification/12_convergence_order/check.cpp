@@ -80,12 +80,8 @@ Orders measure(const verif::Check& check, const rockdem::CaseConfig& cfg) {
   }
   return {fitted_order(dts, e_pair), fitted_order(dts, e_damped), fitted_order(dts, e_cluster)};
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("12_convergence_order", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const Orders o = measure(check, cfg);
   check.compare("order_pair_undamped", o.pair);
   check.compare("order_pair_damped", o.pair_damped);
@@ -93,5 +89,7 @@ int main(int argc, char** argv) {
   // negative control: the undamped orders claimed for the damped scheme, and vice versa
   check.control("order_pair_undamped", o.pair_damped);
   check.control("order_pair_damped", o.pair);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "12_convergence_order", checks); }

@@ -371,12 +371,8 @@ Outcome study(const char* name, const std::array<int, 3>& grid, const rockdem::C
   return r;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("13_static_agreement", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& base) {
+  rockdem::CaseConfig cfg = base;
   cfg.loading.strain_rate = check.param("strain_rate");
   // the static model's constants, straight from expected.json
   auto key = [&](const char* name) { return check.case_keys().at(name).get<double>(); };
@@ -454,5 +450,7 @@ int main(int argc, char** argv) {
   }
   std::printf("case 13: static %.2f + %.2f s, dynamic %.1f + %.1f s, total %.1f s\n", full.t_static,
               small.t_static, full.t_dyn, small.t_dyn, seconds_since(t0));
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "13_static_agreement", checks); }

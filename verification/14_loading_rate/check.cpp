@@ -58,12 +58,7 @@ Peak run(rockdem::CaseConfig cfg, const std::array<int, 3>& grid, double rate, d
   return p;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("14_loading_rate", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const std::array<int, 3> grid = check.grid("grid");
   const double rate = check.param("strain_rate"), drop = check.param("drop_fraction");
   const double max_strain = check.param("max_strain");
@@ -85,5 +80,7 @@ int main(int argc, char** argv) {
   // negative control: 50x the rate, its peak against the paper rate's
   const Peak c = run(cfg, grid, check.param("fast_factor") * rate, drop, max_strain);
   check.control("peak_stress_ratio_half_over_rate", c.stress / a.stress);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "14_loading_rate", checks); }

@@ -71,12 +71,7 @@ Measured rigid(const rockdem::CaseConfig& cfg, const Vec3& axis, double theta, c
   return m;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("15_objectivity", argv[1], argv[2]);
-  const rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const Vec3 axis = Vec3(check.param("axis_x"), check.param("axis_y"), check.param("axis_z")).normalized();
   const Vec3 shift(check.param("shift_x"), check.param("shift_y"), check.param("shift_z"));
   const double theta = check.param("theta");
@@ -100,5 +95,7 @@ int main(int argc, char** argv) {
     wrong.model.rotation_slip = reading;
     check.control("rotation_max_force", rigid(wrong, axis, theta, shift, K).max_force);
   }
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "15_objectivity", checks); }

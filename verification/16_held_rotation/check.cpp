@@ -65,12 +65,7 @@ Spins spins(rockdem::CaseConfig cfg, RotationConstraint c, double w0, long steps
   return {sim.el.phi[1], sim.el.phi[0], sim.el.phi[2]};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("16_held_rotation", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& cfg) {
   const double v = check.param("v"), w0 = check.param("omega0");
   const long steps = static_cast<long>(check.param("shear_steps"));
   const long spin_steps = static_cast<long>(check.param("spin_steps"));
@@ -106,5 +101,7 @@ int main(int argc, char** argv) {
   check.control("held_pair_max_rotation", f.max_rotation);
   check.control("while_bonded_partly_broken_rotation", sf.broken_once.norm());
   check.control("until_first_break_partly_broken_spin", sb.broken_once.x());
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "16_held_rotation", checks); }

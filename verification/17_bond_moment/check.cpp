@@ -4,6 +4,7 @@
 // closed form of a beam in pure bending (README.md).
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "rockdem/model/stability.hpp"
@@ -74,12 +75,8 @@ Beam cantilever(const rockdem::CaseConfig& cfg, int N, double Phi, long ramp, lo
   return b;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  verif::Check check("17_bond_moment", argv[1], argv[2]);
-  rockdem::CaseConfig cfg = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& base) {
+  rockdem::CaseConfig cfg = base;
   cfg.model.rotation_constraint = RotationConstraint::bond_moment;
   const long steps = static_cast<long>(check.param("turn_steps"));
   const double theta = check.param("theta");
@@ -105,7 +102,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < N; ++k) bonds.push_back({k, k + 1});
     const double bound = rockdem::stability_bound(pos, bonds, beam_cfg.material, beam_cfg.walls, {}, true).dt;
     std::printf("beam: stability bound %.4g s, time step %.4g s\n", bound, beam_cfg.loading.dt);
-    if (!(beam_cfg.loading.dt < bound)) return 1;
+    if (!(beam_cfg.loading.dt < bound)) throw std::runtime_error("beam: time step not below the stability bound");
   }
   const long ramp = static_cast<long>(check.param("beam_ramp_steps"));
   const long hold = static_cast<long>(check.param("beam_hold_steps"));
@@ -131,5 +128,7 @@ int main(int argc, char** argv) {
   beam_none.model.rotation_constraint = RotationConstraint::none;
   check.control("beam_moment", cantilever(beam_off, N, Phi, ramp, hold).moment);
   check.control("beam_tip_deflection", cantilever(beam_none, N, Phi, ramp, hold).deflection);
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "17_bond_moment", checks); }

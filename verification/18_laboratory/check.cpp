@@ -188,15 +188,7 @@ double hondros_sxx(double x, double z, double D, double t, double P) {
   return s;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s expected.json out.csv\n", argv[0]);
-    return 2;
-  }
-  verif::Check check("18_laboratory", argv[1], argv[2]);
-  const rockdem::CaseConfig base = verif::config_from(check.case_keys());
+void checks(verif::Check& check, const rockdem::CaseConfig& base) {
   const Springs k{base.material.r0, base.material.kn, base.material.ks,
                   base.walls.stiffness_factor * base.material.kn, base.walls.stiffness_factor * base.material.ks};
   const double off = check.param("control_stiffness");  // the controls' stiffness error
@@ -402,5 +394,7 @@ int main(int argc, char** argv) {
     check.compare("disc_centre_dynamic_over_static", (sxx_dyn / P_dyn) / (sxx_static / P_static));
     check.control("disc_centre_static_over_hondros", sxx_static / P_static / sxx_arc);
   }
-  return check.finish();
 }
+}  // namespace
+
+int main(int argc, char** argv) { return verif::case_main(argc, argv, "18_laboratory", checks); }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
 #include "verify.hpp"
 
@@ -84,6 +85,29 @@ TEST_CASE("Check: rows, controls and the exit status", "[verify]") {
     CHECK(c.compare("q", 1.0));
     CHECK(c.finish() == 1);  // no control ran
   }
+  std::remove(json.c_str());
+  std::remove(csv.c_str());
+}
+
+TEST_CASE("case_main: the command line, the checks' rows and a check that throws", "[verify]") {
+  const std::string json = "selftest_main.json", csv = "selftest_main.csv";
+  write(json, R"({"case_keys": {"material.kn": 3e6}, "parameters": {},
+                  "quantities": {"q": {"expected": 1.0, "rel_tol": 1e-3, "abs_tol": 0.0}}})");
+  std::string prog = "selftest", a1 = json, a2 = csv;
+  char* argv[] = {prog.data(), a1.data(), a2.data()};
+  const Checks good = [](Check& c, const rockdem::CaseConfig& cfg) {
+    c.compare("q", cfg.material.kn / 3e6);  // the case keys reach the checks
+    c.control("q", 1.01);
+  };
+  CHECK(case_main(3, argv, "selftest", good) == 0);
+  CHECK(case_main(2, argv, "selftest", good) == 2);
+  CHECK(case_main(3, argv, "selftest", [](Check& c, const rockdem::CaseConfig&) {
+          c.compare("q", 1.01);
+          c.control("q", 1.01);
+        }) == 1);
+  CHECK(case_main(3, argv, "selftest", [](Check&, const rockdem::CaseConfig&) {
+          throw std::runtime_error("a check that cannot run");
+        }) == 1);
   std::remove(json.c_str());
   std::remove(csv.c_str());
 }

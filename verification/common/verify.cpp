@@ -88,6 +88,21 @@ int Check::finish() {
   return all ? 0 : 1;
 }
 
+int case_main(int argc, char** argv, const char* case_name, Checks checks) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s expected.json out.csv\n", argc > 0 ? argv[0] : case_name);
+    return 2;
+  }
+  try {
+    Check check(case_name, argv[1], argv[2]);
+    checks(check, config_from(check.case_keys()));
+    return check.finish();
+  } catch (const std::exception& e) {
+    std::printf("FAIL %s: %s\n", case_name, e.what());
+    return 1;
+  }
+}
+
 rockdem::CaseConfig config_from(const nlohmann::json& case_keys) {
   rockdem::CaseConfig cfg;
   cfg.loading.strain_rate = 0.0;

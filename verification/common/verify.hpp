@@ -59,6 +59,15 @@ class Check {
   int controls_ = 0;
 };
 
+// The main of every case: `int main(int argc, char** argv) { return verif::case_main(argc,
+// argv, "NN_name", checks); }` with the command line `expected.json out.csv`. It reads
+// expected.json into a Check, builds the case's configuration from its "case_keys"
+// (config_from), runs `checks`, which compares and runs the negative controls, and returns
+// Check::finish(). Exit status: 0 every row passed, 1 a row failed, no control ran, or the
+// checks threw (the message printed), 2 a wrong command line.
+using Checks = void (*)(Check& check, const rockdem::CaseConfig& cfg);
+int case_main(int argc, char** argv, const char* case_name, Checks checks);
+
 // The case's material and numerics from expected.json "case_keys": values of case-file keys
 // (rockdem check --keys), set through the key table; keys left out keep the library's
 // defaults. Strain rate zero: walls do not move.
