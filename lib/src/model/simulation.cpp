@@ -36,11 +36,6 @@ void rebuild_pair_lists(Simulation& s) {
     s.schedule.eval_i[k] = P.i[s.schedule.eval_pair[k]];
     s.schedule.eval_j[k] = P.j[s.schedule.eval_pair[k]];
   }
-  const std::size_t lanes = static_cast<std::size_t>(kernel_of(s).lanes);
-  s.schedule.eval_consecutive.assign(slots / lanes, 1);
-  for (std::size_t k = 0; k < slots - slots % lanes; ++k)
-    if (s.schedule.eval_pair[k] != s.schedule.eval_pair[k - k % lanes] + static_cast<int>(k % lanes))
-      s.schedule.eval_consecutive[k / lanes] = 0;
 
   std::vector<int> start(n + 1, 0);  // entries of element e: start[e] .. start[e + 1]
   for (std::size_t p = 0; p < np; ++p)
@@ -71,7 +66,9 @@ void rebuild_pair_lists(Simulation& s) {
     s.schedule.gather_run_start.push_back(static_cast<int>(s.schedule.gather_run_first.size()));
   }
   s.schedule.gather_run_first.push_back(start[n]);
-  s.schedule.last_d.clear();  // held by slot: void for new lists
+  s.schedule.lanes = 0;  // the lists by chunks of slots, void for new slots: laid out by the next step
+  s.schedule.eval_consecutive.clear();
+  s.schedule.last_d.clear();
 
   // the tiles: each integrated element block after the tile of its elements' last slot
   std::vector<long> last_slot(n, 0);
@@ -437,7 +434,6 @@ StateSums state_sums(const Simulation& s) {
   const std::size_t n = s.integrated(), np = P.size();
   const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
   const StepKernel& kernel = kernel_of(s);
-  const std::size_t lanes = static_cast<std::size_t>(kernel.lanes);
   const bool moments = s.cfg.model.rotation_constraint == RotationConstraint::bond_moment;
   StateSums all;
 #pragma omp parallel
@@ -453,11 +449,12 @@ StateSums state_sums(const Simulation& s) {
           mine.elastic_stored.add(0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
                                   0.5 * C.fs[e].squaredNorm() / (kw * m.ks));
     }
-    // the pairs in chunks of the kernel's lanes
-    const std::size_t chunks = (np + lanes - 1) / lanes;
+    // the pairs in blocks of kBlock, a multiple of every kernel's lanes: each pair takes the
+    // path it would in chunks of the lanes (and every path gives the same bits, step_kernel.hpp)
+    const long blocks = blocks_of(static_cast<long>(np));
 #pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t first = c * lanes, end = std::min(np, first + lanes);
+    for (long b = 0; b < blocks; ++b) {
+      const std::size_t first = static_cast<std::size_t>(b * kBlock), end = std::min(np, first + kBlock);
       for (std::size_t p = first; p < end; ++p)
         if (static_cast<std::size_t>(P.i[p]) < n) {
           const bool bonded = P.state[p] == PairState::bonded;
