@@ -28,6 +28,7 @@
 #include <omp.h>
 #include <sched.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -36,6 +37,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -293,12 +295,73 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
 }
 
 #ifdef ROCKDEM_WITH_MPI
+namespace {
+// Where the time of a run's steps goes on one process: its part at t = 0, its seconds in each
+// part of the steps, and one contact search after them.
+struct ProcessTiming {
+  long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
+  rockdem::StepTimes steps;                // compute, wait, exchange, search
+  double wall = 0.0;                       // s, the timed steps
+  double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage; on
+                             // process 0 the whole made at the start)
+  double rss_mb = 0.0;       // its resident memory at the end (/proc/self/statm): its part
+  double one_search = 0.0;   // s, one contact search after the steps, timed from its start
+  double search_bytes = 0.0; // what it brought to the process or sent from it, bytes
+  long held_after = 0;       // elements it holds after that search (own and halo)
+};
+
+double rss_mb() {
+  long pages_total = 0, pages_resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages_total, &pages_resident) != 2) pages_resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+// The case's first `steps` steps after one untimed step, on `threads` threads per process,
+// then one contact search (collective): every process's timing, in rank order, on process 0
+// (elsewhere empty), and the pairs evaluated over all processes (a pair across a cut once).
+// Throws DecompositionError, on every process, for a block the processes cannot share.
+std::vector<ProcessTiming> time_processes(const rockdem::CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
+                                          long& pairs_evaluated) {
+  omp_set_num_threads(std::max(1, threads));
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const std::unique_ptr<rockdem::ProcessSteps> run = rockdem::process_steps(cfg, comm, pairs_evaluated);
+  ProcessTiming t;
+  const rockdem::Simulation& part = run->part();
+  t.elements = static_cast<long>(part.halo_begin);
+  t.halo = static_cast<long>(part.el.size() - part.halo_begin);
+  t.pairs = static_cast<long>(part.schedule.eval_pair.size());
+  run->step();  // untimed: the first step sizes the scratch
+  MPI_Barrier(comm);
+  const double start = MPI_Wtime();
+  run->time_into(&t.steps);
+  for (long k = 0; k < steps; ++k) run->step();
+  run->time_into(nullptr);
+  MPI_Barrier(comm);
+  t.wall = MPI_Wtime() - start;
+  const double search_start = MPI_Wtime();
+  t.search_bytes = static_cast<double>(run->search());
+  t.one_search = MPI_Wtime() - search_start;
+  t.peak_rss_mb = peak_rss_mb();
+  t.held_after = static_cast<long>(run->part().el.size());
+  t.rss_mb = rss_mb();
+  std::vector<ProcessTiming> all(rank == 0 ? size : 0);  // the same layout on every process
+  const int bytes = static_cast<int>(sizeof t);
+  MPI_Gather(&t, bytes, MPI_BYTE, all.data(), bytes, MPI_BYTE, 0, comm);
+  return all;
+}
+}  // namespace
+
 int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   long pairs = 0;
-  const std::vector<rockdem::ProcessTiming> t = rockdem::time_processes(cfg, steps, threads, MPI_COMM_WORLD, pairs);
+  const std::vector<ProcessTiming> t = time_processes(cfg, steps, threads, MPI_COMM_WORLD, pairs);
   if (rank != 0) return 0;
   std::printf("rockdem bench: %s, %ld steps (timed after one step) on %d processes of %d thread(s)\n",
               cfg.name.c_str(), steps, size, threads);
@@ -307,12 +370,12 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
               "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step", "peak_rss_mb", "rss_mb");
   double wall = 0.0;
   for (int q = 0; q < size; ++q) {
-    const rockdem::ProcessTiming& p = t[q];
+    const ProcessTiming& p = t[q];
     wall = std::max(wall, p.wall);
     // its own pairs' rate: the compute time per step over the pairs it evaluates
     std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f %12.1f %8.1f\n", q, p.elements, p.halo,
-                p.pairs, p.compute, p.wait, p.exchange, p.search,
-                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb,
+                p.pairs, p.steps.compute, p.steps.wait, p.steps.exchange, p.steps.search,
+                1e9 * p.steps.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb,
                 p.rss_mb);
   }
   std::printf("all: %.3f s wall, %.2f ns per bond-step (wall over steps x the %ld pairs evaluated, "
@@ -321,7 +384,7 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
               1e6 * wall / static_cast<double>(steps));
   // the slowest process's search, and the most bytes one process moved, per element it then holds
   double slowest = 0.0, fastest = t[0].one_search, bytes = 0.0, held = 1.0;
-  for (const rockdem::ProcessTiming& p : t) {
+  for (const ProcessTiming& p : t) {
     slowest = std::max(slowest, p.one_search);
     fastest = std::min(fastest, p.one_search);
     if (p.search_bytes >= bytes) bytes = p.search_bytes, held = static_cast<double>(std::max(1L, p.held_after));

@@ -16,6 +16,9 @@
 #pragma once
 #include <mpi.h>
 
+#include <cstdint>
+#include <memory>
+
 #include "rockdem/driver/driver.hpp"
 
 namespace rockdem {
@@ -27,24 +30,26 @@ namespace rockdem {
 // share (decomposition.hpp).
 RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI_Comm comm);
 
-// Where the time of a run's steps goes on one process (rockdem bench under mpirun): its part at
-// t = 0, and its seconds in each part of the steps. `wait` is the step's reduction, where a
-// process waits for the slowest; `search` the contact searches (migration, halo, cell search).
-struct ProcessTiming {
-  long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
-  double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0, wall = 0.0;  // s
-  double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage; on
-                             // process 0 the whole made at the start)
-  double rss_mb = 0.0;       // its resident memory at the end (/proc/self/statm): its part
-  double one_search = 0.0;   // s, one contact search after the steps, timed from its start
-  double search_bytes = 0.0; // what it brought to the process or sent from it, bytes
-  long held_after = 0;       // elements it holds after that search (own and halo)
+// Where the time of the steps goes on one process, seconds added up step by step: `compute`
+// the part's step, `wait` the step's reduction, where a process waits for the slowest,
+// `exchange` the halo, `search` the contact searches (migration, halo, cell search).
+struct StepTimes {
+  double compute = 0.0, wait = 0.0, exchange = 0.0, search = 0.0;  // s
 };
-// The case's first `steps` steps after one untimed step, on `threads` threads per process,
-// then one contact search (collective): every process's timing, in rank order, on process 0 (elsewhere empty), and the
-// pairs evaluated over all processes (a pair across a cut once). Throws DecompositionError, on
-// every process, as run_case_distributed() does.
-std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
-                                          long& pairs_evaluated);
+
+// The distributed run's stepper without the driver, as `rockdem bench` under mpirun times it
+// (lib/cli/bench.cpp). step() and search() are collective.
+class ProcessSteps {
+ public:
+  virtual ~ProcessSteps() = default;
+  virtual const Simulation& part() const = 0;  // this process's part: own elements, then its halo
+  virtual void step() = 0;                     // one step, a contact search when one is due
+  virtual void time_into(StepTimes* t) = 0;    // from now on each step's parts added to *t (nullptr: none)
+  virtual std::uint64_t search() = 0;          // one contact search: the bytes it brought here or sent
+};
+// The case's state made on process 0 and shared out into the processes' parts (collective), and
+// the pairs evaluated over all processes (a pair across a cut once). Throws DecompositionError,
+// on every process, as run_case_distributed() does.
+std::unique_ptr<ProcessSteps> process_steps(const CaseConfig& cfg, MPI_Comm comm, long& pairs_evaluated);
 
 }  // namespace rockdem

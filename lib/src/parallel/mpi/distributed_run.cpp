@@ -1,9 +1,5 @@
 #include "rockdem/parallel/mpi/distributed_run.hpp"
 
-#include <omp.h>
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <climits>
@@ -302,16 +298,16 @@ class DistributedStepper final : public Stepper {
     Simulation& s = part_.sim;
     Laps lap(timing_);
     const double moved2 = advance_without_search(s);
-    lap(&ProcessTiming::compute);
+    lap(&StepTimes::compute);
     long own_breaks = 0;  // each break reported by the owner of its element i
     for (const BreakEvent& b : s.breaks) own_breaks += static_cast<std::size_t>(b.i) < s.halo_begin;
     const double mine[4] = {moved2, s.non_finite.found ? 1.0 : 0.0, static_cast<double>(request),
                             static_cast<double>(own_breaks)};
     double all[4];
     MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_MAX, comm_);  // maxima: the same in any order
-    lap(&ProcessTiming::wait);
+    lap(&StepTimes::wait);
     exchange_halo(part_, halo_exchange_);
-    lap(&ProcessTiming::exchange);
+    lap(&StepTimes::exchange);
     breaks_.clear();
     for (const BreakEvent& b : s.breaks)
       if (static_cast<std::size_t>(b.i) < s.halo_begin) {
@@ -326,12 +322,12 @@ class DistributedStepper final : public Stepper {
     if (all[3] > 0.0) MPI_Allreduce(&own_breaks, &out.breaks, 1, MPI_LONG, MPI_SUM, comm_);
     if (all[1] > 0.0) out.non_finite = first_non_finite(s, &part_.element, reduce_);
     else if (search_due(s, all[0])) search();
-    lap(&ProcessTiming::search);
+    lap(&StepTimes::search);
     return out;
   }
 
   // time the steps' parts into `t` from now on
-  void time_into(ProcessTiming* t) { timing_ = t; }
+  void time_into(StepTimes* t) { timing_ = t; }
   const LocalState& part() const { return part_; }
 
   // The contact search, each process over its part (when a step finds it due; collective), in
@@ -638,14 +634,14 @@ class DistributedStepper final : public Stepper {
   HaloExchange halo_exchange_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own
   std::uint64_t moved_ = 0;       // bytes moved by the parts of a search, counted from its start
-  ProcessTiming* timing_ = nullptr;
+  StepTimes* timing_ = nullptr;
 
   // Seconds since the last lap added to a part of `t` (when timing)
   struct Laps {
-    ProcessTiming* t;
+    StepTimes* t;
     double last;
-    explicit Laps(ProcessTiming* timing) : t(timing), last(timing ? MPI_Wtime() : 0.0) {}
-    void operator()(double ProcessTiming::*part) {
+    explicit Laps(StepTimes* timing) : t(timing), last(timing ? MPI_Wtime() : 0.0) {}
+    void operator()(double StepTimes::*part) {
       if (!t) return;
       const double now = MPI_Wtime();
       t->*part += now - last;
@@ -704,9 +700,26 @@ RunResult run_case_distributed(const CaseConfig& cfg, const RunOptions& opt, MPI
   return drive_run(cfg, opt, stepper, dr);
 }
 
-std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
-                                          long& pairs_evaluated) {
-  omp_set_num_threads(std::max(1, threads));
+namespace {
+// The stepper without the driver, for rockdem bench (bench.cpp times it)
+class BenchedStepper final : public ProcessSteps {
+ public:
+  BenchedStepper(const CaseConfig& cfg, Simulation whole, long bonds, const Decomposition& d, MPI_Comm comm)
+      : stepper_(cfg, std::move(whole), bonds, d, comm) {}
+  const Simulation& part() const override { return stepper_.part().sim; }
+  void step() override { stepper_.advance(StepOutcome::none); }
+  void time_into(StepTimes* t) override { stepper_.time_into(t); }
+  std::uint64_t search() override {
+    stepper_.search();
+    return stepper_.search_bytes();
+  }
+
+ private:
+  DistributedStepper stepper_;
+};
+}  // namespace
+
+std::unique_ptr<ProcessSteps> process_steps(const CaseConfig& cfg, MPI_Comm comm, long& pairs_evaluated) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   const Decomposition d = process_decomposition(cfg, comm);  // refused before the state is made
@@ -715,35 +728,7 @@ std::vector<ProcessTiming> time_processes(const CaseConfig& cfg, long steps, int
   long counts[2] = {static_cast<long>(s.schedule.eval_pair.size()), static_cast<long>(s.pairs.bonds_initial)};
   MPI_Bcast(counts, 2, MPI_LONG, 0, comm);
   pairs_evaluated = counts[0];
-  DistributedStepper stepper(cfg, std::move(s), counts[1], d, comm);
-  ProcessTiming t;
-  const Simulation& part = stepper.part().sim;
-  t.elements = static_cast<long>(part.halo_begin);
-  t.halo = static_cast<long>(part.el.size() - part.halo_begin);
-  t.pairs = static_cast<long>(part.schedule.eval_pair.size());
-  stepper.advance(StepOutcome::none);  // untimed: the first step sizes the scratch
-  MPI_Barrier(comm);
-  const double start = MPI_Wtime();
-  stepper.time_into(&t);
-  for (long k = 0; k < steps; ++k) stepper.advance(StepOutcome::none);
-  stepper.time_into(nullptr);
-  MPI_Barrier(comm);
-  t.wall = MPI_Wtime() - start;
-  const double search_start = MPI_Wtime();
-  stepper.search();
-  t.one_search = MPI_Wtime() - search_start;
-  t.search_bytes = static_cast<double>(stepper.search_bytes());
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  t.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
-  t.held_after = static_cast<long>(stepper.part().sim.el.size());
-  long pages_total = 0, pages_resident = 0;
-  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
-    if (std::fscanf(f, "%ld %ld", &pages_total, &pages_resident) != 2) pages_resident = 0;
-    std::fclose(f);
-  }
-  t.rss_mb = static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-  return gathered(std::vector<ProcessTiming>{t}, comm);
+  return std::make_unique<BenchedStepper>(cfg, std::move(s), counts[1], d, comm);
 }
 
 }  // namespace rockdem
