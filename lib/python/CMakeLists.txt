@@ -4,7 +4,8 @@
 pybind11_add_module(rockdem_python MODULE NO_EXTRAS rockdem_module.cpp)
 set_target_properties(rockdem_python PROPERTIES OUTPUT_NAME rockdem
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(rockdem_python PRIVATE rockdem)
+# toml11: the Python values of Case.set and Case.from_dict as TOML values, written by its writer
+target_link_libraries(rockdem_python PRIVATE rockdem toml11::toml11)
 # read_run.py, the module's run-folder reader in Python, compiled in as text and run at import
 set(ROCKDEM_READ_RUN_PY ${CMAKE_CURRENT_SOURCE_DIR}/read_run.py)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ROCKDEM_READ_RUN_PY})

@@ -10,10 +10,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <toml.hpp>
+
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <fstream>
 #include <filesystem>
@@ -48,41 +52,46 @@ PyObject* g_run_failed = nullptr;
   throw py::error_already_set();
 }
 
-// A Python value as TOML text, for Case.set and Case.from_dict; `key` names it in a refusal.
-std::string toml_text(py::handle v, const std::string& key) {
-  auto number = [](PyObject* x) {  // numpy scalars as Python's int or float
+// A Python value as a TOML value, for Case.set and Case.from_dict: numpy's scalars as Python's
+// numbers, sequences (lists, tuples, numpy arrays) as arrays; `key` names it in a refusal. A
+// whole number beyond 64 bits is clamped to the limit, as toml11 reads such a literal, so the
+// case reader refuses it as it refuses the literal.
+toml::value case_value(py::handle v, const std::string& key) {
+  auto number = [](PyObject* x) {
     if (!x) throw py::error_already_set();
     return py::reinterpret_steal<py::object>(x);
   };
-  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(v)) return py::str(v);
-  if (py::isinstance<py::float_>(v)) {
-    const double x = v.cast<double>();
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    return py::repr(v);  // the shortest text that reads back to x
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
+  if (py::isinstance<py::int_>(v)) {
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+    if (overflow != 0) return overflow > 0 ? INT64_MAX : INT64_MIN;
+    return static_cast<toml::integer>(x);
   }
-  if (py::isinstance<py::str>(v)) {
-    std::string out = "\"";
-    for (const unsigned char ch : v.cast<std::string>()) {
-      if (ch == '"' || ch == '\\') out += '\\', out += static_cast<char>(ch);
-      else if (ch < 0x20 || ch == 0x7f) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-        out += buf;
-      } else out += static_cast<char>(ch);
-    }
-    return out + "\"";
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::isinstance<py::sequence>(v)) {
+    toml::array items;
+    for (py::handle item : v) items.push_back(case_value(item, key));
+    return items;
   }
-  if (py::isinstance<py::sequence>(v)) {  // lists, tuples, numpy arrays
-    std::string out = "[";
-    for (py::handle item : v) out += (out.size() > 1 ? ", " : "") + toml_text(item, key);
-    return out + "]";
-  }
-  if (py::hasattr(v, "__index__")) return toml_text(number(PyNumber_Index(v.ptr())), key);
-  if (py::hasattr(v, "__float__")) return toml_text(number(PyNumber_Float(v.ptr())), key);
+  if (py::hasattr(v, "__index__")) return case_value(number(PyNumber_Index(v.ptr())), key);
+  if (py::hasattr(v, "__float__")) return case_value(number(PyNumber_Float(v.ptr())), key);
   raise(g_case_error, key + ": cannot write " + std::string(py::str(py::type::of(v))) +
                           " as a case value (a number, a string, a bool or a list of them)");
+}
+
+// toml11's writer, on one line (no width to wrap at)
+constexpr std::size_t kOneLine = std::numeric_limits<std::size_t>::max();
+
+// A value as the text of a --set override (its messages quote it): toml11's writer, floats to
+// 15 significant digits where those read back to the same value (0.6, not 0.59999999999999998),
+// else to 17, which always do.
+std::string override_text(const toml::value& v) {
+  const std::string text = toml::format(v, kOneLine, 15);
+  std::istringstream in("v = " + text + "\n");
+  if (toml::parse(in, "override").at("v") == v) return text;
+  return toml::format(v, kOneLine, 17);
 }
 
 // A message in Python's words: the command line's options as the keyword arguments that
@@ -616,31 +625,36 @@ PYBIND11_MODULE(rockdem, m) {
       .def_static(
           "from_dict",
           [](const py::dict& d) {
-            std::string top, sections;
+            toml::value root = toml::table{};
             for (auto [k, v] : d) {
               const std::string key = py::str(k);
               if (!py::isinstance<py::dict>(v)) {
-                top += key + " = " + toml_text(v, key) + "\n";
+                root[key] = case_value(v, key);
                 continue;
               }
-              sections += "\n[" + key + "]\n";
-              for (auto [sk, sv] : v.cast<py::dict>()) sections += std::string(py::str(sk)) + " = " + toml_text(sv, key + "." + std::string(py::str(sk))) + "\n";
+              toml::value section = toml::table{};
+              for (auto [sk, sv] : v.cast<py::dict>()) {
+                const std::string name = py::str(sk);
+                section[name] = case_value(sv, key + "." + name);
+              }
+              root[key] = std::move(section);
             }
-            // the lines are those of the text made from the dict: the key names the value
-            return case_from_text(top + sections, "dict", {});
+            // read as a case file is; the lines are those of toml11's text: the key names the value
+            return case_from_text(toml::format(root, kOneLine), "dict", {});
           },
           py::arg("d"), "A case from {'name': ..., 'sample': {...}, 'material': {...}, ...}")
       .def(
           "set",
           [](py::object self, const std::string& key, py::handle value) {
             Case& c = self.cast<Case&>();
-            std::vector<std::string> overrides{key + "=" + toml_text(value, key)};
+            std::vector<std::string> overrides{key + "=" + override_text(case_value(value, key))};
             // a shorter run drops the snapshot strains beyond its end, with a warning
             std::vector<double> kept, dropped;
             if (key == "loading.final_strain" && (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))) {
               const double final_strain = value.cast<double>();
               for (const double e : c.cfg.output.snapshot_strains) (e > final_strain ? dropped : kept).push_back(e);
-              if (!dropped.empty()) overrides.push_back("output.snapshot_strains=" + toml_text(py::cast(kept), key));
+              if (!dropped.empty())
+                overrides.push_back("output.snapshot_strains=" + override_text(toml::array(kept.begin(), kept.end())));
             }
             Case edited = case_from_text(case_to_toml(c.cfg), c.origin, overrides);
             edited.origin = c.origin;
