@@ -22,7 +22,7 @@ add_library(rockdem
   src/model/stability.cpp
   src/kernel/kernel_registry.cpp
   src/parallel/decomposition.cpp
-  src/parallel/local_state.cpp
+  src/parallel/part.cpp
   src/io/case_file.cpp
   src/io/checkpoint.cpp
   src/io/digest.cpp

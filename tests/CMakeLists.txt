@@ -13,7 +13,7 @@ add_executable(unit_tests
   unit/test_case_file.cpp
   unit/test_rotation_constraint.cpp
   unit/test_curve_and_stability.cpp
-  unit/test_local_state.cpp
+  unit/test_part.cpp
   unit/test_state_fields.cpp
   unit/test_tiles.cpp)
 target_link_libraries(unit_tests PRIVATE rockdem catch_main)

@@ -11,7 +11,7 @@
 //      the same from the checkpoint's state, e.g. after fracture: microseconds per step, the
 //      pairs the loop evaluates (idle pairs are left out, MODEL.md), and the rest of the run
 //      extrapolated or (--full-run) measured;
-//      where a step's time goes, per thread (one more window of `steps` steps, timed by parts:
+//      where a step's time goes, per thread (one more window of `steps` steps, timed by phases:
 //      StepPhases, simulation.hpp): the pair loop, the element loop, the waits and the rest;
 //      then one thread pinned to each of the first two CPUs the process may use: their rates
 //      added are the most two threads can reach on them (a check of the 2-thread figure on a
@@ -166,8 +166,8 @@ bool compare_kernels(const std::function<rockdem::Simulation()>& start, long ste
   return same;
 }
 
-// One more window of `steps` steps timed by parts (StepPhases), printed as microseconds per
-// step: each thread's parts, and what the step spends outside them (the region's end, the
+// One more window of `steps` steps timed by phases (StepPhases), printed as microseconds per
+// step: each thread's phases, and what the step spends outside them (the region's end, the
 // serial tail: ledger, break events, contact search).
 void print_phases(rockdem::Simulation& s, long steps) {
   rockdem::StepPhases ph;
@@ -175,7 +175,7 @@ void print_phases(rockdem::Simulation& s, long steps) {
   const double us = 1e6 / static_cast<double>(ph.steps);
   const int threads = omp_get_max_threads();
   std::printf("         us per step by part (one more window):");
-  double slowest = 0.0;  // the largest sum of a thread's parts
+  double slowest = 0.0;  // the largest sum of a thread's phases
   for (int t = 0; t < threads; ++t) {
     const auto& p = ph.thread[t];
     std::printf("%s thread %d: start %.1f, first loops %.1f, pairs %.1f, wait %.1f, elements %.1f",
@@ -307,7 +307,7 @@ struct ProcessTiming {
   double rss_mb = 0.0;       // its resident memory at the end (/proc/self/statm): its part
   double one_search = 0.0;   // s, one contact search after the steps, timed from its start
   double search_bytes = 0.0; // what it brought to the process or sent from it, bytes
-  long held_after = 0;       // elements it holds after that search (own and halo)
+  long part_after = 0;       // elements of its part after that search (own and halo)
 };
 
 double rss_mb() {
@@ -347,7 +347,7 @@ std::vector<ProcessTiming> time_processes(const rockdem::CaseConfig& cfg, long s
   t.search_bytes = static_cast<double>(run->search());
   t.one_search = MPI_Wtime() - search_start;
   t.peak_rss_mb = peak_rss_mb();
-  t.held_after = static_cast<long>(run->part().el.size());
+  t.part_after = static_cast<long>(run->part().el.size());
   t.rss_mb = rss_mb();
   std::vector<ProcessTiming> all(rank == 0 ? size : 0);  // the same layout on every process
   const int bytes = static_cast<int>(sizeof t);
@@ -382,17 +382,17 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
               "a pair across a cut once), %.1f us per step\n",
               wall, 1e9 * wall / (static_cast<double>(steps) * static_cast<double>(pairs)), pairs,
               1e6 * wall / static_cast<double>(steps));
-  // the slowest process's search, and the most bytes one process moved, per element it then holds
-  double slowest = 0.0, fastest = t[0].one_search, bytes = 0.0, held = 1.0;
+  // the slowest process's search, and the most bytes one process moved, per element of its part then
+  double slowest = 0.0, fastest = t[0].one_search, bytes = 0.0, in_part = 1.0;
   for (const ProcessTiming& p : t) {
     slowest = std::max(slowest, p.one_search);
     fastest = std::min(fastest, p.one_search);
-    if (p.search_bytes >= bytes) bytes = p.search_bytes, held = static_cast<double>(std::max(1L, p.held_after));
+    if (p.search_bytes >= bytes) bytes = p.search_bytes, in_part = static_cast<double>(std::max(1L, p.part_after));
   }
   std::printf("one contact search: %.3f s at most, %.3f s at least over the processes (each its part: "
               "migrants, halo, cell search, lists); %.2f MB at most to or from one process, %.0f bytes per "
-              "element it holds\n",
-              slowest, fastest, bytes / 1e6, bytes / held);
+              "element of its part\n",
+              slowest, fastest, bytes / 1e6, bytes / in_part);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 #endif

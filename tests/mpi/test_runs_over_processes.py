@@ -141,7 +141,7 @@ class Bench(unittest.TestCase):
     def test_bench_prints_every_process(self):
         """mpirun -np 2 rockdem bench: a line per process (its elements, halo, pairs and
         seconds computing, waiting, exchanging, searching) and the whole's rate; the elements
-        owned add up to the sample's, and each process holds a halo."""
+        owned add up to the sample's, and each process's part has a halo."""
         case = small_case(WORK / "mpi_bench.toml")
         r = mpirun(2, "bench", case, "--steps", "50")
         self.assertEqual(r.returncode, 0, r.stderr)

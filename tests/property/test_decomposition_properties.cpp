@@ -35,7 +35,7 @@ bool bricks_at_least(const std::array<int, 3>& g, const Vec3& span, double halo)
 // processes as some grid of them holds (4 in 5 cases) or on 1..48, then scattered: every element moved by up to a site, and some flown off up to three
 // block sizes away (fragments). Each property is exact: it compares sets of integers, found
 // once by the decomposition's rules and once by brute force over every element and process.
-TEST_CASE("a decomposition holds every pair of an owned element and refuses grids it cannot use") {
+TEST_CASE("a process's part has every pair of an owned element, and grids it cannot use are refused") {
   rc::prop("random block, process count and scatter", [] {
     // uniform whatever rapidcheck's size (which would keep most blocks tiny)
     const auto uniform = [](int lo, int hi) { return *rc::gen::resize(100, rc::gen::inRange(lo, hi)); };
@@ -91,28 +91,28 @@ TEST_CASE("a decomposition holds every pair of an owned element and refuses grid
     for (int k = 0; k < flown && !u.empty(); ++k)
       u[*rc::gen::inRange<std::size_t>(0, u.size())] += *vec(3.0 * (span.norm() + site));
 
-    const std::vector<LocalElements> local = local_elements(d, u);
+    const std::vector<PartElements> parts = part_elements(d, u);
     // each halo the elements of other processes near the brick, by brute force
     for (int r = 0; r < processes; ++r) {
       std::vector<int> near;
       for (std::size_t e = 0; e < u.size(); ++e)
         if (d.owner(u[e]) != r && d.near(r, u[e])) near.push_back(static_cast<int>(e));
-      RC_ASSERT(local[r].halo == near);
+      RC_ASSERT(parts[r].halo == near);
     }
     // every element owned by exactly one process
     std::vector<int> owners(u.size(), 0);
-    for (const auto& l : local)
+    for (const auto& l : parts)
       for (int e : l.owned) ++owners[e];
     RC_ASSERT(std::all_of(owners.begin(), owners.end(), [](int n) { return n == 1; }));
-    // every pair within the evaluation reach of an owned element: its other element held
+    // every pair within the evaluation reach of an owned element: its other element in the part
     const auto pairs = pairs_within_brute_force(u, evaluation_reach(r0, search_skin(r0)));
     for (int r = 0; r < processes; ++r) {
-      const std::set<int> own(local[r].owned.begin(), local[r].owned.end());
-      std::set<int> held = own;
-      held.insert(local[r].halo.begin(), local[r].halo.end());
+      const std::set<int> own(parts[r].owned.begin(), parts[r].owned.end());
+      std::set<int> in_part = own;
+      in_part.insert(parts[r].halo.begin(), parts[r].halo.end());
       for (const auto& [i, j] : pairs) {
-        if (own.count(i)) RC_ASSERT(held.count(j) == 1u);
-        if (own.count(j)) RC_ASSERT(held.count(i) == 1u);
+        if (own.count(i)) RC_ASSERT(in_part.count(j) == 1u);
+        if (own.count(j)) RC_ASSERT(in_part.count(i) == 1u);
       }
     }
     // the halo's senders: the owner's neighbours that need an element are every process that does

@@ -74,7 +74,7 @@ TEST_CASE("clusters of intact bonds", "[clusters]") {
   CHECK(id[3] != id[4]);  // the broken bond does not join 3 and 4
 }
 
-// rockdem bench times a step's parts (StepPhases): the timing changes no bit of the state, and
+// rockdem bench times a step's phases (StepPhases): the timing changes no bit of the state, and
 // the parts of each thread fit within the step they were timed in (one clock, omp_get_wtime:
 // a part can only overlap the step's wall, never exceed it; zero-width parts are allowed).
 TEST_CASE("a step timed by parts: the same state, and parts within the step", "[step][phases]") {

@@ -38,7 +38,7 @@ struct DriverState {
   std::uint64_t curve_digest = 0, breaks_digest = 0;  // and digests of those first bytes
 };
 
-// A break event as breaks.csv records it: the event in global numbering, and its bond's
+// A break event as breaks.csv records it: the event numbered as in the whole, and its bond's
 // midpoint at the start of the step
 struct BreakRecord {
   BreakEvent event;
@@ -48,7 +48,7 @@ struct BreakRecord {
 // What one step ended with, agreed over the processes
 struct StepOutcome {
   enum Request { none = 0, stop_asked = 1, write_failed = 2 };  // the larger wins
-  NonFinite non_finite;  // the first element (in global number) with a non-finite value
+  NonFinite non_finite;  // the first element (least number in the whole) with a non-finite value
   long breaks = 0;       // bonds broken in the step
   int request = none;    // the largest any process made (advance()'s argument)
 };

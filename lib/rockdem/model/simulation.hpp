@@ -97,7 +97,7 @@ struct Simulation {
   std::vector<int> bonds_intact_of, bonds_broken_of;
   std::vector<char> rotation_held;
   PairSchedule schedule;  // which pairs are evaluated, in which order (pair_schedule.hpp)
-  // Elements from this one on are a halo (local_state.hpp): their pairs are evaluated, but they
+  // Elements from this one on are a halo (part.hpp): their pairs are evaluated, but they
   // are not integrated, walls do not touch them, and their state comes from the process that
   // owns them. Past the last element (the default): every element is integrated.
   std::size_t halo_begin = SIZE_MAX;
@@ -144,18 +144,18 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
                            const std::vector<std::pair<int, int>>& bonds,
                            const std::vector<double>& cohesion, bool walls);
 // Where the steps' time goes (rockdem bench), summed over the calls of advance(sim, &phases):
-// per thread, seconds in each part of the step's parallel region, and the whole step's wall.
+// per thread, seconds in each phase of the step's parallel region, and the whole step's wall.
 struct StepPhases {
-  enum Part { enter, first_loops, pairs, wait_pairs, elements, parts };
+  enum Phase { enter, first_loops, pairs, wait_pairs, elements, count };
   // enter: from the call to the thread's start in the region; first_loops: fingerprints of
   // u and u_prev, dphi and d' (with their barrier); pairs: the pair loop (own and taken
   // blocks); wait_pairs: with no pairs left to take, until another thread finishes the tile
   // this one integrates next; elements: walls, gather, eq. (1); each summed over the tiles
-  std::vector<std::array<double, parts>> thread;
+  std::vector<std::array<double, count>> thread;
   double step = 0.0;  // wall, from the call to the return (the serial tail and search included)
   long steps = 0;
 };
-// one step; sets sim.non_finite if anything became NaN/inf; times its parts into `phases`
+// one step; sets sim.non_finite if anything became NaN/inf; times its phases into `phases`
 void advance(Simulation& sim, StepPhases* phases = nullptr);
 // advance() up to its contact search (steps 0-5); returns the largest squared displacement of
 // an integrated element since the last search (a part of a run over processes: the search is
@@ -218,7 +218,7 @@ struct StateSums {
 StateSums state_sums(const Simulation& sim);
 
 // A term of the sums observe() makes in element order (the end layers' z, the walls' forces):
-// key = 4 x the element's global number + its kind
+// key = 4 x the element's number in the whole + its kind
 struct OrderedTerm {
   enum Kind { top_z = 0, bottom_z = 1, force_top = 2, force_bottom = 3 };
   long key;
@@ -231,7 +231,7 @@ struct OrderedSums {
 };
 OrderedSums sum_in_order(const std::vector<OrderedTerm>& sorted);
 
-// How observe() and a step's tests combine what each process holds of the state (as CoMD's
+// How observe() and a step's tests combine the processes' parts of the state (as CoMD's
 // addRealParallel): the identity on one process (one_process()), collectives over the processes
 // of a distributed run (distributed_run.cpp). Every process calls each member alike.
 class Reducer {
@@ -247,14 +247,14 @@ class Reducer {
 const Reducer& one_process();
 
 // The integrated elements of a state or a part as observe() counts them: the whole's reference
-// geometry, each held element's global number (nullptr: the state is the whole, numbered as
+// geometry, each element's number in the whole (nullptr: the state is the whole, numbered as
 // itself) and, per integrated element, its end layers (bits: 1 top, 2 bottom)
 struct ObservedElements {
   const Reference* ref = nullptr;
-  const std::vector<int>* global = nullptr;
+  const std::vector<int>* numbers = nullptr;
   std::vector<char> layers;
 };
-ObservedElements observed_elements(const Simulation& part, const Reference& ref, const std::vector<int>* global);
+ObservedElements observed_elements(const Simulation& part, const Reference& ref, const std::vector<int>* numbers);
 // observe() and ledger() of a part of the state (of the whole on one process), its sums made
 // over the processes through `reduce`: the same bits on any number of processes
 struct Observed {
@@ -264,9 +264,9 @@ struct Observed {
 Observed observe(const Simulation& part, const ObservedElements& elements, const Reducer& reduce);
 // strains() of a part, summed as observe() sums them
 Strains strains(const Simulation& part, const ObservedElements& elements, const Reducer& reduce);
-// The integrated element of least global number with a non-finite value over the processes
+// The integrated element of least number with a non-finite value over the processes
 // (NonFinite; not found where every value is finite)
-NonFinite first_non_finite(const Simulation& part, const std::vector<int>* global, const Reducer& reduce);
+NonFinite first_non_finite(const Simulation& part, const std::vector<int>* numbers, const Reducer& reduce);
 // The area that divides a wall force into a stress under either definition, m^2.
 inline double stress_area(const Reference& ref, StressArea a) {
   return a == StressArea::envelope ? ref.area_envelope : ref.area_centres;

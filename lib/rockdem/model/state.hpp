@@ -103,7 +103,7 @@ struct WallContacts {          // per element, one slot per wall
 // A field's role says what those copies do with it:
 enum class FieldRole : std::uint8_t {
   history,      // carried from step to step: checkpointed, copied, sent
-  halo,         // history that the step also reads of a halo element (local_state.hpp)
+  halo,         // history that the step also reads of a halo element (part.hpp)
   bond_moment,  // history under model.rotation_constraint = "bond_moment", zero under any other
                 // reading: checkpointed under it only
   result,       // the step's: written by every step before it reads it; copied and sent, not checkpointed

@@ -1,6 +1,6 @@
 // decomposition.hpp: space cut into a Cartesian grid of bricks, one per process; which process
-// owns an element, and which other elements each process must hold (its halo) so that every
-// pair of one of its elements is evaluated from local data (MODEL.md, "Processes").
+// owns an element, and which other elements each process's part must have (its halo) so that
+// every pair of one of its elements is evaluated from its part alone (MODEL.md, "Processes").
 //
 // The cut planes are fixed at t = 0, equally spaced over the span of the centres along each
 // axis; the outer bricks reach to infinity, so an element that flies off the block stays owned
@@ -42,7 +42,7 @@ struct Decomposition {
   int owner(const Vec3& p) const;
   // whether p lies within the halo width of `rank`'s brick, along every axis
   bool near(int rank, const Vec3& p) const;
-  // the processes but p's owner whose halo holds p, ascending: found among the owner's
+  // the processes but p's owner whose halo has p, ascending: found among the owner's
   // neighbours (its brick's coordinates +-1), which is all of them, the bricks being at least
   // the halo wide (decompose())
   std::vector<int> needed_by(const Vec3& p) const;
@@ -56,12 +56,12 @@ struct Decomposition {
 Decomposition decompose(int processes, const Vec3& lo, const Vec3& hi, double halo,
                         std::array<int, 3> dims = {0, 0, 0});
 
-// The elements each process holds: its own and its halo's (the elements of other processes near
-// its brick), each list ascending; one pass over u (owner() and needed_by() of each element).
-struct LocalElements {
+// The elements of each process's part: its own and its halo's (the elements of other processes
+// near its brick), each list ascending; one pass over u (owner() and needed_by() of each element).
+struct PartElements {
   std::vector<int> owned, halo;
 };
-std::vector<LocalElements> local_elements(const Decomposition& d, const Array<Vec3>& u);
+std::vector<PartElements> part_elements(const Decomposition& d, const Array<Vec3>& u);
 
 // Throws DecompositionError naming the first process that owns no element of `u` (at t = 0:
 // a grid with an idle process does not divide the sample sensibly).

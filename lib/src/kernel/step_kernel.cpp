@@ -323,16 +323,16 @@ struct ThreadLaps {
   const Step& shared;
   int thread;
   double start;
-  std::array<double, StepPhases::parts> laps{};
-  void operator()(StepPhases::Part part) {
+  std::array<double, StepPhases::count> laps{};
+  void operator()(StepPhases::Phase phase) {
     if (!shared.phases) return;
     const double now = omp_get_wtime();
-    laps[part] += now - start;
+    laps[phase] += now - start;
     start = now;
   }
   void add() const {
     if (shared.phases)
-      for (int k = 0; k < StepPhases::parts; ++k) shared.phases->thread[thread][k] += laps[k];
+      for (int k = 0; k < StepPhases::count; ++k) shared.phases->thread[thread][k] += laps[k];
   }
 };
 

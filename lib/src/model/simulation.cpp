@@ -483,13 +483,13 @@ std::string describe(const NonFinite& f) {
          " at step " + std::to_string(f.step);
 }
 
-// Each process's first element as a key, 3 x global number + the quantity: the least key
+// Each process's first element as a key, 3 x its number in the whole + the quantity: the least key
 // over the processes is the element of least number and its first quantity.
-NonFinite first_non_finite(const Simulation& s, const std::vector<int>* global, const Reducer& reduce) {
+NonFinite first_non_finite(const Simulation& s, const std::vector<int>* numbers, const Reducer& reduce) {
   using Q = NonFinite::Quantity;
   long key = LONG_MAX;
   for (std::size_t e = 0; e < s.integrated() && key == LONG_MAX; ++e) {
-    const long id = global ? (*global)[e] : static_cast<long>(e);
+    const long id = numbers ? (*numbers)[e] : static_cast<long>(e);
     if (!s.el.force[e].allFinite()) key = 3 * id + static_cast<long>(Q::force);
     else if (!s.el.moment[e].allFinite()) key = 3 * id + static_cast<long>(Q::moment);
     else if (!s.el.u[e].allFinite()) key = 3 * id + static_cast<long>(Q::position);
@@ -521,7 +521,7 @@ std::vector<OrderedTerm> ordered_terms(const Simulation& s, const ObservedElemen
     if (value != 0.0 || kind < OrderedTerm::force_top) terms.push_back({4 * id + kind, value});
   };
   for (std::size_t e = 0; e < s.integrated(); ++e) {
-    const long id = el.global ? (*el.global)[e] : static_cast<long>(e);
+    const long id = el.numbers ? (*el.numbers)[e] : static_cast<long>(e);
     if (el.layers[e] & 1) add(id, OrderedTerm::top_z, s.el.u[e].z());
     if (el.layers[e] & 2) add(id, OrderedTerm::bottom_z, s.el.u[e].z());
     if (s.platen_held.empty()) {
@@ -553,14 +553,14 @@ OrderedSums sum_in_order(const std::vector<OrderedTerm>& sorted) {
   return o;
 }
 
-ObservedElements observed_elements(const Simulation& s, const Reference& ref, const std::vector<int>* global) {
-  ObservedElements el{&ref, global, std::vector<char>(s.integrated(), 0)};
+ObservedElements observed_elements(const Simulation& s, const Reference& ref, const std::vector<int>* numbers) {
+  ObservedElements el{&ref, numbers, std::vector<char>(s.integrated(), 0)};
   std::vector<int> top = ref.top_layer, bottom = ref.bottom_layer;
   std::sort(top.begin(), top.end());
   std::sort(bottom.begin(), bottom.end());
   const auto in = [](const std::vector<int>& layer, int id) { return std::binary_search(layer.begin(), layer.end(), id); };
   for (std::size_t e = 0; e < el.layers.size(); ++e) {
-    const int id = global ? (*global)[e] : static_cast<int>(e);
+    const int id = numbers ? (*numbers)[e] : static_cast<int>(e);
     el.layers[e] = static_cast<char>((in(top, id) ? 1 : 0) | (in(bottom, id) ? 2 : 0));
   }
   return el;

@@ -120,8 +120,8 @@ Decomposition decompose(int processes, const Vec3& lo, const Vec3& hi, double ha
   return d;
 }
 
-std::vector<LocalElements> local_elements(const Decomposition& d, const Array<Vec3>& u) {
-  std::vector<LocalElements> out(d.processes());
+std::vector<PartElements> part_elements(const Decomposition& d, const Array<Vec3>& u) {
+  std::vector<PartElements> out(d.processes());
   for (std::size_t e = 0; e < u.size(); ++e) {
     out[d.owner(u[e])].owned.push_back(static_cast<int>(e));
     for (int r : d.needed_by(u[e])) out[r].halo.push_back(static_cast<int>(e));

@@ -1,5 +1,5 @@
 // distributed_run.hpp: a run over several processes (MPI). Each process owns a brick of space
-// (decomposition.hpp) and steps its part, its own elements and a halo (local_state.hpp), with the
+// (decomposition.hpp) and steps its part, its own elements and a halo (part.hpp), with the
 // halo exchanged by messages after every step (halo_exchange.hpp). The run folder is written by
 // process 0 and is byte for byte the one-process run's (but summary.json's wall time, threads
 // and processes): every own element sums the same terms in the same order, the energies are
@@ -7,9 +7,9 @@
 // "Processes").
 //
 // Process 0 makes the state (or restores it) and sends each process its part; from then on no
-// process holds the whole. At a contact search each process searches its own part: elements
+// process keeps the whole. At a contact search each process searches its own part: elements
 // that left its brick go to their new owners with their pairs, the halo is made again, and the
-// candidates with an own element are found among the held elements (MODEL.md, "Processes").
+// candidates with an own element are found among the part's elements (MODEL.md, "Processes").
 // Rows of stress_strain.csv reduce sums over the processes; snapshots and checkpoints put the
 // whole together on process 0. A checkpoint is the one-process run's, so a run checkpointed on N
 // processes resumes on any number.

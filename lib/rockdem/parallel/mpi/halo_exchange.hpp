@@ -1,8 +1,8 @@
 // halo_exchange.hpp: a process's halo brought up to date by messages, for processes in separate
-// memories (MPI): the counterpart of refresh_halos() (local_state.hpp).
+// memories (MPI): the counterpart of refresh_halos() (part.hpp).
 //
 // Planned once per contact search: each process tells every owner of its halo which of the
-// owner's elements it holds, in its halo's order; after each step every owner sends each of its
+// owner's elements are in its halo, in its halo's order; after each step every owner sends each of its
 // neighbours the halo fields of those elements (state.hpp: u, u_prev, phi and phi_prev), one
 // message per neighbour, and each process writes what it receives into its halo. Values are copied, never
 // summed: the halo is bitwise the owners' elements.
@@ -11,22 +11,22 @@
 
 #include <vector>
 
-#include "rockdem/parallel/local_state.hpp"
+#include "rockdem/parallel/part.hpp"
 
 namespace rockdem {
 
 struct HaloExchange {
   MPI_Comm comm = MPI_COMM_NULL;
   std::vector<int> peers;               // processes exchanged with, ascending
-  std::vector<std::vector<int>> send;   // per peer: the own elements (held index) it holds, in its order
-  std::vector<std::vector<int>> fill;   // per peer: the halo elements (held index) it sends, in order
+  std::vector<std::vector<int>> send;   // per peer: the own elements (index in the part) in its halo, in its order
+  std::vector<std::vector<int>> fill;   // per peer: the halo elements (index in the part) it sends, in order
   std::vector<std::vector<char>> out, in;  // per peer: the messages' buffers
 };
 
 // The plan of `part` (collective over `comm`: every process of the decomposition calls it).
-HaloExchange plan_halo_exchange(const LocalState& part, MPI_Comm comm);
+HaloExchange plan_halo_exchange(const Part& part, MPI_Comm comm);
 
 // One exchange: the halo of `part` from its owners (collective over the plan's processes).
-void exchange_halo(LocalState& part, HaloExchange& x);
+void exchange_halo(Part& part, HaloExchange& x);
 
 }  // namespace rockdem

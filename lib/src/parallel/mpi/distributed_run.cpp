@@ -15,7 +15,7 @@
 #include "rockdem/driver/driver.hpp"
 #include "rockdem/model/contact_search.hpp"
 #include "rockdem/parallel/mpi/halo_exchange.hpp"
-#include "rockdem/parallel/local_state.hpp"
+#include "rockdem/parallel/part.hpp"
 
 namespace rockdem {
 
@@ -30,29 +30,29 @@ Vec3 get(const Triple& t) { return {t[0], t[1], t[2]}; }
 constexpr std::size_t kElementBytes = packed_bytes(kElementFields, kEveryField);
 constexpr std::size_t kWallContactBytes = packed_bytes(kWallContactFields, kEveryField);
 struct ElementRecord {
-  int id;  // global number
+  int id;  // its number in the whole
   Triple u_at_search;
   std::array<char, kElementBytes> element;
   std::array<char, kWallContactBytes> wall[2];
 };
 
-// A pair's state, known by its elements' global numbers (a contact has no number of its own
+// A pair's state, known by its elements' numbers in the whole (a contact has no number of its own
 // outside the whole: process 0 numbers the contacts when it puts the whole together): every
 // field but its elements, as bytes
 constexpr std::size_t kPairBytes = packed_bytes(kPairFields, kButEnds);
 struct PairRecord {
   int bond;  // the t = 0 bond's index, or -1: a contact
-  int i, j;  // global numbers of its elements, i the lower
+  int i, j;  // its elements' numbers in the whole, i the lower
   char evaluated;  // among the pairs evaluated until the next search
   std::array<char, kPairBytes> fields;
 };
-// the global pair order: the bonds by index, then the contacts by (i, j)
+// the whole's pair order: the bonds by index, then the contacts by (i, j)
 bool in_pair_order(const PairRecord& a, const PairRecord& b) {
   return std::make_tuple(a.bond < 0, a.bond, a.i, a.j) < std::make_tuple(b.bond < 0, b.bond, b.i, b.j);
 }
 bool same_pair(const PairRecord& a, const PairRecord& b) { return a.bond == b.bond && a.i == b.i && a.j == b.j; }
 
-// What a process holds of another's element in its halo: what the step reads of it (the halo
+// What a part keeps of another's element in its halo: what the step reads of it (the halo
 // fields, state.hpp), and its place among the owner's elements
 constexpr std::size_t kHaloBytes = packed_bytes(kElementFields, kHaloFields);
 struct HaloRecord {
@@ -60,7 +60,7 @@ struct HaloRecord {
   std::array<char, kHaloBytes> fields;
 };
 
-// A break event in global numbering, with its bond's midpoint at the start of the step
+// A break event numbered as in the whole, with its bond's midpoint at the start of the step
 struct BreakWire {
   BreakEvent event;
   Triple mid;
@@ -127,7 +127,7 @@ std::vector<T> exchanged(const std::vector<std::vector<T>>& to, MPI_Comm comm, s
 }
 
 // A part as bytes, sent by process 0 to the process that steps it: every field of a
-// LocalState but the case (each process has it) and what rebuild_pair_lists() makes; one list
+// Part but the case (each process has it) and what rebuild_pair_lists() makes; one list
 // of fields (part_fields) for both ways.
 struct Packer {
   std::vector<char> bytes;
@@ -163,8 +163,8 @@ struct Unpacker {
   }
   void set(std::vector<int>& v) { vec(v); }
 };
-template <class IO, class Part>
-void part_fields(IO& io, Part& part) {
+template <class IO, class P>  // P: Part or const Part
+void part_fields(IO& io, P& part) {
   auto& s = part.sim;
   state_fields(io, s);  // the checkpoint's, then what a part holds beyond them
   result_fields(io, s);
@@ -328,11 +328,11 @@ class DistributedStepper final : public Stepper {
 
   // time the steps' parts into `t` from now on
   void time_into(StepTimes* t) { timing_ = t; }
-  const LocalState& part() const { return part_; }
+  const Part& part() const { return part_; }
 
   // The contact search, each process over its part (when a step finds it due; collective), in
   // three phases: the migrants to their new owners, the halo made again, the search over the
-  // held elements (MODEL.md, "Processes").
+  // part's elements (MODEL.md, "Processes")
   void search() {
     moved_ = 0;
     Arrivals own = migrate();
@@ -376,19 +376,19 @@ class DistributedStepper final : public Stepper {
     if (rank_ == 0) {
       const std::vector<PartLists> lists = part_lists(whole_, d_);
       for (int r = 1; r < size_; ++r) {
-        LocalState theirs = local_state(whole_, lists[r]);
+        Part theirs = part_of(whole_, lists[r]);
         Packer p;
         part_fields(p, theirs);
         send_bytes(p.bytes, r, comm_);
       }
-      part_ = local_state(whole_, lists[0]);
+      part_ = part_of(whole_, lists[0]);
       owners.assign(whole_.el.size(), 0);
       for (int r = 0; r < size_; ++r)
         for (std::size_t k = 0; k < lists[r].owned; ++k) owners[lists[r].element[k]] = r;
     } else {
       const std::vector<char> bytes = received_bytes(comm_);
       Unpacker u{bytes};
-      part_ = LocalState{};
+      part_ = Part{};
       part_.sim.cfg = cfg_;  // (state_fields reads the bond moments under their reading)
       part_fields(u, part_);
       blank_fields_not_read(part_.sim, true);
@@ -409,14 +409,14 @@ class DistributedStepper final : public Stepper {
   }
 
   // What a process owns after the migration: its elements' records and the pairs they are in,
-  // in global order, and the elements' global numbers
+  // in the whole's order, and the elements' numbers in the whole
   struct Arrivals {
     std::vector<ElementRecord> elements;
     std::vector<PairRecord> pairs;
     std::vector<int> ids;
   };
-  // Own elements that left the brick, with every pair they hold, sent to their new owners (each
-  // process's table of owners told); what stays and what arrives, in global order
+  // Own elements that left the brick, with every pair of theirs, sent to their new owners (each
+  // process's table of owners told); what stays and what arrives, in the whole's order
   Arrivals migrate() {
     const Simulation& s = part_.sim;
     const std::size_t own = s.halo_begin;
@@ -453,7 +453,7 @@ class DistributedStepper final : public Stepper {
   }
 
   // The halo of the elements `own` owns now: the elements near the brick, sent by their owners,
-  // and the far ends of own elements' bonds, asked of theirs; in global order
+  // and the far ends of own elements' bonds, asked of theirs; in the whole's order
   std::vector<HaloRecord> make_halo(const Arrivals& own) {
     const std::vector<ElementRecord>& mine_e = own.elements;
     const std::vector<int>& mine_ids = own.ids;
@@ -467,14 +467,14 @@ class DistributedStepper final : public Stepper {
     // ... and the far ends of own elements' bonds, asked of their owners (a contact's other end
     // is near, or it is no candidate any more)
     std::vector<std::vector<int>> ask(size_);
-    const auto held = [&](int e) {
+    const auto in_part = [&](int e) {
       if (std::binary_search(mine_ids.begin(), mine_ids.end(), e)) return true;
       const auto at = std::lower_bound(halo.begin(), halo.end(), HaloRecord{e, 0, {}}, by_id);
       return at != halo.end() && at->id == e;
     };
     for (const PairRecord& r : own.pairs)
       for (int e : {r.i, r.j})
-        if (r.bond >= 0 && !held(e)) ask[owner_of_[e]].push_back(e);
+        if (r.bond >= 0 && !in_part(e)) ask[owner_of_[e]].push_back(e);
     for (std::vector<int>& a : ask) {
       std::sort(a.begin(), a.end());
       a.erase(std::unique(a.begin(), a.end()), a.end());
@@ -492,16 +492,16 @@ class DistributedStepper final : public Stepper {
     return halo;
   }
 
-  // The part of the elements `own` owns and its halo: the bonds held, in index order; the
-  // candidates with an own element among the held elements, in (i, j) order, but the bonds, each
+  // The part of the elements `own` owns and its halo: its bonds, in index order; the
+  // candidates with an own element among the part's elements, in (i, j) order, but the bonds, each
   // contact keeping the history it had, as the one-process search does (simulation.cpp); the
   // pairs to evaluate chosen and the lists made
-  LocalState searched_part(const Arrivals& own, const std::vector<HaloRecord>& halo) const {
+  Part searched_part(const Arrivals& own, const std::vector<HaloRecord>& halo) const {
     const Simulation& s = part_.sim;
     const std::vector<ElementRecord>& mine_e = own.elements;
     const std::vector<PairRecord>& mine_p = own.pairs;
-    LocalState L;
-    Simulation& t = L.sim;
+    Part part;
+    Simulation& t = part.sim;
     t.cfg = cfg_;
     const std::size_t n_own = mine_e.size(), n = n_own + halo.size();
     t.el.resize(n);
@@ -510,36 +510,36 @@ class DistributedStepper final : public Stepper {
     for (std::size_t m = 0; m < n_own; ++m) put_element(t, m, mine_e[m]);
     for (std::size_t h = 0; h < halo.size(); ++h) {
       unpack(kElementFields, kHaloFields, t.el, n_own + h, halo[h].fields.data());
-      L.halo_from.emplace_back(owner_of_[halo[h].id], halo[h].at);
+      part.halo_from.emplace_back(owner_of_[halo[h].id], halo[h].at);
     }
-    L.element = own.ids;
-    for (const HaloRecord& r : halo) L.element.push_back(r.id);
+    part.element = own.ids;
+    for (const HaloRecord& r : halo) part.element.push_back(r.id);
     t.walls = s.walls;
     t.step = s.step;
     t.halo_begin = n_own;
     t.schedule.skin = s.schedule.skin;
     t.schedule.searches = s.schedule.searches + 1;
-    const auto local = [&](int e) { return held_index(L.element, n_own, e); };
+    const auto in_part = [&](int e) { return index_in_part(part.element, n_own, e); };
     const std::size_t nb = static_cast<std::size_t>(
         std::partition_point(mine_p.begin(), mine_p.end(), [](const PairRecord& r) { return r.bond >= 0; }) - mine_p.begin());
-    std::vector<std::pair<int, int>> bonds, old, candidates;  // in global numbers
+    std::vector<std::pair<int, int>> bonds, old, candidates;  // numbered as in the whole
     for (std::size_t k = 0; k < mine_p.size(); ++k) (k < nb ? bonds : old).emplace_back(mine_p[k].i, mine_p[k].j);
     std::sort(bonds.begin(), bonds.end());
     for (const auto& [a, b] : pairs_within_cells(t.el.u, 2.0 * cfg_.material.r0 + s.schedule.skin))
       if (static_cast<std::size_t>(a) < n_own || static_cast<std::size_t>(b) < n_own)
-        candidates.push_back(std::minmax(L.element[a], L.element[b]));
+        candidates.push_back(std::minmax(part.element[a], part.element[b]));
     std::sort(candidates.begin(), candidates.end());
-    // the bonds, then the old contacts (their elements, which may be held no more, unnumbered)
+    // the bonds, then the old contacts (their elements, which may be in the part no more, unnumbered)
     t.pairs.resize(mine_p.size());
     t.pairs.bonds_initial = nb;
     for (std::size_t k = 0; k < mine_p.size(); ++k)
-      put_pair(t.pairs, k, mine_p[k], [&](int e) { return k < nb ? local(e) : -1; });
-    put_searched_contacts(t.pairs, merge_contacts(candidates, bonds, old), local);
-    for (std::size_t k = 0; k < nb; ++k) L.pair.push_back(mine_p[k].bond);
-    L.pair.resize(t.pairs.size(), -1);
+      put_pair(t.pairs, k, mine_p[k], [&](int e) { return k < nb ? in_part(e) : -1; });
+    put_searched_contacts(t.pairs, merge_contacts(candidates, bonds, old), in_part);
+    for (std::size_t k = 0; k < nb; ++k) part.pair.push_back(mine_p[k].bond);
+    part.pair.resize(t.pairs.size(), -1);
     t.schedule.u_at_search = t.el.u;
     schedule_pairs(t);
-    return L;
+    return part;
   }
 
   ElementRecord element_record(std::size_t k) const {
@@ -563,7 +563,7 @@ class DistributedStepper final : public Stepper {
     return h;
   }
 
-  // per held pair: whether it is evaluated until the next search
+  // per pair of the part: whether it is evaluated until the next search
   std::vector<char> evaluated_pairs() const {
     std::vector<char> e(part_.sim.pairs.size(), 0);
     for (int p : part_.sim.schedule.eval_pair) e[p] = 1;
@@ -576,16 +576,16 @@ class DistributedStepper final : public Stepper {
     pack(kPairFields, kButEnds, P, k, r.fields.data());
     return r;
   }
-  template <class Local>
-  static void put_pair(Pairs& P, std::size_t k, const PairRecord& r, Local&& local) {
-    P.i[k] = local(r.i);
-    P.j[k] = local(r.j);
+  template <class InPart>
+  static void put_pair(Pairs& P, std::size_t k, const PairRecord& r, InPart&& in_part) {
+    P.i[k] = in_part(r.i);
+    P.j[k] = in_part(r.j);
     unpack(kPairFields, kButEnds, P, k, r.fields.data());
   }
 
   // The whole on process 0, put together from every own element and every pair (from the owner
   // of its element i): the bonds in index order, then the contacts numbered in (i, j) order,
-  // as one process holds them; the evaluated pairs as a set (in ascending order). It is for
+  // as the one-process run keeps them; the evaluated pairs as a set (in ascending order). It is for
   // writing only: the step's lists are not made for it.
   void gather_whole() {
     const Simulation& s = part_.sim;
@@ -628,8 +628,8 @@ class DistributedStepper final : public Stepper {
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   ProcessReducer reduce_;
-  ObservedElements observed_;  // the own elements' global numbers and end layers
-  LocalState part_;
+  ObservedElements observed_;  // the own elements' numbers in the whole and end layers
+  Part part_;
   std::vector<int> owner_of_;  // each element's process, from the last search
   HaloExchange halo_exchange_;
   std::vector<BreakWire> breaks_;  // the last step's, of the pairs whose element i is own

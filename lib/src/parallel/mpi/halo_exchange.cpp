@@ -12,10 +12,10 @@ constexpr std::size_t kHaloBytes = packed_bytes(kElementFields, kHaloFields);  /
 
 }  // namespace
 
-HaloExchange plan_halo_exchange(const LocalState& part, MPI_Comm comm) {
+HaloExchange plan_halo_exchange(const Part& part, MPI_Comm comm) {
   int size = 0;
   MPI_Comm_size(comm, &size);
-  // what this process asks of each owner: the owners' held indices, in halo order
+  // what this process asks of each owner: the indices in the owners' parts, in halo order
   std::vector<std::vector<int>> ask(size), fill(size);
   for (std::size_t m = 0; m < part.halo_from.size(); ++m) {
     const auto [owner, at] = part.halo_from[m];
@@ -46,7 +46,7 @@ HaloExchange plan_halo_exchange(const LocalState& part, MPI_Comm comm) {
   return x;
 }
 
-void exchange_halo(LocalState& part, HaloExchange& x) {
+void exchange_halo(Part& part, HaloExchange& x) {
   Elements& E = part.sim.el;
   const std::size_t n = x.peers.size();
   std::vector<MPI_Request> req(2 * n);

@@ -1,4 +1,4 @@
-// A run divided among processes (local_state.hpp): each part stepped by the step kernel, its
+// A run divided among processes (part.hpp): each part stepped by the step kernel, its
 // halo refreshed from the owners after every step, and the parts taken again from the whole at
 // every contact search. Expected: every element and every pair bitwise as in the one-process
 // run, at every step, through fracture and the migrations it brings (exact: the parts sum the
@@ -10,18 +10,18 @@
 #include <set>
 
 #include "rockdem/io/case_file.hpp"
-#include "rockdem/parallel/local_state.hpp"
+#include "rockdem/parallel/part.hpp"
 #include "rockdem/kernel/step_kernel.hpp"
 
 using namespace rockdem;
 
 namespace {
 
-std::vector<LocalState> parts_of(const Simulation& g, const Decomposition& d) {
-  std::vector<LocalState> parts;
-  const std::vector<PartLists> lists = part_lists(g, d);
+std::vector<Part> parts_of(const Simulation& whole, const Decomposition& d) {
+  std::vector<Part> parts;
+  const std::vector<PartLists> lists = part_lists(whole, d);
   for (int r = 0; r < d.processes(); ++r) {
-    parts.push_back(local_state(g, lists[r]));
+    parts.push_back(part_of(whole, lists[r]));
     rebuild_pair_lists(parts.back().sim);
   }
   return parts;
@@ -29,17 +29,17 @@ std::vector<LocalState> parts_of(const Simulation& g, const Decomposition& d) {
 
 // the own elements of every part that differ from the one-process run in any bit of state, in
 // their counts of intact and broken bonds, or in whether their rotation is held
-long differing_elements(const Simulation& serial, const std::vector<LocalState>& parts) {
+long differing_elements(const Simulation& serial, const std::vector<Part>& parts) {
   long bad = 0;
-  for (const LocalState& L : parts)
-    for (std::size_t k = 0; k < L.sim.halo_begin; ++k) {
-      const int e = L.element[k];
-      const Elements &a = serial.el, &b = L.sim.el;
+  for (const Part& part : parts)
+    for (std::size_t k = 0; k < part.sim.halo_begin; ++k) {
+      const int e = part.element[k];
+      const Elements &a = serial.el, &b = part.sim.el;
       bad += !(a.u[e] == b.u[k] && a.u_prev[e] == b.u_prev[k] && a.v[e] == b.v[k] && a.phi[e] == b.phi[k] &&
                a.phi_prev[e] == b.phi_prev[k] && a.omega[e] == b.omega[k] && a.force[e] == b.force[k] &&
-               a.moment[e] == b.moment[k] && serial.bonds_intact_of[e] == L.sim.bonds_intact_of[k] &&
-               serial.bonds_broken_of[e] == L.sim.bonds_broken_of[k] &&
-               serial.rotation_held[e] == L.sim.rotation_held[k]);
+               a.moment[e] == b.moment[k] && serial.bonds_intact_of[e] == part.sim.bonds_intact_of[k] &&
+               serial.bonds_broken_of[e] == part.sim.bonds_broken_of[k] &&
+               serial.rotation_held[e] == part.sim.rotation_held[k]);
     }
   return bad;
 }
@@ -66,15 +66,15 @@ TEST_CASE("processes' parts step every element and pair to the one-process run's
     const Decomposition d = decompose(grid[0] * grid[1] * grid[2], lo, hi, halo_width(cfg.material.r0), grid);
     std::vector<int> first_owner(whole.el.size());
     for (std::size_t e = 0; e < first_owner.size(); ++e) first_owner[e] = d.owner(whole.el.u[e]);
-    std::vector<LocalState> parts = parts_of(whole, d);
+    std::vector<Part> parts = parts_of(whole, d);
     long differing = 0, differing_breaks = 0, searches = 0, breaks = 0;
     for (long step = 0; step < steps; ++step) {
       advance(serial);
       double moved2 = 0.0;
-      std::set<int> broken;  // this step's break events of every part, by global pair
-      for (LocalState& L : parts) {
-        moved2 = std::max(moved2, kernel_of(L.sim).step(L.sim, nullptr).moved2);
-        for (const BreakEvent& b : L.sim.breaks) broken.insert(L.pair[b.pair]);
+      std::set<int> broken;  // this step's break events of every part, by pair number in the whole
+      for (Part& part : parts) {
+        moved2 = std::max(moved2, kernel_of(part.sim).step(part.sim, nullptr).moved2);
+        for (const BreakEvent& b : part.sim.breaks) broken.insert(part.pair[b.pair]);
       }
       refresh_halos(parts);
       std::set<int> serial_broken;
@@ -110,7 +110,7 @@ TEST_CASE("processes' parts step every element and pair to the one-process run's
   CHECK(moved_over > 50);
 }
 
-TEST_CASE("a process holds every bond of its own elements, however far their other ends") {
+TEST_CASE("a process's part has every bond of its own elements, however far their other ends") {
   // a 4 x 4 x 8 block cut in two along z; an element of the lower brick with every bond broken
   // and thrown far past the lower brick's halo (a fragment flown off): the owners of its former
   // partners must still hold those bonds, for an element's broken bonds count in its rotation
@@ -140,15 +140,15 @@ TEST_CASE("a process holds every bond of its own elements, however far their oth
   REQUIRE(!whole.rotation_held[i]);  // one broken bond frees it
   const std::vector<PartLists> lists = part_lists(whole, d);
   for (int r = 0; r < 2; ++r) {
-    LocalState L = local_state(whole, lists[r]);
-    rebuild_pair_lists(L.sim);
-    CHECK(std::binary_search(L.pair.begin(), L.pair.end(), p));  // held by both ends' owners
+    Part part = part_of(whole, lists[r]);
+    rebuild_pair_lists(part.sim);
+    CHECK(std::binary_search(part.pair.begin(), part.pair.end(), p));  // in the parts of both ends' owners
     long differing = 0;
-    for (std::size_t k = 0; k < L.sim.halo_begin; ++k) {
-      const int e = L.element[k];
-      differing += L.sim.bonds_intact_of[k] != whole.bonds_intact_of[e] ||
-                   L.sim.bonds_broken_of[k] != whole.bonds_broken_of[e] ||
-                   L.sim.rotation_held[k] != whole.rotation_held[e];
+    for (std::size_t k = 0; k < part.sim.halo_begin; ++k) {
+      const int e = part.element[k];
+      differing += part.sim.bonds_intact_of[k] != whole.bonds_intact_of[e] ||
+                   part.sim.bonds_broken_of[k] != whole.bonds_broken_of[e] ||
+                   part.sim.rotation_held[k] != whole.rotation_held[e];
     }
     INFO("process " << r);
     CHECK(differing == 0);
