@@ -11,7 +11,7 @@
 //      the same from the checkpoint's state, e.g. after fracture: microseconds per step, the
 //      pairs the loop evaluates (idle pairs are left out, MODEL.md), and the rest of the run
 //      extrapolated or (--full-run) measured;
-//      where a step's time goes, per thread (one more window of `steps` steps, timed by parts:
+//      where a step's time goes, per thread (one more window of `steps` steps, timed by phases:
 //      StepPhases, simulation.hpp): the pair loop, the element loop, the waits and the rest;
 //      from the case's start, the roofline: the operations and bytes a bond-step needs before
 //      fracture, the rates one core reaches (lane_rates.cpp), the floors they set and the share
@@ -31,6 +31,7 @@
 #include <omp.h>
 #include <sched.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -39,6 +40,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -171,8 +173,8 @@ bool compare_kernels(const std::function<rockdem::Simulation()>& start, long ste
   return same;
 }
 
-// One more window of `steps` steps timed by parts (StepPhases), printed as microseconds per
-// step: each thread's parts, and what the step spends outside them (the region's end, the
+// One more window of `steps` steps timed by phases (StepPhases), printed as microseconds per
+// step: each thread's phases, and what the step spends outside them (the region's end, the
 // serial tail: ledger, break events, contact search).
 void print_phases(rockdem::Simulation& s, long steps) {
   rockdem::StepPhases ph;
@@ -180,7 +182,7 @@ void print_phases(rockdem::Simulation& s, long steps) {
   const double us = 1e6 / static_cast<double>(ph.steps);
   const int threads = omp_get_max_threads();
   std::printf("         us per step by part (one more window):");
-  double slowest = 0.0;  // the largest sum of a thread's parts
+  double slowest = 0.0;  // the largest sum of a thread's phases
   for (int t = 0; t < threads; ++t) {
     const auto& p = ph.thread[t];
     std::printf("%s thread %d: start %.1f, first loops %.1f, pairs %.1f, wait %.1f, elements %.1f",
@@ -424,12 +426,73 @@ int bench_main(const rockdem::CaseConfig& cfg, const std::string& checkpoint, lo
 }
 
 #ifdef ROCKDEM_WITH_MPI
+namespace {
+// Where the time of a run's steps goes on one process: its part at t = 0, its seconds in each
+// part of the steps, and one contact search after them.
+struct ProcessTiming {
+  long elements = 0, halo = 0, pairs = 0;  // own elements, halo elements, pairs evaluated
+  rockdem::StepTimes steps;                // compute, wait, exchange, search
+  double wall = 0.0;                       // s, the timed steps
+  double peak_rss_mb = 0.0;  // the process's peak resident memory at the end (getrusage; on
+                             // process 0 the whole made at the start)
+  double rss_mb = 0.0;       // its resident memory at the end (/proc/self/statm): its part
+  double one_search = 0.0;   // s, one contact search after the steps, timed from its start
+  double search_bytes = 0.0; // what it brought to the process or sent from it, bytes
+  long part_after = 0;       // elements of its part after that search (own and halo)
+};
+
+double rss_mb() {
+  long pages_total = 0, pages_resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages_total, &pages_resident) != 2) pages_resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+// The case's first `steps` steps after one untimed step, on `threads` threads per process,
+// then one contact search (collective): every process's timing, in rank order, on process 0
+// (elsewhere empty), and the pairs evaluated over all processes (a pair across a cut once).
+// Throws DecompositionError, on every process, for a block the processes cannot share.
+std::vector<ProcessTiming> time_processes(const rockdem::CaseConfig& cfg, long steps, int threads, MPI_Comm comm,
+                                          long& pairs_evaluated) {
+  omp_set_num_threads(std::max(1, threads));
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const std::unique_ptr<rockdem::ProcessSteps> run = rockdem::process_steps(cfg, comm, pairs_evaluated);
+  ProcessTiming t;
+  const rockdem::Simulation& part = run->part();
+  t.elements = static_cast<long>(part.halo_begin);
+  t.halo = static_cast<long>(part.el.size() - part.halo_begin);
+  t.pairs = static_cast<long>(part.schedule.eval_pair.size());
+  run->step();  // untimed: the first step sizes the scratch
+  MPI_Barrier(comm);
+  const double start = MPI_Wtime();
+  run->time_into(&t.steps);
+  for (long k = 0; k < steps; ++k) run->step();
+  run->time_into(nullptr);
+  MPI_Barrier(comm);
+  t.wall = MPI_Wtime() - start;
+  const double search_start = MPI_Wtime();
+  t.search_bytes = static_cast<double>(run->search());
+  t.one_search = MPI_Wtime() - search_start;
+  t.peak_rss_mb = peak_rss_mb();
+  t.part_after = static_cast<long>(run->part().el.size());
+  t.rss_mb = rss_mb();
+  std::vector<ProcessTiming> all(rank == 0 ? size : 0);  // the same layout on every process
+  const int bytes = static_cast<int>(sizeof t);
+  MPI_Gather(&t, bytes, MPI_BYTE, all.data(), bytes, MPI_BYTE, 0, comm);
+  return all;
+}
+}  // namespace
+
 int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   long pairs = 0;
-  const std::vector<rockdem::ProcessTiming> t = rockdem::time_processes(cfg, steps, threads, MPI_COMM_WORLD, pairs);
+  const std::vector<ProcessTiming> t = time_processes(cfg, steps, threads, MPI_COMM_WORLD, pairs);
   if (rank != 0) return 0;
   std::printf("rockdem bench: %s, %ld steps (timed after one step) on %d processes of %d thread(s)\n",
               cfg.name.c_str(), steps, size, threads);
@@ -438,29 +501,29 @@ int bench_processes_main(const rockdem::CaseConfig& cfg, long steps, int threads
               "compute_s", "wait_s", "exchange_s", "search_s", "ns/bond-step", "peak_rss_mb", "rss_mb");
   double wall = 0.0;
   for (int q = 0; q < size; ++q) {
-    const rockdem::ProcessTiming& p = t[q];
+    const ProcessTiming& p = t[q];
     wall = std::max(wall, p.wall);
     // its own pairs' rate: the compute time per step over the pairs it evaluates
     std::printf("%-8d %9ld %7ld %9ld %10.3f %10.3f %10.3f %10.3f %14.2f %12.1f %8.1f\n", q, p.elements, p.halo,
-                p.pairs, p.compute, p.wait, p.exchange, p.search,
-                1e9 * p.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb,
+                p.pairs, p.steps.compute, p.steps.wait, p.steps.exchange, p.steps.search,
+                1e9 * p.steps.compute / (static_cast<double>(steps) * static_cast<double>(p.pairs)), p.peak_rss_mb,
                 p.rss_mb);
   }
   std::printf("all: %.3f s wall, %.2f ns per bond-step (wall over steps x the %ld pairs evaluated, "
               "a pair across a cut once), %.1f us per step\n",
               wall, 1e9 * wall / (static_cast<double>(steps) * static_cast<double>(pairs)), pairs,
               1e6 * wall / static_cast<double>(steps));
-  // the slowest process's search, and the most bytes one process moved, per element it then holds
-  double slowest = 0.0, fastest = t[0].one_search, bytes = 0.0, held = 1.0;
-  for (const rockdem::ProcessTiming& p : t) {
+  // the slowest process's search, and the most bytes one process moved, per element of its part then
+  double slowest = 0.0, fastest = t[0].one_search, bytes = 0.0, in_part = 1.0;
+  for (const ProcessTiming& p : t) {
     slowest = std::max(slowest, p.one_search);
     fastest = std::min(fastest, p.one_search);
-    if (p.search_bytes >= bytes) bytes = p.search_bytes, held = static_cast<double>(std::max(1L, p.held_after));
+    if (p.search_bytes >= bytes) bytes = p.search_bytes, in_part = static_cast<double>(std::max(1L, p.part_after));
   }
   std::printf("one contact search: %.3f s at most, %.3f s at least over the processes (each its part: "
               "migrants, halo, cell search, lists); %.2f MB at most to or from one process, %.0f bytes per "
-              "element it holds\n",
-              slowest, fastest, bytes / 1e6, bytes / held);
+              "element of its part\n",
+              slowest, fastest, bytes / 1e6, bytes / in_part);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 #endif

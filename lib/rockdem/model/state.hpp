@@ -104,7 +104,7 @@ struct WallContacts {          // per element, one slot per wall
 enum class FieldRole : std::uint8_t {
   history,      // carried from step to step: checkpointed, copied, sent
   halo,         // history that the step changes and also reads of a halo element
-                // (local_state.hpp): sent to the halo after every step
+                // (part.hpp): sent to the halo after every step
   halo_prev,    // its value at t - dt, which the step also reads of a halo element: the halo
                 // keeps the one it received the step before, so it is sent only with a new halo
   bond_moment,  // history under model.rotation_constraint = "bond_moment", zero under any other

@@ -36,11 +36,6 @@ void rebuild_pair_lists(Simulation& s) {
     s.schedule.eval_i[k] = P.i[s.schedule.eval_pair[k]];
     s.schedule.eval_j[k] = P.j[s.schedule.eval_pair[k]];
   }
-  const std::size_t lanes = static_cast<std::size_t>(kernel_of(s).lanes);
-  s.schedule.eval_consecutive.assign(slots / lanes, 1);
-  for (std::size_t k = 0; k < slots - slots % lanes; ++k)
-    if (s.schedule.eval_pair[k] != s.schedule.eval_pair[k - k % lanes] + static_cast<int>(k % lanes))
-      s.schedule.eval_consecutive[k / lanes] = 0;
 
   std::vector<int> start(n + 1, 0);  // entries of element e: start[e] .. start[e + 1]
   for (std::size_t p = 0; p < np; ++p)
@@ -71,7 +66,9 @@ void rebuild_pair_lists(Simulation& s) {
     s.schedule.gather_run_start.push_back(static_cast<int>(s.schedule.gather_run_first.size()));
   }
   s.schedule.gather_run_first.push_back(start[n]);
-  s.schedule.last_d.clear();  // held by slot: void for new lists
+  s.schedule.lanes = 0;  // the lists by chunks of slots, void for new slots: laid out by the next step
+  s.schedule.eval_consecutive.clear();
+  s.schedule.last_d.clear();
 
   // the tiles: each integrated element block after the tile of its elements' last slot
   std::vector<long> last_slot(n, 0);
@@ -437,7 +434,6 @@ StateSums state_sums(const Simulation& s) {
   const std::size_t n = s.integrated(), np = P.size();
   const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
   const StepKernel& kernel = kernel_of(s);
-  const std::size_t lanes = static_cast<std::size_t>(kernel.lanes);
   const bool moments = s.cfg.model.rotation_constraint == RotationConstraint::bond_moment;
   StateSums all;
 #pragma omp parallel
@@ -453,11 +449,12 @@ StateSums state_sums(const Simulation& s) {
           mine.elastic_stored.add(0.5 * C.fn[e] * C.fn[e] / (kw * m.kn) +
                                   0.5 * C.fs[e].squaredNorm() / (kw * m.ks));
     }
-    // the pairs in chunks of the kernel's lanes
-    const std::size_t chunks = (np + lanes - 1) / lanes;
+    // the pairs in blocks of kBlock, a multiple of every kernel's lanes: each pair takes the
+    // path it would in chunks of the lanes (and every path gives the same bits, step_kernel.hpp)
+    const long blocks = blocks_of(static_cast<long>(np));
 #pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t first = c * lanes, end = std::min(np, first + lanes);
+    for (long b = 0; b < blocks; ++b) {
+      const std::size_t first = static_cast<std::size_t>(b * kBlock), end = std::min(np, first + kBlock);
       for (std::size_t p = first; p < end; ++p)
         if (static_cast<std::size_t>(P.i[p]) < n) {
           const bool bonded = P.state[p] == PairState::bonded;
@@ -486,13 +483,13 @@ std::string describe(const NonFinite& f) {
          " at step " + std::to_string(f.step);
 }
 
-// Each process's first element as a key, 3 x global number + the quantity: the least key
+// Each process's first element as a key, 3 x its number in the whole + the quantity: the least key
 // over the processes is the element of least number and its first quantity.
-NonFinite first_non_finite(const Simulation& s, const std::vector<int>* global, const Reducer& reduce) {
+NonFinite first_non_finite(const Simulation& s, const std::vector<int>* numbers, const Reducer& reduce) {
   using Q = NonFinite::Quantity;
   long key = LONG_MAX;
   for (std::size_t e = 0; e < s.integrated() && key == LONG_MAX; ++e) {
-    const long id = global ? (*global)[e] : static_cast<long>(e);
+    const long id = numbers ? (*numbers)[e] : static_cast<long>(e);
     if (!s.el.force[e].allFinite()) key = 3 * id + static_cast<long>(Q::force);
     else if (!s.el.moment[e].allFinite()) key = 3 * id + static_cast<long>(Q::moment);
     else if (!s.el.u[e].allFinite()) key = 3 * id + static_cast<long>(Q::position);
@@ -524,7 +521,7 @@ std::vector<OrderedTerm> ordered_terms(const Simulation& s, const ObservedElemen
     if (value != 0.0 || kind < OrderedTerm::force_top) terms.push_back({4 * id + kind, value});
   };
   for (std::size_t e = 0; e < s.integrated(); ++e) {
-    const long id = el.global ? (*el.global)[e] : static_cast<long>(e);
+    const long id = el.numbers ? (*el.numbers)[e] : static_cast<long>(e);
     if (el.layers[e] & 1) add(id, OrderedTerm::top_z, s.el.u[e].z());
     if (el.layers[e] & 2) add(id, OrderedTerm::bottom_z, s.el.u[e].z());
     if (s.platen_held.empty()) {
@@ -556,14 +553,14 @@ OrderedSums sum_in_order(const std::vector<OrderedTerm>& sorted) {
   return o;
 }
 
-ObservedElements observed_elements(const Simulation& s, const Reference& ref, const std::vector<int>* global) {
-  ObservedElements el{&ref, global, std::vector<char>(s.integrated(), 0)};
+ObservedElements observed_elements(const Simulation& s, const Reference& ref, const std::vector<int>* numbers) {
+  ObservedElements el{&ref, numbers, std::vector<char>(s.integrated(), 0)};
   std::vector<int> top = ref.top_layer, bottom = ref.bottom_layer;
   std::sort(top.begin(), top.end());
   std::sort(bottom.begin(), bottom.end());
   const auto in = [](const std::vector<int>& layer, int id) { return std::binary_search(layer.begin(), layer.end(), id); };
   for (std::size_t e = 0; e < el.layers.size(); ++e) {
-    const int id = global ? (*global)[e] : static_cast<int>(e);
+    const int id = numbers ? (*numbers)[e] : static_cast<int>(e);
     el.layers[e] = static_cast<char>((in(top, id) ? 1 : 0) | (in(bottom, id) ? 2 : 0));
   }
   return el;
