@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "rockdem/io/state_fields.hpp"
+#include "rockdem/parallel/mpi/collectives.hpp"
 
 namespace rockdem {
 
@@ -29,21 +30,14 @@ HaloExchange plan_halo_exchange(const Part& part, MPI_Comm comm) {
     ask[owner].push_back(at);
     fill[owner].push_back(static_cast<int>(part.sim.halo_begin + m));
   }
-  std::vector<int> ask_count(size), asked_count(size), ask_at(size + 1, 0), asked_at(size + 1, 0);
-  for (int q = 0; q < size; ++q) ask_count[q] = static_cast<int>(ask[q].size());
-  MPI_Alltoall(ask_count.data(), 1, MPI_INT, asked_count.data(), 1, MPI_INT, comm);
-  for (int q = 0; q < size; ++q) {
-    ask_at[q + 1] = ask_at[q] + ask_count[q];
-    asked_at[q + 1] = asked_at[q] + asked_count[q];
-  }
-  std::vector<int> flat_ask(ask_at[size]), flat_asked(asked_at[size]);
-  for (int q = 0; q < size; ++q) std::copy(ask[q].begin(), ask[q].end(), flat_ask.begin() + ask_at[q]);
-  MPI_Alltoallv(flat_ask.data(), ask_count.data(), ask_at.data(), MPI_INT, flat_asked.data(), asked_count.data(),
-                asked_at.data(), MPI_INT, comm);
+  // what each owner is asked for, by asker (the bytes moved are the search's to count, not the plan's)
+  std::uint64_t moved = 0;
+  std::vector<int> asked_at;
+  const std::vector<int> flat_asked = exchanged(ask, comm, moved, &asked_at);
   HaloExchange x;
   x.comm = comm;
   for (int q = 0; q < size; ++q) {
-    if (ask_count[q] == 0 && asked_count[q] == 0) continue;
+    if (ask[q].empty() && asked_at[q] == asked_at[q + 1]) continue;
     x.peers.push_back(q);
     x.send.emplace_back(flat_asked.begin() + asked_at[q], flat_asked.begin() + asked_at[q + 1]);
     x.fill.push_back(fill[q]);
