@@ -14,6 +14,7 @@ import hashlib
 import json
 import math
 import re
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -488,6 +489,12 @@ def _table_rows(fits, quantities, ks, labels, paper_of, fmt):
     return trows
 
 
+def _case_file_seed(case):
+    """The weak-bond draw of the paper case's own file (cases/<case>.toml), None where it has none."""
+    f = Path(__file__).resolve().parents[2] / "cases" / f"{case}.toml"
+    return tomllib.loads(f.read_text()).get("sample", {}).get("weak_seed") if f.exists() else None
+
+
 # The second rule (cases/convergence.toml [[rule]]): its runs' small data in <data>/<name>/
 SECOND_RULE = "fracture_energy"
 # under it the strength per area c / h^2 grows as h^(-1/2): the peak with that growth taken out
@@ -722,9 +729,11 @@ def section(data_dir, figdir, rel, paper, fmt, table, fig_convergence=None, fig_
     if fig_maps is not None:
         f = Path(figdir) / "convergence_damage.png"
         rep = {}
-        for case, by_k in runs.items():  # one draw per case: the seed run at every size
+        for case, by_k in runs.items():  # one draw per case: a seed run at every size, the case file's own first
             common = set.intersection(*({d["seed"] for d in v} for v in by_k.values()))
-            rep[case] = {k: [min(v, key=lambda d: (d["seed"] not in common, d["seed"]))] for k, v in by_k.items()}
+            own = _case_file_seed(case)
+            rep[case] = {k: [min(v, key=lambda d: (d["seed"] not in common, d["seed"] != own, d["seed"]))]
+                         for k, v in by_k.items()}
         marks = {"peak_pa": pv["peak_stress_pa"]["value"],
                  "drop": {"case_a": pv["strain_at_drop_a"]["value"], "case_b": pv["strain_at_drop_b"]["value"]}}
         fig_maps(rep, f, marks)
