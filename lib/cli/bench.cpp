@@ -221,13 +221,6 @@ std::vector<std::pair<int, double>> pinned_rates(const rockdem::Simulation& star
 
 }  // namespace
 
-// Operations per kind, as counted since `before`
-rockdem::OperationCount counted_since(const rockdem::OperationCount& before) {
-  const rockdem::OperationCount& now = rockdem::operation_count();
-  return {now.add - before.add, now.mul - before.mul, now.div - before.div, now.sqrt - before.sqrt,
-          now.compare - before.compare};
-}
-
 // What the step must do per bond-step before fracture (every pair an intact bond): its
 // operations by kind and the bytes it moves.
 struct BondStepNeeds {
@@ -255,14 +248,14 @@ BondStepNeeds bond_step_needs(const rockdem::Simulation& s) {
   pair_law<CountedV>(k, {counted(E.phi[i] - E.phi_prev[i]), counted(E.phi[j] - E.phi_prev[j])},
                      {true, s.pairs.cohesion[0], s.pairs.fn[0], counted(s.pairs.fs[0])},
                      s.cfg.material, s.cfg.model.rotation_slip, s.cfg.loading.dt);
-  const OperationCount pair = counted_since(before);
+  const OperationCount pair = operation_count() - before;
   Elements one;
   one.resize(1);
   const Array<Vec3> at_search(1, Vec3::Zero());
   LeapfrogCheck check;
   before = operation_count();
   leapfrog<CountedV>(one, at_search, 0, 1.0, 1.0, s.cfg.loading.dt, check);
-  const OperationCount element = counted_since(before);
+  const OperationCount element = operation_count() - before;
   const double per = static_cast<double>(E.size()) / static_cast<double>(s.pairs.size());  // elements per pair
   BondStepNeeds n{};
   n.add = pair.add + 3 + 16 + per * (element.add + 3);
@@ -302,23 +295,20 @@ void print_roofline(const rockdem::Simulation& s, double ns) {
   const BondStepNeeds n = bond_step_needs(s);
   const rockdem::LaneRates r = kernel.lane_rates(0.05);
   const double working_set = (n.state_bytes + n.schedule_bytes) * static_cast<double>(s.pairs.size());
-  const auto triad = [&](double bytes) {
-    const long doubles = std::max(1024L, static_cast<long>(bytes / 24.0));
-    std::vector<double> a(doubles, 0.0), b(doubles, 1.0), c(doubles, 2.0);
-    return kernel.triad_rate(a.data(), b.data(), c.data(), doubles, 0.1);
-  };
-  const double bw_set = triad(working_set), bw_memory = triad(768e6);
-  // the memory's bandwidth shared by two threads, each its own half (their rates added)
-  double bw_two = 0.0;
-  {
-    const long half = static_cast<long>(768e6 / 48.0);
-    std::vector<double> a(2 * half, 0.0), b(2 * half, 1.0), c(2 * half, 2.0);
-#pragma omp parallel num_threads(2) reduction(+ : bw_two)
+  // the triad's bandwidth over arrays of `bytes` in all, shared by `threads` threads, each its
+  // own share (their rates added)
+  const auto triad = [&](double bytes, int threads) {
+    const long share = std::max(1024L, static_cast<long>(bytes / 24.0 / threads));
+    std::vector<double> a(threads * share, 0.0), b(threads * share, 1.0), c(threads * share, 2.0);
+    double rate = 0.0;
+#pragma omp parallel num_threads(threads) reduction(+ : rate)
     {
-      const long at = omp_get_thread_num() * half;
-      bw_two += kernel.triad_rate(a.data() + at, b.data() + at, c.data() + at, half, 0.1);
+      const long at = omp_get_thread_num() * share;
+      rate += kernel.triad_rate(a.data() + at, b.data() + at, c.data() + at, share, 0.1);
     }
-  }
+    return rate;
+  };
+  const double bw_set = triad(working_set, 1), bw_memory = triad(768e6, 1), bw_two = triad(768e6, 2);
   const double t_add = n.add / r.add, t_mul = n.mul / r.mul, t_div = n.div / r.div + n.sqrt / r.sqrt;
   const double compute = 1e9 * std::max({t_add, t_mul, t_div});
   const double memory = 1e9 * n.state_bytes / bw_set, memory_today = 1e9 * (n.state_bytes + n.schedule_bytes) / bw_set;

@@ -16,11 +16,6 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 bool same_bits(const Vec3& a, const Vec3& b) {
   return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
 }
-OperationCount counted_since(const OperationCount& before) {
-  const OperationCount& now = operation_count();
-  return {now.add - before.add, now.mul - before.mul, now.div - before.div, now.sqrt - before.sqrt,
-          now.compare - before.compare};
-}
 }  // namespace
 
 TEST_CASE("the law on counted scalars gives the one-pair results bit for bit", "[pair][count]") {
@@ -59,7 +54,7 @@ TEST_CASE("the law on counted scalars gives the one-pair results bit for bit", "
 TEST_CASE("the kinematics' operations are those written in eqs. (2)-(5)", "[count]") {
   const OperationCount before = operation_count();
   pair_kinematics(counted(Vec3(1.0, 2.0, 3.0)), counted(Vec3(1.1, 2.0, 2.9)));
-  const OperationCount n = counted_since(before);
+  const OperationCount n = operation_count() - before;
   CHECK(n.mul == 12);
   CHECK(n.add == 13);
   CHECK(n.div == 6);
@@ -79,7 +74,7 @@ TEST_CASE("the integration's operations are those written in eq. (1)", "[count]"
   LeapfrogCheck check;
   const OperationCount before = operation_count();
   leapfrog<CountedV>(E, at_search, 0, 0.5, 0.25, 1e-3, check);
-  const OperationCount n = counted_since(before);
+  const OperationCount n = operation_count() - before;
   CHECK(n.mul == 24);
   CHECK(n.add == 34);
   CHECK(n.div == 0);

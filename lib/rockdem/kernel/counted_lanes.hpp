@@ -20,6 +20,11 @@ struct OperationCount {
   long add = 0, mul = 0, div = 0, sqrt = 0, compare = 0;
   long arithmetic() const { return add + mul + div + sqrt; }
 };
+// the operations counted between two readings of the counter
+inline OperationCount operator-(const OperationCount& now, const OperationCount& before) {
+  return {now.add - before.add, now.mul - before.mul, now.div - before.div, now.sqrt - before.sqrt,
+          now.compare - before.compare};
+}
 // the counter the operations below add to (one per thread)
 inline OperationCount& operation_count() {
   thread_local OperationCount c;

@@ -40,18 +40,25 @@ double time_chains(Op op, LaneS seed, long reps, double& sink) {
   return t;
 }
 
-// operations (on doubles: lanes x instructions) per second of `op`, the best of three
-// windows of at least `seconds` each
+// The fastest of three windows of `window(reps)` seconds, with reps doubled from `reps` until
+// one window lasts at least `seconds`; `reps` is left at the count timed
+template <class Window>
+double fastest_window(Window window, long& reps, double seconds) {
+  while (window(reps) < seconds) reps *= 2;
+  double best = 1e300;
+  for (int round = 0; round < 3; ++round) {
+    const double t = window(reps);
+    best = t < best ? t : best;
+  }
+  return best;
+}
+
+// operations (on doubles: lanes x instructions) per second of `op`
 template <class Op>
 double rate_of(Op op, LaneS seed, double seconds, double& sink) {
   long reps = 1024;
-  while (time_chains(op, seed, reps, sink) < seconds) reps *= 2;
-  double best = 1e300;
-  for (int round = 0; round < 3; ++round) {
-    const double t = time_chains(op, seed, reps, sink);
-    best = t < best ? t : best;
-  }
-  return static_cast<double>(reps) * kChains * kLanes / best;
+  const double t = fastest_window([&](long n) { return time_chains(op, seed, n, sink); }, reps, seconds);
+  return static_cast<double>(reps) * kChains * kLanes / t;
 }
 
 LaneS splat(double x) {
@@ -84,7 +91,7 @@ LaneRates lane_rates(double seconds) {
 }
 
 // bytes per second of a = b + s c over n doubles each (24 n bytes a pass: two arrays read, one
-// written), the best of three windows of at least `seconds`
+// written)
 double triad_rate(double* a, const double* b, const double* c, long n, double seconds) {
   volatile double s_v = 0.5;
   const double s = s_v;
@@ -95,13 +102,8 @@ double triad_rate(double* a, const double* b, const double* c, long n, double se
     return omp_get_wtime() - t0;
   };
   long passes = 1;
-  while (window(passes) < seconds) passes *= 2;
-  double best = 1e300;
-  for (int round = 0; round < 3; ++round) {
-    const double t = window(passes);
-    best = t < best ? t : best;
-  }
-  return 24.0 * static_cast<double>(n) * static_cast<double>(passes) / best;
+  const double t = fastest_window(window, passes, seconds);
+  return 24.0 * static_cast<double>(n) * static_cast<double>(passes) / t;
 }
 
 }  // inline namespace ROCKDEM_KERNEL_NS
