@@ -14,7 +14,8 @@ name instead of `convergence`), from which the report's section
 Resumable: a finished run (status completed or failed) whose case is the planned one is not run
 again, nor one whose folder is gone but whose small data names that case (the data is
 committed, the folders are not); an interrupted run (Ctrl-C, SIGTERM, a machine shut down) continues from its last
-checkpoint with `rockdem run --resume`; a run folder holding another case (the family file
+checkpoint with `rockdem run --resume`, or starts again (--force) where it stopped before its
+first checkpoint; a run folder holding another case (the family file
 changed) is left as it is unless --rerun-changed asks to replace it. Runs go
 side by side, one per core (--jobs), one thread each (--threads): the bits do not depend on it.
 """
@@ -113,8 +114,9 @@ def same_run(data, case):
 def state_of(folder, case, data_file):
     """'done' (a finished run of this case: its folder, or its small data where the folder is
     gone, e.g. on another machine), 'done (earlier text)' (small data of the same run from an
-    earlier text of the case file, same_run), 'resume' (interrupted, checkpoint present), 'new',
-    or 'other case' (the folder holds a case no longer planned)."""
+    earlier text of the case file, same_run), 'resume' (interrupted, checkpoint present),
+    'restart' (this case interrupted before its first checkpoint: its partial output is replaced),
+    'new', or 'other case' (the folder holds a case no longer planned)."""
     case_text = case.to_toml()
     digest = cv.case_digest(case_text)
     toml = folder / "case.toml"
@@ -130,7 +132,7 @@ def state_of(folder, case, data_file):
     summary = folder / "summary.json"
     if summary.exists() and json.loads(summary.read_text()).get("status") in ("completed", "failed"):
         return "done"
-    return "resume" if (folder / "checkpoint.bin").exists() else "new"
+    return "resume" if (folder / "checkpoint.bin").exists() else "restart"
 
 
 def bonds_of(rockdem, case):
@@ -243,8 +245,9 @@ def main():
             tmp.write_text(case.to_toml())
             tmp.replace(case_file)
             cmd = [exe, "run", str(case_file), "--out", str(folder), "--threads", str(args.threads)]
-            if st == "other case":  # replaced only when asked (--rerun-changed)
+            if st in ("restart", "other case"):  # this case's partial output; another case only when asked
                 cmd.append("--force")
+            if st == "other case":
                 cv.data_file(data_of(args.data, label), label).unlink(missing_ok=True)
         t0 = time.time()
         print(f"convergence: {label}: {' '.join(cmd[1:])}", flush=True)
