@@ -50,9 +50,10 @@ TEST_CASE("every field of Elements, Pairs and WallContacts is in its list, once"
   Pairs pairs;
   WallContacts walls;
   std::set<const void*> e, p, w;
-  // the structs hold nothing but their lists' arrays (Pairs: and its count of t = 0 bonds)
+  // the structs hold nothing but their lists' arrays (Pairs: and its count of t = 0 bonds and
+  // its flag `moments`, padded to the count's alignment)
   CHECK(listed_bytes(kElementFields, el, e) == sizeof(Elements));
-  CHECK(listed_bytes(kPairFields, pairs, p) + sizeof(pairs.bonds_initial) == sizeof(Pairs));
+  CHECK(listed_bytes(kPairFields, pairs, p) + sizeof(pairs.bonds_initial) + alignof(std::size_t) == sizeof(Pairs));
   CHECK(listed_bytes(kWallContactFields, walls, w) == sizeof(WallContacts));
   // ... each named once
   CHECK(static_cast<int>(e.size()) == listed(kElementFields));
@@ -71,6 +72,31 @@ TEST_CASE("resize gives every listed field one blank value per element or pair",
   CHECK(s.el.u[4] == Vec3::Zero());
   s.pairs.fn.push_back(0.0);  // one array of another length
   CHECK_FALSE(fields_sized(s));
+}
+
+TEST_CASE("the bond moment's fields are held under its reading only", "[state]") {
+  Pairs without, with;
+  with.moments = true;
+  for (Pairs* p : {&without, &with}) p->resize(4);
+  CHECK((without.bend.empty() && without.twist.empty() && without.bond_moment.empty()));
+  CHECK((with.bend.size() == 4 && with.twist.size() == 4 && with.bond_moment.size() == 4));
+  CHECK((without.fs.size() == 4 && without.force.size() == 4));
+  // a pair's bytes from pairs without them carry blank moments into pairs with them, and back
+  with.bend[1] = Vec3(1, 2, 3);
+  without.fn[2] = 5.0;
+  std::vector<char> bytes(packed_bytes(kPairFields, kEveryField));
+  pack(kPairFields, kEveryField, without, 2, bytes.data());
+  unpack(kPairFields, kEveryField, with, 1, bytes.data());
+  CHECK((with.fn[1] == 5.0 && with.bend[1] == Vec3::Zero()));
+  with.fn[3] = 7.0;
+  pack(kPairFields, kEveryField, with, 3, bytes.data());
+  unpack(kPairFields, kEveryField, without, 0, bytes.data());
+  CHECK(without.fn[0] == 7.0);
+  // a simulation's pairs hold them as its case's reading says
+  CaseConfig cfg;
+  cfg.model.rotation_constraint = RotationConstraint::bond_moment;
+  const Simulation s = make_simulation(cfg, {Vec3::Zero(), Vec3(2 * cfg.material.r0, 0, 0)}, {{0, 1}}, {1.0}, false);
+  CHECK((s.pairs.moments && s.pairs.bend.size() == 1 && fields_sized(s)));
 }
 
 TEST_CASE("a checkpoint takes every field but the step's results, the bond moments under their reading only",

@@ -66,9 +66,11 @@ Beam cantilever(const rockdem::CaseConfig& cfg, int N, double Phi, long ramp, lo
     rockdem::advance(sim);
   }
   Beam b{0, 0, sim.el.u[N].y(), 0, 0};
-  for (int k = 0; k < N; ++k) b.moment += sim.pairs.bend[k].norm() / N;
-  for (int k = 0; k < N; ++k)
-    b.moment_spread = std::max(b.moment_spread, std::fabs(sim.pairs.bend[k].norm() / b.moment - 1.0));
+  if (sim.pairs.moments) {  // under another reading the bonds carry no moment
+    for (int k = 0; k < N; ++k) b.moment += sim.pairs.bend[k].norm() / N;
+    for (int k = 0; k < N; ++k)
+      b.moment_spread = std::max(b.moment_spread, std::fabs(sim.pairs.bend[k].norm() / b.moment - 1.0));
+  }
   for (int k = 1; k < N; ++k)
     b.rotation_error = std::max(b.rotation_error, std::fabs(sim.el.phi[k].z() - k * Phi / N));
   for (int k = 0; k <= N; ++k) b.speed = std::max(b.speed, sim.el.v[k].norm());

@@ -15,10 +15,10 @@
 
 namespace rockdem {
 
-// Whether the checkpoint stores the fields of a role under the case's reading
-inline bool checkpointed(FieldRole role, const CaseConfig& cfg) {
-  if (role == FieldRole::bond_moment) return cfg.model.rotation_constraint == RotationConstraint::bond_moment;
-  return role != FieldRole::result;
+// Whether the checkpoint stores a field under the case's reading
+template <class Member>
+bool checkpointed(const Field<Member>& f, const CaseConfig& cfg) {
+  return f.role != FieldRole::result && (!f.moment_only || holds_bond_moments(cfg.model));
 }
 
 template <class IO, class Sim>
@@ -27,7 +27,7 @@ void state_fields(IO& io, Sim& s) {
   io.pod(s.schedule.searches);
   io.pod(s.schedule.skin);
   for (auto& w : s.walls) io.pod(w);
-  const auto stored = [&](auto f) { return checkpointed(f.role, s.cfg); };
+  const auto stored = [&](auto f) { return checkpointed(f, s.cfg); };
   element_fields([&](auto f) {
     if (stored(f)) io.vec(s.el.*f.member);
   });
@@ -54,28 +54,29 @@ void result_fields(IO& io, Sim& s) {
 }
 
 // After reading state_fields (and result_fields where `results_read`): every field not read
-// blank, one value per element or pair; this step's results are written by the step before it
-// reads them.
+// blank, one value per element or pair (none for the bond moment's without them); this step's
+// results are written by the step before it reads them.
 template <class Sim>
 void blank_fields_not_read(Sim& s, bool results_read) {
-  const auto not_read = [&](FieldRole role) {
-    return role == FieldRole::result ? !results_read : !checkpointed(role, s.cfg);
+  const auto not_read = [&](auto f) {
+    return f.role == FieldRole::result ? !results_read : !checkpointed(f, s.cfg);
   };
   element_fields([&](auto f) {
-    if (not_read(f.role)) (s.el.*f.member).assign(s.el.size(), blank_value(f));
+    if (not_read(f)) (s.el.*f.member).assign(s.el.size(), blank_value(f));
   });
+  s.pairs.moments = holds_bond_moments(s.cfg.model);
   pair_fields([&](auto f) {
-    if (not_read(f.role)) (s.pairs.*f.member).assign(s.pairs.size(), blank_value(f));
+    if (not_read(f)) (s.pairs.*f.member).assign(s.pairs.rows(f), blank_value(f));
   });
 }
 
-// Whether every field read has one value per element or per pair
+// Whether every field read has one value per element or per pair (Pairs::rows)
 template <class Sim>
 bool fields_sized(const Sim& s) {
   bool ok = s.schedule.u_at_search.size() == s.el.size();
   element_fields([&](auto f) { ok = ok && (s.el.*f.member).size() == s.el.size(); });
   for (const auto& c : s.wall_contacts) wall_contact_fields([&](auto f) { ok = ok && (c.*f.member).size() == s.el.size(); });
-  pair_fields([&](auto f) { ok = ok && (s.pairs.*f.member).size() == s.pairs.size(); });
+  pair_fields([&](auto f) { ok = ok && (s.pairs.*f.member).size() == s.pairs.rows(f); });
   return ok;
 }
 
@@ -89,12 +90,14 @@ constexpr std::size_t packed_bytes(Fields fields, Pick pick) {
   });
   return n;
 }
-// value k of each picked field of `from`, in list order, into `to`
+// value k of each picked field of `from`, in list order, into `to` (a field not held, a
+// bond moment's without them, as its blank value)
 template <class Fields, class Pick, class S>
 void pack(Fields fields, Pick pick, const S& from, std::size_t k, char* to) {
   fields([&](auto f) {
     if (!pick(f.role)) return;
-    const auto& v = (from.*f.member)[k];
+    const auto& a = from.*f.member;
+    const auto v = a.empty() && f.moment_only ? blank_value(f) : a[k];
     std::memcpy(to, static_cast<const void*>(&v), sizeof v);
     to += sizeof v;
   });
@@ -103,9 +106,9 @@ template <class Fields, class Pick, class S>
 void unpack(Fields fields, Pick pick, S& to, std::size_t k, const char* from) {
   fields([&](auto f) {
     if (!pick(f.role)) return;
-    auto& v = (to.*f.member)[k];
-    std::memcpy(static_cast<void*>(&v), from, sizeof v);
-    from += sizeof v;
+    auto& a = to.*f.member;
+    if (!(a.empty() && f.moment_only)) std::memcpy(static_cast<void*>(&a[k]), from, sizeof a[k]);
+    from += sizeof a[k];
   });
 }
 // Of bytes packed with `pick`, those of the fields `subset` also picks

@@ -139,6 +139,10 @@ struct ModelOptions {
   StrainDefinition strain_definition = StrainDefinition::wall_gap;
   StressArea stress_area = StressArea::envelope;
 };
+// Whether intact bonds carry a moment, and the pairs hold its fields (Pairs::moments)
+inline bool holds_bond_moments(const ModelOptions& m) {
+  return m.rotation_constraint == RotationConstraint::bond_moment;
+}
 
 struct OutputSpec {
   int sample_every = 10;                 // steps between rows of stress_strain.csv

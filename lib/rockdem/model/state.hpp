@@ -70,17 +70,21 @@ struct Pairs {
   Array<double> cohesion;        // c of the bond, N (0 for contacts)
   Array<double> fn;              // normal force, compression positive, N
   Array<Vec3> fs;                // shear force on i from j, N (history, in the tangent plane)
-  // the bond moment on i from j (model.rotation_constraint = "bond_moment"; zero otherwise and
-  // for every pair but an intact bond): bending, N m (history, in the tangent plane), and
-  // twisting about n, N m; and this step's total moment on i (elastic + damper; j gets minus it)
+  // the bond moment on i from j (zero for every pair but an intact bond): bending, N m
+  // (history, in the tangent plane), and twisting about n, N m; and this step's total moment
+  // on i (elastic + damper; j gets minus it). Held only where `moments`: empty otherwise.
   Array<Vec3> bend;
   Array<double> twist;
   Array<Vec3> bond_moment;
   std::vector<PairForce> force;   // this step's results of the pair law, gathered onto elements
   std::size_t bonds_initial = 0;
+  bool moments = false;  // model.rotation_constraint = "bond_moment" (holds_bond_moments())
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n);
+  // how many values a field holds: one per pair, none for a bond-moment field without `moments`
+  template <class Field>
+  std::size_t rows(const Field& f) const { return f.moment_only && !moments ? 0 : size(); }
 };
 
 // One rigid wall per end: a plane normal to z at height z, moving at vz.
@@ -107,8 +111,6 @@ enum class FieldRole : std::uint8_t {
                 // (part.hpp): sent to the halo after every step
   halo_prev,    // its value at t - dt, which the step also reads of a halo element: the halo
                 // keeps the one it received the step before, so it is sent only with a new halo
-  bond_moment,  // history under model.rotation_constraint = "bond_moment", zero under any other
-                // reading: checkpointed under it only
   result,       // the step's: written by every step before it reads it; copied and sent, not checkpointed
   ends,         // a pair's elements: numbered anew where the pair moves
 };
@@ -116,9 +118,14 @@ template <class Member>
 struct Field {
   Member member;  // the array: a pointer to member of its struct
   FieldRole role;
+  bool moment_only = false;  // a bond moment's: held, copied and checkpointed only under
+                             // model.rotation_constraint = "bond_moment" (Pairs::moments)
 };
 template <class Member>
 Field(Member, FieldRole) -> Field<Member>;
+template <class Member>
+Field(Member, FieldRole, bool) -> Field<Member>;
+constexpr bool kMomentOnly = true;
 // The array type of a Field's member, and its values' type
 template <class Member>
 struct FieldArray;
@@ -153,9 +160,9 @@ constexpr void pair_fields(F&& f) {
   f(Field{&Pairs::cohesion, FieldRole::history});
   f(Field{&Pairs::fn, FieldRole::history});
   f(Field{&Pairs::fs, FieldRole::history});
-  f(Field{&Pairs::bend, FieldRole::bond_moment});
-  f(Field{&Pairs::twist, FieldRole::bond_moment});
-  f(Field{&Pairs::bond_moment, FieldRole::result});
+  f(Field{&Pairs::bend, FieldRole::history, kMomentOnly});
+  f(Field{&Pairs::twist, FieldRole::history, kMomentOnly});
+  f(Field{&Pairs::bond_moment, FieldRole::result, kMomentOnly});
   f(Field{&Pairs::force, FieldRole::result});
 }
 // ... of an element's contact with one wall

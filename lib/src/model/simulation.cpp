@@ -19,7 +19,7 @@ void Elements::resize(std::size_t n) {
 }
 // The pairs kept keep their fields; new pairs are blank, unbonded contacts
 void Pairs::resize(std::size_t n) {
-  pair_fields([&](auto f) { (this->*f.member).resize(n, blank_value(f)); });
+  pair_fields([&](auto f) { (this->*f.member).resize(f.moment_only && !moments ? 0 : n, blank_value(f)); });
 }
 void WallContacts::resize(std::size_t n) {
   wall_contact_fields([&](auto field) { (this->*field.member).assign(n, blank_value(field)); });
@@ -68,7 +68,6 @@ void rebuild_pair_lists(Simulation& s) {
   s.schedule.gather_run_first.push_back(start[n]);
   s.schedule.lanes = 0;  // the lists by chunks of slots, void for new slots: laid out by the next step
   s.schedule.eval_consecutive.clear();
-  s.schedule.last_d.clear();
 
   // the tiles: each integrated element block after the tile of its elements' last slot
   std::vector<long> last_slot(n, 0);
@@ -314,6 +313,7 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
   s.el.u_prev = s.el.u;
 
   const std::size_t nb = bonds.size();
+  s.pairs.moments = holds_bond_moments(cfg.model);
   s.pairs.resize(nb);
   s.pairs.bonds_initial = nb;
   for (std::size_t p = 0; p < nb; ++p) {
@@ -434,7 +434,7 @@ StateSums state_sums(const Simulation& s) {
   const std::size_t n = s.integrated(), np = P.size();
   const double I0 = m.I0(), kw = s.cfg.walls.stiffness_factor;
   const StepKernel& kernel = kernel_of(s);
-  const bool moments = s.cfg.model.rotation_constraint == RotationConstraint::bond_moment;
+  const bool moments = holds_bond_moments(s.cfg.model);
   StateSums all;
 #pragma omp parallel
   {

@@ -21,7 +21,7 @@ void copy_wall_contacts(std::array<WallContacts, 2>& to, std::size_t k,
 // every field but its elements, which the caller numbers
 void copy_pair(Pairs& to, std::size_t k, const Pairs& from, std::size_t p) {
   pair_fields([&](auto f) {
-    if (f.role != FieldRole::ends) (to.*f.member)[k] = (from.*f.member)[p];
+    if (f.role != FieldRole::ends && to.rows(f) > 0) (to.*f.member)[k] = (from.*f.member)[p];
   });
 }
 
@@ -97,6 +97,7 @@ Part part_of(const Simulation& whole, const PartLists& lists) {
     copy_wall_contacts(s.wall_contacts, k, whole.wall_contacts, part.element[k]);
     s.schedule.u_at_search[k] = whole.schedule.u_at_search[part.element[k]];
   }
+  s.pairs.moments = whole.pairs.moments;
   s.pairs.resize(part.pair.size());
   s.pairs.bonds_initial = static_cast<std::size_t>(
       std::lower_bound(part.pair.begin(), part.pair.end(), static_cast<int>(whole.pairs.bonds_initial)) - part.pair.begin());

@@ -472,6 +472,7 @@ class DistributedStepper final : public Stepper {
         candidates.push_back(std::minmax(part.element[a], part.element[b]));
     std::sort(candidates.begin(), candidates.end());
     // the bonds, then the old contacts (their elements, which may be in the part no more, unnumbered)
+    t.pairs.moments = holds_bond_moments(cfg_.model);
     t.pairs.resize(mine_p.size());
     t.pairs.bonds_initial = nb;
     for (std::size_t k = 0; k < mine_p.size(); ++k)
@@ -550,6 +551,7 @@ class DistributedStepper final : public Stepper {
     for (auto& wc : w.wall_contacts) wc.resize(n);
     w.schedule.u_at_search.resize(n);
     for (const ElementRecord& r : all_e) put_element(w, r.id, r);
+    w.pairs.moments = holds_bond_moments(cfg_.model);
     w.pairs.resize(all_p.size());
     w.pairs.bonds_initial = static_cast<std::size_t>(bonds_);
     for (std::size_t k = 0; k < all_p.size(); ++k) {
