@@ -185,7 +185,7 @@ void print_phases(rockdem::Simulation& s, long steps) {
   double slowest = 0.0;  // the largest sum of a thread's phases
   for (int t = 0; t < threads; ++t) {
     const auto& p = ph.thread[t];
-    std::printf("%s thread %d: start %.1f, increments %.1f, pairs %.1f, wait %.1f, elements %.1f",
+    std::printf("%s thread %d: start %.1f, first loops %.1f, pairs %.1f, wait %.1f, elements %.1f",
                 t ? ";" : "", t, us * p[0], us * p[1], us * p[2], us * p[3], us * p[4]);
     double sum = 0.0;
     for (double x : p) sum += x;
@@ -278,9 +278,7 @@ BondStepNeeds bond_step_needs(const rockdem::Simulation& s) {
                         sizeof(typename FieldArray<decltype(f.member)>::value_type));
   });
   n.state_bytes = pair_bytes + per * element_bytes;
-  // the slot's pair and elements, its gather entry and its element's run, the record read back;
-  // per element its dphi written and read, u_at_search read, its gather runs
-  n.schedule_bytes = 3 * sizeof(int) + 2 * sizeof(int) + sizeof(PairForce) +
+  n.schedule_bytes = 3 * sizeof(int) + 2 * sizeof(Vec3) + 2 * sizeof(int) + sizeof(PairForce) +
                      per * (3 * sizeof(Vec3) + 3 * sizeof(int));
   return n;
 }

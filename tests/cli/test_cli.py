@@ -347,7 +347,7 @@ class Watchdog(unittest.TestCase):
         parts = re.findall(r"us per step by part \(one more window\):(.*)", r.stdout)
         self.assertEqual(len(parts), 2, r.stdout)
         for threads, line in zip((1, 2), parts):
-            per_thread = re.findall(r"thread (\d+): start ([0-9.]+), increments ([0-9.]+), "
+            per_thread = re.findall(r"thread (\d+): start ([0-9.]+), first loops ([0-9.]+), "
                                     r"pairs ([0-9.]+), wait ([0-9.]+), elements ([0-9.]+)", line)
             self.assertEqual([int(t[0]) for t in per_thread], list(range(threads)), line)
             m = re.search(r"the rest (-?[0-9.]+); step ([0-9.]+)$", line)

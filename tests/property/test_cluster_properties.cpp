@@ -92,7 +92,7 @@ TEST_CASE("the step loop applies equal and opposite forces and equal moments") {
 
 // 1 (every pair, over steps). The step loop gives every pair exactly what pair_law gives for
 // d = u_j - u_i and d' = u_prev_j - u_prev_i, also when the state is edited between steps
-// (a step keeps nothing of the last one's positions: an edited u_prev is the one it reads).
+// (advance() keeps each pair's d for the next step's d', and must notice that u_prev moved).
 TEST_CASE("every pair gets pair_law's forces from u and u_prev, also after u_prev is edited") {
   rc::prop("random cluster, edits between steps", [] {
     ClusterSpec spec;

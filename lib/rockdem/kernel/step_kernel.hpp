@@ -54,9 +54,10 @@ struct KernelError : std::runtime_error {
 // What a kernel calls in the rest of the library, compiled once for every CPU: the growth of
 // vectors, which the standard library's templates would otherwise instantiate in each kernel
 // (step_kernel.cpp). Sizes the step's scratch (dphi, the phases' records per thread), lays out
-// the schedule's list by chunks of `lanes` slots (eval_consecutive) unless it is laid out for
-// `lanes` already (PairSchedule::lanes), and clears the break events.
-void prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes);
+// the schedule's lists by chunks of `lanes` slots (eval_consecutive, last_d) unless they are
+// laid out for `lanes` already (PairSchedule::lanes), and clears the break events; returns
+// whether last_d holds the last step's d (the lists were laid out before).
+bool prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes);
 // The tiles of a step whose elements may move, counted up as their pairs are done: a thread
 // with nothing else to do sleeps until the count passes its tile.
 struct ReadyTiles {

@@ -38,10 +38,10 @@ struct PairSchedule {
   std::vector<int> eval_pair;
   // from eval_pair (rebuild_pair_lists()): the elements of each slot
   std::vector<int> eval_i, eval_j;
-  // The lane width (pairs per operation) of the step kernel that the list by chunks of slots
-  // (eval_consecutive) is laid out for. The kernel that steps next lays it out for its own
-  // when this differs (prepare_step_scratch(), step_kernel.hpp); rebuild_pair_lists() sets 0,
-  // so the list is laid out again for new slots and for whichever kernel steps.
+  // The lane width (pairs per operation) of the step kernel that the lists by chunks of slots
+  // (eval_consecutive, last_d) are laid out for. The kernel that steps next lays them out for
+  // its own when this differs (prepare_step_scratch(), step_kernel.hpp); rebuild_pair_lists()
+  // sets 0, so the lists are laid out again for new slots and for whichever kernel steps.
   int lanes = 0;
   // per chunk of `lanes` slots, whether they hold consecutive pairs p, p + 1, ...
   std::vector<char> eval_consecutive;
@@ -59,6 +59,12 @@ struct PairSchedule {
   long tile_blocks = kTileBlocks;
   std::vector<int> tile_first, tile_block;
   Array<Vec3> dphi;  // scratch of advance(): phi - phi_prev per element
+  // d = u_j - u_i of the evaluated pairs at the last step, by chunks of `lanes` slots (x, y
+  // and z of the chunk in turn): the next step's d' (eq. 4), read instead of gathering u_prev
+  // again. advance() reads it only while `last_d_key` is the fingerprint of el.u_prev, so a
+  // state edited between steps is never stepped from stale values; rebuild_pair_lists() drops it.
+  Array<double> last_d;
+  std::uint64_t last_d_key = 0;
 };
 
 }  // namespace rockdem

@@ -146,9 +146,9 @@ Simulation make_simulation(const CaseConfig& cfg, const std::vector<Vec3>& posit
 // Where the steps' time goes (rockdem bench), summed over the calls of advance(sim, &phases):
 // per thread, seconds in each phase of the step's parallel region, and the whole step's wall.
 struct StepPhases {
-  enum Phase { enter, increments, pairs, wait_pairs, elements, count };
-  // enter: from the call to the thread's start in the region; increments: dphi (with its
-  // barrier); pairs: the pair loop (own and taken
+  enum Phase { enter, first_loops, pairs, wait_pairs, elements, count };
+  // enter: from the call to the thread's start in the region; first_loops: fingerprints of
+  // u and u_prev, dphi and d' (with their barrier); pairs: the pair loop (own and taken
   // blocks); wait_pairs: with no pairs left to take, until another thread finishes the tile
   // this one integrates next; elements: walls, gather, eq. (1); each summed over the tiles
   std::vector<std::array<double, count>> thread;

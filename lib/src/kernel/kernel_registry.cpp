@@ -22,23 +22,26 @@ const std::vector<const StepKernel*>& step_kernels() {
 }
 
 namespace {
-// The list by chunks of `lanes` slots for the kernel about to step: whether each chunk holds
-// consecutive pairs p, p + 1, ...
+// The lists by chunks of `lanes` slots for the kernel about to step: whether each chunk holds
+// consecutive pairs p, p + 1, ..., and the room of last_d (its values written by the step).
 void lay_out_chunks(PairSchedule& S, int lanes) {
   const std::size_t w = static_cast<std::size_t>(lanes), slots = S.eval_pair.size(), full = slots - slots % w;
   S.eval_consecutive.assign(slots / w, 1);
   for (std::size_t k = 0; k < full; ++k)
     if (S.eval_pair[k] != S.eval_pair[k - k % w] + static_cast<int>(k % w)) S.eval_consecutive[k / w] = 0;
+  S.last_d.assign(3 * full, 0.0);
   S.lanes = lanes;
 }
 }  // namespace
 
-void prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes) {
+bool prepare_step_scratch(Simulation& s, StepPhases* phases, int lanes) {
   if (phases && phases->thread.size() < static_cast<std::size_t>(omp_get_max_threads()))
     phases->thread.resize(omp_get_max_threads(), {});
   s.breaks.clear();
   s.schedule.dphi.resize(s.el.size());
-  if (s.schedule.lanes != lanes) lay_out_chunks(s.schedule, lanes);
+  if (s.schedule.lanes == lanes) return true;  // laid out for this kernel: last_d is its last step's
+  lay_out_chunks(s.schedule, lanes);
+  return false;
 }
 void publish_ready(ReadyTiles& r, long tiles) {
   {

@@ -69,6 +69,15 @@ class Shares {
 };
 constexpr long kPassChunks = 4;      // chunks of pairs per pass of the pair loop
 
+// Word k of a position array (3 per element) weighted by 2k + 1, to be summed (mod 2^64, so
+// in any order) into a fingerprint that changes whenever any one word changes (odd weights
+// are invertible).
+inline std::uint64_t word_print(const double* words, long k) {
+  std::uint64_t b;
+  std::memcpy(&b, words + k, sizeof b);
+  return b * (2 * static_cast<std::uint64_t>(k) + 1);
+}
+
 // Element e on wall w (gap = outward (z_wall - z_e)): the wall law and its state; the wall's
 // work booked on the element; returns its force, moment and dissipation as a record (lanes.hpp).
 Record wall_contact(Simulation& s, long e, int w, double gap, double dzw,
@@ -103,12 +112,14 @@ void book_breaks(Simulation& s, const int* pair, int count, const PairResult<Lan
 }
 
 // The kLanes pairs of slots q .. in lanes: their kinematics (eqs. 2-5), then pair_law<LaneV>
-// and the results written back. Flattened: every law is inlined here.
+// and the results written back. Flattened: every law is inlined here. d' comes from s.schedule.last_d
+// (u_prev_j - u_prev_i, advance()), and the chunk's d goes there for the next step.
 [[gnu::flatten]] PairKinematics<LaneV> chunk_kinematics(Simulation& s, long q) {
   const Elements& E = s.el;
   const int *i = &s.schedule.eval_i[q], *j = &s.schedule.eval_j[q];
   const LaneV d = gather_lanes(E.u.data(), j) - gather_lanes(E.u.data(), i);
-  const LaneV d_prev = gather_lanes(E.u_prev.data(), j) - gather_lanes(E.u_prev.data(), i);
+  const LaneV d_prev = load_components(&s.schedule.last_d[3 * q]);
+  store_components(&s.schedule.last_d[3 * q], d);
   return pair_kinematics(d, d_prev);
 }
 
@@ -236,6 +247,8 @@ struct Step {
   bool membrane, platens_hold;
   long np, ne, integrated, tiles;  // slots (pairs evaluated), elements, those integrated (the
                                    // rest a halo), tiles (PairSchedule::tile_first)
+  bool have_last_d;
+  std::uint64_t print_prev = 0, print_now = 0;  // fingerprints of u_prev and u
   std::vector<Shares> pair_shares, element_shares;  // per tile: its blocks of slots, its element
                                                     // blocks (indices into tile_block)
   // per tile: its pair blocks not yet done, and per thread the break events it found in them
@@ -298,8 +311,10 @@ struct Step {
     long none = 0;  // leading tiles without pairs (a step without pairs has one)
     while (none < tiles && pairs_left[none].load() == 0) ++none;
     ready.tiles.store(none);
+    // d' from the last step's d where u_prev is still the u that step saw (the print of u is
+    // the next step's key), else from u_prev; the full chunks are the first np - np % kLanes slots
     static_assert(kBlock % kLanes == 0, "only the last chunk of pairs may be short");
-    prepare_step_scratch(s, phases, kLanes);
+    have_last_d = prepare_step_scratch(s, phases, kLanes);
   }
   ~Step() { omp_destroy_lock(&ready_lock); }
   Step(const Step&) = delete;
@@ -327,12 +342,32 @@ struct ThreadLaps {
 
 // The phases of a step run by every thread of the step's parallel region, in this order.
 
-// 0. the rotation increments dphi
+// 0. the fingerprints of u_prev and u (sums mod 2^64: the same in any order), the rotation
+// increments dphi, and d' of the pairs where the last step's d cannot be reused
 void prepare_increments(Step& shared) {
   Simulation& s = shared.s;
   const Elements& E = s.el;
+  std::uint64_t print_prev = 0, print_now = 0;
+#pragma omp for schedule(static) nowait
+  for (long k = 0; k < 3 * shared.ne; ++k) {
+    print_prev += word_print(reinterpret_cast<const double*>(E.u_prev.data()), k);
+    print_now += word_print(reinterpret_cast<const double*>(E.u.data()), k);
+  }
+#pragma omp atomic
+  shared.print_prev += print_prev;
+#pragma omp atomic
+  shared.print_now += print_now;
 #pragma omp for schedule(static)
   for (long e = 0; e < shared.ne; ++e) s.schedule.dphi[e] = E.phi[e] - E.phi_prev[e];
+  // (after the loop's barrier every thread sees both prints)
+  if (!shared.have_last_d || shared.print_prev != s.schedule.last_d_key) {
+    const long full = shared.np - shared.np % kLanes;
+#pragma omp for schedule(static)
+    for (long q = 0; q < full; q += kLanes)
+      store_components(&s.schedule.last_d[3 * q],
+                       gather_lanes(E.u_prev.data(), &s.schedule.eval_j[q]) -
+                           gather_lanes(E.u_prev.data(), &s.schedule.eval_i[q]));
+  }
 }
 
 // The tiles whose pairs are all done, in order from `ready`: the bond counts of the elements
@@ -504,6 +539,7 @@ void merge_results(Step& shared, int thread, int threads, const LeapfrogCheck& c
 // their released energy, locates a non-finite value and searches contacts)
 void finish_step(Step& shared) {
   Simulation& s = shared.s;
+  s.schedule.last_d_key = shared.print_now;  // leapfrog made u_prev the u of this step
   s.walls[0].z += shared.dz0;
   s.walls[1].z += shared.dz1;
   ++s.step;
@@ -529,7 +565,7 @@ StepEnd step(Simulation& s, StepPhases* phases) {
       shared.element_shares[t].init(thread, threads);
     }
     prepare_increments(shared);  // (its loops' barriers also order the shares' init before use)
-    lap(StepPhases::increments);
+    lap(StepPhases::first_loops);
     LeapfrogCheck check;
     long pairs_at = 0, elements_at = 0;  // the next tile this thread takes pairs, elements from
     while (elements_at < shared.tiles) {

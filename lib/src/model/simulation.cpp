@@ -68,6 +68,7 @@ void rebuild_pair_lists(Simulation& s) {
   s.schedule.gather_run_first.push_back(start[n]);
   s.schedule.lanes = 0;  // the lists by chunks of slots, void for new slots: laid out by the next step
   s.schedule.eval_consecutive.clear();
+  s.schedule.last_d.clear();
 
   // the tiles: each integrated element block after the tile of its elements' last slot
   std::vector<long> last_slot(n, 0);
