@@ -61,7 +61,13 @@ std::vector<std::pair<int, int>> pairs_within_cells(const Array<Vec3>& u, double
       std::sort(mine.begin() + first, mine.end());  // i ascending, so each i's run sorted is all
     }
   }
-  for (const auto& p : part) out.insert(out.end(), p.begin(), p.end());
+  std::size_t total = 0;
+  for (const auto& p : part) total += p.size();
+  out.reserve(total);
+  for (auto& p : part) {  // each list freed once joined: the search's memory peaks lower
+    out.insert(out.end(), p.begin(), p.end());
+    std::vector<std::pair<int, int>>().swap(p);
+  }
   return out;
 }
 
