@@ -136,7 +136,10 @@ void order_pairs_to_evaluate(Simulation& s, const std::vector<char>& kind) {
         for (long p = from; p < end; ++p)
           if (kind[p] == k) slots[g].push_back(static_cast<int>(p));
   }
+  std::size_t slots_total = 0;
+  for (const auto& v : slots) slots_total += v.size();
   s.schedule.eval_pair.clear();
+  s.schedule.eval_pair.reserve(slots_total);  // no room beyond the slots (22 MB at 1M elements)
   for (const auto& v : slots) s.schedule.eval_pair.insert(s.schedule.eval_pair.end(), v.begin(), v.end());
 }
 
