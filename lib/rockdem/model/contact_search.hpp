@@ -21,11 +21,31 @@ struct SearchedContact {
   int i, j;
   std::size_t kept;
 };
+// The first n pairs of P as (i, j) pairs, read in place
+struct PairsView {
+  const Pairs& P;
+  std::size_t n;
+  std::size_t size() const { return n; }
+  std::pair<int, int> operator[](std::size_t k) const { return {P.i[k], P.j[k]}; }
+};
 // The contacts after a search, in (i, j) order: the candidates but the bonds, each keeping the
-// history of the same pair among the old contacts (candidates, bonds and old contacts each sorted)
+// history of the same pair among the old contacts (candidates, bonds and old contacts each
+// sorted; `bonds` a list of (i, j) pairs: a vector, or a PairsView). Three sorted lists: one walk.
+template <class Bonds>
 std::vector<SearchedContact> merge_contacts(const std::vector<std::pair<int, int>>& candidates,
-                                            const std::vector<std::pair<int, int>>& bonds,
-                                            const std::vector<std::pair<int, int>>& old);
+                                            const Bonds& bonds, const std::vector<std::pair<int, int>>& old) {
+  std::vector<SearchedContact> out;
+  std::size_t bond = 0;
+  auto before = old.begin();
+  for (const auto& c : candidates) {
+    while (bond < bonds.size() && bonds[bond] < c) ++bond;
+    if (bond < bonds.size() && bonds[bond] == c) continue;
+    while (before != old.end() && *before < c) ++before;
+    const bool kept = before != old.end() && *before == c;
+    out.push_back({c.first, c.second, kept ? static_cast<std::size_t>(before - old.begin()) : SearchedContact::kNoHistory});
+  }
+  return out;
+}
 // The pairs after a search: P's bonds (its first bonds_initial pairs) kept, then the contacts
 // `merged`, each unbonded, with the history (fn, fs) of the old contact it keeps (P's pair
 // bonds_initial + kept) and its elements numbered by `local`

@@ -81,21 +81,4 @@ std::vector<std::pair<int, int>> pairs_within_brute_force(const Array<Vec3>& u,
   return out;
 }
 
-// Three sorted lists: one walk.
-std::vector<SearchedContact> merge_contacts(const std::vector<std::pair<int, int>>& candidates,
-                                            const std::vector<std::pair<int, int>>& bonds,
-                                            const std::vector<std::pair<int, int>>& old) {
-  std::vector<SearchedContact> out;
-  auto bond = bonds.begin();
-  auto before = old.begin();
-  for (const auto& c : candidates) {
-    while (bond != bonds.end() && *bond < c) ++bond;
-    if (bond != bonds.end() && *bond == c) continue;
-    while (before != old.end() && *before < c) ++before;
-    const bool kept = before != old.end() && *before == c;
-    out.push_back({c.first, c.second, kept ? static_cast<std::size_t>(before - old.begin()) : SearchedContact::kNoHistory});
-  }
-  return out;
-}
-
 }  // namespace rockdem

@@ -179,16 +179,25 @@ void reorder_pairs_to_evaluate(Simulation& s) {
 
 // The contacts after the bonds: the candidates merged with the old contacts (merge_contacts);
 // the bond list keeps the order it was given in, which need not be sorted (make_simulation
-// takes any order; the fcc block's is), so the merge walks a sorted copy.
+// takes any order; the fcc block's is), so the merge walks the bonds in place where they are
+// sorted, else a sorted copy.
 void search_contacts(Simulation& s) {
   Pairs& P = s.pairs;
   const std::size_t nb = P.bonds_initial;
-  std::vector<std::pair<int, int>> bonds(nb), old;
-  for (std::size_t q = 0; q < nb; ++q) bonds[q] = {P.i[q], P.j[q]};
-  if (!std::is_sorted(bonds.begin(), bonds.end())) std::sort(bonds.begin(), bonds.end());
+  const PairsView bonds{P, nb};
+  bool sorted = true;
+  for (std::size_t q = 1; q < nb && sorted; ++q) sorted = !(bonds[q] < bonds[q - 1]);
+  std::vector<std::pair<int, int>> old;
   for (std::size_t q = nb; q < P.size(); ++q) old.emplace_back(P.i[q], P.j[q]);
-  put_searched_contacts(P, merge_contacts(pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.schedule.skin), bonds, old),
-                        [](int e) { return e; });
+  const auto merged = [&] {  // the candidates freed before the pairs are scheduled
+    const auto candidates = pairs_within_cells(s.el.u, 2.0 * s.cfg.material.r0 + s.schedule.skin);
+    if (sorted) return merge_contacts(candidates, bonds, old);
+    std::vector<std::pair<int, int>> copy(nb);
+    for (std::size_t q = 0; q < nb; ++q) copy[q] = bonds[q];
+    std::sort(copy.begin(), copy.end());
+    return merge_contacts(candidates, copy, old);
+  };
+  put_searched_contacts(P, merged(), [](int e) { return e; });
   s.schedule.u_at_search = s.el.u;
   ++s.schedule.searches;
   schedule_pairs(s);
