@@ -274,7 +274,7 @@ BondStepNeeds bond_step_needs(const rockdem::Simulation& s) {
     element_bytes += 2 * moved(f.role, true, sizeof(typename FieldArray<decltype(f.member)>::value_type));
   });
   pair_fields([&](auto f) {
-    pair_bytes += moved(f.role, s.pairs.rows(f) > 0 && (checkpointed(f, s.cfg) || f.role == FieldRole::result),
+    pair_bytes += moved(f.role, s.pairs.holds(f) && (checkpointed(f, s.cfg) || f.role == FieldRole::result),
                         sizeof(typename FieldArray<decltype(f.member)>::value_type));
   });
   n.state_bytes = pair_bytes + per * element_bytes;

@@ -176,6 +176,24 @@ class Family(unittest.TestCase):
         for name in ("stress_strain.csv", "breaks.csv"):
             self.assertEqual((folder / name).read_bytes(), (self.folder["h3/case_a"] / name).read_bytes(), name)
 
+    def test_a_run_stopped_before_its_first_checkpoint_starts_again(self):
+        # the folder of the planned case with its partial output and no checkpoint (a run
+        # stopped early): run again from the start (--force, which replaces only files rockdem
+        # wrote), to the bits of the uninterrupted run
+        runs = WORK / "restarted"
+        folder = runs / "family" / "h1" / "case_a"
+        shutil.copytree(self.folder["h1/case_a"], folder)
+        for name in ("summary.json", "checkpoint.bin"):
+            (folder / name).unlink(missing_ok=True)
+        (folder / "stress_strain.csv").write_text("# partial\n")
+        plan = driver(self.config, runs, WORK / "d3", "--plan", "--only", "h1/case_a")
+        self.assertIn("restart", plan.stdout)
+        r = driver(self.config, runs, WORK / "d3", "--only", "h1/case_a")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("h1/case_a: restart", r.stdout)
+        for name in ("stress_strain.csv", "breaks.csv"):
+            self.assertEqual((folder / name).read_bytes(), (self.folder["h1/case_a"] / name).read_bytes(), name)
+
     def test_the_report_section_fits_three_sizes(self):
         paper = json.loads((ROOT / "reports" / "paper_values.json").read_text())
         table = lambda head, rows: "\n".join(" | ".join(map(str, r)) for r in [head] + rows)  # noqa: E731

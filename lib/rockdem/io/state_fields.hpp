@@ -64,7 +64,7 @@ void blank_fields_not_read(Sim& s, bool results_read) {
   element_fields([&](auto f) {
     if (not_read(f)) (s.el.*f.member).assign(s.el.size(), blank_value(f));
   });
-  s.pairs.moments = holds_bond_moments(s.cfg.model);
+  s.pairs.moments = holds_bond_moments(s.cfg.model);  // a part read from bytes learns it here
   pair_fields([&](auto f) {
     if (not_read(f)) (s.pairs.*f.member).assign(s.pairs.rows(f), blank_value(f));
   });

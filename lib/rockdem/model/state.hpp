@@ -82,9 +82,12 @@ struct Pairs {
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n);
-  // how many values a field holds: one per pair, none for a bond-moment field without `moments`
+  // whether a field's array is held: every field but a bond moment's without `moments`
   template <class Field>
-  std::size_t rows(const Field& f) const { return f.moment_only && !moments ? 0 : size(); }
+  bool holds(const Field& f) const { return !f.moment_only || moments; }
+  // how many values a field holds: one per pair where it is held, else none
+  template <class Field>
+  std::size_t rows(const Field& f) const { return holds(f) ? size() : 0; }
 };
 
 // One rigid wall per end: a plane normal to z at height z, moving at vz.

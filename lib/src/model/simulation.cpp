@@ -19,7 +19,7 @@ void Elements::resize(std::size_t n) {
 }
 // The pairs kept keep their fields; new pairs are blank, unbonded contacts
 void Pairs::resize(std::size_t n) {
-  pair_fields([&](auto f) { (this->*f.member).resize(f.moment_only && !moments ? 0 : n, blank_value(f)); });
+  pair_fields([&](auto f) { (this->*f.member).resize(holds(f) ? n : 0, blank_value(f)); });
 }
 void WallContacts::resize(std::size_t n) {
   wall_contact_fields([&](auto field) { (this->*field.member).assign(n, blank_value(field)); });

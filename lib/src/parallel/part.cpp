@@ -21,7 +21,7 @@ void copy_wall_contacts(std::array<WallContacts, 2>& to, std::size_t k,
 // every field but its elements, which the caller numbers
 void copy_pair(Pairs& to, std::size_t k, const Pairs& from, std::size_t p) {
   pair_fields([&](auto f) {
-    if (f.role != FieldRole::ends && to.rows(f) > 0) (to.*f.member)[k] = (from.*f.member)[p];
+    if (f.role != FieldRole::ends && to.holds(f)) (to.*f.member)[k] = (from.*f.member)[p];
   });
 }
 
